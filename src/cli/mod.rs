@@ -1,0 +1,82 @@
+//! The command line: one file per subcommand, each thin (parse, call, print).
+
+use clap::{Parser, Subcommand};
+
+pub mod evaluate;
+
+/// Energy-optimal mission planning for ocean underwater gliders.
+#[derive(Debug, Parser)]
+#[command(name = "glider-plan", version, about, long_about = None)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Energy, times and settings of one work cycle (descent + ascent).
+    Evaluate(evaluate::EvaluateArgs),
+}
+
+/// What a subcommand can fail with, mapped to exit codes by `main`.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad input: exit code 2.
+    #[error("{0}")]
+    BadInput(String),
+    /// Planned, but infeasible or short: exit code 3 (the output is written).
+    #[error("{0}")]
+    Infeasible(String),
+    /// Writing output failed: exit code 1.
+    #[error("{0}")]
+    Output(String),
+}
+
+impl CliError {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::BadInput(_) => 2,
+            CliError::Infeasible(_) => 3,
+            CliError::Output(_) => 1,
+        }
+    }
+}
+
+impl From<crate::io::IoError> for CliError {
+    fn from(e: crate::io::IoError) -> Self {
+        match e {
+            crate::io::IoError::Write { .. } => CliError::Output(e.to_string()),
+            _ => CliError::BadInput(e.to_string()),
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Evaluate(a) => evaluate::run(&a),
+    }
+}
+
+/// Checks that a number given on the command line is finite and within
+/// `[lo, hi]`; `flag` names it in the error.
+pub fn check_range(flag: &str, v: f64, lo: f64, hi: f64) -> Result<f64, CliError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(CliError::BadInput(format!(
+            "{flag} {v}: must be a finite number in [{lo}, {hi}]"
+        )))
+    }
+}
+
+/// Writes `text` to stdout, ignoring a closed pipe (as `head` causes).
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes());
+    let _ = out.flush();
+}

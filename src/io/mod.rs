@@ -1,0 +1,92 @@
+//! The edge of the library: reading vehicle and mission files, writing
+//! outputs atomically. The model never sees a file.
+
+pub mod json;
+pub mod report;
+pub mod vehicle;
+pub mod write;
+
+pub use vehicle::{load_vehicle, parse_vehicle};
+pub use write::write_atomic;
+
+/// Errors reading or writing files. Every variant names the file; parse and
+/// validation errors also the line and the JSON path of the field.
+#[derive(Debug, thiserror::Error)]
+pub enum IoError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        /// The file.
+        file: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file could not be written.
+    #[error("{file}: cannot write: {source}")]
+    Write {
+        /// The file.
+        file: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Malformed JSON or a field of the wrong type, missing or unknown.
+    #[error("{file}:{line}:{column}: {}{message}", field_prefix(path))]
+    Parse {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// JSON path of the field (empty at the top level).
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A well-formed value that is out of its domain.
+    #[error("{file}:{line}: field `{path}`: {message}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// 1-based line of the field (0 when it cannot be located).
+        line: usize,
+        /// JSON path of the field.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A name that is neither built in nor a file.
+    #[error("{0}")]
+    NotFound(String),
+}
+
+fn field_prefix(path: &str) -> String {
+    if path.is_empty() {
+        String::new()
+    } else {
+        format!("field `{path}`: ")
+    }
+}
+
+impl IoError {
+    /// A validation error at `path` in `file`, located on its line in `text`.
+    pub fn invalid(file: &str, text: &str, path: &str, message: impl Into<String>) -> Self {
+        // Report the deepest part of the path that exists in the file.
+        let mut p = path.to_string();
+        let line = loop {
+            if let Some(l) = json::line_of_path(text, &p) {
+                break l;
+            }
+            match p.rfind(['.', '[']) {
+                Some(i) => p.truncate(i),
+                None => break 0,
+            }
+        };
+        IoError::Invalid {
+            file: file.to_string(),
+            line,
+            path: path.to_string(),
+            message: message.into(),
+        }
+    }
+}

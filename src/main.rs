@@ -1,0 +1,12 @@
+//! The `glider-plan` binary: parse, run, map errors to exit codes
+//! (0 done, 1 output failed, 2 bad input, 3 planned but infeasible or short).
+
+use clap::Parser;
+
+fn main() {
+    let cli = glider_plan::cli::Cli::parse();
+    if let Err(e) = glider_plan::cli::run(cli) {
+        eprintln!("error: {e}");
+        std::process::exit(e.exit_code());
+    }
+}

@@ -1,0 +1,361 @@
+//! Energy of one work cycle (Eqs. 68-80): buoyancy engine, pitch motor,
+//! control unit, sensors and communication, with the cycle's times.
+
+use serde::Serialize;
+
+use super::ModelError;
+use super::glide::{GlideModel, Limit, Phase, PhaseGlide};
+use super::ocean::DensityModel;
+use super::vehicle::Vehicle;
+
+/// Speed and glide angle magnitude of one phase.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseSetting {
+    /// Final speed through the water V_r, m/s.
+    pub speed_mps: f64,
+    /// |gamma|, rad (the phase gives the sign).
+    pub gamma_rad: f64,
+}
+
+impl PhaseSetting {
+    /// From a speed in m/s and |gamma| in degrees.
+    pub fn from_deg(speed_mps: f64, gamma_deg: f64) -> Self {
+        Self {
+            speed_mps,
+            gamma_rad: gamma_deg.to_radians(),
+        }
+    }
+}
+
+/// The settings of one work cycle: a descent, an ascent and the dive depth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleSetting {
+    /// Descent speed and angle.
+    pub descent: PhaseSetting,
+    /// Ascent speed and angle.
+    pub ascent: PhaseSetting,
+    /// Dive (inflection) depth z, m.
+    pub depth_m: f64,
+}
+
+impl CycleSetting {
+    /// The same speed and |gamma| (degrees) for both phases (Figure 8's setting).
+    pub fn symmetric(speed_mps: f64, gamma_deg: f64, depth_m: f64) -> Self {
+        let p = PhaseSetting::from_deg(speed_mps, gamma_deg);
+        Self {
+            descent: p,
+            ascent: p,
+            depth_m,
+        }
+    }
+}
+
+/// What surrounds the cycle: vertical current and surface times.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct CycleConditions {
+    /// Vertical current V_f3, m/s, positive down (NED).
+    pub current_down_mps: f64,
+    /// Extra surface time t_add per cycle (control unit on), s.
+    pub t_add_s: f64,
+    /// Communication time t_com per cycle (modem on), s.
+    pub t_com_s: f64,
+}
+
+/// Times of one cycle, s; `None` where a phase never ends.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleTimes {
+    /// Descent time z / w_1, s.
+    pub descent: Option<f64>,
+    /// Ascent time z / w_2, s.
+    pub ascent: Option<f64>,
+    /// Navigation time t (Eq. 76, NED-consistent), s.
+    pub navigation: Option<f64>,
+    /// Navigation plus surface time, t + t_add, s.
+    pub cycle: Option<f64>,
+}
+
+/// Energy of one cycle by unit, J (Eq. 80).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct EnergyBreakdown {
+    /// Buoyancy engine E_b (Eq. 69), J.
+    pub buoyancy: f64,
+    /// Pitch motor E_p (Eq. 74), J.
+    pub pitch: f64,
+    /// Control unit E_c (Eq. 77), J.
+    pub control: f64,
+    /// Sensors E_d (Eq. 78), J.
+    pub sensors: f64,
+    /// Communication E_com (Eq. 79), J.
+    pub comms: f64,
+    /// Sum, J.
+    pub total: f64,
+}
+
+impl EnergyBreakdown {
+    /// Every term multiplied by `k` (for fractional cycles on a leg).
+    pub fn scaled(&self, k: f64) -> Self {
+        Self {
+            buoyancy: self.buoyancy * k,
+            pitch: self.pitch * k,
+            control: self.control * k,
+            sensors: self.sensors * k,
+            comms: self.comms * k,
+            total: self.total * k,
+        }
+    }
+
+    /// Term-by-term sum.
+    pub fn add(&self, o: &Self) -> Self {
+        Self {
+            buoyancy: self.buoyancy + o.buoyancy,
+            pitch: self.pitch + o.pitch,
+            control: self.control + o.control,
+            sensors: self.sensors + o.sensors,
+            comms: self.comms + o.comms,
+            total: self.total + o.total,
+        }
+    }
+}
+
+/// Everything the model says about one cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycleResult {
+    /// The descent.
+    pub descent: PhaseGlide,
+    /// The ascent.
+    pub ascent: PhaseGlide,
+    /// Oil moved per cycle, |m_b1/rho(z)| + |m_b2/rho(0)| (Eq. 68), m^3.
+    pub oil_volume_m3: Option<f64>,
+    /// Times.
+    pub times: CycleTimes,
+    /// Energy by unit; present whenever both phases have a steady glide and
+    /// reach their ends, even if a ballast or battery limit is broken.
+    pub energy: Option<EnergyBreakdown>,
+}
+
+impl CycleResult {
+    /// Both phases within every limit.
+    #[inline]
+    pub fn feasible(&self) -> bool {
+        self.descent.feasible() && self.ascent.feasible()
+    }
+
+    /// Total energy if the point is feasible, J.
+    #[inline]
+    pub fn feasible_energy_j(&self) -> Option<f64> {
+        if self.feasible() {
+            self.energy.map(|e| e.total)
+        } else {
+            None
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct SensorConst {
+    power_w: f64,
+    dz_m: f64,
+    dt_s: f64,
+}
+
+/// The energy consumption model of one vehicle in one density field: the
+/// cost function everything else calls. Cheap to clone, `Send + Sync`.
+#[derive(Debug, Clone)]
+pub struct Ecm {
+    glide: GlideModel,
+    vehicle: Vehicle,
+    pump_p0: f64,
+    pump_p1: f64,
+    pump_q0: f64,
+    pump_q1: f64,
+    valve_cost_j_per_m3: f64,
+    pitch_p0: f64,
+    pitch_p1_per_rad: f64,
+    two_over_vp: f64,
+    r_p1_neutral: f64,
+    control_w: f64,
+    comms_w: f64,
+    continuous_sensors_w: f64,
+    sampled_sensors: Vec<SensorConst>,
+}
+
+impl Ecm {
+    /// Builds the model; validates the vehicle (set-up errors are `Err`).
+    pub fn new(vehicle: &Vehicle) -> Result<Self, ModelError> {
+        Self::with_density(vehicle, None)
+    }
+
+    /// Builds the model with a density profile in place of the vehicle's.
+    pub fn with_density(
+        vehicle: &Vehicle,
+        density: Option<DensityModel>,
+    ) -> Result<Self, ModelError> {
+        let glide = GlideModel::new(vehicle, density)?;
+        let p = &vehicle.power;
+        let (mut continuous, mut sampled) = (0.0, Vec::new());
+        for s in &vehicle.sensors {
+            if s.sample_depth_interval_m == 0.0 {
+                continuous += s.power_w;
+            } else {
+                sampled.push(SensorConst {
+                    power_w: s.power_w,
+                    dz_m: s.sample_depth_interval_m,
+                    dt_s: s.sample_time_s,
+                });
+            }
+        }
+        Ok(Self {
+            r_p1_neutral: glide.neutral_r_p1_m(),
+            glide,
+            vehicle: vehicle.clone(),
+            pump_p0: p.pump_power.intercept_w,
+            pump_p1: p.pump_power.slope_w_per_m,
+            pump_q0: p.pump_flow.intercept_m3_per_s,
+            pump_q1: p.pump_flow.slope_m3_per_s_per_m,
+            valve_cost_j_per_m3: p.valve_power_w / p.valve_flow_m3_per_s,
+            pitch_p0: p.pitch_motor_power.intercept_w,
+            // P_p takes |gamma| in degrees: fold the conversion into the slope.
+            pitch_p1_per_rad: p.pitch_motor_power.slope_w_per_deg * (180.0 / std::f64::consts::PI),
+            two_over_vp: 2.0 / p.pitch_mass_speed_mps,
+            control_w: p.control_power_w,
+            comms_w: p.comms_power_w,
+            continuous_sensors_w: continuous,
+            sampled_sensors: sampled,
+        })
+    }
+
+    /// The vehicle this model was built for.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The steady-glide part of the model.
+    pub fn glide(&self) -> &GlideModel {
+        &self.glide
+    }
+
+    /// Pump power P_pump(z), W.
+    #[inline]
+    pub fn pump_power_w(&self, depth_m: f64) -> f64 {
+        self.pump_p0 + self.pump_p1 * depth_m
+    }
+
+    /// Pump flow q_pump(z), m^3/s.
+    #[inline]
+    pub fn pump_flow_m3_per_s(&self, depth_m: f64) -> f64 {
+        self.pump_q0 + self.pump_q1 * depth_m
+    }
+
+    /// Pitch motor power P_p(|gamma|), W, for |gamma| in radians.
+    #[inline]
+    pub fn pitch_motor_power_w(&self, gamma_abs_rad: f64) -> f64 {
+        self.pitch_p0 + self.pitch_p1_per_rad * gamma_abs_rad
+    }
+
+    /// Sensor energy of one phase of duration `t_s` covering `depth_m` at
+    /// vertical speed `w_mps` (Eq. 78, with the notes' labels), J.
+    #[inline]
+    fn sensors_phase_j(&self, depth_m: f64, t_s: f64, w_mps: f64) -> f64 {
+        let mut e = self.continuous_sensors_w * t_s;
+        for s in &self.sampled_sensors {
+            let denom = s.dz_m + s.dt_s * w_mps;
+            e += s.power_w * depth_m * s.dt_s / denom;
+        }
+        e
+    }
+
+    /// Evaluates one cycle: every phase quantity, the limits broken, the
+    /// times and the energy by unit.
+    #[inline]
+    pub fn evaluate(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
+        let z = setting.depth_m;
+        let mut descent = self.glide.phase(
+            Phase::Descent,
+            setting.descent.speed_mps,
+            setting.descent.gamma_rad,
+            z,
+            cond.current_down_mps,
+        );
+        let ascent = self.glide.phase(
+            Phase::Ascent,
+            setting.ascent.speed_mps,
+            setting.ascent.gamma_rad,
+            0.0,
+            cond.current_down_mps,
+        );
+        if !(z > 0.0) {
+            descent.violations.push(Limit::Depth, z, 0.0);
+        }
+        let q_pump = self.pump_flow_m3_per_s(z);
+        if !(q_pump > 0.0) {
+            descent.violations.push(Limit::PumpFlow, q_pump, 0.0);
+        }
+        let (w1, w2) = (descent.vertical_speed_mps, ascent.vertical_speed_mps);
+        let reaches = z > 0.0;
+        let t1 = (reaches && w1 > 0.0).then(|| z / w1);
+        let t2 = (reaches && w2 > 0.0).then(|| z / w2);
+        let nav = match (t1, t2) {
+            (Some(a), Some(b)) => Some(a + b),
+            _ => None,
+        };
+        let times = CycleTimes {
+            descent: t1,
+            ascent: t2,
+            navigation: nav,
+            cycle: nav.map(|t| t + cond.t_add_s),
+        };
+        let (mut oil, mut energy) = (None, None);
+        if let (Some(s1), Some(s2)) = (descent.steady, ascent.steady) {
+            let v_oil = (s1.ballast_kg / s1.density_kg_per_m3).abs()
+                + (s2.ballast_kg / s2.density_kg_per_m3).abs();
+            oil = Some(v_oil);
+            if let (Some(t1), Some(t2), true) = (t1, t2, q_pump > 0.0) {
+                let buoyancy = v_oil * (self.pump_power_w(z) / q_pump + self.valve_cost_j_per_m3);
+                let dr1 = (s1.r_p1_m - self.r_p1_neutral).abs();
+                let dr2 = (s2.r_p1_m - self.r_p1_neutral).abs();
+                let pitch = self.two_over_vp
+                    * (dr1 * self.pitch_motor_power_w(setting.descent.gamma_rad.abs())
+                        + dr2 * self.pitch_motor_power_w(setting.ascent.gamma_rad.abs()));
+                let t = t1 + t2;
+                let control = (t + cond.t_add_s) * self.control_w;
+                let sensors = self.sensors_phase_j(z, t1, w1) + self.sensors_phase_j(z, t2, w2);
+                let comms = cond.t_com_s * self.comms_w;
+                energy = Some(EnergyBreakdown {
+                    buoyancy,
+                    pitch,
+                    control,
+                    sensors,
+                    comms,
+                    total: buoyancy + pitch + control + sensors + comms,
+                });
+            }
+        }
+        CycleResult {
+            descent,
+            ascent,
+            oil_volume_m3: oil,
+            times,
+            energy,
+        }
+    }
+}
+
+/// A model of one work cycle: the paper's steady-state ECM ([`Ecm`]) or a
+/// refinement of it. Planners, sweeps and batch runs are generic over this,
+/// so `--model` can swap the physics without touching them.
+pub trait CycleModel: Send + Sync {
+    /// Evaluates one cycle.
+    fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult;
+    /// The underlying steady-state model (vehicle, limits, density).
+    fn ecm(&self) -> &Ecm;
+}
+
+impl CycleModel for Ecm {
+    #[inline]
+    fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
+        self.evaluate(setting, cond)
+    }
+    fn ecm(&self) -> &Ecm {
+        self
+    }
+}

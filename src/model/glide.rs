@@ -1,0 +1,455 @@
+//! Steady glide of one phase (Eqs. 57-73): attack angle, required net mass,
+//! ballast, pitch, moving-mass position, and the limits they break.
+
+use serde::Serialize;
+
+use super::ModelError;
+use super::ocean::DensityModel;
+use super::vehicle::Vehicle;
+
+/// Which half of a work cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Descending: gamma < 0, ballast set at the dive depth.
+    Descent,
+    /// Ascending: gamma > 0, ballast set at the surface.
+    Ascent,
+}
+
+/// A limit of the model or the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// No steady glide at this |gamma| (Eq. 63's discriminant is negative,
+    /// or |gamma| >= 90 deg). Value and bound: |gamma| and the smallest
+    /// |gamma| with a steady glide, degrees.
+    SteadyGlide,
+    /// Speed through the water must be positive; value and bound in m/s.
+    Speed,
+    /// The phase never reaches its end: vertical speed toward it, m/s, must exceed 0.
+    VerticalSpeed,
+    /// |m_b| beyond the buoyancy engine's reach, kg.
+    Ballast,
+    /// r_p1 behind its rearmost position, m.
+    RP1Min,
+    /// r_p1 ahead of its foremost position, m.
+    RP1Max,
+    /// The pump's flow line is not positive at this depth, m^3/s.
+    PumpFlow,
+    /// The dive is deeper than the density table reaches, m.
+    DensityDepth,
+    /// The dive depth must be positive, m.
+    Depth,
+}
+
+impl Limit {
+    /// Stable name used in JSON and CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Limit::SteadyGlide => "steady_glide",
+            Limit::Speed => "speed",
+            Limit::VerticalSpeed => "vertical_speed",
+            Limit::Ballast => "ballast",
+            Limit::RP1Min => "r_p1_min",
+            Limit::RP1Max => "r_p1_max",
+            Limit::PumpFlow => "pump_flow",
+            Limit::DensityDepth => "density_depth",
+            Limit::Depth => "depth",
+        }
+    }
+
+    /// Unit of the value and bound.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Limit::SteadyGlide => "deg",
+            Limit::Speed | Limit::VerticalSpeed => "m/s",
+            Limit::Ballast => "kg",
+            Limit::RP1Min | Limit::RP1Max | Limit::DensityDepth | Limit::Depth => "m",
+            Limit::PumpFlow => "m3/s",
+        }
+    }
+}
+
+/// One broken limit: which, the value reached, the bound it should respect.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Violation {
+    /// The limit.
+    pub limit: Limit,
+    /// Value reached, in the limit's unit.
+    pub value: f64,
+    /// The bound, in the limit's unit.
+    pub bound: f64,
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let u = self.limit.unit();
+        let (v, b) = (self.value, self.bound);
+        match self.limit {
+            Limit::SteadyGlide if b >= 90.0 => {
+                write!(f, "no steady glide: |gamma| {v:.2} deg must be below 90")
+            }
+            Limit::SteadyGlide => write!(
+                f,
+                "no steady glide at |gamma| {v:.2} deg (needs at least {b:.2} deg)"
+            ),
+            Limit::Speed => write!(f, "speed {v:.3} {u} must be positive"),
+            Limit::VerticalSpeed => write!(
+                f,
+                "vertical speed {v:.3} {u} toward the phase's end must be positive"
+            ),
+            Limit::Ballast => write!(f, "ballast |m_b| {v:.3} {u} exceeds {b:.3} {u}"),
+            Limit::RP1Min => write!(f, "battery position r_p1 {v:.4} {u} is behind {b:.4} {u}"),
+            Limit::RP1Max => write!(f, "battery position r_p1 {v:.4} {u} is ahead of {b:.4} {u}"),
+            Limit::PumpFlow => write!(f, "pump flow {v:.3e} {u} is not positive at this depth"),
+            Limit::DensityDepth => {
+                write!(
+                    f,
+                    "depth {v:.1} {u} is beyond the density table's last row {b:.1} {u}"
+                )
+            }
+            Limit::Depth => write!(f, "dive depth {v:.1} {u} must be positive"),
+        }
+    }
+}
+
+/// Most violations one phase (or a cycle's shared checks) can carry.
+const MAX_VIOLATIONS: usize = 6;
+
+/// A short, allocation-free list of violations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Violations {
+    len: u8,
+    items: [Violation; MAX_VIOLATIONS],
+}
+
+impl Default for Violations {
+    fn default() -> Self {
+        let none = Violation {
+            limit: Limit::Speed,
+            value: 0.0,
+            bound: 0.0,
+        };
+        Self {
+            len: 0,
+            items: [none; MAX_VIOLATIONS],
+        }
+    }
+}
+
+impl Violations {
+    /// Adds one; silently keeps the first `MAX_VIOLATIONS` (more cannot occur).
+    #[inline]
+    pub fn push(&mut self, limit: Limit, value: f64, bound: f64) {
+        if (self.len as usize) < MAX_VIOLATIONS {
+            self.items[self.len as usize] = Violation {
+                limit,
+                value,
+                bound,
+            };
+            self.len += 1;
+        }
+    }
+    /// The violations, in the order found.
+    pub fn as_slice(&self) -> &[Violation] {
+        &self.items[..self.len as usize]
+    }
+    /// True when no limit is broken.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// Whether a given limit is among them.
+    pub fn contains(&self, limit: Limit) -> bool {
+        self.as_slice().iter().any(|v| v.limit == limit)
+    }
+}
+
+impl Serialize for Violations {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.as_slice().serialize(s)
+    }
+}
+
+/// The steady-glide solution of a phase, when one exists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyGlide {
+    /// Attack angle alpha, rad (Eq. 63).
+    pub alpha_rad: f64,
+    /// Pitch theta = gamma + alpha, rad (nose up positive).
+    pub pitch_rad: f64,
+    /// Net mass the glide needs, kg (Eq. 66).
+    pub net_mass_kg: f64,
+    /// Ballast m_b, kg (Eq. 67), at the phase's ballast depth.
+    pub ballast_kg: f64,
+    /// Density at the ballast depth, kg/m^3.
+    pub density_kg_per_m3: f64,
+    /// Moving-mass position r_p1, m (Eq. 72).
+    pub r_p1_m: f64,
+}
+
+/// One phase of a cycle as the steady model sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseGlide {
+    /// Descent or ascent.
+    pub phase: Phase,
+    /// Final speed through the water V_r, m/s.
+    pub speed_mps: f64,
+    /// Glide angle gamma, rad, signed (descent negative).
+    pub gamma_rad: f64,
+    /// Vertical speed toward the phase's end (down for a descent, up for an
+    /// ascent), including the vertical current, m/s.
+    pub vertical_speed_mps: f64,
+    /// The steady solution, `None` where none exists.
+    pub steady: Option<SteadyGlide>,
+    /// The limits this phase breaks.
+    pub violations: Violations,
+}
+
+impl PhaseGlide {
+    /// True when the phase has a steady glide within every limit.
+    #[inline]
+    pub fn feasible(&self) -> bool {
+        self.violations.is_empty()
+    }
+}
+
+/// The per-vehicle constants of the steady-glide equations, computed once.
+#[derive(Debug, Clone)]
+pub struct GlideModel {
+    k_d0: f64,
+    k_d: f64,
+    k_l0: f64,
+    k_l: f64,
+    k_m0: f64,
+    k_m: f64,
+    lambda33_minus_11: f64,
+    m_s: f64,
+    r_s1: f64,
+    r_s3: f64,
+    m_p: f64,
+    r_p: f64,
+    r_b1: f64,
+    hull_mass: f64,
+    k_vh: f64,
+    g: f64,
+    ballast_max: f64,
+    r_p1_min: f64,
+    r_p1_max: f64,
+    /// 4 K_D / K_L^2, the discriminant's factor.
+    disc_factor: f64,
+    min_gamma_descent_rad: f64,
+    min_gamma_ascent_rad: f64,
+    density: DensityModel,
+    rho0: f64,
+}
+
+impl GlideModel {
+    /// Builds the constants from a vehicle, with the vehicle's own density
+    /// model unless `density` overrides it. Validates the vehicle.
+    pub fn new(vehicle: &Vehicle, density: Option<DensityModel>) -> Result<Self, ModelError> {
+        vehicle.validate()?;
+        let density = match density {
+            Some(d) => {
+                d.validate().map_err(|e| e.prefixed("density"))?;
+                d
+            }
+            None => vehicle.environment.density.clone(),
+        };
+        let h = &vehicle.hydrodynamics;
+        let m = &vehicle.mass;
+        let (k_d0, k_d, k_l0, k_l) = (
+            h.k_d0_kg_per_m,
+            h.k_d_kg_per_m_rad2,
+            h.k_l0_kg_per_m,
+            h.k_l_kg_per_m_rad,
+        );
+        // Eq. 63's discriminant vanishes where K_D0 c^2 + K_L0 c = K_L^2/(4 K_D),
+        // c = cot(gamma): one positive root (ascent), one negative (descent).
+        let q = (k_l0 * k_l0 + k_d0 * k_l * k_l / k_d).sqrt();
+        let c_asc = (-k_l0 + q) / (2.0 * k_d0);
+        let c_desc = (-k_l0 - q) / (2.0 * k_d0);
+        Ok(Self {
+            k_d0,
+            k_d,
+            k_l0,
+            k_l,
+            k_m0: h.k_m0_kg,
+            k_m: h.k_m_kg_per_rad,
+            lambda33_minus_11: vehicle.added_mass.lambda33_kg - vehicle.added_mass.lambda11_kg,
+            m_s: m.stationary_mass_kg,
+            r_s1: m.stationary_mass_offset_m[0],
+            r_s3: m.stationary_mass_offset_m[2],
+            m_p: m.moving_mass_kg,
+            r_p: m.moving_mass_eccentricity_m,
+            r_b1: m.ballast_offset_m,
+            hull_mass: vehicle.hull_mass_kg(),
+            k_vh: m.hull_compressibility_m3_per_m,
+            g: vehicle.environment.gravity_mps2,
+            ballast_max: vehicle.limits.ballast_max_kg,
+            r_p1_min: vehicle.limits.r_p1_min_m,
+            r_p1_max: vehicle.limits.r_p1_max_m,
+            disc_factor: 4.0 * k_d / (k_l * k_l),
+            min_gamma_descent_rad: (1.0 / c_desc.abs()).atan(),
+            min_gamma_ascent_rad: (1.0 / c_asc.abs()).atan(),
+            rho0: density.surface_density_kg_per_m3(),
+            density,
+        })
+    }
+
+    /// The density model in use.
+    pub fn density(&self) -> &DensityModel {
+        &self.density
+    }
+
+    /// Gravity g, m/s^2.
+    pub fn gravity_mps2(&self) -> f64 {
+        self.g
+    }
+
+    /// Smallest |gamma| with a steady glide for a phase, rad.
+    pub fn min_gamma_rad(&self, phase: Phase) -> f64 {
+        match phase {
+            Phase::Descent => self.min_gamma_descent_rad,
+            Phase::Ascent => self.min_gamma_ascent_rad,
+        }
+    }
+
+    /// Neutral moving-mass position r_p1^0 = -m_s r_s1 / m_p, m (Eq. 71).
+    pub fn neutral_r_p1_m(&self) -> f64 {
+        -self.m_s * self.r_s1 / self.m_p
+    }
+
+    /// Attack angle for a signed glide angle (Eq. 63, the smaller root),
+    /// rad, with its discriminant; `None` without a steady glide.
+    ///
+    /// Written as alpha = -2 (K_D0 cot + K_L0) / (K_L (1 + sqrt(D))), which is
+    /// Eq. 63 multiplied through by its conjugate: no cancellation near
+    /// small alpha, no tan(gamma).
+    #[inline]
+    pub fn attack_angle_rad(&self, gamma_rad: f64) -> Option<f64> {
+        let (s, c) = gamma_rad.sin_cos();
+        self.attack_angle_from(s, c)
+    }
+
+    #[inline]
+    fn attack_angle_from(&self, sin_g: f64, cos_g: f64) -> Option<f64> {
+        if sin_g == 0.0 || cos_g <= 0.0 {
+            return None;
+        }
+        let cot = cos_g / sin_g;
+        let b = self.k_d0 * cot + self.k_l0;
+        let disc = 1.0 - self.disc_factor * cot * b;
+        if disc.is_nan() || disc < 0.0 {
+            return None;
+        }
+        Some(-2.0 * b / (self.k_l * (1.0 + disc.sqrt())))
+    }
+
+    /// Net mass needed for a steady glide at V_r, gamma, alpha (Eq. 66), kg.
+    #[inline]
+    fn required_net_mass(&self, v2: f64, sin_g: f64, cos_g: f64, alpha: f64) -> f64 {
+        (-sin_g * (self.k_d0 + self.k_d * alpha * alpha) + cos_g * (self.k_l0 + self.k_l * alpha))
+            * v2
+            / self.g
+    }
+
+    /// Ballast m_b that gives net mass `net_mass_kg` at depth z with density
+    /// rho (Eq. 67), kg.
+    #[inline]
+    pub fn ballast_for_net_mass_kg(&self, net_mass_kg: f64, rho: f64, depth_m: f64) -> f64 {
+        net_mass_kg + rho * (self.hull_mass / self.rho0 - self.k_vh * depth_m) - self.hull_mass
+    }
+
+    /// Solves one phase.
+    ///
+    /// `gamma_abs_rad` is |gamma|; the phase gives the sign. The ballast is
+    /// set at `ballast_depth_m` (the dive depth for a descent, 0 for an
+    /// ascent). `current_down_mps` is V_f3 (NED, positive down).
+    #[inline]
+    pub fn phase(
+        &self,
+        phase: Phase,
+        speed_mps: f64,
+        gamma_abs_rad: f64,
+        ballast_depth_m: f64,
+        current_down_mps: f64,
+    ) -> PhaseGlide {
+        let gamma = match phase {
+            Phase::Descent => -gamma_abs_rad,
+            Phase::Ascent => gamma_abs_rad,
+        };
+        let (sin_g, cos_g) = gamma.sin_cos();
+        let vertical = match phase {
+            Phase::Descent => -speed_mps * sin_g + current_down_mps,
+            Phase::Ascent => speed_mps * sin_g - current_down_mps,
+        };
+        let mut violations = Violations::default();
+        if !(speed_mps > 0.0) {
+            violations.push(Limit::Speed, speed_mps, 0.0);
+        }
+        let mut steady = None;
+        match self.attack_angle_from(sin_g, cos_g) {
+            None => {
+                let bound = if gamma_abs_rad.abs() >= std::f64::consts::FRAC_PI_2 {
+                    90.0
+                } else {
+                    self.min_gamma_rad(phase).to_degrees()
+                };
+                violations.push(Limit::SteadyGlide, gamma_abs_rad.abs().to_degrees(), bound);
+            }
+            Some(alpha) => match self.density.density_kg_per_m3(ballast_depth_m) {
+                None => violations.push(
+                    Limit::DensityDepth,
+                    ballast_depth_m,
+                    self.density.max_depth_m(),
+                ),
+                Some(rho) => {
+                    let v2 = speed_mps * speed_mps;
+                    let dm = self.required_net_mass(v2, sin_g, cos_g, alpha);
+                    let m_b = self.ballast_for_net_mass_kg(dm, rho, ballast_depth_m);
+                    let (sin_a, cos_a) = alpha.sin_cos();
+                    let sin_t = sin_a * cos_g + cos_a * sin_g;
+                    let cos_t = cos_a * cos_g - sin_a * sin_g;
+                    let t_dl2 = v2 * (self.k_m0 + self.k_m * alpha);
+                    let (u_r, w_r) = (speed_mps * cos_a, speed_mps * sin_a);
+                    // Eq. 72 (with m_p in the moving-mass term, as Eq. 59 should read).
+                    let r_p1 = (t_dl2
+                        - self.m_s * self.g * (self.r_s1 * cos_t + self.r_s3 * sin_t)
+                        - m_b * self.g * self.r_b1 * cos_t
+                        + self.lambda33_minus_11 * u_r * w_r)
+                        / (self.m_p * self.g * cos_t)
+                        - self.r_p * sin_t / cos_t;
+                    if m_b.abs() > self.ballast_max {
+                        violations.push(Limit::Ballast, m_b.abs(), self.ballast_max);
+                    }
+                    if r_p1 < self.r_p1_min {
+                        violations.push(Limit::RP1Min, r_p1, self.r_p1_min);
+                    } else if r_p1 > self.r_p1_max {
+                        violations.push(Limit::RP1Max, r_p1, self.r_p1_max);
+                    }
+                    steady = Some(SteadyGlide {
+                        alpha_rad: alpha,
+                        pitch_rad: alpha + gamma,
+                        net_mass_kg: dm,
+                        ballast_kg: m_b,
+                        density_kg_per_m3: rho,
+                        r_p1_m: r_p1,
+                    });
+                }
+            },
+        }
+        if !(vertical > 0.0) {
+            violations.push(Limit::VerticalSpeed, vertical, 0.0);
+        }
+        PhaseGlide {
+            phase,
+            speed_mps,
+            gamma_rad: gamma,
+            vertical_speed_mps: vertical,
+            steady,
+            violations,
+        }
+    }
+}
