@@ -12,11 +12,13 @@
 //! ```
 //! use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
 //! let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
-//! let r = ecm.evaluate(&CycleSetting::symmetric(0.4, 30.0, 500.0), &CycleConditions::default());
+//! let r = ecm.evaluate(&CycleSetting::symmetric(0.4, 25.0, 500.0), &CycleConditions::default());
 //! assert!(r.feasible());
 //! assert!(r.energy.unwrap().total > 0.0);
 //! ```
 #![warn(missing_docs)]
+// `!(x > 0.0)` is deliberate throughout: it also catches NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cli;
 pub mod io;

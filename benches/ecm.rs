@@ -1,0 +1,59 @@
+//! Speed of the energy model: one cycle, and 1e6 cycles with rayon.
+
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
+use rayon::prelude::*;
+use std::hint::black_box;
+
+fn grid(n: usize) -> Vec<CycleSetting> {
+    (0..n)
+        .map(|i| {
+            let f = i as f64 / n as f64;
+            CycleSetting::symmetric(
+                0.2 + 0.5 * f,
+                16.0 + 29.0 * ((i * 7919) % n) as f64 / n as f64,
+                50.0 + 950.0 * ((i * 104729) % n) as f64 / n as f64,
+            )
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
+    let cond = CycleConditions {
+        current_down_mps: 0.0,
+        t_add_s: 600.0,
+        t_com_s: 300.0,
+    };
+    let s = CycleSetting::symmetric(0.4, 30.0, 500.0);
+    c.bench_function("ecm/one_cycle", |b| {
+        b.iter(|| ecm.evaluate(black_box(&s), black_box(&cond)))
+    });
+    let pts = grid(1_000_000);
+    let mut g = c.benchmark_group("ecm/batch_1e6");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(pts.len() as u64));
+    for threads in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        g.bench_function(format!("{threads}_threads"), |b| {
+            b.iter_batched(
+                || (),
+                |_| {
+                    pool.install(|| {
+                        pts.par_iter()
+                            .map(|p| ecm.evaluate(p, &cond).energy.map_or(0.0, |e| e.total))
+                            .sum::<f64>()
+                    })
+                },
+                BatchSize::SmallInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
