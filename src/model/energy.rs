@@ -264,80 +264,147 @@ impl Ecm {
         e
     }
 
-    /// Evaluates one cycle: every phase quantity, the limits broken, the
-    /// times and the energy by unit.
+    /// The cost of pumping (at depth z) and venting (at the surface) one
+    /// cubic metre of oil, P_pump(z)/q_pump(z) + P_v/q_v(0), J/m^3 (Eq. 69);
+    /// `None` where the pump's flow line is not positive.
     #[inline]
-    pub fn evaluate(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
-        let z = setting.depth_m;
-        let mut descent = self.glide.phase(
-            Phase::Descent,
-            setting.descent.speed_mps,
-            setting.descent.gamma_rad,
-            z,
-            cond.current_down_mps,
+    pub fn oil_cost_j_per_m3(&self, depth_m: f64) -> Option<f64> {
+        let q = self.pump_flow_m3_per_s(depth_m);
+        (q > 0.0).then(|| self.pump_power_w(depth_m) / q + self.valve_cost_j_per_m3)
+    }
+
+    /// One phase of a dive to `depth_m`: its steady glide and the parts of
+    /// the cycle energy that belong to it alone. The cycle energy is a sum
+    /// of the two phases' terms plus surface terms, which is what lets a
+    /// planner search descent and ascent settings apart.
+    #[inline]
+    pub fn phase_terms(
+        &self,
+        phase: Phase,
+        setting: &PhaseSetting,
+        depth_m: f64,
+        current_down_mps: f64,
+    ) -> PhaseTerms {
+        let ballast_depth = match phase {
+            Phase::Descent => depth_m,
+            Phase::Ascent => 0.0,
+        };
+        let glide = self.glide.phase(
+            phase,
+            setting.speed_mps,
+            setting.gamma_rad,
+            ballast_depth,
+            current_down_mps,
         );
-        let ascent = self.glide.phase(
-            Phase::Ascent,
-            setting.ascent.speed_mps,
-            setting.ascent.gamma_rad,
-            0.0,
-            cond.current_down_mps,
-        );
+        let w = glide.vertical_speed_mps;
+        let time_s = (depth_m > 0.0 && w > 0.0).then(|| depth_m / w);
+        let oil_m3 = glide
+            .steady
+            .map(|s| (s.ballast_kg / s.density_kg_per_m3).abs());
+        let (mut pitch_j, mut sensors_j) = (None, None);
+        if let (Some(s), Some(t)) = (glide.steady, time_s) {
+            pitch_j = Some(
+                self.two_over_vp
+                    * (s.r_p1_m - self.r_p1_neutral).abs()
+                    * self.pitch_motor_power_w(setting.gamma_rad.abs()),
+            );
+            sensors_j = Some(self.sensors_phase_j(depth_m, t, w));
+        }
+        PhaseTerms {
+            glide,
+            time_s,
+            oil_m3,
+            pitch_j,
+            sensors_j,
+        }
+    }
+
+    /// Puts two phases' terms together into a cycle (Eqs. 68-80).
+    #[inline]
+    pub fn combine(
+        &self,
+        mut descent: PhaseTerms,
+        ascent: PhaseTerms,
+        depth_m: f64,
+        cond: &CycleConditions,
+    ) -> CycleResult {
+        let z = depth_m;
         if !(z > 0.0) {
-            descent.violations.push(Limit::Depth, z, 0.0);
+            descent.glide.violations.push(Limit::Depth, z, 0.0);
         }
-        let q_pump = self.pump_flow_m3_per_s(z);
-        if !(q_pump > 0.0) {
-            descent.violations.push(Limit::PumpFlow, q_pump, 0.0);
+        let oil_cost = self.oil_cost_j_per_m3(z);
+        if oil_cost.is_none() {
+            descent
+                .glide
+                .violations
+                .push(Limit::PumpFlow, self.pump_flow_m3_per_s(z), 0.0);
         }
-        let (w1, w2) = (descent.vertical_speed_mps, ascent.vertical_speed_mps);
-        let reaches = z > 0.0;
-        let t1 = (reaches && w1 > 0.0).then(|| z / w1);
-        let t2 = (reaches && w2 > 0.0).then(|| z / w2);
-        let nav = match (t1, t2) {
+        let nav = match (descent.time_s, ascent.time_s) {
             (Some(a), Some(b)) => Some(a + b),
             _ => None,
         };
         let times = CycleTimes {
-            descent: t1,
-            ascent: t2,
+            descent: descent.time_s,
+            ascent: ascent.time_s,
             navigation: nav,
             cycle: nav.map(|t| t + cond.t_add_s),
         };
-        let (mut oil, mut energy) = (None, None);
-        if let (Some(s1), Some(s2)) = (descent.steady, ascent.steady) {
-            let v_oil = (s1.ballast_kg / s1.density_kg_per_m3).abs()
-                + (s2.ballast_kg / s2.density_kg_per_m3).abs();
-            oil = Some(v_oil);
-            if let (Some(t1), Some(t2), true) = (t1, t2, q_pump > 0.0) {
-                let buoyancy = v_oil * (self.pump_power_w(z) / q_pump + self.valve_cost_j_per_m3);
-                let dr1 = (s1.r_p1_m - self.r_p1_neutral).abs();
-                let dr2 = (s2.r_p1_m - self.r_p1_neutral).abs();
-                let pitch = self.two_over_vp
-                    * (dr1 * self.pitch_motor_power_w(setting.descent.gamma_rad.abs())
-                        + dr2 * self.pitch_motor_power_w(setting.ascent.gamma_rad.abs()));
-                let t = t1 + t2;
+        let oil = match (descent.oil_m3, ascent.oil_m3) {
+            (Some(a), Some(b)) => Some(a + b),
+            _ => None,
+        };
+        let energy = match (oil, oil_cost, nav, descent.pitch_j, ascent.pitch_j) {
+            (Some(v_oil), Some(c), Some(t), Some(p1), Some(p2)) => {
+                let buoyancy = v_oil * c;
+                let pitch = p1 + p2;
                 let control = (t + cond.t_add_s) * self.control_w;
-                let sensors = self.sensors_phase_j(z, t1, w1) + self.sensors_phase_j(z, t2, w2);
+                let sensors = descent.sensors_j.unwrap_or(0.0) + ascent.sensors_j.unwrap_or(0.0);
                 let comms = cond.t_com_s * self.comms_w;
-                energy = Some(EnergyBreakdown {
+                Some(EnergyBreakdown {
                     buoyancy,
                     pitch,
                     control,
                     sensors,
                     comms,
                     total: buoyancy + pitch + control + sensors + comms,
-                });
+                })
             }
-        }
+            _ => None,
+        };
         CycleResult {
-            descent,
-            ascent,
+            descent: descent.glide,
+            ascent: ascent.glide,
             oil_volume_m3: oil,
             times,
             energy,
         }
     }
+
+    /// Evaluates one cycle: every phase quantity, the limits broken, the
+    /// times and the energy by unit.
+    #[inline]
+    pub fn evaluate(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
+        let z = setting.depth_m;
+        let d = self.phase_terms(Phase::Descent, &setting.descent, z, cond.current_down_mps);
+        let a = self.phase_terms(Phase::Ascent, &setting.ascent, z, cond.current_down_mps);
+        self.combine(d, a, z, cond)
+    }
+}
+
+/// One phase's share of a cycle: its glide and the energy terms that
+/// depend on it alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseTerms {
+    /// The steady glide and its violations.
+    pub glide: PhaseGlide,
+    /// Phase duration z / w, s (`None` if it never ends).
+    pub time_s: Option<f64>,
+    /// Oil volume |m_b / rho| moved for this phase, m^3.
+    pub oil_m3: Option<f64>,
+    /// Pitch motor energy 2 |r_p1 - r_p1^0| / v_p P_p(|gamma|), J.
+    pub pitch_j: Option<f64>,
+    /// Sensor energy over the phase, J.
+    pub sensors_j: Option<f64>,
 }
 
 /// A model of one work cycle: the paper's steady-state ECM ([`Ecm`]) or a
