@@ -21,5 +21,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cli;
+pub mod current;
 pub mod io;
 pub mod model;
+pub mod plan;

@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 
 pub mod evaluate;
+pub mod optimize;
+pub mod schema;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
 #[derive(Debug, Parser)]
@@ -18,6 +20,10 @@ pub struct Cli {
 pub enum Command {
     /// Energy, times and settings of one work cycle (descent + ascent).
     Evaluate(evaluate::EvaluateArgs),
+    /// Plan a mission: the least-energy settings for every leg.
+    Optimize(optimize::OptimizeArgs),
+    /// Print the JSON Schema of an input file.
+    Schema(schema::SchemaArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -58,6 +64,8 @@ impl From<crate::io::IoError> for CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Evaluate(a) => evaluate::run(&a),
+        Command::Optimize(a) => optimize::run(&a),
+        Command::Schema(a) => schema::run(&a),
     }
 }
 

@@ -58,7 +58,10 @@ impl DepthProfile {
         path: &str,
     ) -> Result<Self, CurrentError> {
         if depth_m.is_empty() {
-            return Err(invalid(format!("{path}.depth_m"), "needs at least one depth"));
+            return Err(invalid(
+                format!("{path}.depth_m"),
+                "needs at least one depth",
+            ));
         }
         for (name, v) in [("north_mps", &north_mps), ("east_mps", &east_mps)] {
             if v.len() != depth_m.len() {
@@ -68,7 +71,10 @@ impl DepthProfile {
                 ));
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(invalid(format!("{path}.{name}[{i}]"), "must be a finite number"));
+                return Err(invalid(
+                    format!("{path}.{name}[{i}]"),
+                    "must be a finite number",
+                ));
             }
         }
         if let Some(i) = depth_m.iter().position(|d| !(d.is_finite() && *d >= 0.0)) {

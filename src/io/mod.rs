@@ -2,6 +2,8 @@
 //! outputs atomically. The model never sees a file.
 
 pub mod json;
+pub mod mission;
+pub mod plan_out;
 pub mod plot;
 pub mod report;
 pub mod vehicle;

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::ModelError;
 
 /// Seawater density rho(z) against depth z (m, positive down).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum DensityModel {
     /// The paper's quartic fit, Eq. 36.
@@ -16,7 +16,7 @@ pub enum DensityModel {
 }
 
 /// Coefficients of rho(z) = p1 z^4 + p2 z^3 + p3 z^2 + p4 z + p5 (Table A4).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct DensityPolynomial {
@@ -33,7 +33,7 @@ pub struct DensityPolynomial {
 }
 
 /// A tabulated density profile.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DensityTable {
     /// Depths, m, strictly increasing, the first one 0.

@@ -8,7 +8,7 @@ use super::ocean::DensityModel;
 
 /// A glider described in the energy model's terms. Every field carries its
 /// unit in its name; angles in the file are degrees, radians inside.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Vehicle {
     /// Human-readable vehicle name.
@@ -37,7 +37,7 @@ pub struct Vehicle {
 }
 
 /// Masses and positions of the three mass parts (Section 2.2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MassProperties {
     /// Stationary mass m_s, kg.
@@ -57,7 +57,7 @@ pub struct MassProperties {
 }
 
 /// Actuator limits.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     /// Largest |m_b| the buoyancy engine can reach, kg.
@@ -69,7 +69,7 @@ pub struct Limits {
 }
 
 /// Added-mass coefficients of Eq. 45 (Table A2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct AddedMass {
@@ -92,7 +92,7 @@ pub struct AddedMass {
 }
 
 /// Viscous coefficients of Eq. 46 (Table A3). Forces are K V_r^2.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Hydrodynamics {
     /// Zero-lift drag K_D0, kg/m.
@@ -122,7 +122,7 @@ pub struct Hydrodynamics {
 }
 
 /// Pump input power as a line in depth: P = intercept + slope z.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PumpPowerLine {
     /// Power at the surface, W.
@@ -132,7 +132,7 @@ pub struct PumpPowerLine {
 }
 
 /// Pump flow rate as a line in depth: q = intercept + slope z.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PumpFlowLine {
     /// Flow at the surface, m^3/s.
@@ -142,7 +142,7 @@ pub struct PumpFlowLine {
 }
 
 /// Pitch motor input power as a line in |gamma| (degrees).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PitchPowerLine {
     /// Power at |gamma| = 0, W.
@@ -152,7 +152,7 @@ pub struct PitchPowerLine {
 }
 
 /// Power and flow of the actuators and electronics.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Power {
     /// P_pump(z).
@@ -174,7 +174,7 @@ pub struct Power {
 }
 
 /// A mission sensor of Eq. 78.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sensor {
     /// Sensor name.
@@ -188,7 +188,7 @@ pub struct Sensor {
 }
 
 /// Gravity and seawater density.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Environment {
     /// Gravitational acceleration g, m/s^2 (the paper uses 9.8).
@@ -198,7 +198,7 @@ pub struct Environment {
 }
 
 /// Inertia of the stationary mass about its own centre, body axes.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StationaryInertia {
     /// Diagonal of J_s (roll, pitch, yaw), kg m^2.

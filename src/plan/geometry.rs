@@ -39,8 +39,14 @@ impl Position {
 pub fn length_and_bearing(a: &Position, b: &Position) -> (f64, f64) {
     match (*a, *b) {
         (
-            Position::LatLon { lat_deg: la1, lon_deg: lo1 },
-            Position::LatLon { lat_deg: la2, lon_deg: lo2 },
+            Position::LatLon {
+                lat_deg: la1,
+                lon_deg: lo1,
+            },
+            Position::LatLon {
+                lat_deg: la2,
+                lon_deg: lo2,
+            },
         ) => {
             let (p1, p2) = (la1.to_radians(), la2.to_radians());
             let dp = p2 - p1;
@@ -64,8 +70,14 @@ pub fn length_and_bearing(a: &Position, b: &Position) -> (f64, f64) {
 pub fn interpolate(a: &Position, b: &Position, f: f64) -> Position {
     match (*a, *b) {
         (
-            Position::LatLon { lat_deg: la1, lon_deg: lo1 },
-            Position::LatLon { lat_deg: la2, lon_deg: lo2 },
+            Position::LatLon {
+                lat_deg: la1,
+                lon_deg: lo1,
+            },
+            Position::LatLon {
+                lat_deg: la2,
+                lon_deg: lo2,
+            },
         ) => {
             let to_v = |la: f64, lo: f64| {
                 let (la, lo) = (la.to_radians(), lo.to_radians());
@@ -105,24 +117,42 @@ mod tests {
 
     #[test]
     fn one_degree_of_latitude() {
-        let a = Position::LatLon { lat_deg: 0.0, lon_deg: 0.0 };
-        let b = Position::LatLon { lat_deg: 1.0, lon_deg: 0.0 };
+        let a = Position::LatLon {
+            lat_deg: 0.0,
+            lon_deg: 0.0,
+        };
+        let b = Position::LatLon {
+            lat_deg: 1.0,
+            lon_deg: 0.0,
+        };
         let (l, brg) = length_and_bearing(&a, &b);
         assert!((l - EARTH_RADIUS_M * 1f64.to_radians()).abs() < 1e-6);
         assert!(brg.abs() < 1e-12);
-        let c = Position::LatLon { lat_deg: 0.0, lon_deg: 1.0 };
+        let c = Position::LatLon {
+            lat_deg: 0.0,
+            lon_deg: 1.0,
+        };
         let (_, brg) = length_and_bearing(&a, &c);
         assert!((brg - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     }
 
     #[test]
     fn midpoint_on_the_equator_and_plane() {
-        let a = Position::LatLon { lat_deg: 0.0, lon_deg: 10.0 };
-        let b = Position::LatLon { lat_deg: 0.0, lon_deg: 20.0 };
+        let a = Position::LatLon {
+            lat_deg: 0.0,
+            lon_deg: 10.0,
+        };
+        let b = Position::LatLon {
+            lat_deg: 0.0,
+            lon_deg: 20.0,
+        };
         let (la, lo) = interpolate(&a, &b, 0.5).coords();
         assert!(la.abs() < 1e-12 && (lo - 15.0).abs() < 1e-12);
         let p = Position::Local { x_m: 0.0, y_m: 0.0 };
-        let q = Position::Local { x_m: 3000.0, y_m: 4000.0 };
+        let q = Position::Local {
+            x_m: 3000.0,
+            y_m: 4000.0,
+        };
         let (l, brg) = length_and_bearing(&p, &q);
         assert!((l - 5000.0).abs() < 1e-9);
         assert!((brg - (4.0f64).atan2(3.0)).abs() < 1e-12);

@@ -4,3 +4,4 @@
 mod cli_evaluate;
 mod common;
 mod model;
+mod optimize;

@@ -1,0 +1,324 @@
+//! Plan outputs: the plan JSON a pilot sends settings from, the GeoJSON
+//! route, and the readable table.
+
+use std::fmt::Write as _;
+
+use serde_json::{Value, json};
+
+use crate::model::{EnergyBreakdown, PhaseGlide};
+use crate::plan::{LegFlight, LegPart, Plan, Position};
+
+fn phase_json(p: &PhaseGlide, heading_rad: f64, ground_mps: f64) -> Value {
+    let s = p.steady.as_ref();
+    json!({
+        "speed_mps": p.speed_mps,
+        "gamma_deg": p.gamma_rad.to_degrees(),
+        "pitch_deg": s.map(|s| s.pitch_rad.to_degrees()),
+        "attack_deg": s.map(|s| s.alpha_rad.to_degrees()),
+        "ballast_kg": s.map(|s| s.ballast_kg),
+        "oil_ml": s.map(|s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
+        "r_p1_m": s.map(|s| s.r_p1_m),
+        "heading_deg": heading_rad.to_degrees(),
+        "vertical_speed_mps": p.vertical_speed_mps,
+        "ground_speed_mps": ground_mps,
+    })
+}
+
+fn breakdown_json(e: &EnergyBreakdown) -> Value {
+    json!({
+        "buoyancy": e.buoyancy,
+        "pitch": e.pitch,
+        "control": e.control,
+        "sensors": e.sensors,
+        "comms": e.comms,
+        "total": e.total,
+    })
+}
+
+fn flight_fields(f: &LegFlight, fraction: f64) -> serde_json::Map<String, Value> {
+    let c = &f.cycle;
+    let mut m = serde_json::Map::new();
+    m.insert("depth_m".into(), json!(f.setting.depth_m));
+    m.insert(
+        "descent".into(),
+        phase_json(&c.descent, f.heading_rad[0], f.phase_ground_speed_mps[0]),
+    );
+    m.insert(
+        "ascent".into(),
+        phase_json(&c.ascent, f.heading_rad[1], f.phase_ground_speed_mps[1]),
+    );
+    m.insert("cycle_time_s".into(), json!(c.times.cycle));
+    m.insert("cycle_energy_j".into(), json!(f.cycle_energy_j.total));
+    m.insert("cycles".into(), json!(f.cycles * fraction));
+    m.insert("time_s".into(), json!(f.time_s * fraction));
+    m.insert("energy_j".into(), json!(f.energy_j.total * fraction));
+    m.insert(
+        "energy_breakdown_j".into(),
+        breakdown_json(&f.energy_j.scaled(fraction)),
+    );
+    m.insert("ground_speed_mps".into(), json!(f.ground_speed_mps));
+    m
+}
+
+fn main_part(parts: &[LegPart]) -> &LegPart {
+    // The part covering most of the leg (the first on a tie).
+    parts.iter().fold(
+        &parts[0],
+        |a, p| if p.fraction > a.fraction { p } else { a },
+    )
+}
+
+fn position_json(p: &Position) -> Value {
+    match *p {
+        Position::LatLon { lat_deg, lon_deg } => json!({"lat": lat_deg, "lon": lon_deg}),
+        Position::Local { x_m, y_m } => json!({"x_m": x_m, "y_m": y_m}),
+    }
+}
+
+/// The plan as JSON (the `--output` file).
+pub fn plan_json(plan: &Plan, vehicle: &str, model: &str) -> Value {
+    let legs: Vec<Value> = plan
+        .legs
+        .iter()
+        .map(|lp| {
+            let leg = &lp.leg;
+            let mut m = serde_json::Map::new();
+            m.insert("index".into(), json!(leg.index));
+            m.insert("from".into(), position_json(&leg.start));
+            m.insert("to".into(), position_json(&leg.end));
+            m.insert("length_m".into(), json!(leg.length_m));
+            m.insert("track_deg".into(), json!(leg.bearing_rad.to_degrees()));
+            m.insert("depth_cap_m".into(), json!(leg.depth_cap_m));
+            match &lp.parts {
+                Ok(parts) => {
+                    m.insert("feasible".into(), json!(true));
+                    m.insert("reason".into(), Value::Null);
+                    let main = main_part(parts);
+                    for (k, v) in flight_fields(&main.flight, 1.0) {
+                        m.insert(k, v);
+                    }
+                    // Totals over the parts override the main part's.
+                    m.insert("cycles".into(), json!(lp.cycles()));
+                    m.insert("whole_cycles".into(), json!(lp.cycles().ceil()));
+                    m.insert("time_s".into(), json!(lp.time_s()));
+                    let e = lp.energy_j();
+                    m.insert("energy_j".into(), json!(e.total));
+                    m.insert("energy_breakdown_j".into(), breakdown_json(&e));
+                    m.insert("split".into(), json!(parts.len() > 1));
+                    let pj: Vec<Value> = parts
+                        .iter()
+                        .map(|p| {
+                            let mut f = flight_fields(&p.flight, p.fraction);
+                            f.insert("fraction".into(), json!(p.fraction));
+                            f.insert("length_m".into(), json!(p.fraction * leg.length_m));
+                            Value::Object(f)
+                        })
+                        .collect();
+                    m.insert("parts".into(), Value::Array(pj));
+                }
+                Err(why) => {
+                    m.insert("feasible".into(), json!(false));
+                    m.insert("reason".into(), json!(why));
+                }
+            }
+            m.insert(
+                "baseline_energy_j".into(),
+                json!(lp.baseline.as_ref().ok().map(|f| f.energy_j.total)),
+            );
+            Value::Object(m)
+        })
+        .collect();
+    json!({
+        "name": plan.name,
+        "vehicle": vehicle,
+        "model": model,
+        "status": plan.status.name(),
+        "reason": plan.reason,
+        "shortfall": plan.shortfall.map(|s| match plan.status {
+            crate::plan::PlanStatus::DeadlineMissed => json!({"time_s": s}),
+            _ => json!({"energy_j": s}),
+        }),
+        "legs": legs,
+        "total": {
+            "energy_j": plan.energy_j,
+            "time_s": plan.time_s,
+            "distance_m": plan.distance_m,
+        },
+        "baseline": {
+            "energy_j": plan.baseline_energy_j,
+            "saving_percent": plan.saving_percent(),
+        },
+    })
+}
+
+/// The route as GeoJSON: one LineString feature per leg with its settings
+/// as properties. Lat/lon missions use [lon, lat]; local missions write
+/// [y_m, x_m] (east, north) in metres and say so in `frame`.
+pub fn plan_geojson(plan: &Plan) -> Value {
+    let coord = |p: &Position| match *p {
+        Position::LatLon { lat_deg, lon_deg } => json!([lon_deg, lat_deg]),
+        Position::Local { x_m, y_m } => json!([y_m, x_m]),
+    };
+    let local = plan
+        .legs
+        .first()
+        .is_some_and(|l| matches!(l.leg.start, Position::Local { .. }));
+    let features: Vec<Value> = plan
+        .legs
+        .iter()
+        .map(|lp| {
+            let mut props = serde_json::Map::new();
+            props.insert("index".into(), json!(lp.leg.index));
+            props.insert("length_m".into(), json!(lp.leg.length_m));
+            match &lp.parts {
+                Ok(parts) => {
+                    let f = &main_part(parts).flight;
+                    let d = &f.cycle.descent;
+                    let a = &f.cycle.ascent;
+                    props.insert("feasible".into(), json!(true));
+                    props.insert("depth_m".into(), json!(f.setting.depth_m));
+                    props.insert("descent_speed_mps".into(), json!(d.speed_mps));
+                    props.insert("descent_gamma_deg".into(), json!(d.gamma_rad.to_degrees()));
+                    props.insert("ascent_speed_mps".into(), json!(a.speed_mps));
+                    props.insert("ascent_gamma_deg".into(), json!(a.gamma_rad.to_degrees()));
+                    props.insert(
+                        "descent_pitch_deg".into(),
+                        json!(d.steady.map(|s| s.pitch_rad.to_degrees())),
+                    );
+                    props.insert(
+                        "ascent_pitch_deg".into(),
+                        json!(a.steady.map(|s| s.pitch_rad.to_degrees())),
+                    );
+                    props.insert("descent_heading_deg".into(), json!(f.heading_rad[0].to_degrees()));
+                    props.insert("ascent_heading_deg".into(), json!(f.heading_rad[1].to_degrees()));
+                    props.insert("cycles".into(), json!(lp.cycles()));
+                    props.insert("time_s".into(), json!(lp.time_s()));
+                    props.insert("energy_j".into(), json!(lp.energy_j().total));
+                    props.insert("split".into(), json!(parts.len() > 1));
+                }
+                Err(why) => {
+                    props.insert("feasible".into(), json!(false));
+                    props.insert("reason".into(), json!(why));
+                }
+            }
+            json!({
+                "type": "Feature",
+                "geometry": {"type": "LineString", "coordinates": [coord(&lp.leg.start), coord(&lp.leg.end)]},
+                "properties": Value::Object(props),
+            })
+        })
+        .collect();
+    let mut fc = json!({
+        "type": "FeatureCollection",
+        "name": plan.name,
+        "features": features,
+    });
+    if local {
+        fc["frame"] = json!("local metres: coordinates are [y_m east, x_m north]");
+    }
+    fc
+}
+
+/// The readable plan table for stdout.
+pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "{} — {} — {}", plan.name, vehicle, plan.status.name());
+    if let Some(r) = &plan.reason {
+        let _ = writeln!(o, "  {r}");
+    }
+    let _ = writeln!(
+        o,
+        "{:>3} {:>7} {:>6} {:>14} {:>14} {:>13} {:>13} {:>13} {:>11} {:>6} {:>6} {:>7} {:>7} {:>8}",
+        "leg",
+        "len km",
+        "dep m",
+        "desc Vr/gam",
+        "asc Vr/gam",
+        "pitch d/a",
+        "oil mL d/a",
+        "batt mm d/a",
+        "hdg d/a",
+        "gs m/s",
+        "cyc",
+        "time h",
+        "E kJ",
+        "base kJ"
+    );
+    for lp in &plan.legs {
+        let base = lp.baseline.as_ref().map_or("-".to_string(), |f| {
+            format!("{:.1}", f.energy_j.total / 1e3)
+        });
+        match &lp.parts {
+            Ok(parts) => {
+                for (k, p) in parts.iter().enumerate() {
+                    let f = &p.flight;
+                    let (d, a) = (&f.cycle.descent, &f.cycle.ascent);
+                    let st = |g: &PhaseGlide, v: fn(&crate::model::SteadyGlide) -> f64| {
+                        g.steady.as_ref().map_or(f64::NAN, v)
+                    };
+                    let label = if parts.len() > 1 {
+                        format!("{}{}", lp.leg.index + 1, (b'a' + k as u8) as char)
+                    } else {
+                        format!("{}", lp.leg.index + 1)
+                    };
+                    let _ = writeln!(
+                        o,
+                        "{:>3} {:>7.2} {:>6.0} {:>6.3}/{:>6.2}° {:>6.3}/{:>6.2}° {:>6.1}/{:>6.1} {:>6.0}/{:>6.0} {:>6.1}/{:>6.1} {:>5.0}/{:>5.0} {:>6.3} {:>6.1} {:>7.2} {:>7.1} {:>8}",
+                        label,
+                        p.fraction * lp.leg.length_m / 1e3,
+                        f.setting.depth_m,
+                        d.speed_mps,
+                        d.gamma_rad.to_degrees(),
+                        a.speed_mps,
+                        a.gamma_rad.to_degrees(),
+                        st(d, |s| s.pitch_rad.to_degrees()),
+                        st(a, |s| s.pitch_rad.to_degrees()),
+                        st(d, |s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
+                        st(a, |s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
+                        st(d, |s| s.r_p1_m * 1e3),
+                        st(a, |s| s.r_p1_m * 1e3),
+                        f.heading_rad[0].to_degrees(),
+                        f.heading_rad[1].to_degrees(),
+                        f.ground_speed_mps,
+                        p.fraction * f.cycles,
+                        p.fraction * f.time_s / 3600.0,
+                        p.fraction * f.energy_j.total / 1e3,
+                        if k == 0 { base.clone() } else { String::new() },
+                    );
+                }
+            }
+            Err(why) => {
+                let _ = writeln!(
+                    o,
+                    "{:>3} {:>7.2}  INFEASIBLE: {why}",
+                    lp.leg.index + 1,
+                    lp.leg.length_m / 1e3
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        o,
+        "total: {:.2} km, {:.1} h ({:.2} days), {:.1} kJ",
+        plan.distance_m / 1e3,
+        plan.time_s / 3600.0,
+        plan.time_s / 86400.0,
+        plan.energy_j / 1e3
+    );
+    match (plan.baseline_energy_j, plan.saving_percent()) {
+        (Some(b), Some(s)) => {
+            let _ = writeln!(
+                o,
+                "baseline (one fixed setting): {:.1} kJ; saving {s:.1}%",
+                b / 1e3
+            );
+        }
+        (Some(b), None) => {
+            let _ = writeln!(o, "baseline (one fixed setting): {:.1} kJ", b / 1e3);
+        }
+        (None, _) => {
+            let _ = writeln!(o, "baseline (one fixed setting): cannot fly every leg");
+        }
+    }
+    o
+}

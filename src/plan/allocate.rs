@@ -1,0 +1,255 @@
+//! Deadline and battery allocation: each leg's energy-time trade-off curve
+//! (the lower convex hull of optimal flights at several prices of time),
+//! and the linear program over the curves' points, solved with clarabel.
+//! A leg may be flown in two fractions at two settings; the plan says so.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
+};
+
+use super::leg::LegFlight;
+
+/// Errors of the allocation's set-up (an LP that cannot be built or solved).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AllocateError {
+    /// A leg has no point on its curve.
+    #[error("leg {0} has no feasible setting")]
+    EmptyCurve(usize),
+    /// The solver failed to build or solve the program.
+    #[error("linear program: {0}")]
+    Solver(String),
+}
+
+/// Prices of time, W, at which each leg is re-optimised to trace its curve.
+/// From pure energy (0) to effectively pure time (1e6 W).
+pub const TIME_PRICES_W: &[f64] = &[
+    0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, 256.0, 1024.0, 1e6,
+];
+
+/// One leg's trade-off curve: flights sorted by time ascending (energy
+/// descending), every point on the lower convex hull.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TradeoffCurve {
+    /// The flights on the hull.
+    pub points: Vec<LegFlight>,
+}
+
+impl TradeoffCurve {
+    /// The lower convex hull (time, energy) of the given flights.
+    pub fn from_flights(mut flights: Vec<LegFlight>) -> Self {
+        flights.sort_by(|a, b| {
+            a.time_s
+                .total_cmp(&b.time_s)
+                .then(a.energy_j.total.total_cmp(&b.energy_j.total))
+        });
+        // Drop dominated points (slower and not cheaper), then keep the hull.
+        let mut pareto: Vec<LegFlight> = Vec::new();
+        for f in flights {
+            if pareto
+                .last()
+                .is_none_or(|l| f.energy_j.total < l.energy_j.total)
+            {
+                pareto.push(f);
+            }
+        }
+        let mut hull: Vec<LegFlight> = Vec::new();
+        for f in pareto {
+            while hull.len() >= 2 {
+                let (a, b) = (&hull[hull.len() - 2], &hull[hull.len() - 1]);
+                let cross = (b.time_s - a.time_s) * (f.energy_j.total - a.energy_j.total)
+                    - (b.energy_j.total - a.energy_j.total) * (f.time_s - a.time_s);
+                if cross <= 0.0 {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            hull.push(f);
+        }
+        Self { points: hull }
+    }
+
+    /// Fastest time on the curve, s.
+    pub fn min_time_s(&self) -> f64 {
+        self.points.first().map_or(f64::INFINITY, |p| p.time_s)
+    }
+
+    /// Least energy on the curve, J.
+    pub fn min_energy_j(&self) -> f64 {
+        self.points
+            .last()
+            .map_or(f64::INFINITY, |p| p.energy_j.total)
+    }
+
+    /// The point or pair of adjacent points whose mix takes time `t`
+    /// exactly: [(index, fraction)], one or two entries.
+    pub fn mix_at_time(&self, t: f64) -> Vec<(usize, f64)> {
+        let p = &self.points;
+        if p.len() == 1 || t <= p[0].time_s {
+            return vec![(0, 1.0)];
+        }
+        for k in 0..p.len() - 1 {
+            let (t0, t1) = (p[k].time_s, p[k + 1].time_s);
+            if t <= t1 {
+                let f = (t1 - t) / (t1 - t0);
+                if f >= 1.0 - 1e-9 {
+                    return vec![(k, 1.0)];
+                }
+                if f <= 1e-9 {
+                    return vec![(k + 1, 1.0)];
+                }
+                return vec![(k, f), (k + 1, 1.0 - f)];
+            }
+        }
+        vec![(p.len() - 1, 1.0)]
+    }
+}
+
+/// What the allocation minimises and under which budget.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Budget {
+    /// Least energy with the total time at most this, s.
+    Deadline(f64),
+    /// Least time with the total energy at most this, J.
+    Battery(f64),
+}
+
+/// Per leg, the points flown and their fractions.
+pub type Allocation = Vec<Vec<(usize, f64)>>;
+
+/// Solves the allocation LP over the curves with clarabel and returns, per
+/// leg, one point or two adjacent points with fractions. `None` when the
+/// budget cannot be met at all (the caller reports the shortfall).
+pub fn allocate(
+    curves: &[TradeoffCurve],
+    budget: Budget,
+) -> Result<Option<Allocation>, AllocateError> {
+    for (i, c) in curves.iter().enumerate() {
+        if c.points.is_empty() {
+            return Err(AllocateError::EmptyCurve(i));
+        }
+    }
+    let (fastest, cheapest): (f64, f64) = (
+        curves.iter().map(|c| c.min_time_s()).sum(),
+        curves.iter().map(|c| c.min_energy_j()).sum(),
+    );
+    match budget {
+        Budget::Deadline(d) if fastest > d => return Ok(None),
+        Budget::Battery(b) if cheapest > b => return Ok(None),
+        _ => {}
+    }
+    // Variables: w[l][k] >= 0, sum_k w[l][k] = 1; budget row.
+    let n: usize = curves.iter().map(|c| c.points.len()).sum();
+    let legs = curves.len();
+    // Scale time and energy so the program is well conditioned.
+    let t_scale = fastest.max(1.0);
+    let e_scale = cheapest.max(1.0);
+    let mut q = Vec::with_capacity(n);
+    let mut budget_row = Vec::with_capacity(n);
+    for c in curves {
+        for p in &c.points {
+            let (t, e) = (p.time_s / t_scale, p.energy_j.total / e_scale);
+            match budget {
+                Budget::Deadline(_) => {
+                    q.push(e);
+                    budget_row.push(t);
+                }
+                Budget::Battery(_) => {
+                    q.push(t);
+                    budget_row.push(e);
+                }
+            }
+        }
+    }
+    let bound = match budget {
+        Budget::Deadline(d) => d / t_scale,
+        Budget::Battery(b) => b / e_scale,
+    };
+    // Rows: legs equalities, 1 budget row, n non-negativity rows. Column j
+    // has entries in its leg's row, the budget row and its own row.
+    let m = legs + 1 + n;
+    let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
+    let mut j = 0;
+    for (l, c) in curves.iter().enumerate() {
+        for _ in &c.points {
+            rowval.extend([l, legs, legs + 1 + j]);
+            nzval.extend([1.0, budget_row[j], -1.0]);
+            colptr.push(rowval.len());
+            j += 1;
+        }
+    }
+    let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+    let p = CscMatrix::<f64>::zeros((n, n));
+    let mut b = vec![1.0; legs];
+    b.push(bound);
+    b.extend(std::iter::repeat_n(0.0, n));
+    let cones = [ZeroConeT(legs), NonnegativeConeT(1 + n)];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .build()
+        .map_err(|e| AllocateError::Solver(format!("{e:?}")))?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
+        .map_err(|e| AllocateError::Solver(format!("{e:?}")))?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => return Ok(None),
+        s => return Err(AllocateError::Solver(format!("status {s:?}"))),
+    }
+    let x = &solver.solution.x;
+    // An interior-point answer may spread a leg over several points; the
+    // same leg time on the hull is never dearer with its two bracketing
+    // points, so fold each leg onto them (a vertex of the LP).
+    let mut out = Vec::with_capacity(legs);
+    let mut j = 0;
+    for c in curves {
+        let k = c.points.len();
+        let w: Vec<f64> = x[j..j + k].iter().map(|v| v.max(0.0)).collect();
+        let sw: f64 = w.iter().sum();
+        j += k;
+        match budget {
+            Budget::Deadline(_) => {
+                let t: f64 = w
+                    .iter()
+                    .zip(&c.points)
+                    .map(|(w, p)| w * p.time_s)
+                    .sum::<f64>()
+                    / sw;
+                out.push(c.mix_at_time(t));
+            }
+            Budget::Battery(_) => {
+                let e: f64 = w
+                    .iter()
+                    .zip(&c.points)
+                    .map(|(w, p)| w * p.energy_j.total)
+                    .sum::<f64>()
+                    / sw;
+                out.push(mix_at_energy(c, e));
+            }
+        }
+    }
+    Ok(Some(out))
+}
+
+fn mix_at_energy(c: &TradeoffCurve, e: f64) -> Vec<(usize, f64)> {
+    let p = &c.points;
+    // Energy falls along the curve.
+    if p.len() == 1 || e >= p[0].energy_j.total {
+        return vec![(0, 1.0)];
+    }
+    for k in 0..p.len() - 1 {
+        let (e0, e1) = (p[k].energy_j.total, p[k + 1].energy_j.total);
+        if e >= e1 {
+            let f = (e - e1) / (e0 - e1);
+            if f >= 1.0 - 1e-9 {
+                return vec![(k, 1.0)];
+            }
+            if f <= 1e-9 {
+                return vec![(k + 1, 1.0)];
+            }
+            return vec![(k, f), (k + 1, 1.0 - f)];
+        }
+    }
+    vec![(p.len() - 1, 1.0)]
+}

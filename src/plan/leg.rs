@@ -1,0 +1,280 @@
+//! One leg: its geometry, its current by segment, and the leg cost (energy
+//! and time to fly it at a given cycle setting), the function the optimizer
+//! and other planners call.
+
+use crate::current::{Current, LocalCurrent};
+use crate::model::{
+    CycleConditions, CycleModel, CycleResult, CycleSetting, EnergyBreakdown, Phase,
+};
+
+use super::geometry::{Position, interpolate, length_and_bearing};
+
+/// Segment length for current lookups along a leg, m (pinned: ceil(L / 1000 m) segments).
+pub const SEGMENT_LENGTH_M: f64 = 1000.0;
+
+/// A stretch of a leg with one current.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Length, m.
+    pub length_m: f64,
+    /// Midpoint, in the mission's frame.
+    pub midpoint: Position,
+    /// The current a dive feels there, against dive depth.
+    pub current: LocalCurrent,
+}
+
+/// A leg between two waypoints, ready to be costed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Leg {
+    /// 0-based index in the mission.
+    pub index: usize,
+    /// Start waypoint.
+    pub start: Position,
+    /// End waypoint.
+    pub end: Position,
+    /// Length, m.
+    pub length_m: f64,
+    /// Track bearing, rad clockwise from north (initial great-circle bearing).
+    pub bearing_rad: f64,
+    /// Deepest dive allowed on this leg, m (bounds and the end waypoint's cap).
+    pub depth_cap_m: f64,
+    /// Equal segments with their currents.
+    pub segments: Vec<Segment>,
+}
+
+impl Leg {
+    /// Builds a leg, looking up the current at each segment's midpoint with
+    /// `current_at`; `None` from it means the field does not cover the point.
+    pub fn new(
+        index: usize,
+        start: Position,
+        end: Position,
+        depth_cap_m: f64,
+        current_at: impl Fn(&Position) -> Option<LocalCurrent>,
+    ) -> Result<Self, Position> {
+        let (length_m, bearing_rad) = length_and_bearing(&start, &end);
+        let n = ((length_m / SEGMENT_LENGTH_M).ceil() as usize).max(1);
+        let mut segments = Vec::with_capacity(n);
+        for k in 0..n {
+            let mid = interpolate(&start, &end, (k as f64 + 0.5) / n as f64);
+            let current = current_at(&mid).ok_or(mid)?;
+            segments.push(Segment {
+                length_m: length_m / n as f64,
+                midpoint: mid,
+                current,
+            });
+        }
+        // Adjacent segments with an identical uniform current cost the same:
+        // merge them so a uniform field costs one segment per leg.
+        let mut merged: Vec<Segment> = Vec::with_capacity(segments.len());
+        for s in segments {
+            match merged.last_mut() {
+                Some(last)
+                    if matches!(last.current, LocalCurrent::Uniform(_))
+                        && last.current == s.current =>
+                {
+                    last.length_m += s.length_m;
+                }
+                _ => merged.push(s),
+            }
+        }
+        Ok(Self {
+            index,
+            start,
+            end,
+            length_m,
+            bearing_rad,
+            depth_cap_m,
+            segments: merged,
+        })
+    }
+
+    /// Along-track and cross-track (positive to starboard of the track)
+    /// components of a current, m/s.
+    #[inline]
+    pub fn split(&self, c: Current) -> (f64, f64) {
+        let (s, co) = self.bearing_rad.sin_cos();
+        (
+            c.north_mps * co + c.east_mps * s,
+            -c.north_mps * s + c.east_mps * co,
+        )
+    }
+}
+
+/// Why a setting cannot fly a leg.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LegInfeasibility {
+    /// The cycle breaks a model or vehicle limit.
+    Cycle(String),
+    /// The cross-track current is at least the horizontal speed.
+    CrossCurrent {
+        /// Phase that cannot hold the track.
+        phase: Phase,
+        /// |cross-track current|, m/s.
+        cross_mps: f64,
+        /// Horizontal speed through the water, m/s.
+        horizontal_mps: f64,
+    },
+    /// The along-track current leaves no forward ground speed.
+    HeadCurrent {
+        /// Phase that cannot make way.
+        phase: Phase,
+        /// Ground speed it would have, m/s.
+        ground_mps: f64,
+    },
+}
+
+impl std::fmt::Display for LegInfeasibility {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let ph = |p: &Phase| match p {
+            Phase::Descent => "descent",
+            Phase::Ascent => "ascent",
+        };
+        match self {
+            LegInfeasibility::Cycle(s) => write!(f, "{s}"),
+            LegInfeasibility::CrossCurrent {
+                phase,
+                cross_mps,
+                horizontal_mps,
+            } => write!(
+                f,
+                "cross-current {cross_mps:.3} m/s exceeds the {} horizontal speed {horizontal_mps:.3} m/s",
+                ph(phase)
+            ),
+            LegInfeasibility::HeadCurrent { phase, ground_mps } => write!(
+                f,
+                "head current leaves the {} a ground speed of {ground_mps:.3} m/s",
+                ph(phase)
+            ),
+        }
+    }
+}
+
+/// A leg flown at one setting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegFlight {
+    /// The setting.
+    pub setting: CycleSetting,
+    /// The cycle as the model sees it.
+    pub cycle: CycleResult,
+    /// Energy of one cycle by unit, J.
+    pub cycle_energy_j: EnergyBreakdown,
+    /// Fractional cycles to cover the leg.
+    pub cycles: f64,
+    /// Leg energy by unit, J.
+    pub energy_j: EnergyBreakdown,
+    /// Leg time including surface time, s.
+    pub time_s: f64,
+    /// Time gliding (no surface time), s.
+    pub navigation_time_s: f64,
+    /// Mean true heading of each phase (circular mean over cycles), rad.
+    pub heading_rad: [f64; 2],
+    /// Mean ground speed of each phase, m/s (cycle-weighted).
+    pub phase_ground_speed_mps: [f64; 2],
+    /// Leg length over gliding time, m/s.
+    pub ground_speed_mps: f64,
+}
+
+/// The leg cost: flies `leg` at `setting` with `model`; `Err` says why not.
+pub fn fly_leg<M: CycleModel + ?Sized>(
+    model: &M,
+    leg: &Leg,
+    setting: &CycleSetting,
+    cond: &CycleConditions,
+) -> Result<LegFlight, LegInfeasibility> {
+    let cycle = model.evaluate_cycle(setting, cond);
+    fly_leg_with_cycle(leg, setting, cond, cycle)
+}
+
+/// As [`fly_leg`], with the cycle already evaluated.
+pub fn fly_leg_with_cycle(
+    leg: &Leg,
+    setting: &CycleSetting,
+    cond: &CycleConditions,
+    cycle: CycleResult,
+) -> Result<LegFlight, LegInfeasibility> {
+    if !cycle.feasible() {
+        let first = cycle
+            .descent
+            .violations
+            .as_slice()
+            .iter()
+            .map(|v| format!("descent: {v}"))
+            .chain(
+                cycle
+                    .ascent
+                    .violations
+                    .as_slice()
+                    .iter()
+                    .map(|v| format!("ascent: {v}")),
+            )
+            .collect::<Vec<_>>()
+            .join("; ");
+        return Err(LegInfeasibility::Cycle(first));
+    }
+    let (Some(e), Some(t1), Some(t2)) = (cycle.energy, cycle.times.descent, cycle.times.ascent)
+    else {
+        return Err(LegInfeasibility::Cycle("the model gives no energy".into()));
+    };
+    let u = [
+        setting.descent.speed_mps * setting.descent.gamma_rad.cos(),
+        setting.ascent.speed_mps * setting.ascent.gamma_rad.cos(),
+    ];
+    let t = [t1, t2];
+    let phases = [Phase::Descent, Phase::Ascent];
+    let z = setting.depth_m;
+    let mut cycles = 0.0;
+    let mut sin_sum = [0.0; 2];
+    let mut cos_sum = [0.0; 2];
+    let mut s_sum = [0.0; 2];
+    for seg in &leg.segments {
+        let (ca, cc) = leg.split(seg.current.dac(z));
+        let mut d = 0.0;
+        let mut crab = [0.0; 2];
+        let mut s = [0.0; 2];
+        for k in 0..2 {
+            if cc.abs() >= u[k] {
+                return Err(LegInfeasibility::CrossCurrent {
+                    phase: phases[k],
+                    cross_mps: cc.abs(),
+                    horizontal_mps: u[k],
+                });
+            }
+            // sin(psi - psi_track) = -c_c / U keeps the ground track on the leg.
+            crab[k] = (-cc / u[k]).asin();
+            s[k] = (u[k] * u[k] - cc * cc).sqrt() + ca;
+            if !(s[k] > 0.0) {
+                return Err(LegInfeasibility::HeadCurrent {
+                    phase: phases[k],
+                    ground_mps: s[k],
+                });
+            }
+            d += s[k] * t[k];
+        }
+        let n = seg.length_m / d;
+        cycles += n;
+        for k in 0..2 {
+            let h = leg.bearing_rad + crab[k];
+            sin_sum[k] += n * h.sin();
+            cos_sum[k] += n * h.cos();
+            s_sum[k] += n * s[k];
+        }
+    }
+    let tau = std::f64::consts::TAU;
+    let nav = cycles * (t1 + t2);
+    Ok(LegFlight {
+        setting: *setting,
+        cycle_energy_j: e,
+        energy_j: e.scaled(cycles),
+        cycles,
+        time_s: cycles * (t1 + t2 + cond.t_add_s),
+        navigation_time_s: nav,
+        heading_rad: [
+            sin_sum[0].atan2(cos_sum[0]).rem_euclid(tau),
+            sin_sum[1].atan2(cos_sum[1]).rem_euclid(tau),
+        ],
+        phase_ground_speed_mps: [s_sum[0] / cycles, s_sum[1] / cycles],
+        ground_speed_mps: leg.length_m / nav,
+        cycle,
+    })
+}

@@ -1,0 +1,453 @@
+//! The per-leg search: a coarse grid over the phases (using the separable
+//! structure of the cycle energy) finds the feasible region and starting
+//! points; argmin's Nelder-Mead refines from the best few on the exact leg
+//! cost. Deterministic: no randomness, fixed order everywhere.
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+
+use crate::model::{CycleConditions, CycleModel, CycleSetting, Limit, Phase, PhaseSetting};
+
+use super::leg::{Leg, LegFlight, LegInfeasibility, fly_leg};
+
+/// The box the search stays in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchBounds {
+    /// Speed through the water V_r, m/s (min, max).
+    pub speed_mps: (f64, f64),
+    /// |gamma|, rad (min, max).
+    pub gamma_rad: (f64, f64),
+    /// Dive depth, m (min, max); the max is already capped for the leg.
+    pub depth_m: (f64, f64),
+}
+
+/// Settings of the search (not of the problem).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchSettings {
+    /// Grid levels in speed.
+    pub grid_speed: usize,
+    /// Grid levels in |gamma|.
+    pub grid_gamma: usize,
+    /// Grid levels in depth.
+    pub grid_depth: usize,
+    /// How many of the best grid points Nelder-Mead starts from.
+    pub starts: usize,
+    /// Nelder-Mead iterations per round.
+    pub max_iters: u64,
+    /// Nelder-Mead rounds (each restarts from the best with a smaller simplex).
+    pub rounds: usize,
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        Self {
+            grid_speed: 16,
+            grid_gamma: 16,
+            grid_depth: 12,
+            starts: 3,
+            max_iters: 250,
+            rounds: 3,
+        }
+    }
+}
+
+/// One leg's optimisation problem: minimise energy + `time_weight_w` x time.
+pub struct LegProblem<'a, M: CycleModel + ?Sized> {
+    /// The cycle model.
+    pub model: &'a M,
+    /// The leg.
+    pub leg: &'a Leg,
+    /// Surface times and vertical current.
+    pub cond: CycleConditions,
+    /// The search box.
+    pub bounds: SearchBounds,
+    /// One speed and |gamma| for both phases.
+    pub symmetric: bool,
+    /// Price of time, W (J per s); 0 minimises energy alone.
+    pub time_weight_w: f64,
+}
+
+// By hand: a derive would ask `M: Clone`, but only the reference is copied.
+impl<M: CycleModel + ?Sized> Clone for LegProblem<'_, M> {
+    fn clone(&self) -> Self {
+        Self {
+            model: self.model,
+            leg: self.leg,
+            cond: self.cond,
+            bounds: self.bounds,
+            symmetric: self.symmetric,
+            time_weight_w: self.time_weight_w,
+        }
+    }
+}
+
+/// Infeasible points cost at least this, so every feasible point beats them.
+const PENALTY: f64 = 1e15;
+
+impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
+    /// Number of decision variables: 3 symmetric, 5 otherwise.
+    pub fn dims(&self) -> usize {
+        if self.symmetric { 3 } else { 5 }
+    }
+
+    /// The setting at normalised coordinates `x` in [0, 1]^dims.
+    pub fn setting(&self, x: &[f64]) -> CycleSetting {
+        let b = &self.bounds;
+        let lerp = |r: (f64, f64), t: f64| r.0 + t * (r.1 - r.0);
+        let d = PhaseSetting {
+            speed_mps: lerp(b.speed_mps, x[0]),
+            gamma_rad: lerp(b.gamma_rad, x[1]),
+        };
+        let (a, z) = if self.symmetric {
+            (d, x[2])
+        } else {
+            (
+                PhaseSetting {
+                    speed_mps: lerp(b.speed_mps, x[2]),
+                    gamma_rad: lerp(b.gamma_rad, x[3]),
+                },
+                x[4],
+            )
+        };
+        CycleSetting {
+            descent: d,
+            ascent: a,
+            depth_m: lerp(b.depth_m, z),
+        }
+    }
+
+    /// Normalised coordinates of a setting.
+    pub fn coords(&self, s: &CycleSetting) -> Vec<f64> {
+        let b = &self.bounds;
+        let inv = |r: (f64, f64), v: f64| {
+            if r.1 > r.0 {
+                (v - r.0) / (r.1 - r.0)
+            } else {
+                0.0
+            }
+        };
+        let mut x = vec![
+            inv(b.speed_mps, s.descent.speed_mps),
+            inv(b.gamma_rad, s.descent.gamma_rad),
+        ];
+        if !self.symmetric {
+            x.push(inv(b.speed_mps, s.ascent.speed_mps));
+            x.push(inv(b.gamma_rad, s.ascent.gamma_rad));
+        }
+        x.push(inv(b.depth_m, s.depth_m));
+        x
+    }
+
+    /// The objective of a flight, J.
+    pub fn objective(&self, f: &LegFlight) -> f64 {
+        f.energy_j.total + self.time_weight_w * f.time_s
+    }
+
+    /// Flies the leg at a setting.
+    pub fn fly(&self, s: &CycleSetting) -> Result<LegFlight, LegInfeasibility> {
+        fly_leg(self.model, self.leg, s, &self.cond)
+    }
+
+    /// A penalty that grows with how far a setting is from feasible, so the
+    /// simplex is pushed back toward the feasible region.
+    fn penalty(&self, s: &CycleSetting, e: &LegInfeasibility) -> f64 {
+        let excess = match e {
+            LegInfeasibility::Cycle(_) => {
+                let r = self.model.evaluate_cycle(s, &self.cond);
+                r.descent
+                    .violations
+                    .as_slice()
+                    .iter()
+                    .chain(r.ascent.violations.as_slice())
+                    .map(|v| {
+                        let scale = match v.limit {
+                            Limit::Ballast => 0.1,
+                            Limit::RP1Min | Limit::RP1Max => 0.01,
+                            Limit::SteadyGlide => 1.0,
+                            _ => 0.01,
+                        };
+                        ((v.value - v.bound).abs() / scale).min(1e6)
+                    })
+                    .sum::<f64>()
+            }
+            LegInfeasibility::CrossCurrent {
+                cross_mps,
+                horizontal_mps,
+                ..
+            } => (cross_mps - horizontal_mps) / 0.01,
+            LegInfeasibility::HeadCurrent { ground_mps, .. } => -ground_mps / 0.01,
+        };
+        PENALTY * (1.0 + excess.clamp(0.0, 1e9))
+    }
+}
+
+impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
+        let out: f64 = x.iter().map(|v| (-v).max(v - 1.0).max(0.0)).sum();
+        if out > 0.0 {
+            return Ok(PENALTY * (10.0 + out));
+        }
+        let s = self.setting(x);
+        Ok(match self.fly(&s) {
+            Ok(f) => self.objective(&f),
+            Err(e) => self.penalty(&s, &e),
+        })
+    }
+}
+
+/// The result of one leg's search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegSearch {
+    /// The best feasible flight, or why there is none.
+    pub best: Result<LegFlight, String>,
+    /// Leg-cost evaluations the refinement used (grid excluded).
+    pub refinements: usize,
+}
+
+fn levels(r: (f64, f64), n: usize) -> Vec<f64> {
+    if n <= 1 || r.1 <= r.0 {
+        return vec![0.5 * (r.0 + r.1)];
+    }
+    (0..n)
+        .map(|i| r.0 + (r.1 - r.0) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// One phase option on the grid, with its separable energy terms.
+#[derive(Clone, Copy)]
+struct Opt {
+    setting: PhaseSetting,
+    /// Energy (with the time price) that depends on this phase alone, J.
+    cost: f64,
+    /// Ground distance this phase covers, m (with the leg's mean current).
+    dist: f64,
+}
+
+/// Minimises (A_i + B_j + c) / (D_i + D_j) over pairs by Dinkelbach's
+/// method: exact on the grid, linear in the number of options.
+fn best_pair(desc: &[Opt], asc: &[Opt], c: f64) -> Option<(usize, usize, f64)> {
+    if desc.is_empty() || asc.is_empty() {
+        return None;
+    }
+    let ratio =
+        |i: usize, j: usize| (desc[i].cost + asc[j].cost + c) / (desc[i].dist + asc[j].dist);
+    let argmin = |o: &[Opt], lam: f64| {
+        let mut best = (0, f64::INFINITY);
+        for (k, p) in o.iter().enumerate() {
+            let v = p.cost - lam * p.dist;
+            if v < best.1 {
+                best = (k, v);
+            }
+        }
+        best.0
+    };
+    let (mut i, mut j) = (0, 0);
+    let mut lam = ratio(i, j);
+    for _ in 0..50 {
+        let (ni, nj) = (argmin(desc, lam), argmin(asc, lam));
+        let nl = ratio(ni, nj);
+        if !(nl < lam) {
+            break;
+        }
+        (i, j, lam) = (ni, nj, nl);
+    }
+    Some((i, j, lam))
+}
+
+/// Grid candidates: for each depth level the best pair of phase options
+/// under the leg's mean current, re-costed exactly. Sorted best first.
+fn grid_candidates<M: CycleModel + ?Sized>(
+    p: &LegProblem<'_, M>,
+    st: &SearchSettings,
+) -> (Vec<(f64, CycleSetting, LegFlight)>, Option<String>) {
+    let ecm = p.model.ecm();
+    let b = &p.bounds;
+    let speeds = levels(b.speed_mps, st.grid_speed);
+    let gammas = levels(b.gamma_rad, st.grid_gamma);
+    let depths = levels(b.depth_m, st.grid_depth);
+    let power = &ecm.vehicle().power;
+    let mu = p.time_weight_w;
+    let c0 = (power.control_power_w + mu) * p.cond.t_add_s + power.comms_power_w * p.cond.t_com_s;
+    let mut out = Vec::new();
+    let mut first_err: Option<String> = None;
+    let mut fastest_u: f64 = 0.0;
+    let mut worst_cross: f64 = 0.0;
+    for &z in &depths {
+        let Some(oil_cost) = ecm.oil_cost_j_per_m3(z) else {
+            continue;
+        };
+        // Mean along/cross current over the leg at this depth, and the
+        // horizontal speed every segment needs.
+        let (mut ca_m, mut cc_m, mut u_need) = (0.0, 0.0, 0.0f64);
+        for seg in &p.leg.segments {
+            let (ca, cc) = p.leg.split(seg.current.dac(z));
+            let w = seg.length_m / p.leg.length_m;
+            ca_m += w * ca;
+            cc_m += w * cc.abs();
+            let need = if ca >= 0.0 { cc.abs() } else { ca.hypot(cc) };
+            u_need = u_need.max(need);
+            worst_cross = worst_cross.max(cc.abs());
+        }
+        let mut tables: [Vec<Opt>; 2] = [Vec::new(), Vec::new()];
+        for (k, phase) in [Phase::Descent, Phase::Ascent].into_iter().enumerate() {
+            for &v in &speeds {
+                for &g in &gammas {
+                    let s = PhaseSetting {
+                        speed_mps: v,
+                        gamma_rad: g,
+                    };
+                    let t = ecm.phase_terms(phase, &s, z, p.cond.current_down_mps);
+                    if !t.glide.feasible() {
+                        continue;
+                    }
+                    let (Some(time), Some(oil), Some(pj), Some(sj)) =
+                        (t.time_s, t.oil_m3, t.pitch_j, t.sensors_j)
+                    else {
+                        continue;
+                    };
+                    let u = v * g.cos();
+                    fastest_u = fastest_u.max(u);
+                    if u <= u_need {
+                        continue;
+                    }
+                    let ground = (u * u - cc_m * cc_m).max(0.0).sqrt() + ca_m;
+                    if ground <= 0.0 {
+                        continue;
+                    }
+                    tables[k].push(Opt {
+                        setting: s,
+                        cost: oil_cost * oil + pj + sj + (power.control_power_w + mu) * time,
+                        dist: ground * time,
+                    });
+                }
+            }
+        }
+        let pick = if p.symmetric {
+            // Same option index in both tables only where both phases are feasible.
+            let mut best: Option<(usize, usize, f64)> = None;
+            for (i, d) in tables[0].iter().enumerate() {
+                if let Some(j) = tables[1].iter().position(|a| a.setting == d.setting) {
+                    let r = (d.cost + tables[1][j].cost + c0) / (d.dist + tables[1][j].dist);
+                    if best.is_none_or(|b| r < b.2) {
+                        best = Some((i, j, r));
+                    }
+                }
+            }
+            best
+        } else {
+            best_pair(&tables[0], &tables[1], c0)
+        };
+        if let Some((i, j, _)) = pick {
+            let s = CycleSetting {
+                descent: tables[0][i].setting,
+                ascent: tables[1][j].setting,
+                depth_m: z,
+            };
+            match p.fly(&s) {
+                Ok(f) => out.push((p.objective(&f), s, f)),
+                Err(e) => {
+                    first_err.get_or_insert(e.to_string());
+                }
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let reason = if out.is_empty() {
+        Some(if fastest_u == 0.0 {
+            "no setting within the bounds satisfies the vehicle's limits".to_string()
+        } else if worst_cross >= fastest_u {
+            format!(
+                "cross-current {worst_cross:.3} m/s exceeds the fastest horizontal speed {fastest_u:.3} m/s"
+            )
+        } else {
+            first_err.unwrap_or_else(|| {
+                format!(
+                    "the current leaves no positive ground speed (fastest horizontal speed {fastest_u:.3} m/s)"
+                )
+            })
+        })
+    } else {
+        None
+    };
+    (out, reason)
+}
+
+fn nelder_mead<M: CycleModel + ?Sized>(
+    p: &LegProblem<'_, M>,
+    x0: &[f64],
+    step: f64,
+    iters: u64,
+) -> Option<(Vec<f64>, f64)> {
+    let n = x0.len();
+    let mut simplex = vec![x0.to_vec()];
+    for k in 0..n {
+        let mut x = x0.to_vec();
+        // Step inward from a face of the box.
+        x[k] = if x[k] + step <= 1.0 {
+            x[k] + step
+        } else {
+            x[k] - step
+        };
+        simplex.push(x);
+    }
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-9).ok()?;
+    let res = Executor::new(p.clone(), solver)
+        .configure(|s| s.max_iters(iters))
+        .run()
+        .ok()?;
+    let st = res.state();
+    Some((st.get_best_param()?.clone(), st.get_best_cost()))
+}
+
+/// Optimises one leg: the grid, then Nelder-Mead from the best few grid
+/// points. The answer is the best strictly feasible flight found.
+pub fn optimize_leg<M: CycleModel + ?Sized>(
+    p: &LegProblem<'_, M>,
+    st: &SearchSettings,
+) -> LegSearch {
+    if p.bounds.depth_m.1 < p.bounds.depth_m.0 {
+        return LegSearch {
+            best: Err(format!(
+                "the leg's depth cap {:.1} m is shallower than the minimum dive depth {:.1} m",
+                p.bounds.depth_m.1, p.bounds.depth_m.0
+            )),
+            refinements: 0,
+        };
+    }
+    let (cands, reason) = grid_candidates(p, st);
+    let Some((mut best_obj, _, first)) = cands.first().cloned() else {
+        return LegSearch {
+            best: Err(reason.unwrap_or_else(|| "no feasible setting".into())),
+            refinements: 0,
+        };
+    };
+    let mut best = first;
+    let mut evals = 0;
+    for (_, s, _) in cands.iter().take(st.starts.max(1)) {
+        let mut x = p.coords(s);
+        let mut step = 0.08;
+        for _ in 0..st.rounds.max(1) {
+            evals += st.max_iters as usize;
+            let Some((xn, _)) = nelder_mead(p, &x, step, st.max_iters) else {
+                break;
+            };
+            // Keep only strictly feasible improvements.
+            if let Ok(f) = p.fly(&p.setting(&xn)) {
+                let o = p.objective(&f);
+                if o < best_obj {
+                    best_obj = o;
+                    best = f;
+                }
+                x = xn;
+            }
+            step *= 0.25;
+        }
+    }
+    LegSearch {
+        best: Ok(best),
+        refinements: evals,
+    }
+}
