@@ -146,6 +146,7 @@ pub fn plan_json(plan: &Plan, vehicle: &str, model: &str) -> Value {
         },
         "baseline": {
             "energy_j": plan.baseline_energy_j,
+            "time_s": plan.baseline_time_s,
             "saving_percent": plan.saving_percent(),
         },
     })
@@ -305,18 +306,23 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         plan.time_s / 86400.0,
         plan.energy_j / 1e3
     );
-    match (plan.baseline_energy_j, plan.saving_percent()) {
-        (Some(b), Some(s)) => {
+    let what = match plan.objective {
+        crate::plan::Objective::TimeWithBattery(_) => "time",
+        _ => "energy",
+    };
+    match (plan.baseline_energy_j, plan.baseline_time_s) {
+        (Some(b), Some(t)) => {
+            let saving = plan
+                .saving_percent()
+                .map_or(String::new(), |s| format!("; {what} saving {s:.1}%"));
             let _ = writeln!(
                 o,
-                "baseline (one fixed setting): {:.1} kJ; saving {s:.1}%",
-                b / 1e3
+                "baseline (one fixed setting): {:.1} kJ, {:.1} h{saving}",
+                b / 1e3,
+                t / 3600.0
             );
         }
-        (Some(b), None) => {
-            let _ = writeln!(o, "baseline (one fixed setting): {:.1} kJ", b / 1e3);
-        }
-        (None, _) => {
+        _ => {
             let _ = writeln!(o, "baseline (one fixed setting): cannot fly every leg");
         }
     }

@@ -198,38 +198,82 @@ pub fn allocate(
         s => return Err(AllocateError::Solver(format!("status {s:?}"))),
     }
     let x = &solver.solution.x;
-    // An interior-point answer may spread a leg over several points; the
-    // same leg time on the hull is never dearer with its two bracketing
-    // points, so fold each leg onto them (a vertex of the LP).
-    let mut out = Vec::with_capacity(legs);
+    Ok(Some(to_vertex(curves, x, budget)))
+}
+
+/// Turns the interior-point answer into a vertex of the LP: every leg on
+/// one hull point except at most one, with the same budget use and no more
+/// cost. Each leg is first folded onto the hull segment holding its mean
+/// (the same leg time is never dearer there); the legs still between two
+/// points then share the budget that is left, the best marginal rate
+/// first (ties by leg index), which is the LP's own optimality rule.
+fn to_vertex(curves: &[TradeoffCurve], x: &[f64], budget: Budget) -> Allocation {
+    // The budgeted quantity and the objective of a point.
+    let (use_of, gain_of): (fn(&LegFlight) -> f64, fn(&LegFlight) -> f64) = match budget {
+        Budget::Deadline(_) => (|p| p.time_s, |p| p.energy_j.total),
+        Budget::Battery(_) => (|p| p.energy_j.total, |p| p.time_s),
+    };
+    let limit = match budget {
+        Budget::Deadline(d) => d,
+        Budget::Battery(b) => b,
+    };
+    let mut out: Allocation = Vec::with_capacity(curves.len());
     let mut j = 0;
     for c in curves {
         let k = c.points.len();
         let w: Vec<f64> = x[j..j + k].iter().map(|v| v.max(0.0)).collect();
-        let sw: f64 = w.iter().sum();
+        let sw: f64 = w.iter().sum::<f64>().max(f64::MIN_POSITIVE);
         j += k;
-        match budget {
-            Budget::Deadline(_) => {
-                let t: f64 = w
-                    .iter()
-                    .zip(&c.points)
-                    .map(|(w, p)| w * p.time_s)
-                    .sum::<f64>()
-                    / sw;
-                out.push(c.mix_at_time(t));
-            }
-            Budget::Battery(_) => {
-                let e: f64 = w
-                    .iter()
-                    .zip(&c.points)
-                    .map(|(w, p)| w * p.energy_j.total)
-                    .sum::<f64>()
-                    / sw;
-                out.push(mix_at_energy(c, e));
-            }
+        let mean = w
+            .iter()
+            .zip(&c.points)
+            .map(|(w, p)| w * use_of(p))
+            .sum::<f64>()
+            / sw;
+        out.push(match budget {
+            Budget::Deadline(_) => c.mix_at_time(mean),
+            Budget::Battery(_) => mix_at_energy(c, mean),
+        });
+    }
+    // Legs between two points start at the end that uses the least budget.
+    let mut used = 0.0;
+    let mut open: Vec<(usize, usize, usize, f64, f64)> = Vec::new(); // (leg, lo, hi, span, rate)
+    for (l, mix) in out.iter_mut().enumerate() {
+        let c = &curves[l];
+        if mix.len() == 2 {
+            let (a, b) = (mix[0].0, mix[1].0);
+            let (lo, hi) = if use_of(&c.points[a]) <= use_of(&c.points[b]) {
+                (a, b)
+            } else {
+                (b, a)
+            };
+            let span = use_of(&c.points[hi]) - use_of(&c.points[lo]);
+            let rate = (gain_of(&c.points[lo]) - gain_of(&c.points[hi])) / span;
+            open.push((l, lo, hi, span, rate));
+            *mix = vec![(lo, 1.0)];
+            used += use_of(&c.points[lo]);
+        } else {
+            used += use_of(&c.points[mix[0].0]);
         }
     }
-    Ok(Some(out))
+    open.sort_by(|a, b| b.4.total_cmp(&a.4).then(a.0.cmp(&b.0)));
+    let mut left = (limit - used).max(0.0);
+    for (l, lo, hi, span, _) in open {
+        if left <= 0.0 {
+            break;
+        }
+        let d = left.min(span);
+        left -= d;
+        let f = d / span;
+        out[l] = if f >= 1.0 - 1e-12 {
+            vec![(hi, 1.0)]
+        } else if f <= 1e-12 {
+            vec![(lo, 1.0)]
+        } else {
+            vec![(lo, 1.0 - f), (hi, f)]
+        };
+    }
+    out
 }
 
 fn mix_at_energy(c: &TradeoffCurve, e: f64) -> Vec<(usize, f64)> {

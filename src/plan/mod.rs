@@ -138,13 +138,21 @@ pub struct Plan {
     pub distance_m: f64,
     /// Baseline energy over all legs, J, when the baseline flies every leg.
     pub baseline_energy_j: Option<f64>,
+    /// Baseline time over all legs, s, when the baseline flies every leg.
+    pub baseline_time_s: Option<f64>,
+    /// What was minimised.
+    pub objective: Objective,
 }
 
 impl Plan {
-    /// Energy saved against the baseline, percent.
+    /// Saving against the baseline in the minimised quantity (energy, or
+    /// time when minimising time), percent.
     pub fn saving_percent(&self) -> Option<f64> {
-        let b = self.baseline_energy_j?;
-        (self.status != PlanStatus::Infeasible && b > 0.0).then(|| 100.0 * (b - self.energy_j) / b)
+        let (b, v) = match self.objective {
+            Objective::TimeWithBattery(_) => (self.baseline_time_s?, self.time_s),
+            _ => (self.baseline_energy_j?, self.energy_j),
+        };
+        (self.status != PlanStatus::Infeasible && b > 0.0).then(|| 100.0 * (b - v) / b)
     }
 }
 
@@ -292,6 +300,10 @@ pub fn plan_mission<M: CycleModel + ?Sized>(
         .iter()
         .map(|l| l.baseline.as_ref().ok().map(|f| f.energy_j.total))
         .sum::<Option<f64>>();
+    let baseline_time_s = legs
+        .iter()
+        .map(|l| l.baseline.as_ref().ok().map(|f| f.time_s))
+        .sum::<Option<f64>>();
     Ok(Plan {
         name: mission.name.clone(),
         status,
@@ -302,5 +314,7 @@ pub fn plan_mission<M: CycleModel + ?Sized>(
         time_s,
         distance_m,
         baseline_energy_j,
+        baseline_time_s,
+        objective: mission.objective,
     })
 }
