@@ -209,7 +209,8 @@ pub fn allocate(
 /// first (ties by leg index), which is the LP's own optimality rule.
 fn to_vertex(curves: &[TradeoffCurve], x: &[f64], budget: Budget) -> Allocation {
     // The budgeted quantity and the objective of a point.
-    let (use_of, gain_of): (fn(&LegFlight) -> f64, fn(&LegFlight) -> f64) = match budget {
+    type Measure = fn(&LegFlight) -> f64;
+    let (use_of, gain_of): (Measure, Measure) = match budget {
         Budget::Deadline(_) => (|p| p.time_s, |p| p.energy_j.total),
         Budget::Battery(_) => (|p| p.energy_j.total, |p| p.time_s),
     };

@@ -188,7 +188,9 @@ pub fn plan_mission<M: CycleModel + ?Sized>(
         _ => allocate::TIME_PRICES_W,
     };
     // Per leg: the flights at each price of time, then the baseline.
-    let per_leg: Vec<(Vec<LegFlight>, Option<String>, Result<LegFlight, String>)> = mission
+    // Per leg: flights by price, why none (if so), the baseline flight.
+    type LegRun = (Vec<LegFlight>, Option<String>, Result<LegFlight, String>);
+    let per_leg: Vec<LegRun> = mission
         .legs
         .par_iter()
         .map(|leg| {

@@ -177,3 +177,378 @@ fn asymmetric_optimum_matches_dense_brute_force() {
         );
     }
 }
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const BASE: &str = r#"{
+  "name": "test",
+  "bounds": {"speed_mps": [0.1, 0.8], "gamma_deg": [15, 45], "depth_m": [50, 1000]},
+  "current": {"uniform": {"north_mps": -0.1, "east_mps": 0.05}},
+  "waypoints": [{"lat": 18.0, "lon": 112.0}, {"lat": 18.1, "lon": 112.1, "max_depth_m": 600}],
+  "objective": {"minimize": "energy"}
+}"#;
+
+#[test]
+fn optimize_writes_plan_and_geojson() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = write(dir.path(), "m.json", BASE);
+    let plan = dir.path().join("plan.json");
+    let geo = dir.path().join("route.geojson");
+    let o = run(&[
+        "optimize",
+        m.to_str().unwrap(),
+        "--output",
+        plan.to_str().unwrap(),
+        "--geojson",
+        geo.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("total:"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    assert_eq!(v["status"], "optimal");
+    let leg = &v["legs"][0];
+    // Haversine length of the leg, by hand: 15.34 km.
+    assert!(
+        (leg["length_m"].as_f64().unwrap() - 15_340.0).abs() < 10.0,
+        "{}",
+        leg["length_m"]
+    );
+    assert!(leg["depth_m"].as_f64().unwrap() <= 600.0 + 1e-9);
+    for k in [
+        "speed_mps",
+        "gamma_deg",
+        "pitch_deg",
+        "ballast_kg",
+        "oil_ml",
+        "r_p1_m",
+        "heading_deg",
+    ] {
+        assert!(
+            leg["descent"][k].is_number() && leg["ascent"][k].is_number(),
+            "{k}"
+        );
+    }
+    assert!(leg["descent"]["gamma_deg"].as_f64().unwrap() < 0.0);
+    assert!(leg["descent"]["ballast_kg"].as_f64().unwrap().abs() <= 0.7);
+    let e = leg["energy_j"].as_f64().unwrap();
+    let sum: f64 = ["buoyancy", "pitch", "control", "sensors", "comms"]
+        .iter()
+        .map(|k| leg["energy_breakdown_j"][k].as_f64().unwrap())
+        .sum();
+    assert!(rel(sum, e) < 1e-9);
+    assert!(rel(v["total"]["energy_j"].as_f64().unwrap(), e) < 1e-12);
+    let g: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&geo).unwrap()).unwrap();
+    assert_eq!(g["type"], "FeatureCollection");
+    assert_eq!(g["features"][0]["geometry"]["coordinates"][0][0], 112.0);
+}
+
+#[test]
+fn plans_are_identical_for_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = crate::common::repo()
+        .join("missions")
+        .join("counter-current-grid.json");
+    let mut outs = Vec::new();
+    for threads in ["1", "2"] {
+        let p = dir.path().join(format!("plan{threads}.json"));
+        let o = std::process::Command::new(bin())
+            .args([
+                "optimize",
+                m.to_str().unwrap(),
+                "--output",
+                p.to_str().unwrap(),
+                "--quiet",
+            ])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        outs.push(std::fs::read(&p).unwrap());
+    }
+    assert_eq!(outs[0], outs[1]);
+}
+
+#[test]
+fn bad_missions_exit_2_with_path_and_line_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(String, &str)> = vec![
+        (BASE.replace("\"name\": \"test\",", ""), "name"),
+        (
+            BASE.replace("\"symmetric\"", "\"x\"")
+                .replace("\"objective\"", "\"objectiv\""),
+            "objectiv",
+        ),
+        (
+            BASE.replace(
+                ", {\"lat\": 18.1, \"lon\": 112.1, \"max_depth_m\": 600}",
+                "",
+            ),
+            "waypoints",
+        ),
+        (
+            BASE.replace(
+                "{\"lat\": 18.1, \"lon\": 112.1, \"max_depth_m\": 600}",
+                "{\"lat\": 18.0, \"lon\": 112.0}",
+            ),
+            "waypoints[1]",
+        ),
+        (
+            BASE.replace("\"lat\": 18.1", "\"lat\": 91.0"),
+            "waypoints[1].lat",
+        ),
+        (BASE.replace("[0.1, 0.8]", "[0.8, 0.1]"), "bounds.speed_mps"),
+        (BASE.replace("[0.1, 0.8]", "[]"), "bounds.speed_mps"),
+        (BASE.replace("-0.1", "NaN"), "current"),
+        (
+            BASE.replace("\"north_mps\": -0.1", "\"north_mps\": \"fast\""),
+            "current.uniform.north_mps",
+        ),
+        (
+            BASE.replace(
+                "{\"uniform\": {\"north_mps\": -0.1, \"east_mps\": 0.05}}",
+                "{\"grid\": {\"file\": \"g.json\"}}",
+            ),
+            "current.grid.file",
+        ),
+    ];
+    // A grid that stops short of the route.
+    write(
+        dir.path(),
+        "g.json",
+        r#"{"lat": [17.0, 18.05], "lon": [111.0, 113.0], "north_mps": [[0, 0], [0, 0]], "east_mps": [[0, 0], [0, 0]]}"#,
+    );
+    for (text, path) in cases {
+        let m = write(dir.path(), "bad.json", &text);
+        let out = dir.path().join("plan.json");
+        let o = run(&[
+            "optimize",
+            m.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{path}: {err}");
+        assert!(err.contains("bad.json:"), "{path}: {err}");
+        assert!(err.contains(path), "expected `{path}` in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.exists(), "{path}: an output was written");
+    }
+}
+
+#[test]
+fn infeasible_leg_is_reported_and_the_rest_planned() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 0.9 m/s eastward current east of y = 10 km (a grid in x/y): the
+    // first leg runs east with it, the second north across it.
+    write(
+        dir.path(),
+        "g.json",
+        r#"{"x_m": [-1000, 30000], "y_m": [-1000, 10000, 10001, 30000],
+        "north_mps": [[0, 0, 0, 0], [0, 0, 0, 0]], "east_mps": [[0, 0, 0.9, 0.9], [0, 0, 0.9, 0.9]]}"#,
+    );
+    let m = write(
+        dir.path(),
+        "m.json",
+        r#"{"name": "x", "current": {"grid": {"file": "g.json"}},
+        "waypoints": [{"x_m": 0, "y_m": 0}, {"x_m": 0, "y_m": 12000}, {"x_m": 20000, "y_m": 12000}]}"#,
+    );
+    let out = dir.path().join("plan.json");
+    let o = run(&[
+        "optimize",
+        m.to_str().unwrap(),
+        "--output",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert_eq!(v["legs"][0]["feasible"], true);
+    assert_eq!(v["legs"][1]["feasible"], false);
+    let why = v["legs"][1]["reason"].as_str().unwrap();
+    assert!(
+        why.contains("cross-current") && why.contains("exceeds"),
+        "{why}"
+    );
+}
+
+fn small_mission(objective: Objective) -> Mission {
+    let legs: Vec<Leg> = [
+        (0.1, 0.0, 15_000.0, 10.0, 1000.0),
+        (-0.1, 0.05, 20_000.0, 80.0, 500.0),
+        (0.0, -0.15, 12_000.0, 300.0, 1000.0),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, &(n, e, l, b, c))| {
+        let mut g = leg(n, e, l, b, c);
+        g.index = i;
+        g
+    })
+    .collect();
+    Mission {
+        name: "budget".into(),
+        legs,
+        cond: cond(),
+        bounds: bounds(),
+        symmetric: false,
+        objective,
+        baseline: CycleSetting::symmetric(0.35, 25.0, 1000.0),
+    }
+}
+
+fn plan(objective: Objective) -> Plan {
+    let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
+    plan_mission(
+        &ecm,
+        &small_mission(objective),
+        &SearchSettings::default(),
+        &|| {},
+    )
+    .unwrap()
+}
+
+/// The exact allocation by hand: start every leg at its fastest point and
+/// buy back energy along the hull segments, best rate first.
+fn greedy_deadline(curves: &[TradeoffCurve], deadline: f64) -> f64 {
+    let mut t: f64 = curves.iter().map(|c| c.min_time_s()).sum();
+    let mut e: f64 = curves.iter().map(|c| c.points[0].energy_j.total).sum();
+    let mut segs: Vec<(f64, f64, f64)> = Vec::new();
+    for c in curves {
+        for w in c.points.windows(2) {
+            let dt = w[1].time_s - w[0].time_s;
+            let de = w[0].energy_j.total - w[1].energy_j.total;
+            segs.push((de / dt, dt, de));
+        }
+    }
+    segs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (rate, dt, _) in segs {
+        let take = dt.min((deadline - t).max(0.0));
+        t += take;
+        e -= rate * take;
+    }
+    e
+}
+
+#[test]
+fn deadline_allocation_is_the_exact_lp_optimum() {
+    let free = plan(Objective::Energy);
+    let fastest = plan(Objective::TimeWithBattery(1e12));
+    assert_eq!(free.status, PlanStatus::Optimal);
+    // A deadline halfway between the fastest and the least-energy plan.
+    let d = 0.5 * (free.time_s + fastest.time_s);
+    let p = plan(Objective::EnergyWithDeadline(d));
+    assert_eq!(p.status, PlanStatus::Optimal);
+    assert!(p.time_s <= d * (1.0 + 1e-9), "{} > {d}", p.time_s);
+    assert!(p.energy_j >= free.energy_j);
+    // At most one leg is split, and the plan says which.
+    let split = p
+        .legs
+        .iter()
+        .filter(|l| l.parts.as_ref().unwrap().len() > 1)
+        .count();
+    assert!(split <= 1);
+    // Same energy as the exact greedy allocation over the same curves.
+    let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
+    let m = small_mission(Objective::Energy);
+    let curves: Vec<TradeoffCurve> = m
+        .legs
+        .iter()
+        .map(|l| {
+            let flights = glider_plan::plan::allocate::TIME_PRICES_W
+                .iter()
+                .filter_map(|&mu| {
+                    let mut b = m.bounds;
+                    b.depth_m.1 = b.depth_m.1.min(l.depth_cap_m);
+                    let pr = LegProblem {
+                        model: &ecm,
+                        leg: l,
+                        cond: m.cond,
+                        bounds: b,
+                        symmetric: false,
+                        time_weight_w: mu,
+                    };
+                    optimize_leg(&pr, &SearchSettings::default()).best.ok()
+                })
+                .collect();
+            TradeoffCurve::from_flights(flights)
+        })
+        .collect();
+    let exact = greedy_deadline(&curves, d);
+    assert!(
+        rel(p.energy_j, exact) < 1e-6,
+        "LP {} vs greedy {exact}",
+        p.energy_j
+    );
+}
+
+#[test]
+fn impossible_budgets_are_statuses_with_shortfalls() {
+    let fastest = plan(Objective::TimeWithBattery(1e12));
+    let p = plan(Objective::EnergyWithDeadline(0.5 * fastest.time_s));
+    assert_eq!(p.status, PlanStatus::DeadlineMissed);
+    assert!(rel(p.shortfall.unwrap(), 0.5 * fastest.time_s) < 1e-9);
+    assert!(rel(p.time_s, fastest.time_s) < 1e-9);
+    let free = plan(Objective::Energy);
+    let p = plan(Objective::TimeWithBattery(0.8 * free.energy_j));
+    assert_eq!(p.status, PlanStatus::BatteryShort);
+    assert!(rel(p.shortfall.unwrap(), 0.2 * free.energy_j) < 1e-9);
+    // A battery that suffices: time falls as the battery grows.
+    let mid = plan(Objective::TimeWithBattery(1.1 * free.energy_j));
+    assert_eq!(mid.status, PlanStatus::Optimal);
+    assert!(mid.energy_j <= 1.1 * free.energy_j * (1.0 + 1e-9));
+    assert!(mid.time_s < free.time_s && mid.time_s >= fastest.time_s);
+}
+
+#[test]
+fn schema_lists_the_mission_fields() {
+    let o = run(&["schema", "mission"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let props = &v["properties"];
+    for k in [
+        "name",
+        "vehicle",
+        "surface",
+        "bounds",
+        "symmetric",
+        "current",
+        "waypoints",
+        "objective",
+        "baseline",
+    ] {
+        assert!(props.get(k).is_some(), "{k}");
+    }
+}
+
+#[test]
+fn example_missions_plan() {
+    for (m, code) in [
+        ("scs-transect", 0),
+        ("counter-current-grid", 0),
+        ("deadline", 0),
+        ("battery", 0),
+    ] {
+        let p = crate::common::repo()
+            .join("missions")
+            .join(format!("{m}.json"));
+        let o = run(&["optimize", p.to_str().unwrap(), "--quiet", "--json"]);
+        assert_eq!(o.status.code(), Some(code), "{m}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(v["status"], "optimal", "{m}");
+        // The optimum never loses to the fixed baseline.
+        assert!(
+            v["baseline"]["saving_percent"].as_f64().unwrap() >= 0.0,
+            "{m}"
+        );
+    }
+}
