@@ -286,23 +286,40 @@ impl CurrentField {
                 if !g.covers(a0, a1) {
                     return None;
                 }
-                let parts: Vec<(f64, DepthProfile)> = g
-                    .weights(a0, a1)
-                    .iter()
-                    .filter(|(_, w)| *w > 0.0)
-                    .map(|&(k, w)| (w, g.nodes[k].clone()))
-                    .collect();
-                if parts.iter().all(|(_, p)| p.depths_m().len() == 1) {
+                let w = g.weights(a0, a1);
+                let depths = g.nodes[w[0].0].depths_m().to_vec();
+                if depths.len() == 1 {
                     let mut c = Current::default();
-                    for (w, p) in &parts {
-                        let v = p.at(0.0);
-                        c.north_mps += w * v.north_mps;
-                        c.east_mps += w * v.east_mps;
+                    for &(k, wk) in &w {
+                        let v = g.nodes[k].at(0.0);
+                        c.north_mps += wk * v.north_mps;
+                        c.east_mps += wk * v.east_mps;
                     }
-                    Some(LocalCurrent::Uniform(c))
-                } else {
-                    Some(LocalCurrent::Blend(parts))
+                    return Some(LocalCurrent::Uniform(c));
                 }
+                // Grid nodes share one depth axis, so the bilinear blend of
+                // their profiles is itself a profile on that axis: one
+                // depth average per lookup instead of four.
+                if w.iter()
+                    .all(|&(k, _)| g.nodes[k].depths_m() == depths.as_slice())
+                {
+                    let blend = |f: fn(&DepthProfile, usize) -> f64| -> Vec<f64> {
+                        (0..depths.len())
+                            .map(|i| w.iter().map(|&(k, wk)| wk * f(&g.nodes[k], i)).sum())
+                            .collect()
+                    };
+                    let n = blend(|p, i| p.north_mps[i]);
+                    let e = blend(|p, i| p.east_mps[i]);
+                    return DepthProfile::new(depths, n, e, "grid")
+                        .ok()
+                        .map(|p| LocalCurrent::Blend(vec![(1.0, p)]));
+                }
+                let parts = w
+                    .iter()
+                    .filter(|(_, wk)| *wk > 0.0)
+                    .map(|&(k, wk)| (wk, g.nodes[k].clone()))
+                    .collect();
+                Some(LocalCurrent::Blend(parts))
             }
         }
     }

@@ -9,7 +9,7 @@ pub mod vehicle;
 
 pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
-    PhaseSetting,
+    PhaseSetting, PhaseTerms,
 };
 pub use glide::{GlideModel, Limit, Phase, PhaseGlide, SteadyGlide, Violation, Violations};
 pub use ocean::{DensityModel, DensityPolynomial, DensityTable};

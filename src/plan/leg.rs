@@ -3,6 +3,7 @@
 //! and other planners call.
 
 use crate::current::{Current, LocalCurrent};
+use crate::model::Violations;
 use crate::model::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, EnergyBreakdown, Phase,
 };
@@ -104,8 +105,8 @@ impl Leg {
 /// Why a setting cannot fly a leg.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LegInfeasibility {
-    /// The cycle breaks a model or vehicle limit.
-    Cycle(String),
+    /// The cycle breaks a model or vehicle limit (the phases' violations).
+    Cycle(Violations, Violations),
     /// The cross-track current is at least the horizontal speed.
     CrossCurrent {
         /// Phase that cannot hold the track.
@@ -131,7 +132,19 @@ impl std::fmt::Display for LegInfeasibility {
             Phase::Ascent => "ascent",
         };
         match self {
-            LegInfeasibility::Cycle(s) => write!(f, "{s}"),
+            LegInfeasibility::Cycle(d, a) => {
+                let mut sep = "";
+                for (name, vs) in [("descent", d), ("ascent", a)] {
+                    for v in vs.as_slice() {
+                        write!(f, "{sep}{name}: {v}")?;
+                        sep = "; ";
+                    }
+                }
+                if sep.is_empty() {
+                    write!(f, "the model gives no energy")?;
+                }
+                Ok(())
+            }
             LegInfeasibility::CrossCurrent {
                 phase,
                 cross_mps,
@@ -194,27 +207,17 @@ pub fn fly_leg_with_cycle(
     cycle: CycleResult,
 ) -> Result<LegFlight, LegInfeasibility> {
     if !cycle.feasible() {
-        let first = cycle
-            .descent
-            .violations
-            .as_slice()
-            .iter()
-            .map(|v| format!("descent: {v}"))
-            .chain(
-                cycle
-                    .ascent
-                    .violations
-                    .as_slice()
-                    .iter()
-                    .map(|v| format!("ascent: {v}")),
-            )
-            .collect::<Vec<_>>()
-            .join("; ");
-        return Err(LegInfeasibility::Cycle(first));
+        return Err(LegInfeasibility::Cycle(
+            cycle.descent.violations,
+            cycle.ascent.violations,
+        ));
     }
     let (Some(e), Some(t1), Some(t2)) = (cycle.energy, cycle.times.descent, cycle.times.ascent)
     else {
-        return Err(LegInfeasibility::Cycle("the model gives no energy".into()));
+        return Err(LegInfeasibility::Cycle(
+            Violations::default(),
+            Violations::default(),
+        ));
     };
     let u = [
         setting.descent.speed_mps * setting.descent.gamma_rad.cos(),
@@ -277,4 +280,45 @@ pub fn fly_leg_with_cycle(
         ground_speed_mps: leg.length_m / nav,
         cycle,
     })
+}
+
+/// The fractional cycles a feasible cycle needs to cover the leg: the leg
+/// cost without the headings and speeds a plan reports, for the search's
+/// inner loop. `cycle` must be feasible with times.
+#[inline]
+pub fn leg_cycles(
+    leg: &Leg,
+    setting: &CycleSetting,
+    t_descent_s: f64,
+    t_ascent_s: f64,
+) -> Result<f64, LegInfeasibility> {
+    let u1 = setting.descent.speed_mps * setting.descent.gamma_rad.cos();
+    let u2 = setting.ascent.speed_mps * setting.ascent.gamma_rad.cos();
+    let mut cycles = 0.0;
+    for seg in &leg.segments {
+        let (ca, cc) = leg.split(seg.current.dac(setting.depth_m));
+        let mut d = 0.0;
+        for (u, t, phase) in [
+            (u1, t_descent_s, Phase::Descent),
+            (u2, t_ascent_s, Phase::Ascent),
+        ] {
+            if cc.abs() >= u {
+                return Err(LegInfeasibility::CrossCurrent {
+                    phase,
+                    cross_mps: cc.abs(),
+                    horizontal_mps: u,
+                });
+            }
+            let s = (u * u - cc * cc).sqrt() + ca;
+            if !(s > 0.0) {
+                return Err(LegInfeasibility::HeadCurrent {
+                    phase,
+                    ground_mps: s,
+                });
+            }
+            d += s * t;
+        }
+        cycles += seg.length_m / d;
+    }
+    Ok(cycles)
 }

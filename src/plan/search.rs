@@ -6,9 +6,11 @@
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 
-use crate::model::{CycleConditions, CycleModel, CycleSetting, Limit, Phase, PhaseSetting};
+use crate::model::{
+    CycleConditions, CycleModel, CycleResult, CycleSetting, Limit, Phase, PhaseSetting, PhaseTerms,
+};
 
-use super::leg::{Leg, LegFlight, LegInfeasibility, fly_leg};
+use super::leg::{Leg, LegFlight, LegInfeasibility, fly_leg, leg_cycles};
 
 /// The box the search stays in.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,9 +46,9 @@ impl Default for SearchSettings {
             grid_speed: 16,
             grid_gamma: 16,
             grid_depth: 12,
-            starts: 3,
-            max_iters: 250,
-            rounds: 3,
+            starts: 2,
+            max_iters: 200,
+            rounds: 2,
         }
     }
 }
@@ -150,26 +152,24 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
 
     /// A penalty that grows with how far a setting is from feasible, so the
     /// simplex is pushed back toward the feasible region.
-    fn penalty(&self, s: &CycleSetting, e: &LegInfeasibility) -> f64 {
+    fn penalty(&self, r: &CycleResult, e: &LegInfeasibility) -> f64 {
         let excess = match e {
-            LegInfeasibility::Cycle(_) => {
-                let r = self.model.evaluate_cycle(s, &self.cond);
-                r.descent
-                    .violations
-                    .as_slice()
-                    .iter()
-                    .chain(r.ascent.violations.as_slice())
-                    .map(|v| {
-                        let scale = match v.limit {
-                            Limit::Ballast => 0.1,
-                            Limit::RP1Min | Limit::RP1Max => 0.01,
-                            Limit::SteadyGlide => 1.0,
-                            _ => 0.01,
-                        };
-                        ((v.value - v.bound).abs() / scale).min(1e6)
-                    })
-                    .sum::<f64>()
-            }
+            LegInfeasibility::Cycle(..) => r
+                .descent
+                .violations
+                .as_slice()
+                .iter()
+                .chain(r.ascent.violations.as_slice())
+                .map(|v| {
+                    let scale = match v.limit {
+                        Limit::Ballast => 0.1,
+                        Limit::RP1Min | Limit::RP1Max => 0.01,
+                        Limit::SteadyGlide => 1.0,
+                        _ => 0.01,
+                    };
+                    ((v.value - v.bound).abs() / scale).min(1e6)
+                })
+                .sum::<f64>(),
             LegInfeasibility::CrossCurrent {
                 cross_mps,
                 horizontal_mps,
@@ -191,9 +191,16 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
             return Ok(PENALTY * (10.0 + out));
         }
         let s = self.setting(x);
-        Ok(match self.fly(&s) {
-            Ok(f) => self.objective(&f),
-            Err(e) => self.penalty(&s, &e),
+        let r = self.model.evaluate_cycle(&s, &self.cond);
+        let (Some(e), Some(t1), Some(t2), true) =
+            (r.energy, r.times.descent, r.times.ascent, r.feasible())
+        else {
+            let no_times = LegInfeasibility::Cycle(r.descent.violations, r.ascent.violations);
+            return Ok(self.penalty(&r, &no_times));
+        };
+        Ok(match leg_cycles(self.leg, &s, t1, t2) {
+            Ok(n) => n * (e.total + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
+            Err(err) => self.penalty(&r, &err),
         })
     }
 }
@@ -203,7 +210,7 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
 pub struct LegSearch {
     /// The best feasible flight, or why there is none.
     pub best: Result<LegFlight, String>,
-    /// Leg-cost evaluations the refinement used (grid excluded).
+    /// Nelder-Mead iterations the refinement used (grid excluded).
     pub refinements: usize,
 }
 
@@ -275,6 +282,19 @@ fn grid_candidates<M: CycleModel + ?Sized>(
     let mut first_err: Option<String> = None;
     let mut fastest_u: f64 = 0.0;
     let mut worst_cross: f64 = 0.0;
+    let options: Vec<PhaseSetting> = speeds
+        .iter()
+        .flat_map(|&v| {
+            gammas.iter().map(move |&g| PhaseSetting {
+                speed_mps: v,
+                gamma_rad: g,
+            })
+        })
+        .collect();
+    let ascent_1m: Vec<PhaseTerms> = options
+        .iter()
+        .map(|s| ecm.phase_terms(Phase::Ascent, s, 1.0, p.cond.current_down_mps))
+        .collect();
     for &z in &depths {
         let Some(oil_cost) = ecm.oil_cost_j_per_m3(z) else {
             continue;
@@ -291,59 +311,63 @@ fn grid_candidates<M: CycleModel + ?Sized>(
             u_need = u_need.max(need);
             worst_cross = worst_cross.max(cc.abs());
         }
-        let mut tables: [Vec<Opt>; 2] = [Vec::new(), Vec::new()];
-        for (k, phase) in [Phase::Descent, Phase::Ascent].into_iter().enumerate() {
-            for &v in &speeds {
-                for &g in &gammas {
-                    let s = PhaseSetting {
-                        speed_mps: v,
-                        gamma_rad: g,
-                    };
-                    let t = ecm.phase_terms(phase, &s, z, p.cond.current_down_mps);
-                    if !t.glide.feasible() {
-                        continue;
+        // Phase options at this depth, indexed by option id (speed-major);
+        // `None` where the phase breaks a limit or cannot make way.
+        let mut tables: [Vec<Option<Opt>>; 2] = [Vec::new(), Vec::new()];
+        for (k, table) in tables.iter_mut().enumerate() {
+            for (id, s) in options.iter().enumerate() {
+                // Descent terms depend on z; ascent terms were taken at 1 m
+                // and scale with z (time and sampling are linear in depth).
+                let t = if k == 0 {
+                    ecm.phase_terms(Phase::Descent, s, z, p.cond.current_down_mps)
+                } else {
+                    ascent_1m[id]
+                };
+                let scale = if k == 0 { 1.0 } else { z };
+                let entry = match (
+                    t.glide.feasible(),
+                    t.time_s,
+                    t.oil_m3,
+                    t.pitch_j,
+                    t.sensors_j,
+                ) {
+                    (true, Some(time), Some(oil), Some(pj), Some(sj)) => {
+                        let (time, sj) = (time * scale, sj * scale);
+                        let u = s.speed_mps * s.gamma_rad.cos();
+                        fastest_u = fastest_u.max(u);
+                        let ground = (u * u - cc_m * cc_m).max(0.0).sqrt() + ca_m;
+                        (u > u_need && ground > 0.0).then_some(Opt {
+                            setting: *s,
+                            cost: oil_cost * oil + pj + sj + (power.control_power_w + mu) * time,
+                            dist: ground * time,
+                        })
                     }
-                    let (Some(time), Some(oil), Some(pj), Some(sj)) =
-                        (t.time_s, t.oil_m3, t.pitch_j, t.sensors_j)
-                    else {
-                        continue;
-                    };
-                    let u = v * g.cos();
-                    fastest_u = fastest_u.max(u);
-                    if u <= u_need {
-                        continue;
-                    }
-                    let ground = (u * u - cc_m * cc_m).max(0.0).sqrt() + ca_m;
-                    if ground <= 0.0 {
-                        continue;
-                    }
-                    tables[k].push(Opt {
-                        setting: s,
-                        cost: oil_cost * oil + pj + sj + (power.control_power_w + mu) * time,
-                        dist: ground * time,
-                    });
-                }
+                    _ => None,
+                };
+                table.push(entry);
             }
         }
         let pick = if p.symmetric {
-            // Same option index in both tables only where both phases are feasible.
-            let mut best: Option<(usize, usize, f64)> = None;
-            for (i, d) in tables[0].iter().enumerate() {
-                if let Some(j) = tables[1].iter().position(|a| a.setting == d.setting) {
-                    let r = (d.cost + tables[1][j].cost + c0) / (d.dist + tables[1][j].dist);
+            // The same option in both phases.
+            let mut best: Option<(Opt, Opt, f64)> = None;
+            for (d, a) in tables[0].iter().zip(&tables[1]) {
+                if let (Some(d), Some(a)) = (d, a) {
+                    let r = (d.cost + a.cost + c0) / (d.dist + a.dist);
                     if best.is_none_or(|b| r < b.2) {
-                        best = Some((i, j, r));
+                        best = Some((*d, *a, r));
                     }
                 }
             }
             best
         } else {
-            best_pair(&tables[0], &tables[1], c0)
+            let d: Vec<Opt> = tables[0].iter().flatten().copied().collect();
+            let a: Vec<Opt> = tables[1].iter().flatten().copied().collect();
+            best_pair(&d, &a, c0).map(|(i, j, r)| (d[i], a[j], r))
         };
-        if let Some((i, j, _)) = pick {
+        if let Some((d, a, _)) = pick {
             let s = CycleSetting {
-                descent: tables[0][i].setting,
-                ascent: tables[1][j].setting,
+                descent: d.setting,
+                ascent: a.setting,
                 depth_m: z,
             };
             match p.fly(&s) {
@@ -380,7 +404,8 @@ fn nelder_mead<M: CycleModel + ?Sized>(
     x0: &[f64],
     step: f64,
     iters: u64,
-) -> Option<(Vec<f64>, f64)> {
+    tol: f64,
+) -> Option<(Vec<f64>, u64)> {
     let n = x0.len();
     let mut simplex = vec![x0.to_vec()];
     for k in 0..n {
@@ -393,13 +418,13 @@ fn nelder_mead<M: CycleModel + ?Sized>(
         };
         simplex.push(x);
     }
-    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-9).ok()?;
+    let solver = NelderMead::new(simplex).with_sd_tolerance(tol).ok()?;
     let res = Executor::new(p.clone(), solver)
         .configure(|s| s.max_iters(iters))
         .run()
         .ok()?;
     let st = res.state();
-    Some((st.get_best_param()?.clone(), st.get_best_cost()))
+    Some((st.get_best_param()?.clone(), st.get_iter()))
 }
 
 /// Optimises one leg: the grid, then Nelder-Mead from the best few grid
@@ -430,10 +455,12 @@ pub fn optimize_leg<M: CycleModel + ?Sized>(
         let mut x = p.coords(s);
         let mut step = 0.08;
         for _ in 0..st.rounds.max(1) {
-            evals += st.max_iters as usize;
-            let Some((xn, _)) = nelder_mead(p, &x, step, st.max_iters) else {
+            // Converged when the simplex's costs agree to a part in 1e8.
+            let tol = 1e-8 * best_obj.abs().max(1.0);
+            let Some((xn, iters)) = nelder_mead(p, &x, step, st.max_iters, tol) else {
                 break;
             };
+            evals += iters as usize;
             // Keep only strictly feasible improvements.
             if let Ok(f) = p.fly(&p.setting(&xn)) {
                 let o = p.objective(&f);
