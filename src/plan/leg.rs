@@ -106,7 +106,7 @@ impl Leg {
 #[derive(Debug, Clone, PartialEq)]
 pub enum LegInfeasibility {
     /// The cycle breaks a model or vehicle limit (the phases' violations).
-    Cycle(Violations, Violations),
+    Cycle(Box<(Violations, Violations)>),
     /// The cross-track current is at least the horizontal speed.
     CrossCurrent {
         /// Phase that cannot hold the track.
@@ -132,7 +132,8 @@ impl std::fmt::Display for LegInfeasibility {
             Phase::Ascent => "ascent",
         };
         match self {
-            LegInfeasibility::Cycle(d, a) => {
+            LegInfeasibility::Cycle(v) => {
+                let (d, a) = (&v.0, &v.1);
                 let mut sep = "";
                 for (name, vs) in [("descent", d), ("ascent", a)] {
                     for v in vs.as_slice() {
@@ -207,17 +208,14 @@ pub fn fly_leg_with_cycle(
     cycle: CycleResult,
 ) -> Result<LegFlight, LegInfeasibility> {
     if !cycle.feasible() {
-        return Err(LegInfeasibility::Cycle(
+        return Err(LegInfeasibility::Cycle(Box::new((
             cycle.descent.violations,
             cycle.ascent.violations,
-        ));
+        ))));
     }
     let (Some(e), Some(t1), Some(t2)) = (cycle.energy, cycle.times.descent, cycle.times.ascent)
     else {
-        return Err(LegInfeasibility::Cycle(
-            Violations::default(),
-            Violations::default(),
-        ));
+        return Err(LegInfeasibility::Cycle(Box::default()));
     };
     let u = [
         setting.descent.speed_mps * setting.descent.gamma_rad.cos(),

@@ -152,9 +152,10 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
 
     /// A penalty that grows with how far a setting is from feasible, so the
     /// simplex is pushed back toward the feasible region.
-    fn penalty(&self, r: &CycleResult, e: &LegInfeasibility) -> f64 {
-        let excess = match e {
-            LegInfeasibility::Cycle(..) => r
+    /// `crab` is the leg's own reason when the cycle itself is feasible.
+    fn penalty(&self, r: &CycleResult, crab: Option<&LegInfeasibility>) -> f64 {
+        let excess = match crab {
+            None | Some(LegInfeasibility::Cycle(..)) => r
                 .descent
                 .violations
                 .as_slice()
@@ -170,12 +171,12 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
                     ((v.value - v.bound).abs() / scale).min(1e6)
                 })
                 .sum::<f64>(),
-            LegInfeasibility::CrossCurrent {
+            Some(LegInfeasibility::CrossCurrent {
                 cross_mps,
                 horizontal_mps,
                 ..
-            } => (cross_mps - horizontal_mps) / 0.01,
-            LegInfeasibility::HeadCurrent { ground_mps, .. } => -ground_mps / 0.01,
+            }) => (cross_mps - horizontal_mps) / 0.01,
+            Some(LegInfeasibility::HeadCurrent { ground_mps, .. }) => -ground_mps / 0.01,
         };
         PENALTY * (1.0 + excess.clamp(0.0, 1e9))
     }
@@ -195,12 +196,11 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
         let (Some(e), Some(t1), Some(t2), true) =
             (r.energy, r.times.descent, r.times.ascent, r.feasible())
         else {
-            let no_times = LegInfeasibility::Cycle(r.descent.violations, r.ascent.violations);
-            return Ok(self.penalty(&r, &no_times));
+            return Ok(self.penalty(&r, None));
         };
         Ok(match leg_cycles(self.leg, &s, t1, t2) {
             Ok(n) => n * (e.total + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
-            Err(err) => self.penalty(&r, &err),
+            Err(err) => self.penalty(&r, Some(&err)),
         })
     }
 }
