@@ -207,3 +207,131 @@ fn limits_are_reported_with_values() {
     // Energy is still reported (sweeps show that region).
     assert!(r.energy.is_some() && !r.feasible());
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn finite_result(r: &CycleResult) -> bool {
+        let mut ok = true;
+        for p in [&r.descent, &r.ascent] {
+            ok &= p.vertical_speed_mps.is_finite() && p.gamma_rad.is_finite();
+            if let Some(s) = p.steady {
+                ok &= [
+                    s.alpha_rad,
+                    s.pitch_rad,
+                    s.net_mass_kg,
+                    s.ballast_kg,
+                    s.r_p1_m,
+                    s.density_kg_per_m3,
+                ]
+                .iter()
+                .all(|v| v.is_finite());
+            }
+            ok &= p
+                .violations
+                .as_slice()
+                .iter()
+                .all(|v| v.value.is_finite() && v.bound.is_finite());
+        }
+        let t = &r.times;
+        ok &= [t.descent, t.ascent, t.navigation, t.cycle]
+            .iter()
+            .flatten()
+            .all(|v| v.is_finite() && *v >= 0.0);
+        ok &= r.oil_volume_m3.is_none_or(|v| v.is_finite() && v >= 0.0);
+        if let Some(e) = r.energy {
+            ok &= [e.buoyancy, e.pitch, e.control, e.sensors, e.comms, e.total]
+                .iter()
+                .all(|v| v.is_finite() && *v >= 0.0);
+        }
+        ok
+    }
+
+    fn setting(v1: f64, g1: f64, v2: f64, g2: f64, z: f64) -> CycleSetting {
+        CycleSetting {
+            descent: PhaseSetting::from_deg(v1, g1),
+            ascent: PhaseSetting::from_deg(v2, g2),
+            depth_m: z,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        #[test]
+        fn no_nan_no_infinity_energies_non_negative(
+            v1 in -2.0f64..5.0, g1 in -120.0f64..120.0,
+            v2 in -2.0f64..5.0, g2 in -120.0f64..120.0,
+            z in -100.0f64..12_000.0, w in -1.0f64..1.0,
+            t_add in 0.0f64..1e5, t_com in 0.0f64..1e5,
+        ) {
+            let e = ecm();
+            let cond = CycleConditions { current_down_mps: w, t_add_s: t_add, t_com_s: t_com };
+            let r = e.evaluate(&setting(v1, g1, v2, g2, z), &cond);
+            prop_assert!(finite_result(&r), "{r:?}");
+            // Feasible means no violation anywhere, and then an energy exists.
+            if r.feasible() {
+                prop_assert!(r.energy.is_some());
+            }
+        }
+
+        #[test]
+        fn control_energy_is_linear_in_t_add(
+            v in 0.2f64..0.7, g in 16.0f64..45.0, z in 50.0f64..1000.0, t_add in 0.0f64..5000.0,
+        ) {
+            let e = ecm();
+            let s = CycleSetting::symmetric(v, g, z);
+            let base = e.evaluate(&s, &CycleConditions::default()).energy.unwrap();
+            let more = e.evaluate(&s, &CycleConditions { t_add_s: t_add, ..Default::default() }).energy.unwrap();
+            let expected = base.control + 2.0 * t_add;
+            prop_assert!((more.control - expected).abs() <= 1e-9 * expected.max(1.0));
+            prop_assert!((more.total - base.total - 2.0 * t_add).abs() <= 1e-9 * more.total);
+        }
+
+        #[test]
+        fn a_stricter_limit_never_makes_a_point_feasible(
+            v1 in 0.1f64..0.8, g1 in 15.0f64..45.0, v2 in 0.1f64..0.8, g2 in 15.0f64..45.0,
+            z in 50.0f64..1000.0, shrink_b in 0.0f64..0.5, shrink_lo in 0.0f64..0.02, shrink_hi in 0.0f64..0.02,
+        ) {
+            let loose = ecm();
+            let mut v = Vehicle::petrel_ii();
+            v.limits.ballast_max_kg *= 1.0 - shrink_b;
+            v.limits.r_p1_min_m += shrink_lo;
+            v.limits.r_p1_max_m -= shrink_hi;
+            let strict = Ecm::new(&v).unwrap();
+            let s = setting(v1, g1, v2, g2, z);
+            let c = CycleConditions::default();
+            let (a, b) = (loose.evaluate(&s, &c), strict.evaluate(&s, &c));
+            prop_assert!(!b.feasible() || a.feasible());
+            // Limits change feasibility only, never the physics.
+            prop_assert_eq!(a.energy, b.energy);
+        }
+    }
+}
+
+#[test]
+fn figure_9_energy_is_u_shaped_in_the_north_current() {
+    // Fixed ground speed 0.2 m/s north, heading north, no roll: V_r =
+    // (V_i1 - V_f1) / cos(gamma). Energy per cycle falls, then rises, with V_f1.
+    for (g, z) in [(25.0f64, 400.0), (30.0, 600.0), (35.0, 1000.0)] {
+        let es: Vec<f64> = (0..=60)
+            .map(|i| {
+                let vf1 = -0.5 + 0.01 * i as f64;
+                let vr = (0.2 - vf1) / g.to_radians().cos();
+                sym(vr, g, z).energy.unwrap().total
+            })
+            .collect();
+        let (imin, _) = es
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap();
+        assert!(
+            imin > 2 && imin < es.len() - 3,
+            "|gamma| {g} z {z}: minimum at the edge ({imin})"
+        );
+        assert!(es[..=imin].windows(2).all(|w| w[1] <= w[0]));
+        assert!(es[imin..].windows(2).all(|w| w[1] >= w[0]));
+    }
+}
