@@ -74,20 +74,44 @@ fn brute_symmetric(ecm: &Ecm, leg: &Leg, n: usize, nz: usize) -> f64 {
     best
 }
 
-/// Dense brute force over (V1, |gamma1|, V2, |gamma2|, z).
+/// Dense brute force over (V1, |gamma1|, V2, |gamma2|, z): a full 5-D grid,
+/// then a 7^5 grid spanning one coarse step either side of its best point.
 fn brute_asymmetric(ecm: &Ecm, leg: &Leg, n: usize, nz: usize) -> f64 {
     let b = bounds();
-    let ph = |i: usize, j: usize| PhaseSetting {
-        speed_mps: lin(b.speed_mps.0, b.speed_mps.1, n, i),
-        gamma_rad: lin(b.gamma_rad.0, b.gamma_rad.1, n, j),
+    let zr = (b.depth_m.0, b.depth_m.1.min(leg.depth_cap_m));
+    let steps = [
+        (b.speed_mps.1 - b.speed_mps.0) / (n - 1) as f64,
+        (b.gamma_rad.1 - b.gamma_rad.0) / (n - 1) as f64,
+        (b.speed_mps.1 - b.speed_mps.0) / (n - 1) as f64,
+        (b.gamma_rad.1 - b.gamma_rad.0) / (n - 1) as f64,
+        (zr.1 - zr.0) / (nz - 1) as f64,
+    ];
+    let energy = |x: [f64; 5]| -> Option<f64> {
+        let s = CycleSetting {
+            descent: PhaseSetting {
+                speed_mps: x[0],
+                gamma_rad: x[1],
+            },
+            ascent: PhaseSetting {
+                speed_mps: x[2],
+                gamma_rad: x[3],
+            },
+            depth_m: x[4],
+        };
+        fly_leg(ecm, leg, &s, &cond())
+            .ok()
+            .map(|f| f.energy_j.total)
     };
-    let mut best = f64::INFINITY;
+    let mut best = (f64::INFINITY, [0.0; 5]);
     for k in 0..nz {
-        let z = lin(b.depth_m.0, b.depth_m.1.min(leg.depth_cap_m), nz, k);
+        let z = lin(zr.0, zr.1, nz, k);
         for i1 in 0..n {
             for j1 in 0..n {
+                let d = PhaseSetting {
+                    speed_mps: lin(b.speed_mps.0, b.speed_mps.1, n, i1),
+                    gamma_rad: lin(b.gamma_rad.0, b.gamma_rad.1, n, j1),
+                };
                 // Skip descents that break a limit on their own.
-                let d = ph(i1, j1);
                 let probe = ecm.evaluate(
                     &CycleSetting {
                         descent: d,
@@ -101,20 +125,53 @@ fn brute_asymmetric(ecm: &Ecm, leg: &Leg, n: usize, nz: usize) -> f64 {
                 }
                 for i2 in 0..n {
                     for j2 in 0..n {
-                        let s = CycleSetting {
-                            descent: d,
-                            ascent: ph(i2, j2),
-                            depth_m: z,
-                        };
-                        if let Ok(f) = fly_leg(ecm, leg, &s, &cond()) {
-                            best = best.min(f.energy_j.total);
+                        let x = [
+                            d.speed_mps,
+                            d.gamma_rad,
+                            lin(b.speed_mps.0, b.speed_mps.1, n, i2),
+                            lin(b.gamma_rad.0, b.gamma_rad.1, n, j2),
+                            z,
+                        ];
+                        if let Some(e) = energy(x)
+                            && e < best.0
+                        {
+                            best = (e, x);
                         }
                     }
                 }
             }
         }
     }
-    best
+    let lo = [
+        b.speed_mps.0,
+        b.gamma_rad.0,
+        b.speed_mps.0,
+        b.gamma_rad.0,
+        zr.0,
+    ];
+    let hi = [
+        b.speed_mps.1,
+        b.gamma_rad.1,
+        b.speed_mps.1,
+        b.gamma_rad.1,
+        zr.1,
+    ];
+    let centre = best.1;
+    for idx in 0..7usize.pow(5) {
+        let mut x = [0.0; 5];
+        let mut r = idx;
+        for d in 0..5 {
+            let o = (r % 7) as f64 / 3.0 - 1.0;
+            r /= 7;
+            x[d] = (centre[d] + o * steps[d]).clamp(lo[d], hi[d]);
+        }
+        if let Some(e) = energy(x)
+            && e < best.0
+        {
+            best = (e, x);
+        }
+    }
+    best.0
 }
 
 fn optimum(ecm: &Ecm, leg: &Leg, symmetric: bool) -> LegFlight {
