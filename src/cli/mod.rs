@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod args;
 pub mod evaluate;
+pub mod simulate;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
 #[derive(Debug, Parser)]
@@ -18,6 +20,8 @@ pub struct Cli {
 pub enum Command {
     /// Energy, times and settings of one work cycle (descent + ascent).
     Evaluate(evaluate::EvaluateArgs),
+    /// Fly work cycles with the 6-DOF model under open-loop control.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -58,7 +62,46 @@ impl From<crate::io::IoError> for CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Evaluate(a) => evaluate::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
+}
+
+/// `--model`: which cycle model answers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ModelKind {
+    /// The paper's steady-state ECM (every phase at its final speed).
+    #[default]
+    Paper,
+    /// The same settings, with the steady glide solved at every depth.
+    DepthResolved,
+}
+
+impl ModelKind {
+    /// The flag value, as printed in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Paper => "paper",
+            ModelKind::DepthResolved => "depth-resolved",
+        }
+    }
+}
+
+impl From<ModelKind> for crate::model::CycleModelKind {
+    fn from(k: ModelKind) -> Self {
+        match k {
+            ModelKind::Paper => crate::model::CycleModelKind::Paper,
+            ModelKind::DepthResolved => crate::model::CycleModelKind::DepthResolved,
+        }
+    }
+}
+
+/// Builds the `--model` cycle model for a vehicle (a set-up error is bad input).
+pub fn build_model(
+    kind: ModelKind,
+    vehicle: &crate::model::Vehicle,
+) -> Result<crate::model::AnyCycleModel, CliError> {
+    crate::model::AnyCycleModel::new(kind.into(), vehicle, None)
+        .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))
 }
 
 /// Checks that a number given on the command line is finite and within

@@ -4,6 +4,7 @@
 pub mod json;
 pub mod plot;
 pub mod report;
+pub mod simulation;
 pub mod vehicle;
 pub mod write;
 

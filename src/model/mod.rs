@@ -2,6 +2,7 @@
 //! over `f64`: no files, no CLI, no threads, so any planner can call it as a
 //! cost function.
 
+pub mod dynamics;
 pub mod energy;
 pub mod glide;
 pub mod ocean;
@@ -50,6 +51,68 @@ impl ModelError {
                 path: format!("{prefix}.{path}"),
                 message,
             },
+        }
+    }
+}
+
+/// Which cycle model answers `evaluate`, `sweep` and `optimize`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CycleModelKind {
+    /// The paper's steady-state ECM: every phase at its final speed.
+    #[default]
+    Paper,
+    /// The same open-loop settings with the steady glide solved at every
+    /// depth ([`dynamics::DepthResolved`]).
+    DepthResolved,
+}
+
+/// One of the cycle models, chosen at run time; implements [`CycleModel`]
+/// by static dispatch, so generic planners take it as they take [`Ecm`].
+#[derive(Debug, Clone)]
+pub enum AnyCycleModel {
+    /// The paper's model.
+    Paper(Ecm),
+    /// The depth-resolved model.
+    DepthResolved(dynamics::DepthResolved),
+}
+
+impl AnyCycleModel {
+    /// Builds the chosen model for a vehicle, with its density profile
+    /// unless `density` overrides it.
+    pub fn new(
+        kind: CycleModelKind,
+        vehicle: &Vehicle,
+        density: Option<DensityModel>,
+    ) -> Result<Self, ModelError> {
+        Ok(match kind {
+            CycleModelKind::Paper => AnyCycleModel::Paper(Ecm::with_density(vehicle, density)?),
+            CycleModelKind::DepthResolved => {
+                AnyCycleModel::DepthResolved(dynamics::DepthResolved::new(vehicle, density)?)
+            }
+        })
+    }
+
+    /// Which model this is.
+    pub fn kind(&self) -> CycleModelKind {
+        match self {
+            AnyCycleModel::Paper(_) => CycleModelKind::Paper,
+            AnyCycleModel::DepthResolved(_) => CycleModelKind::DepthResolved,
+        }
+    }
+}
+
+impl CycleModel for AnyCycleModel {
+    #[inline]
+    fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
+        match self {
+            AnyCycleModel::Paper(m) => m.evaluate(setting, cond),
+            AnyCycleModel::DepthResolved(m) => m.evaluate_cycle(setting, cond),
+        }
+    }
+    fn ecm(&self) -> &Ecm {
+        match self {
+            AnyCycleModel::Paper(m) => m,
+            AnyCycleModel::DepthResolved(m) => m.ecm(),
         }
     }
 }

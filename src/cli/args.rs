@@ -1,0 +1,73 @@
+//! Flags shared by the subcommands that take one work cycle.
+
+use clap::Args;
+
+use super::{CliError, check_range};
+use crate::model::{CycleConditions, CycleSetting, PhaseSetting};
+
+/// The flags that describe one work cycle.
+#[derive(Debug, Clone, Args)]
+pub struct CycleArgs {
+    /// Speed through the water V_r, m/s (both phases unless --speed-ascent).
+    #[arg(long, value_name = "MPS")]
+    pub speed: f64,
+    /// Glide angle |gamma|, degrees (both phases unless --gamma-ascent).
+    #[arg(long, value_name = "DEG")]
+    pub gamma: f64,
+    /// Dive depth z, m.
+    #[arg(long, value_name = "M")]
+    pub depth: f64,
+    /// Ascent speed V_r2, m/s.
+    #[arg(long, value_name = "MPS")]
+    pub speed_ascent: Option<f64>,
+    /// Ascent |gamma_2|, degrees.
+    #[arg(long, value_name = "DEG")]
+    pub gamma_ascent: Option<f64>,
+    /// Vertical current V_f3, m/s, positive down (NED).
+    #[arg(
+        long,
+        value_name = "MPS",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub current_down: f64,
+    /// Surface time per cycle with the control unit on, s.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub t_add: f64,
+    /// Communication time per cycle, s.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub t_com: f64,
+    /// Built-in vehicle name or a vehicle JSON file.
+    #[arg(long, value_name = "NAME|PATH", default_value = "petrel-ii")]
+    pub vehicle: String,
+}
+
+impl CycleArgs {
+    /// The cycle setting and conditions these flags describe, range-checked.
+    pub fn setting(&self) -> Result<(CycleSetting, CycleConditions), CliError> {
+        let speed = check_range("--speed", self.speed, 1e-6, 10.0)?;
+        let gamma = check_range("--gamma", self.gamma, 1e-6, 89.999)?;
+        let depth = check_range("--depth", self.depth, 1e-3, 12_000.0)?;
+        let speed2 = match self.speed_ascent {
+            Some(v) => check_range("--speed-ascent", v, 1e-6, 10.0)?,
+            None => speed,
+        };
+        let gamma2 = match self.gamma_ascent {
+            Some(v) => check_range("--gamma-ascent", v, 1e-6, 89.999)?,
+            None => gamma,
+        };
+        let cond = CycleConditions {
+            current_down_mps: check_range("--current-down", self.current_down, -10.0, 10.0)?,
+            t_add_s: check_range("--t-add", self.t_add, 0.0, 1e7)?,
+            t_com_s: check_range("--t-com", self.t_com, 0.0, 1e7)?,
+        };
+        Ok((
+            CycleSetting {
+                descent: PhaseSetting::from_deg(speed, gamma),
+                ascent: PhaseSetting::from_deg(speed2, gamma2),
+                depth_m: depth,
+            },
+            cond,
+        ))
+    }
+}

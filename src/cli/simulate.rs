@@ -1,0 +1,213 @@
+//! `glider-plan simulate`: work cycles flown by the 6-DOF model.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::args::CycleArgs;
+use super::{CliError, check_range, print_stdout};
+use crate::io::load_vehicle;
+use crate::io::simulation::{SimulationReport, plot, write_csv};
+use crate::model::dynamics::{Integrator, SimError, SimulationConfig, Simulator};
+
+/// `--integrator`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorKind {
+    /// Fixed-step 4th-order Runge-Kutta (`--step`).
+    Rk4,
+    /// Adaptive Dormand-Prince 5(4) (`--rtol`, `--max-step`).
+    Adaptive,
+}
+
+/// Flags of `simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// The requested cycle (its ECM settings are flown open loop).
+    #[command(flatten)]
+    pub cycle: CycleArgs,
+    /// Current toward north V_f1, m/s.
+    #[arg(long, value_name = "MPS", default_value_t = 0.0, allow_hyphen_values = true)]
+    pub current_north: f64,
+    /// Current toward east V_f2, m/s.
+    #[arg(long, value_name = "MPS", default_value_t = 0.0, allow_hyphen_values = true)]
+    pub current_east: f64,
+    /// Battery roll angle xi, degrees (turns the glider).
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_hyphen_values = true)]
+    pub roll: f64,
+    /// Initial heading, degrees from north.
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_hyphen_values = true)]
+    pub heading: f64,
+    /// Number of work cycles.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub cycles: usize,
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorKind::Rk4)]
+    pub integrator: IntegratorKind,
+    /// RK4 step, s.
+    #[arg(long, value_name = "S", default_value_t = 0.25)]
+    pub step: f64,
+    /// Adaptive integrator's relative tolerance.
+    #[arg(long, value_name = "TOL", default_value_t = 1e-7)]
+    pub rtol: f64,
+    /// Adaptive integrator's longest step, s.
+    #[arg(long, value_name = "S", default_value_t = 20.0)]
+    pub max_step: f64,
+    /// Time between rows of the time series, s.
+    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    pub sample_interval: f64,
+    /// Write the time series to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub output: Option<PathBuf>,
+    /// Draw depth, speed and pitch against time (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `simulate`.
+pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
+    let (setting, conditions) = a.cycle.setting()?;
+    let north = check_range("--current-north", a.current_north, -5.0, 5.0)?;
+    let east = check_range("--current-east", a.current_east, -5.0, 5.0)?;
+    let roll = check_range("--roll", a.roll, -90.0, 90.0)?;
+    let heading = check_range("--heading", a.heading, -360.0, 360.0)?;
+    if !(1..=10_000).contains(&a.cycles) {
+        return Err(CliError::BadInput(format!(
+            "--cycles {}: must be between 1 and 10000",
+            a.cycles
+        )));
+    }
+    let (integrator, label) = match a.integrator {
+        IntegratorKind::Rk4 => {
+            let h = check_range("--step", a.step, 1e-3, 5.0)?;
+            (Integrator::Rk4 { step_s: h }, format!("rk4, step {h} s"))
+        }
+        IntegratorKind::Adaptive => {
+            let rtol = check_range("--rtol", a.rtol, 1e-12, 1e-2)?;
+            let max = check_range("--max-step", a.max_step, 1e-2, 600.0)?;
+            (
+                Integrator::DormandPrince {
+                    rtol,
+                    atol: rtol * 1e-2,
+                    max_step_s: max,
+                },
+                format!("dormand-prince, rtol {rtol}, max step {max} s"),
+            )
+        }
+    };
+    let interval = check_range("--sample-interval", a.sample_interval, 0.01, 3600.0)?;
+    for (flag, p) in [("--output", &a.output), ("--plot", &a.plot)] {
+        if let Some(p) = p
+            && p.file_name().is_none()
+        {
+            return Err(CliError::BadInput(format!(
+                "{flag} {}: not a file name",
+                p.display()
+            )));
+        }
+    }
+    if let Some(p) = &a.plot {
+        let ext = p
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        if ext != "svg" && ext != "png" {
+            return Err(CliError::BadInput(format!(
+                "--plot {}: must end in .svg or .png",
+                p.display()
+            )));
+        }
+    }
+    let vehicle = load_vehicle(&a.cycle.vehicle, None)?;
+    let sim = Simulator::new(&vehicle, None)
+        .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
+    let max = sim.ecm().glide().density().max_depth_m();
+    if setting.depth_m > max {
+        return Err(CliError::BadInput(format!(
+            "--depth {}: beyond the density table's last row ({max} m)",
+            setting.depth_m
+        )));
+    }
+    let cfg = SimulationConfig {
+        setting,
+        conditions,
+        current_ned_mps: [north, east, conditions.current_down_mps],
+        roll_rad: roll.to_radians(),
+        heading_rad: heading.to_radians(),
+        cycles: a.cycles,
+        integrator,
+        sample_interval_s: (a.output.is_some() || a.plot.is_some()).then_some(interval),
+    };
+    let out = sim.run(&cfg).map_err(|e| match e {
+        SimError::Infeasible(_) => CliError::Infeasible(e.to_string()),
+        SimError::Stalled { .. } => CliError::Infeasible(e.to_string()),
+    })?;
+    if let Some(p) = &a.output {
+        write_csv(&out, &cfg, p)?;
+    }
+    if let Some(p) = &a.plot {
+        let title = format!(
+            "{}: {} cycle(s) to {:.0} m",
+            vehicle.name, a.cycles, setting.depth_m
+        );
+        plot(&out, &title, p)?;
+    }
+    let report = SimulationReport::new(&out, &cfg, &vehicle.name, &label);
+    if a.json {
+        let s =
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?;
+        print_stdout(&(s + "\n"));
+    } else {
+        print_stdout(&readable(&report));
+    }
+    Ok(())
+}
+
+fn readable(r: &SimulationReport) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{}: {} simulated cycle(s), {} ({} steps)",
+        r.vehicle,
+        r.cycles.len(),
+        r.integrator,
+        r.steps
+    );
+    for (i, c) in r.cycles.iter().enumerate() {
+        let (d, u) = (&c.descent_end, &c.ascent_end);
+        let _ = writeln!(
+            o,
+            "  cycle {i}: descent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s; ascent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s",
+            d.speed_mps, d.gamma_deg, d.pitch_deg, d.time_s, u.speed_mps, u.gamma_deg, u.pitch_deg, u.time_s
+        );
+        let t = &c.time_s;
+        let _ = writeln!(
+            o,
+            "    time descent {:.1} s  inflection {:.1} s  ascent {:.1} s  navigation {:.1} s; deepest {:.1} m; ground {:.1} m N {:.1} m E",
+            t.descent_s,
+            t.inflection_s,
+            t.ascent_s,
+            t.navigation_s,
+            c.max_depth_m,
+            c.ground_displacement.north_m,
+            c.ground_displacement.east_m
+        );
+        let e = &c.energy_j;
+        let _ = writeln!(
+            o,
+            "    energy buoyancy {:.1} J  pitch {:.1} J  control {:.1} J  sensors {:.1} J  comms {:.1} J  total {:.1} J",
+            e.buoyancy, e.pitch, e.control, e.sensors, e.comms, e.total
+        );
+    }
+    let p = &r.plan;
+    let _ = writeln!(
+        o,
+        "  paper model: navigation {} s, total {} J",
+        p.time_s.navigation.map_or("-".into(), |v| format!("{v:.1}")),
+        p.energy_j.total.map_or("-".into(), |v| format!("{v:.1}"))
+    );
+    o
+}

@@ -1,0 +1,261 @@
+//! Outputs of `simulate`: the time series as CSV, the summary as JSON and
+//! the depth / speed / pitch figure.
+
+use std::io::Write as _;
+use std::path::Path;
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use super::IoError;
+use super::plot::{Figure, Panel, Series, SeriesStyle, draw};
+use super::report::CycleReport;
+use super::write::AtomicFile;
+use crate::model::EnergyBreakdown;
+use crate::model::dynamics::{PhaseEnd, SimTimes, Simulation, SimulationConfig, rotation_body_to_inertial};
+
+/// Column names of the time-series CSV, in order.
+pub const CSV_COLUMNS: &[&str] = &[
+    "time_s",
+    "cycle",
+    "mode",
+    "x_north_m",
+    "y_east_m",
+    "depth_m",
+    "roll_deg",
+    "pitch_deg",
+    "heading_deg",
+    "u_mps",
+    "v_mps",
+    "w_mps",
+    "u_r_mps",
+    "v_r_mps",
+    "w_r_mps",
+    "p_deg_s",
+    "q_deg_s",
+    "r_deg_s",
+    "speed_mps",
+    "alpha_deg",
+    "beta_deg",
+    "gamma_deg",
+    "ballast_kg",
+    "r_p1_m",
+    "energy_buoyancy_j",
+    "energy_pitch_j",
+    "energy_control_j",
+    "energy_sensors_j",
+    "energy_comms_j",
+    "energy_total_j",
+];
+
+/// Writes the recorded samples as CSV, atomically. Body velocities u, v, w
+/// are over ground; u_r, v_r, w_r relative to the water.
+pub fn write_csv(sim: &Simulation, cfg: &SimulationConfig, path: &Path) -> Result<(), IoError> {
+    let mut f = AtomicFile::new(path);
+    let file = path.display().to_string();
+    let err = |source| IoError::Write {
+        file: file.clone(),
+        source,
+    };
+    writeln!(f, "{}", CSV_COLUMNS.join(",")).map_err(err)?;
+    let vf = Vector3::from(cfg.current_ned_mps);
+    for s in &sim.samples {
+        let x = &s.state;
+        let r = rotation_body_to_inertial(x[3], x[4], x[5]);
+        let v = Vector3::new(x[6], x[7], x[8]) + r.transpose() * vf;
+        let e = &s.energy;
+        let d = f64::to_degrees;
+        writeln!(
+            f,
+            "{:.3},{},{},{:.3},{:.3},{:.3},{:.4},{:.4},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.4},{:.4},{:.6},{:.6},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2}",
+            s.time_s,
+            s.cycle,
+            s.mode.name(),
+            x[0],
+            x[1],
+            x[2],
+            d(x[3]),
+            d(x[4]),
+            d(x[5]),
+            v.x,
+            v.y,
+            v.z,
+            x[6],
+            x[7],
+            x[8],
+            d(x[9]),
+            d(x[10]),
+            d(x[11]),
+            s.flow.speed_mps,
+            d(s.flow.alpha_rad),
+            d(s.flow.beta_rad),
+            d(s.flow.gamma_rad),
+            s.ballast_kg,
+            s.r_p1_m,
+            e.buoyancy,
+            e.pitch,
+            e.control,
+            e.sensors,
+            e.comms,
+            e.total
+        )
+        .map_err(err)?;
+    }
+    f.commit()
+}
+
+/// The glider at a phase's end, in degrees.
+#[derive(Debug, Clone, Serialize)]
+pub struct PhaseEndReport {
+    /// Time since the cycle's start, s.
+    pub time_s: f64,
+    /// Depth, m.
+    pub depth_m: f64,
+    /// Speed through the water, m/s.
+    pub speed_mps: f64,
+    /// Glide angle, degrees.
+    pub gamma_deg: f64,
+    /// Pitch, degrees.
+    pub pitch_deg: f64,
+    /// Attack angle, degrees.
+    pub alpha_deg: f64,
+}
+
+impl From<&PhaseEnd> for PhaseEndReport {
+    fn from(p: &PhaseEnd) -> Self {
+        Self {
+            time_s: p.time_s,
+            depth_m: p.depth_m,
+            speed_mps: p.speed_mps,
+            gamma_deg: p.gamma_rad.to_degrees(),
+            pitch_deg: p.pitch_rad.to_degrees(),
+            alpha_deg: p.alpha_rad.to_degrees(),
+        }
+    }
+}
+
+/// Ground displacement, m.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Displacement {
+    /// North, m.
+    pub north_m: f64,
+    /// East, m.
+    pub east_m: f64,
+}
+
+/// One simulated cycle as written out.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimCycleReport {
+    /// End of the descent.
+    pub descent_end: PhaseEndReport,
+    /// End of the ascent.
+    pub ascent_end: PhaseEndReport,
+    /// Times, s.
+    pub time_s: SimTimes,
+    /// Energy by unit, J.
+    pub energy_j: EnergyBreakdown,
+    /// Ground displacement over the cycle.
+    pub ground_displacement: Displacement,
+    /// Deepest point, m.
+    pub max_depth_m: f64,
+}
+
+/// The object `simulate --json` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulationReport {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Integrator description.
+    pub integrator: String,
+    /// Integrator steps taken.
+    pub steps: usize,
+    /// Current (north, east, down), m/s.
+    pub current_ned_mps: [f64; 3],
+    /// Battery roll angle, degrees.
+    pub roll_deg: f64,
+    /// The paper's model for the requested cycle (its m_b and r_p1 were flown).
+    pub plan: CycleReport,
+    /// Each simulated cycle.
+    pub cycles: Vec<SimCycleReport>,
+    /// Sum of the cycles' energies, J.
+    pub total_energy_j: EnergyBreakdown,
+    /// Ground displacement over all cycles.
+    pub total_ground_displacement: Displacement,
+}
+
+impl SimulationReport {
+    /// Builds the report.
+    pub fn new(sim: &Simulation, cfg: &SimulationConfig, vehicle: &str, integrator: &str) -> Self {
+        let cycles: Vec<SimCycleReport> = sim
+            .cycles
+            .iter()
+            .map(|c| SimCycleReport {
+                descent_end: (&c.descent_end).into(),
+                ascent_end: (&c.ascent_end).into(),
+                time_s: c.times,
+                energy_j: c.energy,
+                ground_displacement: Displacement {
+                    north_m: c.ground_displacement_m[0],
+                    east_m: c.ground_displacement_m[1],
+                },
+                max_depth_m: c.max_depth_m,
+            })
+            .collect();
+        let total = sim
+            .cycles
+            .iter()
+            .fold(EnergyBreakdown::default(), |a, c| a.add(&c.energy));
+        let (n, e) = sim.cycles.iter().fold((0.0, 0.0), |a, c| {
+            (a.0 + c.ground_displacement_m[0], a.1 + c.ground_displacement_m[1])
+        });
+        Self {
+            vehicle: vehicle.to_string(),
+            integrator: integrator.to_string(),
+            steps: sim.steps,
+            current_ned_mps: cfg.current_ned_mps,
+            roll_deg: cfg.roll_rad.to_degrees(),
+            plan: CycleReport::new(&sim.plan, cfg.setting.depth_m),
+            cycles,
+            total_energy_j: total,
+            total_ground_displacement: Displacement {
+                north_m: n,
+                east_m: e,
+            },
+        }
+    }
+}
+
+/// Draws depth, speed and pitch against time (one panel each).
+pub fn plot(sim: &Simulation, title: &str, path: &Path) -> Result<(), IoError> {
+    let series = |f: &dyn Fn(&crate::model::dynamics::SimSample) -> f64, label: &str| Series {
+        label: label.to_string(),
+        points: sim
+            .samples
+            .iter()
+            .map(|s| (s.time_s / 60.0, f(s)))
+            .collect(),
+        style: SeriesStyle::Line,
+        color: 0,
+    };
+    let panel = |title: &str, y: &str, s: Series| Panel {
+        title: title.into(),
+        x_label: "time (min)".into(),
+        y_label: y.into(),
+        series: vec![s],
+    };
+    let fig = Figure {
+        title: title.into(),
+        columns: 1,
+        panel_px: (900, 300),
+        panels: vec![
+            panel("Depth", "depth (m, down)", series(&|s| -s.state[2], "")),
+            panel(
+                "Speed through the water",
+                "V_r (m/s)",
+                series(&|s| s.flow.speed_mps, ""),
+            ),
+            panel("Pitch", "pitch (deg)", series(&|s| s.state[4].to_degrees(), "")),
+        ],
+    };
+    draw(&fig, path)
+}
