@@ -42,10 +42,10 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub cycles: usize,
     /// Integrator.
-    #[arg(long, value_enum, default_value_t = IntegratorKind::Rk4)]
+    #[arg(long, value_enum, default_value_t = IntegratorKind::Adaptive)]
     pub integrator: IntegratorKind,
-    /// RK4 step, s.
-    #[arg(long, value_name = "S", default_value_t = 0.25)]
+    /// RK4 step, s (at most about 0.1 s with a roll angle: the roll mode is stiff).
+    #[arg(long, value_name = "S", default_value_t = 0.1)]
     pub step: f64,
     /// Adaptive integrator's relative tolerance.
     #[arg(long, value_name = "TOL", default_value_t = 1e-7)]
@@ -80,14 +80,12 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
             a.cycles
         )));
     }
+    let h = check_range("--step", a.step, 1e-3, 5.0)?;
+    let rtol = check_range("--rtol", a.rtol, 1e-12, 1e-2)?;
+    let max = check_range("--max-step", a.max_step, 1e-2, 600.0)?;
     let (integrator, label) = match a.integrator {
-        IntegratorKind::Rk4 => {
-            let h = check_range("--step", a.step, 1e-3, 5.0)?;
-            (Integrator::Rk4 { step_s: h }, format!("rk4, step {h} s"))
-        }
+        IntegratorKind::Rk4 => (Integrator::Rk4 { step_s: h }, format!("rk4, step {h} s")),
         IntegratorKind::Adaptive => {
-            let rtol = check_range("--rtol", a.rtol, 1e-12, 1e-2)?;
-            let max = check_range("--max-step", a.max_step, 1e-2, 600.0)?;
             (
                 Integrator::DormandPrince {
                     rtol,
@@ -143,7 +141,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     };
     let out = sim.run(&cfg).map_err(|e| match e {
         SimError::Infeasible(_) => CliError::Infeasible(e.to_string()),
-        SimError::Stalled { .. } => CliError::Infeasible(e.to_string()),
+        SimError::Stalled { .. } | SimError::Diverged { .. } => {
+            CliError::Infeasible(e.to_string())
+        }
     })?;
     if let Some(p) = &a.output {
         write_csv(&out, &cfg, p)?;

@@ -4,3 +4,5 @@
 mod cli_evaluate;
 mod common;
 mod model;
+mod cli_simulate;
+mod dynamics;

@@ -23,10 +23,11 @@ pub enum Integrator {
     },
 }
 
-impl Default for Integrator {
-    fn default() -> Self {
-        Integrator::Rk4 { step_s: 0.25 }
-    }
+impl Integrator {
+    /// RK4 with a step that stays stable for Petrel-II-like gliders up to
+    /// about 0.7 m/s: the roll mode's damping |K_p| V_r^2 / J_xx reaches
+    /// -25 /s there, and RK4 needs |h lambda| < 2.78.
+    pub const RK4_DEFAULT: Integrator = Integrator::Rk4 { step_s: 0.1 };
 }
 
 /// One RK4 step of length `h` from `(t, y)`.

@@ -65,7 +65,8 @@ pub struct SimulationConfig {
 }
 
 impl SimulationConfig {
-    /// One cycle of `setting` in still water, RK4 at 0.25 s, no time series.
+    /// One cycle of `setting` in still water, adaptive Dormand-Prince
+    /// (rtol 1e-7, steps up to 20 s), no time series.
     pub fn new(setting: CycleSetting) -> Self {
         Self {
             setting,
@@ -74,7 +75,11 @@ impl SimulationConfig {
             roll_rad: 0.0,
             heading_rad: 0.0,
             cycles: 1,
-            integrator: Integrator::default(),
+            integrator: Integrator::DormandPrince {
+                rtol: 1e-7,
+                atol: 1e-9,
+                max_step_s: 20.0,
+            },
             sample_interval_s: None,
         }
     }
@@ -170,6 +175,17 @@ pub enum SimError {
     /// The ECM gives no settings within the vehicle's limits.
     #[error("the requested cycle is infeasible: {0}")]
     Infeasible(String),
+    /// The integration blew up (a fixed step too long for the roll mode,
+    /// whose damping grows with V_r^2 against a small roll inertia).
+    #[error(
+        "the integration diverged in the {mode} at {time_s:.1} s into the cycle: use a shorter step or the adaptive integrator"
+    )]
+    Diverged {
+        /// The phase where it happened.
+        mode: &'static str,
+        /// Time since the cycle's start, s.
+        time_s: f64,
+    },
     /// A phase did not end within a generous time.
     #[error("the {mode} did not end within {limit_s:.0} s of flight")]
     Stalled {
@@ -412,6 +428,12 @@ impl Simulator {
                     self.dynamics.derivative(s, &u_of(tt - t0), &vf, None)
                 };
                 let (mut h, mut y1) = stepper.advance(&mut f, t, &y, h_max);
+                if diverged(&y1) {
+                    return Err(SimError::Diverged {
+                        mode: mode.name(),
+                        time_s: t - t_cycle0,
+                    });
+                }
                 // Land on the phase's end depth.
                 let target = match mode {
                     SimMode::Descent => Some(depth),
@@ -522,7 +544,7 @@ impl Simulator {
                     SimMode::Inflection => (limit_desc, "inflection"),
                     SimMode::Ascent => (limit_asc, "ascent"),
                 };
-                if t - mode_t0 > limit || !y.iter().all(|v| v.is_finite()) {
+                if t - mode_t0 > limit {
                     return Err(SimError::Stalled {
                         mode: name,
                         limit_s: limit,
@@ -584,6 +606,14 @@ impl Simulator {
             energy: acc.total(),
         }
     }
+}
+
+/// A state no glider can reach: non-finite, or spinning or speeding far
+/// beyond anything the forces allow.
+fn diverged(y: &State) -> bool {
+    !y.iter().all(|v| v.is_finite())
+        || y.fixed_rows::<3>(6).norm() > 20.0
+        || y.fixed_rows::<3>(9).norm() > 20.0
 }
 
 fn advance_sample(interval: Option<f64>, t: f64, next: f64) -> f64 {
