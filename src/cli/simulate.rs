@@ -27,16 +27,36 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub cycle: CycleArgs,
     /// Current toward north V_f1, m/s.
-    #[arg(long, value_name = "MPS", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "MPS",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
     pub current_north: f64,
     /// Current toward east V_f2, m/s.
-    #[arg(long, value_name = "MPS", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "MPS",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
     pub current_east: f64,
     /// Battery roll angle xi, degrees (turns the glider).
-    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
     pub roll: f64,
     /// Initial heading, degrees from north.
-    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
     pub heading: f64,
     /// Number of work cycles.
     #[arg(long, value_name = "N", default_value_t = 1)]
@@ -85,16 +105,14 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     let max = check_range("--max-step", a.max_step, 1e-2, 600.0)?;
     let (integrator, label) = match a.integrator {
         IntegratorKind::Rk4 => (Integrator::Rk4 { step_s: h }, format!("rk4, step {h} s")),
-        IntegratorKind::Adaptive => {
-            (
-                Integrator::DormandPrince {
-                    rtol,
-                    atol: rtol * 1e-2,
-                    max_step_s: max,
-                },
-                format!("dormand-prince, rtol {rtol}, max step {max} s"),
-            )
-        }
+        IntegratorKind::Adaptive => (
+            Integrator::DormandPrince {
+                rtol,
+                atol: rtol * 1e-2,
+                max_step_s: max,
+            },
+            format!("dormand-prince, rtol {rtol}, max step {max} s"),
+        ),
     };
     let interval = check_range("--sample-interval", a.sample_interval, 0.01, 3600.0)?;
     for (flag, p) in [("--output", &a.output), ("--plot", &a.plot)] {
@@ -120,8 +138,8 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         }
     }
     let vehicle = load_vehicle(&a.cycle.vehicle, None)?;
-    let sim = Simulator::new(&vehicle, None)
-        .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
+    let sim =
+        Simulator::new(&vehicle, None).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
     let max = sim.ecm().glide().density().max_depth_m();
     if setting.depth_m > max {
         return Err(CliError::BadInput(format!(
@@ -141,9 +159,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     };
     let out = sim.run(&cfg).map_err(|e| match e {
         SimError::Infeasible(_) => CliError::Infeasible(e.to_string()),
-        SimError::Stalled { .. } | SimError::Diverged { .. } => {
-            CliError::Infeasible(e.to_string())
-        }
+        SimError::Stalled { .. } | SimError::Diverged { .. } => CliError::Infeasible(e.to_string()),
     })?;
     if let Some(p) = &a.output {
         write_csv(&out, &cfg, p)?;
@@ -181,7 +197,14 @@ fn readable(r: &SimulationReport) -> String {
         let _ = writeln!(
             o,
             "  cycle {i}: descent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s; ascent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s",
-            d.speed_mps, d.gamma_deg, d.pitch_deg, d.time_s, u.speed_mps, u.gamma_deg, u.pitch_deg, u.time_s
+            d.speed_mps,
+            d.gamma_deg,
+            d.pitch_deg,
+            d.time_s,
+            u.speed_mps,
+            u.gamma_deg,
+            u.pitch_deg,
+            u.time_s
         );
         let t = &c.time_s;
         let _ = writeln!(
@@ -206,7 +229,9 @@ fn readable(r: &SimulationReport) -> String {
     let _ = writeln!(
         o,
         "  paper model: navigation {} s, total {} J",
-        p.time_s.navigation.map_or("-".into(), |v| format!("{v:.1}")),
+        p.time_s
+            .navigation
+            .map_or("-".into(), |v| format!("{v:.1}")),
         p.energy_j.total.map_or("-".into(), |v| format!("{v:.1}"))
     );
     o

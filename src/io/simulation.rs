@@ -12,7 +12,9 @@ use super::plot::{Figure, Panel, Series, SeriesStyle, draw};
 use super::report::CycleReport;
 use super::write::AtomicFile;
 use crate::model::EnergyBreakdown;
-use crate::model::dynamics::{PhaseEnd, SimTimes, Simulation, SimulationConfig, rotation_body_to_inertial};
+use crate::model::dynamics::{
+    PhaseEnd, SimTimes, Simulation, SimulationConfig, rotation_body_to_inertial,
+};
 
 /// Column names of the time-series CSV, in order.
 pub const CSV_COLUMNS: &[&str] = &[
@@ -206,7 +208,10 @@ impl SimulationReport {
             .iter()
             .fold(EnergyBreakdown::default(), |a, c| a.add(&c.energy));
         let (n, e) = sim.cycles.iter().fold((0.0, 0.0), |a, c| {
-            (a.0 + c.ground_displacement_m[0], a.1 + c.ground_displacement_m[1])
+            (
+                a.0 + c.ground_displacement_m[0],
+                a.1 + c.ground_displacement_m[1],
+            )
         });
         Self {
             vehicle: vehicle.to_string(),
@@ -254,7 +259,11 @@ pub fn plot(sim: &Simulation, title: &str, path: &Path) -> Result<(), IoError> {
                 "V_r (m/s)",
                 series(&|s| s.flow.speed_mps, ""),
             ),
-            panel("Pitch", "pitch (deg)", series(&|s| s.state[4].to_degrees(), "")),
+            panel(
+                "Pitch",
+                "pitch (deg)",
+                series(&|s| s.state[4].to_degrees(), ""),
+            ),
         ],
     };
     draw(&fig, path)

@@ -78,7 +78,9 @@ fn simulate_refuses_bad_input_and_reports_infeasible() {
         (vec!["--plot", "x.jpg"], "--plot"),
         (vec!["--integrator", "euler"], "--integrator"),
     ] {
-        let mut a = vec!["simulate", "--speed", "0.4", "--gamma", "25", "--depth", "200"];
+        let mut a = vec![
+            "simulate", "--speed", "0.4", "--gamma", "25", "--depth", "200",
+        ];
         a.extend(args);
         a.extend(["--output", csv.to_str().unwrap()]);
         let o = run(&a);

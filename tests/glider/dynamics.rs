@@ -162,15 +162,13 @@ fn a_full_cycle_reaches_the_requested_speeds() {
     ] {
         let out = sim.run(&cycle_cfg(setting)).unwrap();
         let c = &out.cycles[0];
-        let d = (c.descent_end.speed_mps - setting.descent.speed_mps).abs()
-            / setting.descent.speed_mps;
+        let d =
+            (c.descent_end.speed_mps - setting.descent.speed_mps).abs() / setting.descent.speed_mps;
         let a =
             (c.ascent_end.speed_mps - setting.ascent.speed_mps).abs() / setting.ascent.speed_mps;
         assert!(d < 0.02, "descent end {}", c.descent_end.speed_mps);
         assert!(a < 0.02, "ascent end {}", c.ascent_end.speed_mps);
-        assert!(
-            (c.descent_end.gamma_rad + setting.descent.gamma_rad).abs() < 0.2f64.to_radians()
-        );
+        assert!((c.descent_end.gamma_rad + setting.descent.gamma_rad).abs() < 0.2f64.to_radians());
         assert!((c.ascent_end.gamma_rad - setting.ascent.gamma_rad).abs() < 0.2f64.to_radians());
         assert!((c.descent_end.depth_m - setting.depth_m).abs() < 1e-3);
         assert!(c.ascent_end.depth_m.abs() < 1e-3);
@@ -263,7 +261,7 @@ fn depth_resolved_is_faster_than_the_final_speed_and_matches_the_simulation() {
         let p = ecm.evaluate(&s, &cond);
         let d = dr.evaluate_cycle(&s, &cond);
         let f = fine.evaluate_cycle(&s, &cond);
-        // 12 Gauss nodes are converged.
+        // 10 Gauss nodes are converged.
         let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
         assert!(rel(d.times.navigation.unwrap(), f.times.navigation.unwrap()) < 1e-7);
         // Speed is above the final speed over the whole phase.
@@ -303,7 +301,10 @@ fn inverse_glide_recovers_the_ecm_point() {
         .unwrap();
     assert!(up.speed_mps > 0.42);
     // A light glider has no descending glide.
-    assert!(dr.steady_glide_at(-0.3, s.r_p1_m, 100.0, p.gamma_rad).is_none());
+    assert!(
+        dr.steady_glide_at(-0.3, s.r_p1_m, 100.0, p.gamma_rad)
+            .is_none()
+    );
 }
 
 #[test]
@@ -314,7 +315,10 @@ fn any_cycle_model_dispatches_by_kind() {
     let p = AnyCycleModel::new(CycleModelKind::Paper, &v, None).unwrap();
     let d = AnyCycleModel::new(CycleModelKind::DepthResolved, &v, None).unwrap();
     assert_eq!(p.kind(), CycleModelKind::Paper);
-    assert_eq!(p.evaluate_cycle(&s, &c), Ecm::new(&v).unwrap().evaluate(&s, &c));
+    assert_eq!(
+        p.evaluate_cycle(&s, &c),
+        Ecm::new(&v).unwrap().evaluate(&s, &c)
+    );
     let dd = DepthResolved::new(&v, None).unwrap().evaluate_cycle(&s, &c);
     assert_eq!(d.evaluate_cycle(&s, &c), dd);
 }

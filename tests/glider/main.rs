@@ -2,7 +2,7 @@
 //! each module tests one area.
 
 mod cli_evaluate;
-mod common;
-mod model;
 mod cli_simulate;
+mod common;
 mod dynamics;
+mod model;

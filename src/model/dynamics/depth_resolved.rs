@@ -19,7 +19,7 @@ use super::super::ocean::{DensityModel, net_mass_kg};
 use super::super::vehicle::Vehicle;
 
 /// Default number of Gauss-Legendre nodes per phase.
-pub const DEFAULT_NODES: usize = 12;
+pub const DEFAULT_NODES: usize = 10;
 
 /// A steady glide at one depth under fixed actuator settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,7 +161,14 @@ impl DepthResolved {
         gamma_guess_rad: f64,
     ) -> Option<LocalGlide> {
         let rho = self.ecm.glide().density().density_kg_per_m3(depth_m)?;
-        let dm = net_mass_kg(ballast_kg, self.hull_mass, rho, self.rho0, self.k_vh, depth_m);
+        let dm = net_mass_kg(
+            ballast_kg,
+            self.hull_mass,
+            rho,
+            self.rho0,
+            self.k_vh,
+            depth_m,
+        );
         // Descent needs a heavy glider, ascent a light one.
         if !(dm * gamma_guess_rad < 0.0) {
             return None;
@@ -192,7 +199,9 @@ impl DepthResolved {
                 return None;
             }
             gamma -= step;
-            if step.abs() < 1e-13 {
+            // Quadratic convergence: after a step this small the error is
+            // far below 1e-15 rad.
+            if step.abs() < 1e-9 {
                 let alpha = glide.attack_angle_rad(gamma)?;
                 let (sg, cg) = gamma.sin_cos();
                 let n = (self.k_l0 + self.k_l * alpha) * cg
@@ -225,7 +234,9 @@ impl DepthResolved {
         let mut out = Vec::with_capacity(self.nodes.len());
         let mut guess = gamma_end_rad;
         let mut push = |z: f64| -> Result<(), f64> {
-            let lg = self.steady_glide_at(ballast_kg, r_p1_m, z, guess).ok_or(z)?;
+            let lg = self
+                .steady_glide_at(ballast_kg, r_p1_m, z, guess)
+                .ok_or(z)?;
             guess = lg.gamma_rad;
             out.push((z, lg));
             Ok(())
@@ -259,6 +270,8 @@ impl DepthResolved {
     ) -> Result<(f64, f64), f64> {
         let (mut t, mut e_sampled) = (0.0, 0.0);
         let mut guess = gamma_end_rad;
+        // Previous node (depth, gamma), to extrapolate the next guess.
+        let mut prev: Option<(f64, f64)> = None;
         let n = self.nodes.len();
         for k in 0..n {
             let (s, w8) = match phase {
@@ -269,7 +282,25 @@ impl DepthResolved {
             let lg = self
                 .steady_glide_at(ballast_kg, r_p1_m, z, guess)
                 .ok_or(0.0)?;
-            guess = lg.gamma_rad;
+            // gamma varies smoothly with depth: a linear guess saves a
+            // Newton iteration at the next node.
+            guess = match (prev, k + 1 < n) {
+                (Some((z0, g0)), true) => {
+                    let (s1, _) = match phase {
+                        Phase::Descent => self.nodes[n - 2 - k],
+                        Phase::Ascent => self.nodes[k + 1],
+                    };
+                    let z1 = s1 * depth_m;
+                    let g = lg.gamma_rad + (lg.gamma_rad - g0) * (z1 - z) / (z - z0);
+                    if g * lg.gamma_rad > 0.0 {
+                        g
+                    } else {
+                        lg.gamma_rad
+                    }
+                }
+                _ => lg.gamma_rad,
+            };
+            prev = Some((z, lg.gamma_rad));
             let vs = lg.speed_mps * lg.gamma_rad.sin();
             let w = match phase {
                 Phase::Descent => -vs + current_down_mps,

@@ -32,7 +32,12 @@ impl Integrator {
 
 /// One RK4 step of length `h` from `(t, y)`.
 #[inline]
-pub fn rk4_step<const N: usize, F>(f: &mut F, t: f64, y: &SVector<f64, N>, h: f64) -> SVector<f64, N>
+pub fn rk4_step<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    y: &SVector<f64, N>,
+    h: f64,
+) -> SVector<f64, N>
 where
     F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {

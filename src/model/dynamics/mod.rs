@@ -27,8 +27,8 @@ pub mod simulate;
 pub use depth_resolved::DepthResolved;
 pub use integrate::Integrator;
 pub use simulate::{
-    CycleSummary, PhaseEnd, SimError, SimMode, SimSample, SimTimes, Simulation,
-    SimulationConfig, Simulator,
+    CycleSummary, PhaseEnd, SimError, SimMode, SimSample, SimTimes, Simulation, SimulationConfig,
+    Simulator,
 };
 
 /// The 12-element state: x, y, z (m, NED); phi, theta, psi (rad); u_r, v_r,
@@ -178,10 +178,12 @@ impl Dynamics {
         mass[(5, 1)] += a.lambda26_kg_m;
         mass[(2, 4)] += a.lambda35_kg_m;
         mass[(4, 2)] += a.lambda35_kg_m;
-        let mass_inv = mass.try_inverse().ok_or_else(|| ModelError::InvalidParameter {
-            path: "stationary_inertia.diagonal_kg_m2".into(),
-            message: "the generalized mass M_f + M_s is singular".into(),
-        })?;
+        let mass_inv = mass
+            .try_inverse()
+            .ok_or_else(|| ModelError::InvalidParameter {
+                path: "stationary_inertia.diagonal_kg_m2".into(),
+                message: "the generalized mass M_f + M_s is singular".into(),
+            })?;
         // A mass matrix must be positive definite or the model is unphysical.
         if mass.cholesky().is_none() {
             return Err(ModelError::InvalidParameter {
@@ -289,7 +291,11 @@ impl Dynamics {
         // Euler-angle rates, Eq. 3.
         let (sf, cf) = phi.sin_cos();
         let (st, ct) = theta.sin_cos();
-        let ct = if ct.abs() < 1e-9 { 1e-9_f64.copysign(ct) } else { ct };
+        let ct = if ct.abs() < 1e-9 {
+            1e-9_f64.copysign(ct)
+        } else {
+            ct
+        };
         let tt = st / ct;
         let phidot = om.x + sf * tt * om.y + cf * tt * om.z;
         let thetadot = cf * om.y - sf * om.z;
@@ -331,7 +337,10 @@ impl Dynamics {
         // Eq. 32, term by term.
         let vrg = Vector6::new(vr.x, vr.y, vr.z, om.x, om.y, om.z);
         let hm = self.mass * vrg;
-        let (hv, hw) = (hm.fixed_rows::<3>(0).into_owned(), hm.fixed_rows::<3>(3).into_owned());
+        let (hv, hw) = (
+            hm.fixed_rows::<3>(0).into_owned(),
+            hm.fixed_rows::<3>(3).into_owned(),
+        );
         // -[w^ 0; v_r^ w^] (M_f + M_s) v_r^g
         let mut top = -cross(&om, &hv) + f;
         let mut bot = -(cross(&vr, &hv) + cross(&om, &hw)) + tau;
@@ -381,15 +390,5 @@ fn attack_sideslip(vr: &Vector3<f64>, speed: f64) -> (f64, f64) {
 fn flow_to_body(alpha: f64, beta: f64) -> Matrix3<f64> {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
-    Matrix3::new(
-        ca * cb,
-        -ca * sb,
-        -sa,
-        sb,
-        cb,
-        0.0,
-        sa * cb,
-        -sa * sb,
-        ca,
-    )
+    Matrix3::new(ca * cb, -ca * sb, -sa, sb, cb, 0.0, sa * cb, -sa * sb, ca)
 }

@@ -258,11 +258,17 @@ impl Simulator {
             dynamics,
             ecm,
             pump_p: (p.pump_power.intercept_w, p.pump_power.slope_w_per_m),
-            pump_q: (p.pump_flow.intercept_m3_per_s, p.pump_flow.slope_m3_per_s_per_m),
+            pump_q: (
+                p.pump_flow.intercept_m3_per_s,
+                p.pump_flow.slope_m3_per_s_per_m,
+            ),
             valve_w: p.valve_power_w,
             valve_q: p.valve_flow_m3_per_s,
             v_p: p.pitch_mass_speed_mps,
-            pitch_p: (p.pitch_motor_power.intercept_w, p.pitch_motor_power.slope_w_per_deg),
+            pitch_p: (
+                p.pitch_motor_power.intercept_w,
+                p.pitch_motor_power.slope_w_per_deg,
+            ),
             control_w: p.control_power_w,
             comms_w: p.comms_power_w,
             continuous_w: continuous,
@@ -401,7 +407,10 @@ impl Simulator {
                 let z0 = y[Z];
                 let mut h_max = f64::INFINITY;
                 let mut mb_ramp = Ramp { v0: m_b, rate: 0.0 };
-                let mut rp_ramp = Ramp { v0: r_p1, rate: 0.0 };
+                let mut rp_ramp = Ramp {
+                    v0: r_p1,
+                    rate: 0.0,
+                };
                 let mut pump_w = 0.0;
                 let mut batt_w = 0.0;
                 if mode == SimMode::Inflection {
@@ -424,9 +433,8 @@ impl Simulator {
                 }
                 let u_of = |dt: f64| inputs(mb_ramp.at(dt), rp_ramp.at(dt));
                 let t0 = t;
-                let mut f = |tt: f64, s: &State| {
-                    self.dynamics.derivative(s, &u_of(tt - t0), &vf, None)
-                };
+                let mut f =
+                    |tt: f64, s: &State| self.dynamics.derivative(s, &u_of(tt - t0), &vf, None);
                 let (mut h, mut y1) = stepper.advance(&mut f, t, &y, h_max);
                 if diverged(&y1) {
                     return Err(SimError::Diverged {
