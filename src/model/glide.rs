@@ -453,3 +453,100 @@ impl GlideModel {
         }
     }
 }
+
+/// A steady glide at one depth under fixed actuator settings (the inverse
+/// problem of [`GlideModel::phase`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalGlide {
+    /// Speed through the water V_r, m/s.
+    pub speed_mps: f64,
+    /// Glide angle gamma, rad, signed (descent negative).
+    pub gamma_rad: f64,
+    /// Attack angle alpha, rad.
+    pub alpha_rad: f64,
+}
+
+impl LocalGlide {
+    /// Pitch theta = gamma + alpha, rad.
+    pub fn pitch_rad(&self) -> f64 {
+        self.gamma_rad + self.alpha_rad
+    }
+}
+
+impl GlideModel {
+    /// The steady glide at `depth_m` with ballast `ballast_kg` and battery
+    /// at `r_p1_m`: given m_b, r_p1 and rho(z), find V_r, alpha and theta
+    /// from Eqs. 57-59. Eqs. 57-58 give alpha(gamma) (Eq. 63) and
+    /// V_r^2 = Delta m(z) g / N with N = L' cos(gamma) - D' sin(gamma); Eq. 59
+    /// then leaves one equation in gamma, solved by Newton with its analytic
+    /// derivative from `gamma_guess_rad` (whose sign picks the phase).
+    /// `None` when no steady glide toward the guess's direction exists
+    /// nearby (the glider would stall or turn back there).
+    pub fn steady_glide_at(
+        &self,
+        ballast_kg: f64,
+        r_p1_m: f64,
+        depth_m: f64,
+        gamma_guess_rad: f64,
+    ) -> Option<LocalGlide> {
+        let rho = self.density.density_kg_per_m3(depth_m)?;
+        let dm = super::ocean::net_mass_kg(
+            ballast_kg,
+            self.hull_mass,
+            rho,
+            self.rho0,
+            self.k_vh,
+            depth_m,
+        );
+        // Descent needs a heavy glider, ascent a light one.
+        if !(dm * gamma_guess_rad < 0.0) {
+            return None;
+        }
+        // Eq. 59's weight moment is g (a cos(theta) + b sin(theta)).
+        let a_mass = self.m_s * self.r_s1 + ballast_kg * self.r_b1 + self.m_p * r_p1_m;
+        let b_mass = self.m_s * self.r_s3 + self.m_p * self.r_p;
+        let lam = self.lambda33_minus_11;
+        let mut gamma = gamma_guess_rad;
+        for _ in 0..40 {
+            let alpha = self.attack_angle_rad(gamma)?;
+            let (sg, cg) = gamma.sin_cos();
+            let d = self.k_d0 + self.k_d * alpha * alpha;
+            let l = self.k_l0 + self.k_l * alpha;
+            let n = l * cg - d * sg;
+            // alpha'(gamma) from Eq. 62 held at zero.
+            let dalpha = -n / (2.0 * self.k_d * alpha * cg + self.k_l * sg);
+            let (st, ct) = (gamma + alpha).sin_cos();
+            let gm = self.g * (a_mass * ct + b_mass * st);
+            let dgm = self.g * (-a_mass * st + b_mass * ct);
+            let (sa, ca) = alpha.sin_cos();
+            let mm = self.k_m0 + self.k_m * alpha + lam * ca * sa;
+            let dmm = self.k_m + lam * (ca * ca - sa * sa);
+            let f = gm * n - dm * self.g * mm;
+            let dn = (-l * sg - d * cg) + (self.k_l * cg - 2.0 * self.k_d * alpha * sg) * dalpha;
+            let df = dgm * (1.0 + dalpha) * n + gm * dn - dm * self.g * dmm * dalpha;
+            let step = (f / df).clamp(-0.05, 0.05);
+            if !step.is_finite() {
+                return None;
+            }
+            gamma -= step;
+            // Quadratic convergence: after a step this small the error is
+            // far below 1e-15 rad.
+            if step.abs() < 1e-9 {
+                let alpha = self.attack_angle_rad(gamma)?;
+                let (sg, cg) = gamma.sin_cos();
+                let n = (self.k_l0 + self.k_l * alpha) * cg
+                    - (self.k_d0 + self.k_d * alpha * alpha) * sg;
+                let v2 = dm * self.g / n;
+                if !(v2 > 0.0) || gamma * gamma_guess_rad <= 0.0 {
+                    return None;
+                }
+                return Some(LocalGlide {
+                    speed_mps: v2.sqrt(),
+                    gamma_rad: gamma,
+                    alpha_rad: alpha,
+                });
+            }
+        }
+        None
+    }
+}

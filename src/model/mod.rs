@@ -12,7 +12,9 @@ pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
     PhaseSetting,
 };
-pub use glide::{GlideModel, Limit, Phase, PhaseGlide, SteadyGlide, Violation, Violations};
+pub use glide::{
+    GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,
+};
 pub use ocean::{DensityModel, DensityPolynomial, DensityTable};
 pub use vehicle::Vehicle;
 

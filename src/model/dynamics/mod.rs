@@ -80,6 +80,55 @@ pub fn estimated_stationary_inertia_kg_m2(vehicle: &Vehicle) -> [f64; 3] {
     [j_axial, j_trans, j_trans]
 }
 
+/// The mission sensors of Eq. 78 split into continuous ones (one summed
+/// power) and sampled ones, as the depth-resolved model and the simulator
+/// charge them.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SensorLoad {
+    /// Summed power of the sensors with dz = 0, W.
+    pub continuous_w: f64,
+    /// (power W, depth interval m, sample time s) of the sampled sensors.
+    pub sampled: Vec<(f64, f64, f64)>,
+}
+
+impl SensorLoad {
+    pub(crate) fn new(vehicle: &Vehicle) -> Self {
+        let mut l = Self::default();
+        for s in &vehicle.sensors {
+            if s.sample_depth_interval_m == 0.0 {
+                l.continuous_w += s.power_w;
+            } else {
+                l.sampled
+                    .push((s.power_w, s.sample_depth_interval_m, s.sample_time_s));
+            }
+        }
+        l
+    }
+
+    /// Sampled-sensor energy over `dz_m` of depth crossed at vertical speed
+    /// `w_mps` > 0: on for dt of every dz_s + dt |w| of depth (Eq. 78), J.
+    #[inline]
+    pub(crate) fn sampled_energy_j(&self, dz_m: f64, w_mps: f64) -> f64 {
+        self.sampled
+            .iter()
+            .map(|&(p, dzs, dts)| p * dz_m * dts / (dzs + dts * w_mps))
+            .sum()
+    }
+
+    /// Sampled-sensor mean power at vertical speed |w| (the same rule per
+    /// unit time; on all the time for a zero interval and zero speed), W.
+    #[inline]
+    pub(crate) fn sampled_power_w(&self, w_abs: f64) -> f64 {
+        self.sampled
+            .iter()
+            .map(|&(p, dz, dt)| {
+                let d = dz + dt * w_abs;
+                if d > 0.0 { p * dt * w_abs / d } else { p }
+            })
+            .sum()
+    }
+}
+
 /// The vehicle's constants for Eq. 32, with the inverse generalized mass
 /// computed once. Cheap to clone, `Send + Sync`.
 #[derive(Debug, Clone)]
@@ -137,14 +186,10 @@ impl Dynamics {
     /// `density` overrides it. J_s comes from the vehicle file, else from
     /// [`estimated_stationary_inertia_kg_m2`].
     pub fn new(vehicle: &Vehicle, density: Option<DensityModel>) -> Result<Self, ModelError> {
-        vehicle.validate()?;
-        let density = match density {
-            Some(d) => {
-                d.validate().map_err(|e| e.prefixed("density"))?;
-                d
-            }
-            None => vehicle.environment.density.clone(),
-        };
+        // Validates the vehicle and the density override the same way the ECM does.
+        let density = super::glide::GlideModel::new(vehicle, density)?
+            .density()
+            .clone();
         let m = &vehicle.mass;
         let a = &vehicle.added_mass;
         let m_s = m.stationary_mass_kg;

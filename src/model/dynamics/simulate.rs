@@ -17,7 +17,7 @@ use super::super::energy::{CycleConditions, CycleResult, CycleSetting, Ecm, Ener
 use super::super::ocean::DensityModel;
 use super::super::vehicle::Vehicle;
 use super::integrate::{Integrator, Stepper};
-use super::{ControlInputs, Dynamics, FlowAngles, State, THETA, Z};
+use super::{ControlInputs, Dynamics, FlowAngles, SensorLoad, State, THETA, Z};
 
 /// What the open-loop controller is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -209,8 +209,7 @@ pub struct Simulator {
     pitch_p: (f64, f64),
     control_w: f64,
     comms_w: f64,
-    continuous_w: f64,
-    sampled: Vec<(f64, f64, f64)>,
+    sensors: SensorLoad,
 }
 
 /// Energy accumulators, J.
@@ -245,15 +244,6 @@ impl Simulator {
         let dynamics = Dynamics::new(vehicle, density.clone())?;
         let ecm = Ecm::with_density(vehicle, density)?;
         let p = &vehicle.power;
-        let mut continuous = 0.0;
-        let mut sampled = Vec::new();
-        for s in &vehicle.sensors {
-            if s.sample_depth_interval_m == 0.0 {
-                continuous += s.power_w;
-            } else {
-                sampled.push((s.power_w, s.sample_depth_interval_m, s.sample_time_s));
-            }
-        }
         Ok(Self {
             dynamics,
             ecm,
@@ -271,8 +261,7 @@ impl Simulator {
             ),
             control_w: p.control_power_w,
             comms_w: p.comms_power_w,
-            continuous_w: continuous,
-            sampled,
+            sensors: SensorLoad::new(vehicle),
         })
     }
 
@@ -288,18 +277,6 @@ impl Simulator {
 
     fn pitch_power_w(&self, gamma_abs_rad: f64) -> f64 {
         self.pitch_p.0 + self.pitch_p.1 * gamma_abs_rad.to_degrees()
-    }
-
-    /// Sampled-sensor power at vertical speed |w| (the continuous form of
-    /// Eq. 78: on for dt of every dz + dt |w| of depth), W.
-    fn sampled_power_w(&self, w_abs: f64) -> f64 {
-        self.sampled
-            .iter()
-            .map(|&(p, dz, dt)| {
-                let d = dz + dt * w_abs;
-                if d > 0.0 { p * dt * w_abs / d } else { p }
-            })
-            .sum()
     }
 
     /// Flies the configured cycles.
@@ -485,7 +462,8 @@ impl Simulator {
                 acc.0.buoyancy += pump_w * h;
                 acc.0.pitch += batt_w * h;
                 acc.0.control += self.control_w * h;
-                acc.0.sensors += (self.continuous_w + self.sampled_power_w(w_abs)) * h;
+                acc.0.sensors +=
+                    (self.sensors.continuous_w + self.sensors.sampled_power_w(w_abs)) * h;
                 let (mb_new, rp_new) = (mb_ramp.at(h), rp_ramp.at(h));
                 // Record samples inside the step (linear interpolation).
                 if let Some(dt_s) = interval {
