@@ -1,6 +1,7 @@
 //! `glider-plan simulate`: work cycles flown by the 6-DOF model.
 
 use std::fmt::Write as _;
+use std::io::IsTerminal as _;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
@@ -85,6 +86,10 @@ pub struct SimulateArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// No progress bar (it is shown on stderr for several cycles, only when
+    /// stderr is a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Runs `simulate`.
@@ -157,7 +162,23 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         integrator,
         sample_interval_s: (a.output.is_some() || a.plot.is_some()).then_some(interval),
     };
-    let out = sim.run(&cfg).map_err(|e| match e {
+    let bar = (!a.quiet && a.cycles > 1 && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(a.cycles as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cycles {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let result = sim.run_in(&cfg, &cfg.current_ned_mps, &mut |n| {
+        if let Some(b) = &bar {
+            b.set_position(n as u64);
+        }
+    });
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let out = result.map_err(|e| match e {
         SimError::Infeasible(_) => CliError::Infeasible(e.to_string()),
         SimError::Stalled { .. } | SimError::Diverged { .. } => CliError::Infeasible(e.to_string()),
     })?;

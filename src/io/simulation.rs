@@ -253,7 +253,7 @@ pub fn plot(sim: &Simulation, title: &str, path: &Path) -> Result<(), IoError> {
         columns: 1,
         panel_px: (900, 300),
         panels: vec![
-            panel("Depth", "depth (m, down)", series(&|s| -s.state[2], "")),
+            panel("Depth", "minus depth (m)", series(&|s| -s.state[2], "")),
             panel(
                 "Speed through the water",
                 "V_r (m/s)",

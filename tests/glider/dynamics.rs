@@ -322,3 +322,93 @@ fn any_cycle_model_dispatches_by_kind() {
     let dd = DepthResolved::new(&v, None).unwrap().evaluate_cycle(&s, &c);
     assert_eq!(d.evaluate_cycle(&s, &c), dd);
 }
+
+/// Current falling linearly from `surface` at the surface to `surface +
+/// 500 shear` at 500 m.
+struct Shear {
+    surface: [f64; 3],
+    shear: [f64; 3],
+}
+
+/// North current 0.25 m/s at the surface, 0.05 m/s at 500 m.
+const NORTH_SHEAR: Shear = Shear {
+    surface: [0.25, 0.0, 0.0],
+    shear: [-0.0004, 0.0, 0.0],
+};
+
+impl DepthCurrent for Shear {
+    fn current_ned_mps(&self, z: f64) -> [f64; 3] {
+        [0, 1, 2].map(|k| self.surface[k] + self.shear[k] * z)
+    }
+    fn shear_per_s(&self, _z: f64) -> [f64; 3] {
+        self.shear
+    }
+}
+
+#[test]
+fn sheared_current_drifts_by_the_current_met_along_the_path() {
+    let v = Vehicle::petrel_ii();
+    let sim = Simulator::new(&v, None).unwrap();
+    let mut cfg = cycle_cfg(CycleSetting::symmetric(0.35, 25.0, 500.0));
+    cfg.integrator = Integrator::RK4_DEFAULT;
+    cfg.sample_interval_s = Some(5.0);
+    let still = sim.run(&cfg).unwrap();
+    let mut calls = Vec::new();
+    let sheared = sim
+        .run_in(&cfg, &NORTH_SHEAR, &mut |n| calls.push(n))
+        .unwrap();
+    assert_eq!(calls, vec![1]);
+    // The current met along the still-water path, integrated in time.
+    let s = &still.samples;
+    let mut drift = [0.0f64; 2];
+    for w in s.windows(2) {
+        let dt = w[1].time_s - w[0].time_s;
+        let (a, b) = (
+            NORTH_SHEAR.current_ned_mps(w[0].state[2]),
+            NORTH_SHEAR.current_ned_mps(w[1].state[2]),
+        );
+        drift[0] += 0.5 * (a[0] + b[0]) * dt;
+        drift[1] += 0.5 * (a[1] + b[1]) * dt;
+    }
+    let t_end = still.cycles[0].times.navigation_s;
+    let last = s.last().unwrap();
+    let tail = t_end - last.time_s;
+    let c_end = NORTH_SHEAR.current_ned_mps(0.0);
+    drift[0] += c_end[0] * tail;
+    drift[1] += c_end[1] * tail;
+    let (a, b) = (&still.cycles[0], &sheared.cycles[0]);
+    for k in 0..2 {
+        let seen = b.ground_displacement_m[k] - a.ground_displacement_m[k];
+        assert!(
+            (seen - drift[k]).abs() < 0.005 * drift[k].abs() + 1.0,
+            "axis {k}: drift {seen} vs current along the path {}",
+            drift[k]
+        );
+    }
+    // Neither the surface nor the bottom current times the time would do.
+    assert!((drift[0] - 0.25 * t_end).abs() > 100.0 && (drift[0] - 0.05 * t_end).abs() > 100.0);
+    // The shear barely disturbs the flow-relative glide.
+    assert!((b.descent_end.speed_mps - a.descent_end.speed_mps).abs() < 1e-3);
+    assert!((b.ascent_end.speed_mps - a.ascent_end.speed_mps).abs() < 1e-3);
+    assert!((b.times.navigation_s - a.times.navigation_s).abs() / a.times.navigation_s < 1e-3);
+    // A shear in the plane of the glide leaves it in that plane.
+    assert!(
+        sheared
+            .samples
+            .iter()
+            .all(|x| x.state[5] == 0.0 && x.state[1] == 0.0)
+    );
+    // Across it, the glider weathervanes: the relative flow it meets from
+    // the side yaws it, and nothing (open loop) yaws it back.
+    let cross = Shear {
+        surface: [0.0, 0.1, 0.0],
+        shear: [0.0, -0.0002, 0.0],
+    };
+    let yawed = sim.run_in(&cfg, &cross, &mut |_| {}).unwrap();
+    let psi_end = yawed.samples.last().unwrap().state[5];
+    assert!(
+        psi_end.abs() > 1f64.to_radians(),
+        "{}",
+        psi_end.to_degrees()
+    );
+}

@@ -65,6 +65,27 @@ pub struct FlowAngles {
     pub gamma_rad: f64,
 }
 
+/// A current that varies with depth only, in the inertial frame. The
+/// paper's depth-averaged current is the uniform case, `[f64; 3]`; current
+/// fields implement this to be flown through.
+pub trait DepthCurrent: Sync {
+    /// Current (north, east, down) at depth `depth_m`, m/s.
+    fn current_ned_mps(&self, depth_m: f64) -> [f64; 3];
+    /// Its depth derivative dV_f/dz, (m/s)/m.
+    fn shear_per_s(&self, depth_m: f64) -> [f64; 3];
+}
+
+impl DepthCurrent for [f64; 3] {
+    #[inline]
+    fn current_ned_mps(&self, _depth_m: f64) -> [f64; 3] {
+        *self
+    }
+    #[inline]
+    fn shear_per_s(&self, _depth_m: f64) -> [f64; 3] {
+        [0.0; 3]
+    }
+}
+
 /// Stationary-mass inertia J_s estimated from the hull when the vehicle file
 /// gives none: a solid cylinder of mass m_s with the displaced volume
 /// (m_s + m_p) / rho(0) and a length-to-diameter ratio of 8 (Petrel-II's
@@ -325,6 +346,25 @@ impl Dynamics {
         current_ned_mps: &Vector3<f64>,
         density_depth_m: Option<f64>,
     ) -> State {
+        self.derivative_sheared(x, u, current_ned_mps, &Vector3::zeros(), density_depth_m)
+    }
+
+    /// As [`Dynamics::derivative`] in a current that varies with depth:
+    /// `current_ned_mps` is V_f at the glider's depth and `shear_per_s` its
+    /// depth derivative dV_f/dz. Eq. 31 then gains the change of the current
+    /// along the path, R_BI^T (dV_f/dz) dz/dt; only the rigid body's inertia
+    /// M_s acts on it (the added mass reacts to the flow-relative
+    /// acceleration, and a steady horizontal shear flow does not accelerate
+    /// the water, so there is no Froude-Krylov force).
+    #[inline]
+    pub fn derivative_sheared(
+        &self,
+        x: &State,
+        u: &ControlInputs,
+        current_ned_mps: &Vector3<f64>,
+        shear_per_s: &Vector3<f64>,
+        density_depth_m: Option<f64>,
+    ) -> State {
         let (phi, theta, psi) = (x[3], x[4], x[5]);
         let r_bi = rotation_body_to_inertial(phi, theta, psi);
         let vr = Vector3::new(x[6], x[7], x[8]);
@@ -401,6 +441,12 @@ impl Dynamics {
         let vfw = cross(&vf, &om);
         top -= vfw * self.m_s_minus_bar;
         bot -= cross(&self.r_s, &vfw) * self.m_s;
+        // -M_s [R_BI^T (dV_f/dz) zdot; 0] (zero in a uniform current).
+        if *shear_per_s != Vector3::zeros() {
+            let a_f = r_bi.transpose() * (shear_per_s * xdot.z);
+            top -= a_f * self.m_s;
+            bot -= cross(&self.r_s, &a_f) * self.m_s;
+        }
         let rhs = Vector6::new(top.x, top.y, top.z, bot.x, bot.y, bot.z);
         let acc = self.mass_inv * rhs;
         State::from_column_slice(&[

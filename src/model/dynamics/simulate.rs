@@ -17,7 +17,7 @@ use super::super::energy::{CycleConditions, CycleResult, CycleSetting, Ecm, Ener
 use super::super::ocean::DensityModel;
 use super::super::vehicle::Vehicle;
 use super::integrate::{Integrator, Stepper};
-use super::{ControlInputs, Dynamics, FlowAngles, SensorLoad, State, THETA, Z};
+use super::{ControlInputs, DepthCurrent, Dynamics, FlowAngles, SensorLoad, State, THETA, Z};
 
 /// What the open-loop controller is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -279,8 +279,21 @@ impl Simulator {
         self.pitch_p.0 + self.pitch_p.1 * gamma_abs_rad.to_degrees()
     }
 
-    /// Flies the configured cycles.
+    /// Flies the configured cycles in the uniform current `cfg.current_ned_mps`.
     pub fn run(&self, cfg: &SimulationConfig) -> Result<Simulation, SimError> {
+        self.run_in(cfg, &cfg.current_ned_mps, &mut |_| {})
+    }
+
+    /// Flies the configured cycles through `current` (which replaces
+    /// `cfg.current_ned_mps`, except that the ECM's settings use its
+    /// vertical component), calling `progress` with the number of cycles
+    /// done after each one.
+    pub fn run_in(
+        &self,
+        cfg: &SimulationConfig,
+        current: &dyn DepthCurrent,
+        progress: &mut dyn FnMut(usize),
+    ) -> Result<Simulation, SimError> {
         let mut cond = cfg.conditions;
         cond.current_down_mps = cfg.current_ned_mps[2];
         let plan = self.ecm.evaluate(&cfg.setting, &cond);
@@ -307,7 +320,7 @@ impl Simulator {
         let g1 = cfg.setting.descent.gamma_rad.abs();
         let g2 = cfg.setting.ascent.gamma_rad.abs();
         let r0 = self.ecm.glide().neutral_r_p1_m();
-        let vf = Vector3::from(cfg.current_ned_mps);
+        let vf_surface = Vector3::from(current.current_ned_mps(0.0));
         let rho0 = self.dynamics.density_kg_per_m3(0.0);
         let t_limit = |t_ecm: Option<f64>| 20.0 * t_ecm.unwrap_or(3600.0) + 3600.0;
         let limit_desc = t_limit(plan.times.descent);
@@ -342,8 +355,8 @@ impl Simulator {
             let surface_ops = t_valve.max(t_batt);
             let t_surface = cond.t_add_s.max(surface_ops);
             if cycle > 0 {
-                pos[0] += vf.x * t_surface;
-                pos[1] += vf.y * t_surface;
+                pos[0] += vf_surface.x * t_surface;
+                pos[1] += vf_surface.y * t_surface;
                 t_global += t_surface;
             }
             m_b = mb1;
@@ -410,8 +423,13 @@ impl Simulator {
                 }
                 let u_of = |dt: f64| inputs(mb_ramp.at(dt), rp_ramp.at(dt));
                 let t0 = t;
-                let mut f =
-                    |tt: f64, s: &State| self.dynamics.derivative(s, &u_of(tt - t0), &vf, None);
+                let mut f = |tt: f64, s: &State| {
+                    let z = s[Z];
+                    let vf = Vector3::from(current.current_ned_mps(z));
+                    let sh = Vector3::from(current.shear_per_s(z));
+                    self.dynamics
+                        .derivative_sheared(s, &u_of(tt - t0), &vf, &sh, None)
+                };
                 let (mut h, mut y1) = stepper.advance(&mut f, t, &y, h_max);
                 if diverged(&y1) {
                     return Err(SimError::Diverged {
@@ -559,6 +577,7 @@ impl Simulator {
                 ground_displacement_m: [pos[0] - pos_start[0], pos[1] - pos_start[1]],
                 max_depth_m: max_depth,
             });
+            progress(cycle + 1);
         }
         Ok(Simulation {
             plan,
