@@ -377,12 +377,11 @@ fn sheared_current_drifts_by_the_current_met_along_the_path() {
     drift[0] += c_end[0] * tail;
     drift[1] += c_end[1] * tail;
     let (a, b) = (&still.cycles[0], &sheared.cycles[0]);
-    for k in 0..2 {
+    for (k, expected) in drift.iter().enumerate() {
         let seen = b.ground_displacement_m[k] - a.ground_displacement_m[k];
         assert!(
-            (seen - drift[k]).abs() < 0.005 * drift[k].abs() + 1.0,
-            "axis {k}: drift {seen} vs current along the path {}",
-            drift[k]
+            (seen - expected).abs() < 0.005 * expected.abs() + 1.0,
+            "axis {k}: drift {seen} vs current along the path {expected}"
         );
     }
     // Neither the surface nor the bottom current times the time would do.
