@@ -6,6 +6,7 @@ pub mod mission;
 pub mod plan_out;
 pub mod plot;
 pub mod report;
+pub mod simulation;
 pub mod vehicle;
 pub mod write;
 

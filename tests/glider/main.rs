@@ -2,6 +2,8 @@
 //! each module tests one area.
 
 mod cli_evaluate;
+mod cli_simulate;
 mod common;
+mod dynamics;
 mod model;
 mod optimize;
