@@ -5,11 +5,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{CliError, print_stdout};
+use super::{CliError, ModelKind, print_stdout};
 use crate::io::mission::load_mission;
 use crate::io::plan_out::{plan_geojson, plan_json, plan_table};
 use crate::io::write_atomic;
-use crate::model::Ecm;
+use crate::model::AnyCycleModel;
 use crate::plan::{PlanStatus, SearchSettings, plan_mission};
 
 /// Flags of `optimize`.
@@ -29,12 +29,15 @@ pub struct OptimizeArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
+    #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
+    pub model: ModelKind,
 }
 
 /// Runs `optimize`.
 pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     let loaded = load_mission(&a.mission)?;
-    let model = Ecm::with_density(&loaded.vehicle, loaded.density.clone())
+    let model = AnyCycleModel::new(a.model.into(), &loaded.vehicle, loaded.density.clone())
         .map_err(|e| CliError::BadInput(format!("{}: vehicle: {e}", a.mission.display())))?;
     let n = loaded.mission.legs.len() as u64;
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
@@ -55,7 +58,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let json = plan_json(&plan, &loaded.vehicle.name, "paper");
+    let json = plan_json(&plan, &loaded.vehicle.name, a.model.name());
     let text =
         serde_json::to_string_pretty(&json).map_err(|e| CliError::Output(e.to_string()))? + "\n";
     // Every file is complete or absent: each is written to a temporary and renamed.

@@ -199,8 +199,13 @@ pub struct PhaseGlide {
     /// Glide angle gamma, rad, signed (descent negative).
     pub gamma_rad: f64,
     /// Vertical speed toward the phase's end (down for a descent, up for an
-    /// ascent), including the vertical current, m/s.
+    /// ascent), including the vertical current, m/s. For a model that
+    /// resolves the glide over depth, the phase's mean (depth / time).
     pub vertical_speed_mps: f64,
+    /// Horizontal speed through the water, m/s: V_r cos(gamma) for the
+    /// steady model, the phase's mean (distance / time) for a model that
+    /// resolves the glide over depth. Crabbing and ground speed use it.
+    pub horizontal_speed_mps: f64,
     /// The steady solution, `None` where none exists.
     pub steady: Option<SteadyGlide>,
     /// The limits this phase breaks.
@@ -448,6 +453,7 @@ impl GlideModel {
             speed_mps,
             gamma_rad: gamma,
             vertical_speed_mps: vertical,
+            horizontal_speed_mps: speed_mps * cos_g,
             steady,
             violations,
         }

@@ -218,8 +218,8 @@ pub fn fly_leg_with_cycle(
         return Err(LegInfeasibility::Cycle(Box::default()));
     };
     let u = [
-        setting.descent.speed_mps * setting.descent.gamma_rad.cos(),
-        setting.ascent.speed_mps * setting.ascent.gamma_rad.cos(),
+        cycle.descent.horizontal_speed_mps,
+        cycle.ascent.horizontal_speed_mps,
     ];
     let t = [t1, t2];
     let phases = [Phase::Descent, Phase::Ascent];
@@ -286,15 +286,16 @@ pub fn fly_leg_with_cycle(
 #[inline]
 pub fn leg_cycles(
     leg: &Leg,
-    setting: &CycleSetting,
+    cycle: &CycleResult,
+    depth_m: f64,
     t_descent_s: f64,
     t_ascent_s: f64,
 ) -> Result<f64, LegInfeasibility> {
-    let u1 = setting.descent.speed_mps * setting.descent.gamma_rad.cos();
-    let u2 = setting.ascent.speed_mps * setting.ascent.gamma_rad.cos();
+    let u1 = cycle.descent.horizontal_speed_mps;
+    let u2 = cycle.ascent.horizontal_speed_mps;
     let mut cycles = 0.0;
     for seg in &leg.segments {
-        let (ca, cc) = leg.split(seg.current.dac(setting.depth_m));
+        let (ca, cc) = leg.split(seg.current.dac(depth_m));
         let mut d = 0.0;
         for (u, t, phase) in [
             (u1, t_descent_s, Phase::Descent),

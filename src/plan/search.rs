@@ -198,7 +198,7 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
         else {
             return Ok(self.penalty(&r, None));
         };
-        Ok(match leg_cycles(self.leg, &s, t1, t2) {
+        Ok(match leg_cycles(self.leg, &r, s.depth_m, t1, t2) {
             Ok(n) => n * (e.total + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
             Err(err) => self.penalty(&r, Some(&err)),
         })

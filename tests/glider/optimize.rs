@@ -609,3 +609,30 @@ fn example_missions_plan() {
         );
     }
 }
+
+#[test]
+fn depth_resolved_model_plans_with_shorter_cycles() {
+    // The paper's model times each phase at its final (slowest) speed; the
+    // depth-resolved model integrates the faster glide above, so the same
+    // mission costs less with it (Section 3.8's stated bias).
+    let m = crate::common::repo()
+        .join("missions")
+        .join("scs-transect.json");
+    let mut total = Vec::new();
+    for model in ["paper", "depth-resolved"] {
+        let o = run(&[
+            "optimize",
+            m.to_str().unwrap(),
+            "--quiet",
+            "--json",
+            "--model",
+            model,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{model}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(v["model"], model);
+        total.push(v["total"]["energy_j"].as_f64().unwrap());
+    }
+    assert!(total[1] < total[0], "{total:?}");
+    assert!(total[1] > 0.7 * total[0], "{total:?}");
+}

@@ -181,8 +181,9 @@ impl DepthResolved {
         depth_m: f64,
         gamma_end_rad: f64,
         current_down_mps: f64,
-    ) -> Result<(f64, f64), f64> {
-        let (mut t, mut e_sampled) = (0.0, 0.0);
+    ) -> Result<(f64, f64, f64), f64> {
+        // Time, sampled-sensor energy and horizontal distance through the water.
+        let (mut t, mut e_sampled, mut x) = (0.0, 0.0, 0.0);
         let mut slowest = 0.0;
         let r = self.march(
             phase,
@@ -201,12 +202,13 @@ impl DepthResolved {
                     return Err(0.0);
                 }
                 t += dz / w;
+                x += dz / w * lg.speed_mps * lg.gamma_rad.cos();
                 e_sampled += self.sensors.sampled_energy_j(dz, w);
                 Ok(())
             },
         );
         match r {
-            Ok(()) => Ok((t, e_sampled)),
+            Ok(()) => Ok((t, e_sampled, x)),
             Err(_) => Err(slowest),
         }
     }
@@ -245,9 +247,11 @@ impl CycleModel for DepthResolved {
             r.ascent.violations.push(Limit::VerticalSpeed, w, 0.0);
         }
         match (d, a) {
-            (Ok((t1, e1)), Ok((t2, e2))) => {
+            (Ok((t1, e1, x1)), Ok((t2, e2, x2))) => {
                 r.descent.vertical_speed_mps = z / t1;
                 r.ascent.vertical_speed_mps = z / t2;
+                r.descent.horizontal_speed_mps = x1 / t1;
+                r.ascent.horizontal_speed_mps = x2 / t2;
                 let t = t1 + t2;
                 r.times.descent = Some(t1);
                 r.times.ascent = Some(t2);
