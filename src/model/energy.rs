@@ -277,7 +277,7 @@ impl Ecm {
     /// the cycle energy that belong to it alone. The cycle energy is a sum
     /// of the two phases' terms plus surface terms, which is what lets a
     /// planner search descent and ascent settings apart.
-    #[inline]
+    #[inline(always)]
     pub fn phase_terms(
         &self,
         phase: Phase,
@@ -320,7 +320,7 @@ impl Ecm {
     }
 
     /// Puts two phases' terms together into a cycle (Eqs. 68-80).
-    #[inline]
+    #[inline(always)]
     pub fn combine(
         &self,
         mut descent: PhaseTerms,

@@ -220,6 +220,34 @@ impl PhaseGlide {
     }
 }
 
+/// sin and cos of an attack angle: Taylor series to the 14th order when
+/// |a| < 0.25 rad (truncation below 1e-21, under an ulp; attack angles of a
+/// steady glide are a few degrees), the library otherwise. It halves the
+/// trigonometry of a cycle evaluation.
+#[inline(always)]
+fn small_sin_cos(a: f64) -> (f64, f64) {
+    if a.abs() < 0.25 {
+        let a2 = a * a;
+        let s = a
+            * (1.0
+                + a2 * (-1.0 / 6.0
+                    + a2 * (1.0 / 120.0
+                        + a2 * (-1.0 / 5040.0
+                            + a2 * (1.0 / 362_880.0
+                                + a2 * (-1.0 / 39_916_800.0 + a2 * (1.0 / 6_227_020_800.0)))))));
+        let c = 1.0
+            + a2 * (-0.5
+                + a2 * (1.0 / 24.0
+                    + a2 * (-1.0 / 720.0
+                        + a2 * (1.0 / 40_320.0
+                            + a2 * (-1.0 / 3_628_800.0
+                                + a2 * (1.0 / 479_001_600.0 + a2 * (-1.0 / 87_178_291_200.0)))))));
+        (s, c)
+    } else {
+        a.sin_cos()
+    }
+}
+
 /// The per-vehicle constants of the steady-glide equations, computed once.
 #[derive(Debug, Clone)]
 pub struct GlideModel {
@@ -372,7 +400,7 @@ impl GlideModel {
     /// `gamma_abs_rad` is |gamma|; the phase gives the sign. The ballast is
     /// set at `ballast_depth_m` (the dive depth for a descent, 0 for an
     /// ascent). `current_down_mps` is V_f3 (NED, positive down).
-    #[inline]
+    #[inline(always)]
     pub fn phase(
         &self,
         phase: Phase,
@@ -414,7 +442,7 @@ impl GlideModel {
                     let v2 = speed_mps * speed_mps;
                     let dm = self.required_net_mass(v2, sin_g, cos_g, alpha);
                     let m_b = self.ballast_for_net_mass_kg(dm, rho, ballast_depth_m);
-                    let (sin_a, cos_a) = alpha.sin_cos();
+                    let (sin_a, cos_a) = small_sin_cos(alpha);
                     let sin_t = sin_a * cos_g + cos_a * sin_g;
                     let cos_t = cos_a * cos_g - sin_a * sin_g;
                     let t_dl2 = v2 * (self.k_m0 + self.k_m * alpha);
@@ -554,5 +582,18 @@ impl GlideModel {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod small_angle_tests {
+    #[test]
+    fn series_matches_the_library_to_an_ulp() {
+        for k in -2499..=2499 {
+            let a = k as f64 * 1e-4;
+            let (s, c) = super::small_sin_cos(a);
+            assert!((s - a.sin()).abs() <= 2.0 * f64::EPSILON * a.abs(), "{a}");
+            assert!((c - a.cos()).abs() <= 2.0 * f64::EPSILON, "{a}");
+        }
     }
 }
