@@ -104,6 +104,11 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap();
     let st = SearchSettings::default();
+    // "One core": the leg's parallel grid runs in a one-thread pool.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     for symmetric in [false, true] {
         let p = LegProblem {
             model: &ecm,

@@ -5,6 +5,7 @@
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
+use rayon::prelude::*;
 
 use crate::model::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, Limit, Phase, PhaseSetting, PhaseTerms,
@@ -264,6 +265,15 @@ fn best_pair(desc: &[Opt], asc: &[Opt], c: f64) -> Option<(usize, usize, f64)> {
     Some((i, j, lam))
 }
 
+/// What one depth level of the grid found.
+#[derive(Default)]
+struct DepthPick {
+    cand: Option<(f64, CycleSetting, LegFlight)>,
+    err: Option<String>,
+    fastest_u: f64,
+    worst_cross: f64,
+}
+
 /// Grid candidates: for each depth level the best pair of phase options
 /// under the leg's mean current, re-costed exactly. Sorted best first.
 fn grid_candidates<M: CycleModel + ?Sized>(
@@ -278,10 +288,6 @@ fn grid_candidates<M: CycleModel + ?Sized>(
     let power = &ecm.vehicle().power;
     let mu = p.time_weight_w;
     let c0 = (power.control_power_w + mu) * p.cond.t_add_s + power.comms_power_w * p.cond.t_com_s;
-    let mut out = Vec::new();
-    let mut first_err: Option<String> = None;
-    let mut fastest_u: f64 = 0.0;
-    let mut worst_cross: f64 = 0.0;
     let options: Vec<PhaseSetting> = speeds
         .iter()
         .flat_map(|&v| {
@@ -295,9 +301,12 @@ fn grid_candidates<M: CycleModel + ?Sized>(
         .iter()
         .map(|s| ecm.phase_terms(Phase::Ascent, s, 1.0, p.cond.current_down_mps))
         .collect();
-    for &z in &depths {
+    // Depth levels run in parallel and are collected in order.
+    let per_depth = |z: f64| -> DepthPick {
+        let mut fastest_u: f64 = 0.0;
+        let mut worst_cross: f64 = 0.0;
         let Some(oil_cost) = ecm.oil_cost_j_per_m3(z) else {
-            continue;
+            return DepthPick::default();
         };
         // Mean along/cross current over the leg at this depth, and the
         // horizontal speed every segment needs.
@@ -370,14 +379,39 @@ fn grid_candidates<M: CycleModel + ?Sized>(
                 ascent: a.setting,
                 depth_m: z,
             };
-            match p.fly(&s) {
-                Ok(f) => out.push((p.objective(&f), s, f)),
-                Err(e) => {
-                    first_err.get_or_insert(e.to_string());
-                }
-            }
+            let (cand, err) = match p.fly(&s) {
+                Ok(f) => (Some((p.objective(&f), s, f)), None),
+                Err(e) => (None, Some(e.to_string())),
+            };
+            return DepthPick {
+                cand,
+                err,
+                fastest_u,
+                worst_cross,
+            };
+        }
+        DepthPick {
+            cand: None,
+            err: None,
+            fastest_u,
+            worst_cross,
+        }
+    };
+    let picks: Vec<DepthPick> = depths.par_iter().map(|&z| per_depth(z)).collect();
+    let mut out = Vec::new();
+    let mut first_err: Option<String> = None;
+    let (mut fastest_u, mut worst_cross) = (0.0f64, 0.0f64);
+    for d in picks {
+        fastest_u = fastest_u.max(d.fastest_u);
+        worst_cross = worst_cross.max(d.worst_cross);
+        if let Some(c) = d.cand {
+            out.push(c);
+        }
+        if let Some(e) = d.err {
+            first_err.get_or_insert(e);
         }
     }
+    // Stable: ties keep depth order.
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     let reason = if out.is_empty() {
         Some(if fastest_u == 0.0 {
