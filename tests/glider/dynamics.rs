@@ -411,3 +411,42 @@ fn sheared_current_drifts_by_the_current_met_along_the_path() {
         psi_end.to_degrees()
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+
+    /// Wherever both models give a cycle, the depth-resolved one is faster
+    /// and cheaper: Petrel-II's buoyancy gain grows with depth down to
+    /// 1000 m, so each phase flies at or above its final speed throughout.
+    #[test]
+    fn depth_resolved_never_exceeds_the_paper(
+        v in 0.2f64..0.7,
+        v2 in 0.2f64..0.7,
+        g in 16.0f64..45.0,
+        g2 in 16.0f64..45.0,
+        z in 20.0f64..1000.0,
+    ) {
+        let veh = Vehicle::petrel_ii();
+        let ecm = Ecm::new(&veh).unwrap();
+        let dr = DepthResolved::new(&veh, None).unwrap();
+        let s = CycleSetting {
+            descent: PhaseSetting::from_deg(v, g),
+            ascent: PhaseSetting::from_deg(v2, g2),
+            depth_m: z,
+        };
+        let c = CycleConditions::default();
+        let p = ecm.evaluate(&s, &c);
+        let d = dr.evaluate_cycle(&s, &c);
+        // With g above 15.3 deg the paper's model always has a glide, and
+        // the depth-resolved one must find one at every depth too.
+        proptest::prop_assert!(p.times.navigation.is_some());
+        proptest::prop_assert!(d.times.navigation.is_some(), "{:?}", d.descent.violations);
+        if let (Some(tp), Some(td)) = (p.times.navigation, d.times.navigation) {
+            proptest::prop_assert!(td <= tp * (1.0 + 1e-12), "{td} > {tp}");
+            let (ep, ed) = (p.energy.unwrap(), d.energy.unwrap());
+            proptest::prop_assert!(ed.total <= ep.total * (1.0 + 1e-12));
+            proptest::prop_assert_eq!(ed.buoyancy, ep.buoyancy);
+            proptest::prop_assert_eq!(d.feasible(), p.feasible());
+        }
+    }
+}

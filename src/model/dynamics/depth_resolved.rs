@@ -212,6 +212,12 @@ impl DepthResolved {
     }
 }
 
+/// The result has the ECM's shape and set points (each phase's `speed_mps`,
+/// `gamma_rad` and `steady` are the requested end-of-phase values, its
+/// limits the ECM's), with the times, control and sensor energies integrated
+/// over depth, and each phase's `vertical_speed_mps` the mean z / t. A phase
+/// with no steady glide at some depth gets a `VerticalSpeed` violation and
+/// no times or energy.
 impl CycleModel for DepthResolved {
     fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
         let mut r = self.ecm.evaluate(setting, cond);
