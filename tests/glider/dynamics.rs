@@ -282,8 +282,8 @@ fn depth_resolved_is_faster_than_the_final_speed_and_matches_the_simulation() {
 #[test]
 fn inverse_glide_recovers_the_ecm_point() {
     let v = Vehicle::petrel_ii();
-    let dr = DepthResolved::new(&v, None).unwrap();
     let ecm = Ecm::new(&v).unwrap();
+    let dr = ecm.glide();
     let p = ecm
         .glide()
         .phase(Phase::Descent, 0.42, 28f64.to_radians(), 700.0, 0.0);

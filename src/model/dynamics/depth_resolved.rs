@@ -84,20 +84,6 @@ impl DepthResolved {
         })
     }
 
-    /// The steady glide at `depth_m` with fixed `ballast_kg` and `r_p1_m`
-    /// ([`GlideModel::steady_glide_at`] of this model's vehicle and density).
-    pub fn steady_glide_at(
-        &self,
-        ballast_kg: f64,
-        r_p1_m: f64,
-        depth_m: f64,
-        gamma_guess_rad: f64,
-    ) -> Option<LocalGlide> {
-        self.ecm
-            .glide()
-            .steady_glide_at(ballast_kg, r_p1_m, depth_m, gamma_guess_rad)
-    }
-
     /// Solves the phase at each quadrature depth, marching from the phase's
     /// set-point depth (the dive depth for a descent, the surface for an
     /// ascent) outward, and hands each (depth, weight x depth, glide) to
