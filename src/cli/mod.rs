@@ -4,6 +4,8 @@ use clap::{Parser, Subcommand};
 
 pub mod args;
 pub mod evaluate;
+pub mod optimize;
+pub mod schema;
 pub mod simulate;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
@@ -22,6 +24,10 @@ pub enum Command {
     Evaluate(evaluate::EvaluateArgs),
     /// Fly work cycles with the 6-DOF model under open-loop control.
     Simulate(simulate::SimulateArgs),
+    /// Plan a mission: the least-energy settings for every leg.
+    Optimize(optimize::OptimizeArgs),
+    /// Print the JSON Schema of an input file.
+    Schema(schema::SchemaArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -63,6 +69,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Evaluate(a) => evaluate::run(&a),
         Command::Simulate(a) => simulate::run(&a),
+        Command::Optimize(a) => optimize::run(&a),
+        Command::Schema(a) => schema::run(&a),
     }
 }
 

@@ -10,7 +10,7 @@ pub mod vehicle;
 
 pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
-    PhaseSetting,
+    PhaseSetting, PhaseTerms,
 };
 pub use glide::{
     GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,

@@ -6,3 +6,4 @@ mod cli_simulate;
 mod common;
 mod dynamics;
 mod model;
+mod optimize;
