@@ -8,9 +8,11 @@ use clap::{Args, ValueEnum};
 
 use super::args::CycleArgs;
 use super::{CliError, check_range, print_stdout};
+use crate::current::LocalCurrent;
 use crate::io::load_vehicle;
+use crate::io::mission::load_mission;
 use crate::io::simulation::{SimulationReport, plot, write_csv};
-use crate::model::dynamics::{Integrator, SimError, SimulationConfig, Simulator};
+use crate::model::dynamics::{DepthCurrent, Integrator, SimError, SimulationConfig, Simulator};
 
 /// `--integrator`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -90,6 +92,49 @@ pub struct SimulateArgs {
     /// stderr is a terminal).
     #[arg(long)]
     pub quiet: bool,
+    /// Fly in a mission's conditions: its vehicle, density, surface times,
+    /// vertical current, and its current (depth-varying where the field
+    /// is) at the start of leg `--leg`, heading along that leg.
+    #[arg(long, value_name = "FILE.json")]
+    pub mission: Option<PathBuf>,
+    /// With --mission: which leg, from 0.
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "mission")]
+    pub leg: usize,
+}
+
+/// A leg's current (at its first segment) as the simulator meets it: the
+/// field's value at the glider's depth, not its depth average.
+struct LegCurrent {
+    local: LocalCurrent,
+    down_mps: f64,
+}
+
+impl LegCurrent {
+    fn horizontal(&self, z: f64) -> (f64, f64) {
+        match &self.local {
+            LocalCurrent::Uniform(c) => (c.north_mps, c.east_mps),
+            LocalCurrent::Blend(parts) => parts.iter().fold((0.0, 0.0), |a, (w, p)| {
+                let c = p.at(z);
+                (a.0 + w * c.north_mps, a.1 + w * c.east_mps)
+            }),
+        }
+    }
+}
+
+impl DepthCurrent for LegCurrent {
+    fn current_ned_mps(&self, depth_m: f64) -> [f64; 3] {
+        let (n, e) = self.horizontal(depth_m);
+        [n, e, self.down_mps]
+    }
+    fn shear_per_s(&self, depth_m: f64) -> [f64; 3] {
+        // Piecewise linear in depth: a half-metre central difference is the
+        // slope everywhere but within 0.5 m of a knot.
+        const H: f64 = 0.5;
+        let z0 = (depth_m - H).max(0.0);
+        let z1 = depth_m + H;
+        let (a, b) = (self.horizontal(z0), self.horizontal(z1));
+        [(b.0 - a.0) / (z1 - z0), (b.1 - a.1) / (z1 - z0), 0.0]
+    }
 }
 
 /// Runs `simulate`.
@@ -142,9 +187,39 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let vehicle = load_vehicle(&a.cycle.vehicle, None)?;
-    let sim =
-        Simulator::new(&vehicle, None).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
+    let mut conditions = conditions;
+    let mut heading_rad = heading.to_radians();
+    let (vehicle, density, leg_current) = match &a.mission {
+        None => (load_vehicle(&a.cycle.vehicle, None)?, None, None),
+        Some(path) => {
+            let uniform_given = north != 0.0 || east != 0.0 || a.cycle.current_down != 0.0;
+            let surface_given = a.cycle.t_add != 0.0 || a.cycle.t_com != 0.0;
+            if uniform_given || surface_given || a.cycle.vehicle != "petrel-ii" {
+                return Err(CliError::BadInput(
+                    "--mission gives the vehicle, currents and surface times: drop --vehicle, --current-*, --t-add and --t-com".into(),
+                ));
+            }
+            let m = load_mission(path)?;
+            let Some(leg) = m.mission.legs.get(a.leg) else {
+                return Err(CliError::BadInput(format!(
+                    "--leg {}: the mission has {} leg(s)",
+                    a.leg,
+                    m.mission.legs.len()
+                )));
+            };
+            let local = leg
+                .segments
+                .first()
+                .map(|s| s.current.clone())
+                .unwrap_or(LocalCurrent::Uniform(Default::default()));
+            conditions = m.mission.cond;
+            heading_rad = leg.bearing_rad;
+            let down_mps = conditions.current_down_mps;
+            (m.vehicle, m.density, Some(LegCurrent { local, down_mps }))
+        }
+    };
+    let sim = Simulator::new(&vehicle, density)
+        .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
     let max = sim.ecm().glide().density().max_depth_m();
     if setting.depth_m > max {
         return Err(CliError::BadInput(format!(
@@ -155,9 +230,14 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     let cfg = SimulationConfig {
         setting,
         conditions,
-        current_ned_mps: [north, east, conditions.current_down_mps],
+        current_ned_mps: match &leg_current {
+            // The current at the surface stands for the field in the CSV's
+            // over-ground velocities.
+            Some(c) => c.current_ned_mps(0.0),
+            None => [north, east, conditions.current_down_mps],
+        },
         roll_rad: roll.to_radians(),
-        heading_rad: heading.to_radians(),
+        heading_rad,
         cycles: a.cycles,
         integrator,
         sample_interval_s: (a.output.is_some() || a.plot.is_some()).then_some(interval),
@@ -170,7 +250,11 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         );
         b
     });
-    let result = sim.run_in(&cfg, &cfg.current_ned_mps, &mut |n| {
+    let current: &dyn DepthCurrent = match &leg_current {
+        Some(c) => c,
+        None => &cfg.current_ned_mps,
+    };
+    let result = sim.run_in(&cfg, current, &mut |n| {
         if let Some(b) = &bar {
             b.set_position(n as u64);
         }
