@@ -98,6 +98,12 @@ fn readable(vehicle: &str, model: &str, r: &CycleReport) -> String {
         r.depth_m,
         if r.feasible { "feasible" } else { "INFEASIBLE" }
     );
+    if model == ModelKind::DepthResolved.name() {
+        let _ = writeln!(
+            out,
+            "  (V_r, gamma, w: phase means over depth; alpha, pitch, m_b, r_p1: set at the phase's end)"
+        );
+    }
     phase_lines(&mut out, "descent", &r.descent);
     phase_lines(&mut out, "ascent", &r.ascent);
     let t = &r.time_s;

@@ -243,6 +243,10 @@ fn depth_resolved_equals_the_paper_without_density_change() {
         assert!(rel(ed.total, ep.total) < 1e-9, "{ed:?} {ep:?}");
         assert!(rel(ed.sensors, ep.sensors) < 1e-9);
         assert_eq!(d.feasible(), p.feasible());
+        // The mean velocity is the requested one.
+        assert!(rel(d.descent.speed_mps, s.descent.speed_mps) < 1e-9);
+        assert!(rel(d.ascent.gamma_rad, s.ascent.gamma_rad) < 1e-9);
+        assert!(rel(d.descent.gamma_rad, -s.descent.gamma_rad) < 1e-9);
     }
 }
 
@@ -276,6 +280,19 @@ fn depth_resolved_is_faster_than_the_final_speed_and_matches_the_simulation() {
         let out = sim.run(&cycle_cfg(s)).unwrap();
         let t_sim = out.cycles[0].times.descent_s;
         assert!(rel(t_sim, d.times.descent.unwrap()) < 0.01, "{t_sim}");
+        // Faster on average than at the end, at nearly the same angle: the
+        // mean horizontal speed through the water covers the same distance
+        // per phase, z cot(gamma), in less time.
+        for (ph, set, t) in [
+            (&d.descent, &s.descent, d.times.descent.unwrap()),
+            (&d.ascent, &s.ascent, d.times.ascent.unwrap()),
+        ] {
+            assert!(ph.speed_mps > set.speed_mps);
+            assert!((ph.gamma_rad.abs() - set.gamma_rad).abs() < 1f64.to_radians());
+            let x = ph.speed_mps * ph.gamma_rad.cos() * t;
+            let geometric = s.depth_m / set.gamma_rad.tan();
+            assert!(rel(x, geometric) < 0.03, "{x} vs {geometric}");
+        }
     }
 }
 

@@ -157,8 +157,9 @@ impl DepthResolved {
         Ok(out)
     }
 
-    /// Time and sampled-sensor energy of one phase; `Err(w)` with the
-    /// offending vertical speed (m/s, <= 0) when the phase never reaches its end.
+    /// Time, sampled-sensor energy and mean flow-relative velocity of one
+    /// phase; `Err(w)` with the offending vertical speed (m/s, <= 0) when
+    /// the phase never reaches its end.
     fn integrate_phase(
         &self,
         phase: Phase,
@@ -167,8 +168,8 @@ impl DepthResolved {
         depth_m: f64,
         gamma_end_rad: f64,
         current_down_mps: f64,
-    ) -> Result<(f64, f64), f64> {
-        let (mut t, mut e_sampled) = (0.0, 0.0);
+    ) -> Result<PhaseIntegral, f64> {
+        let mut out = PhaseIntegral::default();
         let mut slowest = 0.0;
         let r = self.march(
             phase,
@@ -177,7 +178,8 @@ impl DepthResolved {
             depth_m,
             gamma_end_rad,
             |_, dz, lg| {
-                let vs = lg.speed_mps * lg.gamma_rad.sin();
+                let (sg, cg) = lg.gamma_rad.sin_cos();
+                let vs = lg.speed_mps * sg;
                 let w = match phase {
                     Phase::Descent => -vs + current_down_mps,
                     Phase::Ascent => vs - current_down_mps,
@@ -186,24 +188,50 @@ impl DepthResolved {
                     slowest = w;
                     return Err(0.0);
                 }
-                t += dz / w;
-                e_sampled += self.sensors.sampled_energy_j(dz, w);
+                let dt = dz / w;
+                out.time_s += dt;
+                out.sampled_j += self.sensors.sampled_energy_j(dz, w);
+                out.horizontal_m += lg.speed_mps * cg * dt;
+                out.vertical_m += vs.abs() * dt;
                 Ok(())
             },
         );
         match r {
-            Ok(()) => Ok((t, e_sampled)),
+            Ok(()) => Ok(out),
             Err(_) => Err(slowest),
         }
     }
 }
 
-/// The result has the ECM's shape and set points (each phase's `speed_mps`,
-/// `gamma_rad` and `steady` are the requested end-of-phase values, its
-/// limits the ECM's), with the times, control and sensor energies integrated
-/// over depth, and each phase's `vertical_speed_mps` the mean z / t. A phase
-/// with no steady glide at some depth gets a `VerticalSpeed` violation and
-/// no times or energy.
+/// What one phase adds up to over depth.
+#[derive(Debug, Clone, Copy, Default)]
+struct PhaseIntegral {
+    time_s: f64,
+    sampled_j: f64,
+    /// Flow-relative distance covered, horizontal and vertical, m.
+    horizontal_m: f64,
+    vertical_m: f64,
+}
+
+impl PhaseIntegral {
+    /// The time-mean flow-relative velocity: (speed, |gamma|).
+    fn mean_velocity(&self) -> (f64, f64) {
+        (
+            self.horizontal_m.hypot(self.vertical_m) / self.time_s,
+            self.vertical_m.atan2(self.horizontal_m),
+        )
+    }
+}
+
+/// The result has the ECM's shape, set points and limits (each phase's
+/// `steady`: m_b, r_p1, alpha and pitch at the phase's end), with the times,
+/// control and sensor energies integrated over depth. Each phase's
+/// `speed_mps` and `gamma_rad` are the time-mean flow-relative velocity
+/// (path through the water over time, and its angle), so speed x cos(gamma)
+/// is the mean horizontal speed through the water and a planner covers the
+/// right distance per cycle; `vertical_speed_mps` is z / t. For the paper's
+/// model these are the requested values. A phase with no steady glide at
+/// some depth gets a `VerticalSpeed` violation and no times or energy.
 impl CycleModel for DepthResolved {
     fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
         let mut r = self.ecm.evaluate(setting, cond);
@@ -237,7 +265,14 @@ impl CycleModel for DepthResolved {
             r.ascent.violations.push(Limit::VerticalSpeed, w, 0.0);
         }
         match (d, a) {
-            (Ok((t1, e1)), Ok((t2, e2))) => {
+            (Ok(p1), Ok(p2)) => {
+                let (t1, t2) = (p1.time_s, p2.time_s);
+                let (v1, g1) = p1.mean_velocity();
+                let (v2, g2) = p2.mean_velocity();
+                r.descent.speed_mps = v1;
+                r.descent.gamma_rad = -g1;
+                r.ascent.speed_mps = v2;
+                r.ascent.gamma_rad = g2;
                 r.descent.vertical_speed_mps = z / t1;
                 r.ascent.vertical_speed_mps = z / t2;
                 let t = t1 + t2;
@@ -247,7 +282,7 @@ impl CycleModel for DepthResolved {
                 r.times.cycle = Some(t + cond.t_add_s);
                 if let Some(e) = r.energy.as_mut() {
                     e.control = (t + cond.t_add_s) * self.control_w;
-                    e.sensors = self.sensors.continuous_w * t + e1 + e2;
+                    e.sensors = self.sensors.continuous_w * t + p1.sampled_j + p2.sampled_j;
                     e.total = e.buoyancy + e.pitch + e.control + e.sensors + e.comms;
                 }
             }
