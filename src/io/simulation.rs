@@ -232,15 +232,21 @@ impl SimulationReport {
 
 /// Draws depth, speed and pitch against time (one panel each).
 pub fn plot(sim: &Simulation, title: &str, path: &Path) -> Result<(), IoError> {
-    let series = |f: &dyn Fn(&crate::model::dynamics::SimSample) -> f64, label: &str| Series {
-        label: label.to_string(),
-        points: sim
-            .samples
-            .iter()
-            .map(|s| (s.time_s / 60.0, f(s)))
-            .collect(),
-        style: SeriesStyle::Line,
-        color: 0,
+    let series = |f: &dyn Fn(&crate::model::dynamics::SimSample) -> f64, label: &str| {
+        let mut points = Vec::with_capacity(sim.samples.len() + sim.cycles.len());
+        for (i, s) in sim.samples.iter().enumerate() {
+            // The surface time between cycles is not flown: break the line.
+            if i > 0 && sim.samples[i - 1].cycle != s.cycle {
+                points.push((s.time_s / 60.0, f64::NAN));
+            }
+            points.push((s.time_s / 60.0, f(s)));
+        }
+        Series {
+            label: label.to_string(),
+            points,
+            style: SeriesStyle::Line,
+            color: 0,
+        }
     };
     let panel = |title: &str, y: &str, s: Series| Panel {
         title: title.into(),
