@@ -124,7 +124,7 @@ fn bench(c: &mut Criterion) {
             "optimize/one_leg_uniform"
         };
         c.bench_function(name, |b| {
-            b.iter(|| optimize_leg(&p, &st).best.unwrap().energy_j.total)
+            b.iter(|| one.install(|| optimize_leg(&p, &st).best.unwrap().energy_j.total))
         });
     }
     let m = big_mission();

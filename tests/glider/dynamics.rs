@@ -243,6 +243,10 @@ fn depth_resolved_equals_the_paper_without_density_change() {
         assert!(rel(ed.total, ep.total) < 1e-9, "{ed:?} {ep:?}");
         assert!(rel(ed.sensors, ep.sensors) < 1e-9);
         assert_eq!(d.feasible(), p.feasible());
+        // The mean velocity is the requested one.
+        assert!(rel(d.descent.speed_mps, s.descent.speed_mps) < 1e-9);
+        assert!(rel(d.ascent.gamma_rad, s.ascent.gamma_rad) < 1e-9);
+        assert!(rel(d.descent.gamma_rad, -s.descent.gamma_rad) < 1e-9);
     }
 }
 
@@ -276,14 +280,27 @@ fn depth_resolved_is_faster_than_the_final_speed_and_matches_the_simulation() {
         let out = sim.run(&cycle_cfg(s)).unwrap();
         let t_sim = out.cycles[0].times.descent_s;
         assert!(rel(t_sim, d.times.descent.unwrap()) < 0.01, "{t_sim}");
+        // Faster on average than at the end, at nearly the same angle: the
+        // mean horizontal speed through the water covers the same distance
+        // per phase, z cot(gamma), in less time.
+        for (ph, set, t) in [
+            (&d.descent, &s.descent, d.times.descent.unwrap()),
+            (&d.ascent, &s.ascent, d.times.ascent.unwrap()),
+        ] {
+            assert!(ph.speed_mps > set.speed_mps);
+            assert!((ph.gamma_rad.abs() - set.gamma_rad).abs() < 1f64.to_radians());
+            let x = ph.speed_mps * ph.gamma_rad.cos() * t;
+            let geometric = s.depth_m / set.gamma_rad.tan();
+            assert!(rel(x, geometric) < 0.03, "{x} vs {geometric}");
+        }
     }
 }
 
 #[test]
 fn inverse_glide_recovers_the_ecm_point() {
     let v = Vehicle::petrel_ii();
-    let dr = DepthResolved::new(&v, None).unwrap();
     let ecm = Ecm::new(&v).unwrap();
+    let dr = ecm.glide();
     let p = ecm
         .glide()
         .phase(Phase::Descent, 0.42, 28f64.to_radians(), 700.0, 0.0);
@@ -410,4 +427,43 @@ fn sheared_current_drifts_by_the_current_met_along_the_path() {
         "{}",
         psi_end.to_degrees()
     );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+
+    /// Wherever both models give a cycle, the depth-resolved one is faster
+    /// and cheaper: Petrel-II's buoyancy gain grows with depth down to
+    /// 1000 m, so each phase flies at or above its final speed throughout.
+    #[test]
+    fn depth_resolved_never_exceeds_the_paper(
+        v in 0.2f64..0.7,
+        v2 in 0.2f64..0.7,
+        g in 16.0f64..45.0,
+        g2 in 16.0f64..45.0,
+        z in 20.0f64..1000.0,
+    ) {
+        let veh = Vehicle::petrel_ii();
+        let ecm = Ecm::new(&veh).unwrap();
+        let dr = DepthResolved::new(&veh, None).unwrap();
+        let s = CycleSetting {
+            descent: PhaseSetting::from_deg(v, g),
+            ascent: PhaseSetting::from_deg(v2, g2),
+            depth_m: z,
+        };
+        let c = CycleConditions::default();
+        let p = ecm.evaluate(&s, &c);
+        let d = dr.evaluate_cycle(&s, &c);
+        // With g above 15.3 deg the paper's model always has a glide, and
+        // the depth-resolved one must find one at every depth too.
+        proptest::prop_assert!(p.times.navigation.is_some());
+        proptest::prop_assert!(d.times.navigation.is_some(), "{:?}", d.descent.violations);
+        if let (Some(tp), Some(td)) = (p.times.navigation, d.times.navigation) {
+            proptest::prop_assert!(td <= tp * (1.0 + 1e-12), "{td} > {tp}");
+            let (ep, ed) = (p.energy.unwrap(), d.energy.unwrap());
+            proptest::prop_assert!(ed.total <= ep.total * (1.0 + 1e-12));
+            proptest::prop_assert_eq!(ed.buoyancy, ep.buoyancy);
+            proptest::prop_assert_eq!(d.feasible(), p.feasible());
+        }
+    }
 }
