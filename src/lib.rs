@@ -22,4 +22,5 @@
 
 pub mod cli;
 pub mod io;
+pub mod logs;
 pub mod model;

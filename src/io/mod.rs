@@ -2,6 +2,7 @@
 //! outputs atomically. The model never sees a file.
 
 pub mod json;
+pub mod logs;
 pub mod plot;
 pub mod report;
 pub mod vehicle;

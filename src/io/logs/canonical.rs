@@ -1,0 +1,152 @@
+//! The canonical CSV dive log (`docs/log-format.md`): a samples file
+//! (`dive,time_s,depth_m,pitch_deg,heading_deg[,glide_angle_deg]`) and a
+//! dives file (`dive,start_time_s,start_lat,start_lon,end_time_s,end_lat,
+//! end_lon[,energy_j][,energy_span_s][,comms_time_s][,dac_north_mps,dac_east_mps]`).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::csv::{CsvTable, bad, check_increasing};
+use crate::io::IoError;
+use crate::logs::{Current, Dive, DiveSet, Fix, MeasuredEnergy, Sample, Skipped};
+
+fn dive_number(t: &CsvTable, row: &(usize, Vec<String>), c: usize) -> Result<u32, IoError> {
+    let v = t.num(row, c)?;
+    if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 {
+        Ok(v as u32)
+    } else {
+        Err(bad(&t.file, row.0, "dive", format!("`{v}` is not a dive number")))
+    }
+}
+
+/// Reads a canonical samples + dives pair.
+pub fn read(samples: &Path, dives: &Path) -> Result<DiveSet, IoError> {
+    let s = CsvTable::read(samples)?;
+    let (cd, ct, cz, cp, ch) = (
+        s.col("dive")?,
+        s.col("time_s")?,
+        s.col("depth_m")?,
+        s.col("pitch_deg")?,
+        s.col("heading_deg")?,
+    );
+    let cg = s.find("glide_angle_deg");
+    let mut by_dive: BTreeMap<u32, Vec<(usize, Sample)>> = BTreeMap::new();
+    for r in &s.rows {
+        let d = dive_number(&s, r, cd)?;
+        let glide = match cg {
+            Some(c) => s.opt_num(r, c)?,
+            None => None,
+        };
+        by_dive.entry(d).or_default().push((
+            r.0,
+            Sample {
+                time_s: s.num(r, ct)?,
+                depth_m: s.num(r, cz)?,
+                pitch_deg: s.num(r, cp)?,
+                heading_deg: s.num(r, ch)?,
+                glide_angle_deg: glide,
+            },
+        ));
+    }
+    for recs in by_dive.values() {
+        check_increasing(&s.file, "time_s", recs.iter().map(|(l, x)| (*l, x.time_s)))?;
+    }
+
+    let t = CsvTable::read(dives)?;
+    let c = |n: &str| t.col(n);
+    let (kd, ks, kslat, kslon, ke, kelat, kelon) = (
+        c("dive")?,
+        c("start_time_s")?,
+        c("start_lat")?,
+        c("start_lon")?,
+        c("end_time_s")?,
+        c("end_lat")?,
+        c("end_lon")?,
+    );
+    let (ken, ksp, kcom, kdn, kde) = (
+        t.find("energy_j"),
+        t.find("energy_span_s"),
+        t.find("comms_time_s"),
+        t.find("dac_north_mps"),
+        t.find("dac_east_mps"),
+    );
+    let opt = |r: &(usize, Vec<String>), k: Option<usize>| -> Result<Option<f64>, IoError> {
+        match k {
+            Some(k) => t.opt_num(r, k),
+            None => Ok(None),
+        }
+    };
+    let mut out = DiveSet::default();
+    let mut seen = Vec::new();
+    for r in &t.rows {
+        let id = dive_number(&t, r, kd)?;
+        if seen.contains(&id) {
+            return Err(bad(&t.file, r.0, "dive", format!("dive {id} appears twice")));
+        }
+        seen.push(id);
+        let fix = |kt: usize, klat: usize, klon: usize, what: &str| -> Result<Fix, IoError> {
+            let (tt, la, lo) = (t.opt_num(r, kt)?, t.opt_num(r, klat)?, t.opt_num(r, klon)?);
+            match (tt, la, lo) {
+                (Some(time_s), Some(lat_deg), Some(lon_deg)) => Ok(Fix {
+                    time_s,
+                    lat_deg,
+                    lon_deg,
+                }),
+                _ => Err(bad(
+                    &t.file,
+                    r.0,
+                    &t.header[klat],
+                    format!("dive {id} has no {what} fix (time, lat and lon are all needed)"),
+                )),
+            }
+        };
+        let start_fix = fix(ks, kslat, kslon, "start")?;
+        let end_fix = fix(ke, kelat, kelon, "surfacing")?;
+        if !(end_fix.time_s > start_fix.time_s) {
+            return Err(bad(&t.file, r.0, "end_time_s", "must be after start_time_s"));
+        }
+        let energy = opt(r, ken)?.map(|e| -> Result<MeasuredEnergy, IoError> {
+            Ok(MeasuredEnergy {
+                energy_j: e,
+                span_s: opt(r, ksp)?.unwrap_or(end_fix.time_s - start_fix.time_s),
+            })
+        });
+        let energy = energy.transpose()?;
+        let own = match (opt(r, kdn)?, opt(r, kde)?) {
+            (Some(n), Some(e)) => Some(Current {
+                north_mps: n,
+                east_mps: e,
+            }),
+            _ => None,
+        };
+        let source = format!("{} + {}", s.file, t.file);
+        let Some(recs) = by_dive.remove(&id) else {
+            out.skipped.push(Skipped {
+                dive: id,
+                source,
+                reason: "no records in the samples file".into(),
+            });
+            continue;
+        };
+        out.dives.push(Dive {
+            id,
+            source,
+            samples: recs.into_iter().map(|(_, x)| x).collect(),
+            start_fix,
+            end_fix,
+            energy,
+            own_dac: own,
+            comms_time_s: opt(r, kcom)?.unwrap_or(0.0),
+            devices: None,
+        });
+    }
+    for (id, _) in by_dive {
+        out.skipped.push(Skipped {
+            dive: id,
+            source: s.file.clone(),
+            reason: format!("no row for dive {id} in {}", t.file),
+        });
+    }
+    out.dives.sort_by_key(|d| d.id);
+    Ok(out)
+}

@@ -1,0 +1,370 @@
+//! Seaglider `pGGGNNNN.eng` + `pGGGNNNN.log` pairs as the glider writes them.
+//!
+//! - `.eng`: `%key: value` header lines, `%columns:` names the columns,
+//!   `%data:` then space-separated rows; `elaps_t` s since `%start`,
+//!   `depth` cm, `head` magnetic degrees, `pitchAng` degrees.
+//! - `.log`: `$NAME,values` lines: `$GPS2` (last fix before the dive),
+//!   `$GPS` (first fix after surfacing) as `DDMMYY,HHMMSS,ddmm.mmm,dddmm.mmm`,
+//!   `$24V_AH`/`$10V_AH` (volts, cumulative Ah), `$DEVICES` with
+//!   `$DEVICE_SECS`/`$DEVICE_MAMPS`, `$SENSORS` with `$SENSOR_SECS`/
+//!   `$SENSOR_MAMPS`, `$GCHEAD` naming the `$GC` motor-move columns,
+//!   `$VBD_CNV` (cc per A/D count).
+
+use std::path::Path;
+
+use super::csv::{bad, check_increasing, read_text};
+use super::{Counter, RawDive, device_role};
+use crate::io::IoError;
+use crate::logs::{DeviceLog, DeviceRole, DeviceUse, Fix, PitchMove, PumpMove, Sample};
+
+/// Days from 1970-01-01 to a civil date (proleptic Gregorian).
+pub fn days_from_civil(y: i64, m: i64, d: i64) -> i64 {
+    let y = if m <= 2 { y - 1 } else { y };
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let mp = (m + 9) % 12;
+    let doy = (153 * mp + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    era * 146_097 + doe - 719_468
+}
+
+/// Unix time of a civil date and time, s.
+pub fn unix_time_s(y: i64, mo: i64, d: i64, h: i64, mi: i64, s: f64) -> f64 {
+    (days_from_civil(y, mo, d) * 86_400 + h * 3600 + mi * 60) as f64 + s
+}
+
+/// Decimal degrees from NMEA-style ddmm.mmm (sign kept).
+pub fn ddmm_to_deg(v: f64) -> f64 {
+    let a = v.abs();
+    let deg = (a / 100.0).trunc();
+    v.signum() * (deg + (a - 100.0 * deg) / 60.0)
+}
+
+struct LogFile {
+    file: String,
+    /// (line, name, values)
+    entries: Vec<(usize, String, Vec<String>)>,
+    last_line: usize,
+}
+
+impl LogFile {
+    fn parse(text: &str, file: &str) -> Self {
+        let mut entries = Vec::new();
+        let mut last_line = 0;
+        for (i, l) in text.lines().enumerate() {
+            last_line = i + 1;
+            let l = l.trim();
+            if let Some(rest) = l.strip_prefix('$') {
+                let mut parts = rest.split(',');
+                let name = parts.next().unwrap_or("").to_string();
+                entries.push((i + 1, name, parts.map(|s| s.trim().to_string()).collect()));
+            }
+        }
+        Self {
+            file: file.to_string(),
+            entries,
+            last_line,
+        }
+    }
+
+    fn get(&self, name: &str) -> Option<&(usize, String, Vec<String>)> {
+        self.entries.iter().find(|e| e.1 == name)
+    }
+
+    fn nums(&self, e: &(usize, String, Vec<String>)) -> Result<Vec<f64>, IoError> {
+        e.2.iter()
+            .map(|s| {
+                s.parse::<f64>().map_err(|_| {
+                    bad(&self.file, e.0, &format!("${}", e.1), format!("`{s}` is not a number"))
+                })
+            })
+            .collect()
+    }
+
+    fn scalar(&self, name: &str) -> Result<Option<f64>, IoError> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(e) => Ok(self.nums(e)?.first().copied()),
+        }
+    }
+
+    fn fix(&self, name: &str) -> Result<Option<Fix>, IoError> {
+        let Some(e) = self.get(name) else {
+            return Ok(None);
+        };
+        let err = |m: &str| bad(&self.file, e.0, &format!("${name}"), m.to_string());
+        if e.2.len() < 4 {
+            return Err(err("needs DDMMYY,HHMMSS,lat,lon"));
+        }
+        let (date, time) = (&e.2[0], &e.2[1]);
+        let digits = |s: &str, n: usize| s.len() == n && s.bytes().all(|b| b.is_ascii_digit());
+        if !digits(date, 6) || !digits(time, 6) {
+            return Err(err("date and time must be DDMMYY and HHMMSS"));
+        }
+        let p = |s: &str, a: usize| s[a..a + 2].parse::<i64>().unwrap_or(0);
+        let (d, mo, y) = (p(date, 0), p(date, 2), 2000 + p(date, 4));
+        if !(1..=12).contains(&mo) || !(1..=31).contains(&d) {
+            return Err(err("date is not a valid DDMMYY"));
+        }
+        let t = unix_time_s(y, mo, d, p(time, 0), p(time, 2), p(time, 4) as f64);
+        let num = |s: &str| {
+            s.parse::<f64>()
+                .map_err(|_| err(&format!("`{s}` is not a number")))
+        };
+        Ok(Some(Fix {
+            time_s: t,
+            lat_deg: ddmm_to_deg(num(&e.2[2])?),
+            lon_deg: ddmm_to_deg(num(&e.2[3])?),
+        }))
+    }
+
+    /// `(volts, cumulative Ah)` of a counter line.
+    fn counter(&self, name: &str) -> Result<Option<(f64, f64)>, IoError> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(e) => {
+                let v = self.nums(e)?;
+                if v.len() < 2 {
+                    return Err(bad(&self.file, e.0, &format!("${name}"), "needs volts,amp-hours"));
+                }
+                Ok(Some((v[0], v[1])))
+            }
+        }
+    }
+
+    /// Names with their seconds and mA (`$DEVICES`-style triples).
+    fn device_table(
+        &self,
+        names: &str,
+        secs: &str,
+        mamps: &str,
+        volts: f64,
+        sensor: bool,
+    ) -> Result<Vec<DeviceUse>, IoError> {
+        let (Some(n), Some(s), Some(m)) = (self.get(names), self.get(secs), self.get(mamps)) else {
+            return Ok(Vec::new());
+        };
+        let (sv, mv) = (self.nums(s)?, self.nums(m)?);
+        if sv.len() != n.2.len() || mv.len() != n.2.len() {
+            return Err(bad(
+                &self.file,
+                s.0,
+                &format!("${secs}"),
+                format!("{} values for {} devices", sv.len(), n.2.len()),
+            ));
+        }
+        Ok(n
+            .2
+            .iter()
+            .zip(sv.iter().zip(&mv))
+            .filter(|(name, _)| name.as_str() != "nil")
+            .map(|(name, (s, ma))| DeviceUse {
+                name: name.clone(),
+                role: if sensor {
+                    DeviceRole::Sensor
+                } else {
+                    device_role(name)
+                },
+                on_time_s: *s,
+                energy_j: s * ma * 1e-3 * volts,
+            })
+            .collect())
+    }
+}
+
+/// Reads one `.eng` + `.log` pair. `magnetic_variation_deg` is added to the
+/// magnetic heading.
+pub fn read_pair(eng: &Path, log: &Path, magnetic_variation_deg: f64) -> Result<RawDive, IoError> {
+    let eng_file = eng.display().to_string();
+    let log_file = log.display().to_string();
+    let text = read_text(eng)?;
+    let mut columns: Option<(usize, Vec<String>)> = None;
+    let mut start: Option<f64> = None;
+    let mut dive_no: Option<u32> = None;
+    let mut in_data = false;
+    let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
+    for (i, l) in text.lines().enumerate() {
+        let line = i + 1;
+        let t = l.trim();
+        if t.is_empty() {
+            continue;
+        }
+        if let Some(h) = t.strip_prefix('%') {
+            let (k, v) = h.split_once(':').unwrap_or((h, ""));
+            match k.trim() {
+                "columns" => {
+                    columns = Some((line, v.split(',').map(|s| s.trim().to_string()).collect()))
+                }
+                "data" => in_data = true,
+                "dive" => dive_no = v.trim().parse().ok(),
+                "start" => {
+                    let f: Vec<f64> = v.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+                    if f.len() != 6 {
+                        return Err(bad(&eng_file, line, "%start", "needs `MM DD YYY HH MM SS` (year since 1900)"));
+                    }
+                    start = Some(unix_time_s(
+                        1900 + f[2] as i64,
+                        f[0] as i64,
+                        f[1] as i64,
+                        f[3] as i64,
+                        f[4] as i64,
+                        f[5],
+                    ));
+                }
+                _ => {}
+            }
+        } else if in_data {
+            rows.push((line, t.split_whitespace().collect()));
+        }
+    }
+    let (_, cols) = columns.ok_or_else(|| bad(&eng_file, 1, "%columns", "missing header line"))?;
+    let start = start.ok_or_else(|| bad(&eng_file, 1, "%start", "missing header line"))?;
+    let find = |name: &str| {
+        cols.iter()
+            .position(|c| c == name)
+            .ok_or_else(|| bad(&eng_file, 1, name, "missing column in %columns"))
+    };
+    let (ce, cd, ch, cp) = (find("elaps_t")?, find("depth")?, find("head")?, find("pitchAng")?);
+    let mut samples = Vec::with_capacity(rows.len());
+    let mut lines = Vec::with_capacity(rows.len());
+    for (line, r) in &rows {
+        if r.len() != cols.len() {
+            return Err(bad(
+                &eng_file,
+                *line,
+                "row",
+                format!("{} values, %columns names {}", r.len(), cols.len()),
+            ));
+        }
+        let num = |c: usize| {
+            r[c].parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(&eng_file, *line, &cols[c], format!("`{}` is not a number", r[c])))
+        };
+        samples.push(Sample {
+            time_s: start + num(ce)?,
+            depth_m: num(cd)? / 100.0,
+            pitch_deg: num(cp)?,
+            heading_deg: (num(ch)? + magnetic_variation_deg).rem_euclid(360.0),
+            glide_angle_deg: None,
+        });
+        lines.push(*line);
+    }
+    check_increasing(
+        &eng_file,
+        "elaps_t",
+        lines.iter().copied().zip(samples.iter().map(|s| s.time_s)),
+    )?;
+
+    let lf = LogFile::parse(&read_text(log)?, &log_file);
+    let dive = match dive_no {
+        Some(d) => d,
+        None => lf
+            .scalar("DIVE")?
+            .map(|d| d as u32)
+            .ok_or_else(|| bad(&eng_file, 1, "%dive", "missing header line"))?,
+    };
+    let start_fix = lf
+        .fix("GPS2")?
+        .ok_or_else(|| bad(&log_file, lf.last_line, "$GPS2", "no fix before the dive"))?;
+    let end_fix = lf
+        .fix("GPS")?
+        .ok_or_else(|| bad(&log_file, lf.last_line, "$GPS", "no surfacing fix after the dive"))?;
+    let c24 = lf.counter("24V_AH")?;
+    let c10 = lf.counter("10V_AH")?;
+    let volts = c24.map(|c| c.0).unwrap_or(0.0);
+    let mut devices = lf.device_table("DEVICES", "DEVICE_SECS", "DEVICE_MAMPS", volts, false)?;
+    devices.extend(lf.device_table("SENSORS", "SENSOR_SECS", "SENSOR_MAMPS", volts, true)?);
+    let comms: f64 = devices
+        .iter()
+        .filter(|d| d.role == DeviceRole::Comms)
+        .map(|d| d.on_time_s)
+        .sum();
+    let (pump_moves, pitch_moves) = gc_moves(&lf, start)?;
+    let has_devices = !devices.is_empty() || !pump_moves.is_empty();
+    Ok(RawDive {
+        id: dive,
+        source: format!("{eng_file} + {log_file}"),
+        samples,
+        start_fix,
+        end_fix,
+        counter: c24.map(|(v, ah)| Counter {
+            volts: v,
+            amp_hours: ah,
+            second: c10,
+            time_s: end_fix.time_s,
+        }),
+        own_dac: None,
+        comms_time_s: comms,
+        devices: has_devices.then_some(DeviceLog {
+            devices,
+            pump_moves,
+            pitch_moves,
+        }),
+    })
+}
+
+fn gc_moves(lf: &LogFile, start: f64) -> Result<(Vec<PumpMove>, Vec<PitchMove>), IoError> {
+    let Some(head) = lf.get("GCHEAD") else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let cnv = lf.scalar("VBD_CNV")?.unwrap_or(-1.0 / 4.076707);
+    let idx = |n: &str| head.2.iter().position(|h| h == n);
+    let need = |n: &str| idx(n).ok_or_else(|| bad(&lf.file, head.0, "$GCHEAD", format!("no `{n}` column")));
+    let (c_st, c_depth, c_vs, c_vi, c_vv) = (
+        need("st_secs")?,
+        need("depth")?,
+        need("vbd_secs")?,
+        need("vbd_i")?,
+        need("vbd_volts")?,
+    );
+    let (c_a0, c_a1, c_ad) = (need("vbd_pot1_ad_start")?, need("vbd_pot2_ad_start")?, need("vbd_ad")?);
+    let (c_ps, c_pi, c_pv) = (need("pitch_secs")?, need("pitch_i")?, need("pitch_volts")?);
+    let mut pumps = Vec::new();
+    let mut pitches = Vec::new();
+    for e in lf.entries.iter().filter(|e| e.1 == "GC") {
+        let v = lf.nums(e)?;
+        if v.len() < head.2.len() {
+            return Err(bad(
+                &lf.file,
+                e.0,
+                "$GC",
+                format!("{} values, $GCHEAD names {}", v.len(), head.2.len()),
+            ));
+        }
+        let secs = v[c_vs].abs();
+        let vol_cc = (v[c_ad] - 0.5 * (v[c_a0] + v[c_a1])) * cnv;
+        if secs > 0.0 && vol_cc != 0.0 {
+            pumps.push(PumpMove {
+                depth_m: v[c_depth],
+                duration_s: secs,
+                volume_m3: vol_cc * 1e-6,
+                power_w: v[c_vi] * v[c_vv],
+            });
+        }
+        if v[c_ps] > 0.0 {
+            pitches.push(PitchMove {
+                time_s: start + v[c_st],
+                duration_s: v[c_ps],
+                power_w: v[c_pi] * v[c_pv],
+            });
+        }
+    }
+    Ok((pumps, pitches))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates_and_coordinates() {
+        assert_eq!(days_from_civil(1970, 1, 1), 0);
+        assert_eq!(days_from_civil(2000, 3, 1), 11_017);
+        // 4 May 2016 17:16:30 UTC.
+        assert_eq!(unix_time_s(2016, 5, 4, 17, 16, 30.0), 1_462_382_190.0);
+        assert!((ddmm_to_deg(7018.438) - (70.0 + 18.438 / 60.0)).abs() < 1e-12);
+        assert!((ddmm_to_deg(-833.398) + (8.0 + 33.398 / 60.0)).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,844 @@
+//! Fitting a vehicle's energy coefficients to its logs by constrained least
+//! squares (clarabel QPs).
+//!
+//! The model's energy is linear in every power coefficient once the flows
+//! are fixed (Eqs. 69, 74, 77-79), so each fit is a small QP:
+//! 1. Where a log has per-device records (Seaglider `$GC` moves,
+//!    `$DEVICES`/`$SENSORS`), the pump power and flow lines, the valve, the
+//!    pitch-motor power line and the sensor powers are fitted to those
+//!    records directly.
+//! 2. What is left (the control unit and communication, and with no device
+//!    records every power coefficient) is fitted to the per-dive totals,
+//!    with a small ridge pull toward the starting vehicle so that
+//!    coefficients the dives cannot tell apart stay where they were.
+//!
+//! The columns of the totals fit are the model's own sensitivities
+//! (E(theta + s e_j) - E(theta)) / s, exact because E is linear in theta_j:
+//! the fit sees exactly the model that `validate` and `optimize` use.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    SupportedConeT,
+};
+
+use super::validate::{SpeedMode, mape_pct, measured_energy_j, model_energy_j};
+use super::{DeviceRole, Dive, FlownDive, LogsError};
+use crate::model::{Ecm, Vehicle};
+
+/// A coefficient the calibration can fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// Control unit power P_c, W.
+    ControlPower,
+    /// Communication power P_com, W.
+    CommsPower,
+    /// Power of sensor i, W.
+    SensorPower(usize),
+    /// Pump power at the surface, W.
+    PumpPowerIntercept,
+    /// Pump power slope, W/m.
+    PumpPowerSlope,
+    /// Pump flow at the surface, m^3/s.
+    PumpFlowIntercept,
+    /// Pump flow slope, m^3/s/m.
+    PumpFlowSlope,
+    /// Valve power, W.
+    ValvePower,
+    /// Valve flow, m^3/s.
+    ValveFlow,
+    /// Pitch motor power at |gamma| = 0, W.
+    PitchPowerIntercept,
+    /// Pitch motor power slope, W/deg.
+    PitchPowerSlope,
+}
+
+impl Param {
+    /// Every parameter of a vehicle.
+    pub fn all(v: &Vehicle) -> Vec<Param> {
+        let mut p = vec![Param::ControlPower, Param::CommsPower];
+        p.extend((0..v.sensors.len()).map(Param::SensorPower));
+        p.extend([
+            Param::PumpPowerIntercept,
+            Param::PumpPowerSlope,
+            Param::PumpFlowIntercept,
+            Param::PumpFlowSlope,
+            Param::ValvePower,
+            Param::ValveFlow,
+            Param::PitchPowerIntercept,
+            Param::PitchPowerSlope,
+        ]);
+        p
+    }
+
+    /// JSON path of the parameter in the vehicle file.
+    pub fn path(self) -> String {
+        match self {
+            Param::ControlPower => "power.control_power_w".into(),
+            Param::CommsPower => "power.comms_power_w".into(),
+            Param::SensorPower(i) => format!("sensors[{i}].power_w"),
+            Param::PumpPowerIntercept => "power.pump_power.intercept_w".into(),
+            Param::PumpPowerSlope => "power.pump_power.slope_w_per_m".into(),
+            Param::PumpFlowIntercept => "power.pump_flow.intercept_m3_per_s".into(),
+            Param::PumpFlowSlope => "power.pump_flow.slope_m3_per_s_per_m".into(),
+            Param::ValvePower => "power.valve_power_w".into(),
+            Param::ValveFlow => "power.valve_flow_m3_per_s".into(),
+            Param::PitchPowerIntercept => "power.pitch_motor_power.intercept_w".into(),
+            Param::PitchPowerSlope => "power.pitch_motor_power.slope_w_per_deg".into(),
+        }
+    }
+
+    fn slot(self, v: &mut Vehicle) -> &mut f64 {
+        let p = &mut v.power;
+        match self {
+            Param::ControlPower => &mut p.control_power_w,
+            Param::CommsPower => &mut p.comms_power_w,
+            Param::SensorPower(i) => &mut v.sensors[i].power_w,
+            Param::PumpPowerIntercept => &mut p.pump_power.intercept_w,
+            Param::PumpPowerSlope => &mut p.pump_power.slope_w_per_m,
+            Param::PumpFlowIntercept => &mut p.pump_flow.intercept_m3_per_s,
+            Param::PumpFlowSlope => &mut p.pump_flow.slope_m3_per_s_per_m,
+            Param::ValvePower => &mut p.valve_power_w,
+            Param::ValveFlow => &mut p.valve_flow_m3_per_s,
+            Param::PitchPowerIntercept => &mut p.pitch_motor_power.intercept_w,
+            Param::PitchPowerSlope => &mut p.pitch_motor_power.slope_w_per_deg,
+        }
+    }
+
+    /// The value in a vehicle.
+    pub fn get(self, v: &Vehicle) -> f64 {
+        *self.slot(&mut v.clone())
+    }
+
+    /// Sets the value in a vehicle.
+    pub fn set(self, v: &mut Vehicle, x: f64) {
+        *self.slot(v) = x;
+    }
+
+    /// Typical size, for scaling the QP and the ridge pull.
+    fn floor(self) -> f64 {
+        match self {
+            Param::PumpPowerSlope => 1e-3,
+            Param::PumpFlowIntercept | Param::ValveFlow => 1e-7,
+            Param::PumpFlowSlope => 1e-10,
+            Param::PitchPowerSlope => 1e-2,
+            _ => 0.1,
+        }
+    }
+
+    /// Default bounds: powers and flows cannot be negative; slopes are free.
+    fn default_bounds(self) -> (f64, f64) {
+        match self {
+            Param::PumpPowerSlope | Param::PumpFlowSlope | Param::PitchPowerSlope => {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            }
+            // The vehicle file needs these strictly positive.
+            Param::PumpPowerIntercept => (1e-3, f64::INFINITY),
+            Param::PumpFlowIntercept | Param::ValveFlow => (1e-9, f64::INFINITY),
+            _ => (0.0, f64::INFINITY),
+        }
+    }
+
+    /// The coefficients the energy is linear in (the flows are not).
+    fn linear(self) -> bool {
+        !matches!(
+            self,
+            Param::PumpFlowIntercept | Param::PumpFlowSlope | Param::ValveFlow
+        )
+    }
+}
+
+/// How a fit ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FitStatus {
+    /// Every QP solved.
+    Solved,
+    /// A QP stopped before converging (status from clarabel).
+    NotConverged(String),
+    /// The constraints (bounds) cannot all hold.
+    Infeasible(String),
+}
+
+impl FitStatus {
+    /// True when solved.
+    pub fn is_solved(&self) -> bool {
+        matches!(self, FitStatus::Solved)
+    }
+}
+
+impl std::fmt::Display for FitStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FitStatus::Solved => write!(f, "solved"),
+            FitStatus::NotConverged(s) => write!(f, "not converged: {s}"),
+            FitStatus::Infeasible(s) => write!(f, "infeasible: {s}"),
+        }
+    }
+}
+
+/// Options of a calibration.
+#[derive(Debug, Clone)]
+pub struct CalibrationOptions {
+    /// Bounds by JSON path (`power.control_power_w`), tightening the defaults.
+    pub bounds: Vec<(String, f64, f64)>,
+    /// Weight of the pull toward the starting vehicle in the totals fit
+    /// (relative to one dive's squared relative error).
+    pub prior_weight: f64,
+    /// Hold-out folds: dive k is held out in fold k mod `folds`; 0 means one
+    /// fold per dive (leave one out).
+    pub folds: usize,
+    /// Use per-device records where the logs have them.
+    pub use_devices: bool,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        Self {
+            bounds: Vec::new(),
+            prior_weight: 0.01,
+            folds: 0,
+            use_devices: true,
+        }
+    }
+}
+
+/// Where a fitted value came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FitSource {
+    /// Per-device records.
+    Devices,
+    /// Per-dive totals.
+    Totals,
+}
+
+/// One coefficient before and after.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedParam {
+    /// JSON path.
+    pub path: String,
+    /// Value in the starting vehicle.
+    pub prior: f64,
+    /// Fitted value.
+    pub fitted: f64,
+    /// Bounds used.
+    pub bounds: (f64, f64),
+    /// What it was fitted to.
+    pub source: FitSource,
+}
+
+/// A held-out prediction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldOut {
+    /// Dive number.
+    pub dive: u32,
+    /// Measured energy, J.
+    pub measured_j: f64,
+    /// The starting vehicle's model energy, J.
+    pub prior_j: f64,
+    /// The model energy of the vehicle fitted without this dive, J.
+    pub predicted_j: f64,
+}
+
+/// The outcome of a calibration.
+#[derive(Debug, Clone)]
+pub struct CalibrationReport {
+    /// How the final fit ended.
+    pub status: FitStatus,
+    /// The fitted vehicle (the starting one where the fit did not solve).
+    pub vehicle: Vehicle,
+    /// Coefficients before and after.
+    pub params: Vec<FittedParam>,
+    /// Dives used.
+    pub dives: Vec<u32>,
+    /// Dives left out, with reasons.
+    pub skipped: Vec<(u32, String)>,
+    /// MAPE of the starting vehicle on the dives used, percent.
+    pub prior_mape_pct: f64,
+    /// MAPE of the final fit on the dives it was fitted to, percent.
+    pub fitted_mape_pct: f64,
+    /// Hold-out predictions, one per dive.
+    pub held_out: Vec<HeldOut>,
+    /// MAPE on held-out dives, percent.
+    pub held_out_mape_pct: f64,
+    /// Status of the worst hold-out fold.
+    pub held_out_status: FitStatus,
+}
+
+/// A dive ready for fitting: the log, its flown form, and the |gamma| of
+/// each pitch move (from the nearest gliding record).
+#[derive(Debug, Clone)]
+pub struct FitDive<'a> {
+    /// The dive.
+    pub dive: &'a Dive,
+    /// As flown.
+    pub flown: FlownDive,
+    /// |gamma| at each of `dive.devices.pitch_moves`, degrees.
+    pub pitch_move_gamma_deg: Vec<f64>,
+}
+
+/// One least-squares problem: rows a.theta ~ b with weights, bounds per
+/// column, and rows g.theta <= h.
+struct Lsq {
+    rows: Vec<Vec<f64>>,
+    b: Vec<f64>,
+    w: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    scale: Vec<f64>,
+    prior: Vec<f64>,
+    ridge: f64,
+    g: Vec<(Vec<f64>, f64)>,
+}
+
+fn csc(rows: &[Vec<f64>], n: usize) -> CscMatrix<f64> {
+    let m = rows.len();
+    let (mut colptr, mut rowval, mut nzval) = (vec![0usize], Vec::new(), Vec::new());
+    for j in 0..n {
+        for (i, r) in rows.iter().enumerate() {
+            if r[j] != 0.0 {
+                rowval.push(i);
+                nzval.push(r[j]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(m, n, colptr, rowval, nzval)
+}
+
+impl Lsq {
+    fn new(n: usize) -> Self {
+        Self {
+            rows: Vec::new(),
+            b: Vec::new(),
+            w: Vec::new(),
+            lo: vec![f64::NEG_INFINITY; n],
+            hi: vec![f64::INFINITY; n],
+            scale: vec![1.0; n],
+            prior: vec![0.0; n],
+            ridge: 0.0,
+            g: Vec::new(),
+        }
+    }
+
+    fn row(&mut self, a: Vec<f64>, b: f64, w: f64) {
+        self.rows.push(a);
+        self.b.push(b);
+        self.w.push(w);
+    }
+
+    /// Solves in scaled variables x = theta / scale.
+    fn solve(&self) -> Result<Vec<f64>, FitStatus> {
+        let n = self.lo.len();
+        for j in 0..n {
+            if self.lo[j] > self.hi[j] {
+                return Err(FitStatus::Infeasible(format!(
+                    "lower bound {} above upper bound {}",
+                    self.lo[j], self.hi[j]
+                )));
+            }
+        }
+        let s = &self.scale;
+        let mut p = vec![vec![0.0; n]; n];
+        let mut q = vec![0.0; n];
+        for (k, a) in self.rows.iter().enumerate() {
+            for i in 0..n {
+                let ai = a[i] * s[i];
+                q[i] -= 2.0 * self.w[k] * ai * self.b[k];
+                for j in 0..n {
+                    p[i][j] += 2.0 * self.w[k] * ai * a[j] * s[j];
+                }
+            }
+        }
+        for j in 0..n {
+            p[j][j] += 2.0 * self.ridge;
+            q[j] -= 2.0 * self.ridge * self.prior[j] / s[j];
+        }
+        // Upper triangle only, as clarabel takes it.
+        let upper: Vec<Vec<f64>> = (0..n)
+            .map(|i| (0..n).map(|j| if j >= i { p[i][j] } else { 0.0 }).collect())
+            .collect();
+        let (mut a, mut h) = (Vec::new(), Vec::new());
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            if self.hi[j].is_finite() {
+                e[j] = 1.0;
+                a.push(e.clone());
+                h.push(self.hi[j] / s[j]);
+            }
+            if self.lo[j].is_finite() {
+                e[j] = -1.0;
+                a.push(e);
+                h.push(-self.lo[j] / s[j]);
+            }
+        }
+        for (g, hv) in &self.g {
+            a.push((0..n).map(|j| g[j] * s[j]).collect());
+            h.push(*hv);
+        }
+        let cones: Vec<SupportedConeT<f64>> = if a.is_empty() {
+            Vec::new()
+        } else {
+            vec![NonnegativeConeT(a.len())]
+        };
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .build()
+            .map_err(|e| FitStatus::NotConverged(format!("settings: {e:?}")))?;
+        let mut solver =
+            DefaultSolver::new(&csc(&upper, n), &q, &csc(&a, n), &h, &cones, settings)
+                .map_err(|e| FitStatus::NotConverged(format!("set-up: {e}")))?;
+        solver.solve();
+        let st = solver.solution.status;
+        match st {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                Ok((0..n).map(|j| solver.solution.x[j] * s[j]).collect())
+            }
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Err(
+                FitStatus::Infeasible(format!("the bounds cannot all hold ({st:?})")),
+            ),
+            other => Err(FitStatus::NotConverged(format!("{other:?}"))),
+        }
+    }
+}
+
+struct Bounds(Vec<(Param, f64, f64)>);
+
+impl Bounds {
+    fn of(&self, p: Param) -> (f64, f64) {
+        self.0
+            .iter()
+            .find(|b| b.0 == p)
+            .map(|b| (b.1, b.2))
+            .unwrap_or_else(|| p.default_bounds())
+    }
+}
+
+fn parse_bounds(v: &Vehicle, opts: &CalibrationOptions) -> Result<Bounds, LogsError> {
+    let params = Param::all(v);
+    let mut out = Vec::new();
+    for (path, lo, hi) in &opts.bounds {
+        let bad = |m: String| LogsError::InvalidOption {
+            name: format!("--bound {path}"),
+            message: m,
+        };
+        let p = params.iter().find(|p| p.path() == *path).ok_or_else(|| {
+            bad(format!(
+                "not a coefficient calibrate fits; one of: {}",
+                params.iter().map(|p| p.path()).collect::<Vec<_>>().join(", ")
+            ))
+        })?;
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Err(bad(format!("lower bound {lo} must not exceed upper bound {hi}")));
+        }
+        let (dlo, dhi) = p.default_bounds();
+        out.push((*p, lo.max(dlo), hi.min(dhi)));
+    }
+    Ok(Bounds(out))
+}
+
+/// Sensor `i`'s records in a dive: the device whose name matches the
+/// vehicle's sensor name (case-insensitive, either containing the other).
+fn sensor_device<'a>(v: &Vehicle, i: usize, d: &'a Dive) -> Option<&'a super::DeviceUse> {
+    let name = v.sensors[i].name.to_ascii_lowercase();
+    d.devices.as_ref()?.devices.iter().find(|u| {
+        let n = u.name.to_ascii_lowercase();
+        u.role == DeviceRole::Sensor && (n.contains(&name) || name.contains(&n))
+    })
+}
+
+/// Result of one fit on a set of dives.
+struct Fit {
+    vehicle: Vehicle,
+    sources: Vec<(Param, FitSource)>,
+    status: FitStatus,
+}
+
+/// Model energy of each dive with vehicle `v`; `None` where the model gives none.
+fn energies(v: &Vehicle, dives: &[&FitDive]) -> Result<Vec<Option<f64>>, LogsError> {
+    let ecm = Ecm::new(v)?;
+    Ok(dives
+        .iter()
+        .map(|d| model_energy_j(&ecm, &d.flown, SpeedMode::Water).ok())
+        .collect())
+}
+
+fn set_status(status: &mut FitStatus, e: FitStatus) {
+    if status.is_solved() {
+        *status = e;
+    }
+}
+
+/// Fits on `dives` starting from `start`.
+fn fit(
+    start: &Vehicle,
+    dives: &[&FitDive],
+    bounds: &Bounds,
+    opts: &CalibrationOptions,
+) -> Result<Fit, LogsError> {
+    let mut v = start.clone();
+    let mut sources = Vec::new();
+    let mut status = FitStatus::Solved;
+    let max_depth = dives
+        .iter()
+        .flat_map(|d| d.flown.cycles.iter().map(|c| c.max_depth_m))
+        .fold(0.0, f64::max);
+    let dev: Vec<&FitDive> = if opts.use_devices {
+        dives.iter().copied().filter(|d| d.dive.devices.is_some()).collect()
+    } else {
+        Vec::new()
+    };
+
+    // Stage 1: lines from the per-move records.
+    let pumps: Vec<_> = dev
+        .iter()
+        .flat_map(|d| d.dive.devices.iter().flat_map(|l| l.pump_moves.iter()))
+        .filter(|m| m.volume_m3 > 0.0 && m.power_w > 0.0 && m.duration_s > 1.0)
+        .copied()
+        .collect();
+    if pumps.len() >= 2 {
+        let mean_p = pumps.iter().map(|m| m.power_w).sum::<f64>() / pumps.len() as f64;
+        let ps = [Param::PumpPowerIntercept, Param::PumpPowerSlope];
+        let mut l = lsq_for(&v, &ps, bounds);
+        for m in &pumps {
+            l.row(vec![1.0, m.depth_m], m.power_w, m.duration_s / (mean_p * mean_p));
+        }
+        // A little ridge keeps the slope defined when all moves share a depth.
+        l.ridge = 1e-6 * pumps.iter().map(|m| m.duration_s).sum::<f64>();
+        apply(&mut v, &ps, l.solve(), FitSource::Devices, &mut sources, &mut status);
+
+        let qs = [Param::PumpFlowIntercept, Param::PumpFlowSlope];
+        let mean_q = pumps.iter().map(|m| m.volume_m3 / m.duration_s).sum::<f64>()
+            / pumps.len() as f64;
+        let mut l = lsq_for(&v, &qs, bounds);
+        for m in &pumps {
+            l.row(
+                vec![1.0, m.depth_m],
+                m.volume_m3 / m.duration_s,
+                m.duration_s / (mean_q * mean_q),
+            );
+        }
+        l.ridge = 1e-6 * pumps.iter().map(|m| m.duration_s).sum::<f64>();
+        // The flow must stay positive over the depths flown (q(z) > 0 is linear).
+        for z in [0.0, max_depth] {
+            l.g.push((vec![-1.0, -z], -1e-3 * mean_q / l.scale[0]));
+        }
+        apply(&mut v, &qs, l.solve(), FitSource::Devices, &mut sources, &mut status);
+    }
+    let bleeds: Vec<_> = dev
+        .iter()
+        .flat_map(|d| d.dive.devices.iter().flat_map(|l| l.pump_moves.iter()))
+        .filter(|m| m.volume_m3 < 0.0 && m.duration_s > 1.0)
+        .copied()
+        .collect();
+    if !bleeds.is_empty() {
+        let t: f64 = bleeds.iter().map(|m| m.duration_s).sum();
+        for (p, val, scale) in [
+            (
+                Param::ValveFlow,
+                bleeds.iter().map(|m| -m.volume_m3).sum::<f64>() / t,
+                1.0,
+            ),
+            (
+                Param::ValvePower,
+                bleeds.iter().map(|m| m.power_w * m.duration_s).sum::<f64>() / t,
+                1.0,
+            ),
+        ] {
+            // Time-weighted mean as a one-column LS, so bounds apply.
+            let mut l = lsq_for(&v, &[p], bounds);
+            l.row(vec![1.0], val, scale / (l.scale[0] * l.scale[0]));
+            apply(&mut v, &[p], l.solve(), FitSource::Devices, &mut sources, &mut status);
+        }
+    }
+    let mut pitch_rows = Vec::new();
+    for d in &dev {
+        if let Some(log) = &d.dive.devices {
+            for (m, g) in log.pitch_moves.iter().zip(&d.pitch_move_gamma_deg) {
+                if m.power_w > 0.0 && m.duration_s > 0.0 && g.is_finite() {
+                    pitch_rows.push((*g, m.power_w, m.duration_s));
+                }
+            }
+        }
+    }
+    if pitch_rows.len() >= 2 {
+        let ps = [Param::PitchPowerIntercept, Param::PitchPowerSlope];
+        let mean = pitch_rows.iter().map(|r| r.1).sum::<f64>() / pitch_rows.len() as f64;
+        let mut l = lsq_for(&v, &ps, bounds);
+        for (g, p, t) in &pitch_rows {
+            l.row(vec![1.0, *g], *p, t / (mean * mean));
+        }
+        l.ridge = 1e-3 * pitch_rows.iter().map(|r| r.2).sum::<f64>();
+        apply(&mut v, &ps, l.solve(), FitSource::Devices, &mut sources, &mut status);
+    }
+
+    // Model sensitivities with the stage-1 vehicle: columns of the totals fit.
+    let linear: Vec<Param> = Param::all(&v).into_iter().filter(|p| p.linear()).collect();
+    let base = energies(&v, dives)?;
+    let mut cols = Vec::new();
+    for &p in &linear {
+        let mut w = v.clone();
+        let step = p.get(&v).abs().max(p.floor());
+        p.set(&mut w, p.get(&v) + step);
+        let e = energies(&w, dives)?;
+        cols.push(
+            base.iter()
+                .zip(&e)
+                .map(|(a, b)| match (a, b) {
+                    (Some(a), Some(b)) => (b - a) / step,
+                    _ => f64::NAN,
+                })
+                .collect::<Vec<f64>>(),
+        );
+    }
+    let usable: Vec<usize> = (0..dives.len())
+        .filter(|&k| base[k].is_some() && cols.iter().all(|c| c[k].is_finite()))
+        .collect();
+
+    // Sensors with their own records: P_i from E_i ~ P_i * (model on-time).
+    for (j, &p) in linear.iter().enumerate() {
+        let Param::SensorPower(i) = p else { continue };
+        let mut l = lsq_for(&v, &[p], bounds);
+        for &k in &usable {
+            if let Some(u) = sensor_device(&v, i, dives[k].dive).filter(|_| opts.use_devices) {
+                let a = cols[j][k];
+                if a > 0.0 {
+                    l.row(vec![a], u.energy_j, 1.0 / (u.energy_j.max(1.0)).powi(2));
+                }
+            }
+        }
+        if !l.rows.is_empty() {
+            apply(&mut v, &[p], l.solve(), FitSource::Devices, &mut sources, &mut status);
+        }
+    }
+
+    // Stage 2: the rest from the per-dive totals.
+    let fixed: Vec<Param> = sources.iter().map(|s| s.0).collect();
+    let free: Vec<(usize, Param)> = linear
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(_, p)| !fixed.contains(p))
+        .collect();
+    let measured: Vec<f64> = usable
+        .iter()
+        .map(|&k| measured_energy_j(dives[k].dive).unwrap_or(f64::NAN))
+        .collect();
+    if !free.is_empty() && !usable.is_empty() {
+        let ps: Vec<Param> = free.iter().map(|f| f.1).collect();
+        let mut l = lsq_for(&v, &ps, bounds);
+        // E_k(theta) = base_k + sum_j (theta_j - theta0_j) a_kj, with theta0
+        // the stage-1 vehicle, so the target subtracts base - theta0.a.
+        let current = energies(&v, dives)?;
+        for (r, &k) in usable.iter().enumerate() {
+            let Some(e0) = current[k] else { continue };
+            let a: Vec<f64> = free.iter().map(|(j, _)| cols[*j][k]).collect();
+            let th0: f64 = free.iter().map(|(j, p)| cols[*j][k] * p.get(&v)).sum();
+            let target = measured[r] - (e0 - th0);
+            l.row(a, target, 1.0 / (measured[r] * measured[r]));
+        }
+        l.ridge = opts.prior_weight;
+        l.prior = ps.iter().map(|p| p.get(start)).collect();
+        apply(&mut v, &ps, l.solve(), FitSource::Totals, &mut sources, &mut status);
+    } else if usable.is_empty() {
+        set_status(
+            &mut status,
+            FitStatus::Infeasible("no dive the model can fly".into()),
+        );
+    }
+    if let Err(e) = v.validate() {
+        set_status(
+            &mut status,
+            FitStatus::Infeasible(format!("the fitted vehicle is not valid: {e}")),
+        );
+    }
+    Ok(Fit {
+        vehicle: v,
+        sources,
+        status,
+    })
+}
+
+/// An LS over `ps` with their bounds, scales and priors from `v`.
+fn lsq_for(v: &Vehicle, ps: &[Param], bounds: &Bounds) -> Lsq {
+    let mut l = Lsq::new(ps.len());
+    for (j, p) in ps.iter().enumerate() {
+        let (lo, hi) = bounds.of(*p);
+        l.lo[j] = lo;
+        l.hi[j] = hi;
+        l.scale[j] = p.get(v).abs().max(p.floor());
+        l.prior[j] = p.get(v);
+    }
+    l
+}
+
+fn apply(
+    v: &mut Vehicle,
+    ps: &[Param],
+    r: Result<Vec<f64>, FitStatus>,
+    src: FitSource,
+    sources: &mut Vec<(Param, FitSource)>,
+    status: &mut FitStatus,
+) {
+    match r {
+        Ok(x) => {
+            for (p, x) in ps.iter().zip(x) {
+                p.set(v, x);
+                sources.push((*p, src));
+            }
+        }
+        Err(e) => set_status(status, e),
+    }
+}
+
+/// Calibrates `start` on `dives`: hold-out folds first, then the final fit
+/// on every dive. Set-up problems are `Err`; a fit that does not solve is a
+/// status in the report.
+pub fn calibrate(
+    start: &Vehicle,
+    dives: &[FitDive],
+    opts: &CalibrationOptions,
+) -> Result<CalibrationReport, LogsError> {
+    start.validate()?;
+    if !(opts.prior_weight >= 0.0 && opts.prior_weight.is_finite()) {
+        return Err(LogsError::InvalidOption {
+            name: "--prior-weight".into(),
+            message: format!("must be zero or positive, got {}", opts.prior_weight),
+        });
+    }
+    let bounds = parse_bounds(start, opts)?;
+    let prior_ecm = Ecm::new(start)?;
+    let mut skipped = Vec::new();
+    let mut used: Vec<&FitDive> = Vec::new();
+    for d in dives {
+        match (
+            measured_energy_j(d.dive),
+            model_energy_j(&prior_ecm, &d.flown, SpeedMode::Water),
+        ) {
+            (None, _) => skipped.push((d.dive.id, "no measured energy".to_string())),
+            (Some(m), _) if !(m > 0.0) => {
+                skipped.push((d.dive.id, format!("measured energy {m:.1} J is not positive")))
+            }
+            (_, Err(e)) => skipped.push((d.dive.id, e)),
+            _ => used.push(d),
+        }
+    }
+    if used.len() < 2 {
+        return Err(LogsError::NoData(format!(
+            "calibration needs at least 2 dives with measured energy the model can fly, got {}",
+            used.len()
+        )));
+    }
+    let folds = if opts.folds == 0 {
+        used.len()
+    } else {
+        opts.folds.min(used.len())
+    };
+    if folds < 2 {
+        return Err(LogsError::InvalidOption {
+            name: "--folds".into(),
+            message: "hold-out needs at least 2 folds".into(),
+        });
+    }
+    let mut held_out = Vec::new();
+    let mut held_status = FitStatus::Solved;
+    for f in 0..folds {
+        let train: Vec<&FitDive> = used
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| k % folds != f)
+            .map(|(_, d)| *d)
+            .collect();
+        let test: Vec<&FitDive> = used
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| k % folds == f)
+            .map(|(_, d)| *d)
+            .collect();
+        let fit = fit(start, &train, &bounds, opts)?;
+        if !fit.status.is_solved() {
+            set_status(&mut held_status, fit.status.clone());
+        }
+        let pred = energies(&fit.vehicle, &test)?;
+        let prior = energies(start, &test)?;
+        for ((d, p), q) in test.iter().zip(pred).zip(prior) {
+            if let (Some(p), Some(q), Some(m)) = (p, q, measured_energy_j(d.dive)) {
+                held_out.push(HeldOut {
+                    dive: d.dive.id,
+                    measured_j: m,
+                    prior_j: q,
+                    predicted_j: p,
+                });
+            }
+        }
+    }
+    held_out.sort_by_key(|h| h.dive);
+    let final_fit = fit(start, &used, &bounds, opts)?;
+    let vehicle = if final_fit.status.is_solved() {
+        final_fit.vehicle.clone()
+    } else {
+        start.clone()
+    };
+    let mape_of = |v: &Vehicle| -> Result<f64, LogsError> {
+        let e = energies(v, &used)?;
+        Ok(mape_pct(used.iter().zip(e).filter_map(|(d, e)| {
+            let m = measured_energy_j(d.dive)?;
+            Some(100.0 * (e? - m) / m)
+        })))
+    };
+    let params = final_fit
+        .sources
+        .iter()
+        .map(|(p, s)| FittedParam {
+            path: p.path(),
+            prior: p.get(start),
+            fitted: p.get(&vehicle),
+            bounds: bounds.of(*p),
+            source: *s,
+        })
+        .collect();
+    Ok(CalibrationReport {
+        prior_mape_pct: mape_of(start)?,
+        fitted_mape_pct: mape_of(&vehicle)?,
+        status: final_fit.status,
+        vehicle,
+        params,
+        dives: used.iter().map(|d| d.dive.id).collect(),
+        skipped,
+        held_out_mape_pct: mape_pct(
+            held_out
+                .iter()
+                .map(|h| 100.0 * (h.predicted_j - h.measured_j) / h.measured_j),
+        ),
+        held_out,
+        held_out_status: held_status,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounded_least_squares_hits_the_bound() {
+        // Fit y = 2 + 3x, but bound the slope to <= 1.
+        let mut l = Lsq::new(2);
+        for x in [0.0, 1.0, 2.0, 3.0] {
+            l.row(vec![1.0, x], 2.0 + 3.0 * x, 1.0);
+        }
+        let x = l.solve().unwrap();
+        assert!((x[0] - 2.0).abs() < 1e-6 && (x[1] - 3.0).abs() < 1e-6, "{x:?}");
+        l.hi[1] = 1.0;
+        let x = l.solve().unwrap();
+        assert!((x[1] - 1.0).abs() < 1e-6, "{x:?}");
+        // Unconstrained LS with slope fixed at 1: intercept = mean(y - x) = 5.
+        assert!((x[0] - 5.0).abs() < 1e-5, "{x:?}");
+        l.lo[1] = 2.0;
+        assert!(matches!(l.solve(), Err(FitStatus::Infeasible(_))));
+        // Contradictory general constraints: x0 <= -1 and x0 >= 1.
+        let mut l = Lsq::new(1);
+        l.row(vec![1.0], 0.0, 1.0);
+        l.g.push((vec![1.0], -1.0));
+        l.g.push((vec![-1.0], -1.0));
+        assert!(matches!(l.solve(), Err(FitStatus::Infeasible(_))));
+    }
+}

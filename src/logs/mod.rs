@@ -1,0 +1,228 @@
+//! Real dive logs above the model: the dive types every reader produces,
+//! depth-averaged current (DAC) estimation (Eqs. 81-87), the dive as flown,
+//! validation of modelled against measured energy (Section 3.8) and
+//! calibration of a vehicle's energy coefficients by constrained least
+//! squares. Reading files is `io::logs`' job; this module sees typed dives.
+
+pub mod calibrate;
+pub mod dac;
+pub mod flown;
+pub mod geo;
+pub mod validate;
+
+pub use calibrate::{CalibrationOptions, CalibrationReport, FitStatus, calibrate};
+pub use dac::{DacEstimate, GlideAngleSource, GlideAngleUsed, estimate_dac};
+pub use flown::{FlownCycle, FlownDive, flown_dive};
+pub use validate::{DiveValidation, ValidationSummary, validate_dives};
+
+/// A GPS fix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fix {
+    /// Time, s since 1970-01-01 UTC.
+    pub time_s: f64,
+    /// Latitude, decimal degrees north.
+    pub lat_deg: f64,
+    /// Longitude, decimal degrees east.
+    pub lon_deg: f64,
+}
+
+/// One record of a dive's time series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s since 1970-01-01 UTC.
+    pub time_s: f64,
+    /// Depth, m (positive down).
+    pub depth_m: f64,
+    /// Pitch, degrees, nose up positive.
+    pub pitch_deg: f64,
+    /// Heading, degrees true (clockwise from north).
+    pub heading_deg: f64,
+    /// Gliding angle from the log, degrees (descent negative), when the log has one.
+    pub glide_angle_deg: Option<f64>,
+}
+
+/// A horizontal current (or velocity), north and east components, m/s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Current {
+    /// North component, m/s.
+    pub north_mps: f64,
+    /// East component, m/s.
+    pub east_mps: f64,
+}
+
+/// Energy the glider measured for one dive, from its battery counters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasuredEnergy {
+    /// Energy drawn over the counter interval, J.
+    pub energy_j: f64,
+    /// Length of the counter interval (surfacing to surfacing), s.
+    pub span_s: f64,
+}
+
+/// What a device record is, for the energy model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DeviceRole {
+    /// Buoyancy pump.
+    Pump,
+    /// Buoyancy bleed valve.
+    Valve,
+    /// Pitch motor.
+    Pitch,
+    /// Roll motor (not in the ECM; subtracted from the measured energy as Section 3.8 does).
+    Roll,
+    /// Communication (Iridium).
+    Comms,
+    /// A mission sensor.
+    Sensor,
+    /// Control unit and everything else on continuously.
+    Control,
+}
+
+/// One device's use over one dive (Seaglider `$DEVICES` / `$SENSORS`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeviceUse {
+    /// The device name as the log spells it.
+    pub name: String,
+    /// Its role.
+    pub role: DeviceRole,
+    /// Time on, s.
+    pub on_time_s: f64,
+    /// Energy, J (on-time times mean current times battery volts).
+    pub energy_j: f64,
+}
+
+/// One buoyancy-engine move (Seaglider `$GC` line).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PumpMove {
+    /// Depth of the move, m.
+    pub depth_m: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Oil moved, m^3: positive pumped out (buoyant), negative bled in.
+    pub volume_m3: f64,
+    /// Mean electrical power, W.
+    pub power_w: f64,
+}
+
+/// One pitch-motor move (Seaglider `$GC` line).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchMove {
+    /// Time of the move, s since 1970.
+    pub time_s: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Mean electrical power, W.
+    pub power_w: f64,
+}
+
+/// Per-device records of one dive, where a log has them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DeviceLog {
+    /// Devices and sensors with their on-times and energies.
+    pub devices: Vec<DeviceUse>,
+    /// Buoyancy moves.
+    pub pump_moves: Vec<PumpMove>,
+    /// Pitch moves.
+    pub pitch_moves: Vec<PitchMove>,
+}
+
+impl DeviceLog {
+    /// Energy of all devices of a role, J.
+    pub fn energy_j(&self, role: DeviceRole) -> f64 {
+        self.devices
+            .iter()
+            .filter(|d| d.role == role)
+            .map(|d| d.energy_j)
+            .sum()
+    }
+
+    /// On-time of all devices of a role, s.
+    pub fn on_time_s(&self, role: DeviceRole) -> f64 {
+        self.devices
+            .iter()
+            .filter(|d| d.role == role)
+            .map(|d| d.on_time_s)
+            .sum()
+    }
+}
+
+/// One dive (surfacing to surfacing) as every reader gives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dive {
+    /// Dive number.
+    pub id: u32,
+    /// The file(s) it came from.
+    pub source: String,
+    /// The time series, time strictly increasing.
+    pub samples: Vec<Sample>,
+    /// Last fix before the dive.
+    pub start_fix: Fix,
+    /// First fix after surfacing.
+    pub end_fix: Fix,
+    /// Measured energy, where the log's counters give it.
+    pub energy: Option<MeasuredEnergy>,
+    /// The glider's own DAC estimate, when the log has one.
+    pub own_dac: Option<Current>,
+    /// Communication time at the surface, s (0 when unknown).
+    pub comms_time_s: f64,
+    /// Per-device records, when the log has them.
+    pub devices: Option<DeviceLog>,
+}
+
+/// A dive a reader or an estimator could not use, with the reason.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skipped {
+    /// Dive number (0 when the file gave none).
+    pub dive: u32,
+    /// The file(s).
+    pub source: String,
+    /// Why it was skipped.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Skipped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "dive {} ({}): skipped: {}",
+            self.dive, self.source, self.reason
+        )
+    }
+}
+
+/// Dives read from one or more logs, and the ones left out.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DiveSet {
+    /// Usable dives, sorted by number.
+    pub dives: Vec<Dive>,
+    /// Dives left out, with reasons.
+    pub skipped: Vec<Skipped>,
+}
+
+impl DiveSet {
+    /// Adds another set's dives and skips; keeps dives sorted by number.
+    pub fn extend(&mut self, other: DiveSet) {
+        self.dives.extend(other.dives);
+        self.skipped.extend(other.skipped);
+        self.dives.sort_by_key(|d| d.id);
+    }
+}
+
+/// Set-up errors of the logs layer (bad options, a vehicle that cannot be fitted).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LogsError {
+    /// An option is out of its domain; `name` is the option.
+    #[error("{name}: {message}")]
+    InvalidOption {
+        /// Option name, e.g. `--attack-angle`.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The vehicle cannot describe a glider.
+    #[error("vehicle: {0}")]
+    Vehicle(#[from] crate::model::ModelError),
+    /// Nothing to work on.
+    #[error("{0}")]
+    NoData(String),
+}

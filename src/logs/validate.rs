@@ -1,0 +1,165 @@
+//! Modelled against measured energy, dive by dive (Section 3.8): the model
+//! flies each cycle as the log shows it (depth, each phase's |gamma| and
+//! speed, the surface time), once with V_r through the water (the DAC taken
+//! out) and once with the ground speed as V_r (the paper's "without DAC").
+
+use super::{Dive, DeviceRole, FlownDive};
+use crate::model::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
+
+/// Which speed the model is given as V_r.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpeedMode {
+    /// Speed through the water, w / sin|gamma| (the DAC accounted for).
+    Water,
+    /// Speed over ground, water velocity plus DAC (the DAC ignored).
+    Ground,
+}
+
+/// Energy the model gives for a flown dive, J, or why it gives none.
+pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f64, String> {
+    let mut total = 0.0;
+    for (i, c) in flown.cycles.iter().enumerate() {
+        let speed = |p: &super::flown::FlownPhase| match mode {
+            SpeedMode::Water => p.water_speed_mps(),
+            SpeedMode::Ground => p.ground_speed_mps(flown.dac),
+        };
+        let setting = CycleSetting {
+            descent: PhaseSetting::from_deg(speed(&c.descent), c.descent.gamma_abs_deg),
+            ascent: PhaseSetting::from_deg(speed(&c.ascent), c.ascent.gamma_abs_deg),
+            depth_m: c.depth_m,
+        };
+        // The surface time and calls belong to the dive, once.
+        let cond = CycleConditions {
+            current_down_mps: 0.0,
+            t_add_s: if i == 0 { flown.surface_time_s } else { 0.0 },
+            t_com_s: if i == 0 { flown.comms_time_s } else { 0.0 },
+        };
+        let r = ecm.evaluate(&setting, &cond);
+        match r.energy {
+            Some(e) => total += e.total,
+            None => {
+                let why: Vec<String> = r
+                    .descent
+                    .violations
+                    .as_slice()
+                    .iter()
+                    .chain(r.ascent.violations.as_slice())
+                    .map(|v| v.to_string())
+                    .collect();
+                return Err(format!(
+                    "cycle {}: the model gives no energy: {}",
+                    i + 1,
+                    why.join("; ")
+                ));
+            }
+        }
+    }
+    Ok(total)
+}
+
+/// The energy to compare with the model: the counters' energy less the
+/// roll motor's where the log records it (the ECM has no roll, and Section
+/// 3.8 subtracts it), J.
+pub fn measured_energy_j(dive: &Dive) -> Option<f64> {
+    let e = dive.energy?;
+    let roll = dive
+        .devices
+        .as_ref()
+        .map(|d| d.energy_j(DeviceRole::Roll))
+        .unwrap_or(0.0);
+    Some(e.energy_j - roll)
+}
+
+/// One dive's validation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiveValidation {
+    /// Dive number.
+    pub dive: u32,
+    /// Deepest depth, m.
+    pub max_depth_m: f64,
+    /// Number of cycles modelled.
+    pub cycles: usize,
+    /// Measured energy (less roll), J.
+    pub measured_j: f64,
+    /// Model with V_r through the water, J.
+    pub model_water_j: f64,
+    /// Model with ground speed as V_r, J.
+    pub model_ground_j: f64,
+}
+
+impl DiveValidation {
+    /// Percentage error of the model with DAC, (model - measured) / measured * 100.
+    pub fn error_water_pct(&self) -> f64 {
+        100.0 * (self.model_water_j - self.measured_j) / self.measured_j
+    }
+    /// Percentage error of the model without DAC.
+    pub fn error_ground_pct(&self) -> f64 {
+        100.0 * (self.model_ground_j - self.measured_j) / self.measured_j
+    }
+}
+
+/// MAPE over dives, percent; NaN for none.
+pub fn mape_pct(errors_pct: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for e in errors_pct {
+        s += e.abs();
+        n += 1;
+    }
+    if n == 0 { f64::NAN } else { s / n as f64 }
+}
+
+/// The validation of a set of dives.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ValidationSummary {
+    /// Dives compared.
+    pub dives: Vec<DiveValidation>,
+    /// Dives left out, with the reason.
+    pub skipped: Vec<(u32, String)>,
+}
+
+impl ValidationSummary {
+    /// MAPE of the model with DAC, percent.
+    pub fn mape_water_pct(&self) -> f64 {
+        mape_pct(self.dives.iter().map(|d| d.error_water_pct()))
+    }
+    /// MAPE of the model without DAC, percent.
+    pub fn mape_ground_pct(&self) -> f64 {
+        mape_pct(self.dives.iter().map(|d| d.error_ground_pct()))
+    }
+}
+
+/// Validates one dive; `Err(reason)` when it cannot be compared.
+pub fn validate_dive(ecm: &Ecm, dive: &Dive, flown: &FlownDive) -> Result<DiveValidation, String> {
+    let measured = measured_energy_j(dive).ok_or_else(|| {
+        "no measured energy (the battery counter needs the previous dive's reading)".to_string()
+    })?;
+    if !(measured > 0.0) {
+        return Err(format!("measured energy {measured:.1} J is not positive"));
+    }
+    let water = model_energy_j(ecm, flown, SpeedMode::Water)?;
+    let ground = model_energy_j(ecm, flown, SpeedMode::Ground)?;
+    Ok(DiveValidation {
+        dive: dive.id,
+        max_depth_m: flown
+            .cycles
+            .iter()
+            .map(|c| c.max_depth_m)
+            .fold(0.0, f64::max),
+        cycles: flown.cycles.len(),
+        measured_j: measured,
+        model_water_j: water,
+        model_ground_j: ground,
+    })
+}
+
+/// Validates dives paired with their flown forms (`Err` = why a dive cannot be flown).
+pub fn validate_dives(ecm: &Ecm, dives: &[(&Dive, Result<FlownDive, String>)]) -> ValidationSummary {
+    let mut out = ValidationSummary::default();
+    for (d, f) in dives {
+        match f.as_ref().map_err(|e| e.clone()).and_then(|f| validate_dive(ecm, d, f)) {
+            Ok(v) => out.dives.push(v),
+            Err(e) => out.skipped.push((d.id, e)),
+        }
+    }
+    out
+}
