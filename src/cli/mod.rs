@@ -2,7 +2,11 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod calibrate;
+pub mod dac;
+pub mod dive_logs;
 pub mod evaluate;
+pub mod validate;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
 #[derive(Debug, Parser)]
@@ -18,6 +22,12 @@ pub struct Cli {
 pub enum Command {
     /// Energy, times and settings of one work cycle (descent + ascent).
     Evaluate(evaluate::EvaluateArgs),
+    /// Depth-averaged current of each dive in real logs (Eqs. 81-87).
+    Dac(dac::DacArgs),
+    /// Modelled against measured energy of real dives, with and without DAC.
+    Validate(validate::ValidateArgs),
+    /// Fit a vehicle's energy coefficients to real dives (writes a vehicle file).
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -58,6 +68,9 @@ impl From<crate::io::IoError> for CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Evaluate(a) => evaluate::run(&a),
+        Command::Dac(a) => dac::run(&a),
+        Command::Validate(a) => validate::run(&a),
+        Command::Calibrate(a) => calibrate::run(&a),
     }
 }
 

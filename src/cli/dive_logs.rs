@@ -1,0 +1,124 @@
+//! Flags and loading shared by `dac`, `validate` and `calibrate`: which logs,
+//! the magnetic variation, where gliding angles come from.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{CliError, check_range};
+use crate::io::logs::{ReadOptions, read_logs};
+use crate::logs::{
+    DacEstimate, Dive, DiveSet, FlownDive, GlideAngleSource, LogsError, Skipped, estimate_dac,
+    flown_dive,
+};
+use crate::model::{GlideModel, Vehicle};
+
+/// The logs to read and how to estimate each dive's DAC.
+#[derive(Debug, Clone, Args)]
+pub struct LogArgs {
+    /// Dive logs: Seaglider .eng/.log files or folders, SG249 or Slocum CSVs,
+    /// canonical samples + dives CSVs (docs/log-format.md).
+    #[arg(required = true, value_name = "LOGS")]
+    pub logs: Vec<PathBuf>,
+    /// Magnetic variation, degrees east, added to magnetic headings
+    /// (Seaglider .eng; overrides SG249's own `magnetic_variation`).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub magnetic_variation: Option<f64>,
+    /// Fixed attack angle, degrees: gliding angle = pitch -/+ this, used when
+    /// the log has no gliding angle (instead of the vehicle's steady-glide relation).
+    #[arg(long, value_name = "DEG")]
+    pub attack_angle: Option<f64>,
+    /// Ignore gliding angles in the logs.
+    #[arg(long)]
+    pub ignore_log_angle: bool,
+}
+
+/// A dive with its DAC estimate.
+pub struct Estimated {
+    /// The dive.
+    pub dive: Dive,
+    /// Its DAC.
+    pub dac: DacEstimate,
+}
+
+impl LogArgs {
+    /// Reads the logs.
+    pub fn read(&self) -> Result<DiveSet, CliError> {
+        let mv = match self.magnetic_variation {
+            Some(v) => Some(check_range("--magnetic-variation", v, -180.0, 180.0)?),
+            None => None,
+        };
+        Ok(read_logs(
+            &self.logs,
+            &ReadOptions {
+                magnetic_variation_deg: mv,
+            },
+        )?)
+    }
+
+    /// The angle source: `--attack-angle` when given, else the vehicle's relation.
+    pub fn angle_source(&self, vehicle: Option<&Vehicle>) -> Result<GlideAngleSource, CliError> {
+        let attack = match self.attack_angle {
+            Some(a) => Some(check_range("--attack-angle", a, 0.0, 30.0)?),
+            None => None,
+        };
+        let glide = match (attack, vehicle) {
+            (None, Some(v)) => Some(
+                GlideModel::new(v, None).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?,
+            ),
+            _ => None,
+        };
+        Ok(GlideAngleSource {
+            vehicle: glide,
+            attack_angle_deg: attack,
+            ignore_log: self.ignore_log_angle,
+        })
+    }
+
+    /// Reads the logs and estimates every dive's DAC; dives that cannot be
+    /// estimated join the skipped list.
+    pub fn estimate(
+        &self,
+        vehicle: Option<&Vehicle>,
+    ) -> Result<(Vec<Estimated>, Vec<Skipped>), CliError> {
+        let set = self.read()?;
+        let src = self.angle_source(vehicle)?;
+        let mut skipped = set.skipped;
+        let mut out = Vec::new();
+        for d in set.dives {
+            match estimate_dac(&d, &src).map_err(logs_error)? {
+                Ok(e) => out.push(Estimated { dive: d, dac: e }),
+                Err(reason) => skipped.push(Skipped {
+                    dive: d.id,
+                    source: d.source.clone(),
+                    reason,
+                }),
+            }
+        }
+        if out.is_empty() {
+            return Err(CliError::BadInput(format!(
+                "no usable dive in the logs{}",
+                skipped
+                    .iter()
+                    .map(|s| format!("\n  {s}"))
+                    .collect::<String>()
+            )));
+        }
+        Ok((out, skipped))
+    }
+}
+
+/// Each estimated dive as flown.
+pub fn flown(est: &[Estimated]) -> Vec<Result<FlownDive, String>> {
+    est.iter().map(|e| flown_dive(&e.dive, &e.dac)).collect()
+}
+
+/// A logs-layer error as a CLI error (all are bad input).
+pub fn logs_error(e: LogsError) -> CliError {
+    CliError::BadInput(e.to_string())
+}
+
+/// The skipped dives as report lines.
+pub fn skipped_lines(skipped: &[Skipped]) -> String {
+    skipped.iter().map(|s| format!("{s}\n")).collect()
+}

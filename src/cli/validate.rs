@@ -1,0 +1,146 @@
+//! `glider-plan validate`: modelled against measured energy, dive by dive,
+//! with and without the DAC (Section 3.8).
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::dive_logs::{LogArgs, flown, skipped_lines};
+use super::{CliError, print_stdout};
+use crate::io::load_vehicle;
+use crate::io::plot::{Figure, Panel, Series, SeriesStyle, draw};
+use crate::io::write_atomic;
+use crate::logs::validate_dives;
+use crate::model::Ecm;
+
+/// Flags of `validate`.
+#[derive(Debug, Clone, Args)]
+pub struct ValidateArgs {
+    /// The logs.
+    #[command(flatten)]
+    pub logs: LogArgs,
+    /// The vehicle to model (built-in name or file).
+    #[arg(long, value_name = "NAME|PATH")]
+    pub vehicle: String,
+    /// Write the per-dive table as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Plot measured against modelled energy (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs `validate`.
+pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
+    let vehicle = load_vehicle(&a.vehicle, None)?;
+    let ecm = Ecm::new(&vehicle).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
+    let (est, skipped) = a.logs.estimate(Some(&vehicle))?;
+    let fl = flown(&est);
+    let pairs: Vec<_> = est.iter().map(|e| &e.dive).zip(fl).collect();
+    let v = validate_dives(&ecm, &pairs);
+    let mut csv = String::from(
+        "dive,max_depth_m,cycles,measured_j,model_dac_j,error_dac_pct,model_no_dac_j,error_no_dac_pct\n",
+    );
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {:>5} {:>8} {:>6} {:>12} {:>12} {:>8} {:>12} {:>8}",
+        vehicle.name, "dive", "depth m", "cycles", "measured kJ", "DAC kJ", "err %", "no-DAC kJ", "err %"
+    );
+    for d in &v.dives {
+        let _ = writeln!(
+            csv,
+            "{},{:.1},{},{:.1},{:.1},{:.2},{:.1},{:.2}",
+            d.dive,
+            d.max_depth_m,
+            d.cycles,
+            d.measured_j,
+            d.model_water_j,
+            d.error_water_pct(),
+            d.model_ground_j,
+            d.error_ground_pct()
+        );
+        let _ = writeln!(
+            out,
+            "{:w$} {:>5} {:>8.1} {:>6} {:>12.2} {:>12.2} {:>+8.1} {:>12.2} {:>+8.1}",
+            "",
+            d.dive,
+            d.max_depth_m,
+            d.cycles,
+            d.measured_j / 1e3,
+            d.model_water_j / 1e3,
+            d.error_water_pct(),
+            d.model_ground_j / 1e3,
+            d.error_ground_pct(),
+            w = vehicle.name.len() + 1
+        );
+    }
+    out.push_str(&skipped_lines(&skipped));
+    for (id, why) in &v.skipped {
+        let _ = writeln!(out, "dive {id}: not validated: {why}");
+    }
+    if v.dives.is_empty() {
+        print_stdout(&out);
+        return Err(CliError::BadInput(
+            "no dive has both a measured energy and a modelled one".into(),
+        ));
+    }
+    let _ = writeln!(
+        out,
+        "{} dives; MAPE with DAC {:.2} %, without DAC {:.2} %",
+        v.dives.len(),
+        v.mape_water_pct(),
+        v.mape_ground_pct()
+    );
+    if let Some(p) = &a.output {
+        write_atomic(p, csv.as_bytes())?;
+    }
+    if let Some(p) = &a.plot {
+        let pts = |f: &dyn Fn(&crate::logs::DiveValidation) -> f64| -> Vec<(f64, f64)> {
+            v.dives.iter().map(|d| (d.measured_j / 1e3, f(d) / 1e3)).collect()
+        };
+        let hi = v
+            .dives
+            .iter()
+            .map(|d| d.measured_j.max(d.model_water_j).max(d.model_ground_j) / 1e3)
+            .fold(0.0, f64::max);
+        let fig = Figure {
+            title: format!("{}: measured and modelled energy per dive", vehicle.name),
+            columns: 1,
+            panel_px: (720, 540),
+            panels: vec![Panel {
+                title: format!(
+                    "MAPE with DAC {:.1} %, without {:.1} %",
+                    v.mape_water_pct(),
+                    v.mape_ground_pct()
+                ),
+                x_label: "measured (kJ)".into(),
+                y_label: "modelled (kJ)".into(),
+                series: vec![
+                    Series {
+                        label: "model = measured".into(),
+                        points: vec![(0.0, 0.0), (hi, hi)],
+                        style: SeriesStyle::Line,
+                        color: 6,
+                    },
+                    Series {
+                        label: "with DAC (V_r through the water)".into(),
+                        points: pts(&|d| d.model_water_j),
+                        style: SeriesStyle::Points,
+                        color: 0,
+                    },
+                    Series {
+                        label: "without DAC (ground speed)".into(),
+                        points: pts(&|d| d.model_ground_j),
+                        style: SeriesStyle::HollowPoints,
+                        color: 1,
+                    },
+                ],
+            }],
+        };
+        draw(&fig, p)?;
+    }
+    print_stdout(&out);
+    Ok(())
+}
