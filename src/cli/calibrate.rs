@@ -66,7 +66,11 @@ fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let start = load_vehicle(&a.vehicle, None)?;
     let opts = CalibrationOptions {
-        bounds: a.bound.iter().map(|b| parse_bound(b)).collect::<Result<_, _>>()?,
+        bounds: a
+            .bound
+            .iter()
+            .map(|b| parse_bound(b))
+            .collect::<Result<_, _>>()?,
         prior_weight: a.prior_weight,
         folds: a.folds,
         use_devices: !a.no_devices,
@@ -98,11 +102,13 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let _ = writeln!(
         out,
         "{}: fitted on dives {:?}: {}",
-        start.name,
-        r.dives,
-        r.status
+        start.name, r.dives, r.status
     );
-    let _ = writeln!(out, "  {:<40} {:>12} {:>12}  from", "coefficient", "start", "fitted");
+    let _ = writeln!(
+        out,
+        "  {:<40} {:>12} {:>12}  from",
+        "coefficient", "start", "fitted"
+    );
     for p in &r.params {
         let _ = writeln!(
             out,
@@ -116,7 +122,11 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
             }
         );
     }
-    let _ = writeln!(out, "  held out: {:>5} {:>12} {:>12} {:>12}", "dive", "measured kJ", "start kJ", "fitted kJ");
+    let _ = writeln!(
+        out,
+        "  held out: {:>5} {:>12} {:>12} {:>12}",
+        "dive", "measured kJ", "start kJ", "fitted kJ"
+    );
     for h in &r.held_out {
         let _ = writeln!(
             out,
@@ -130,10 +140,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let _ = writeln!(
         out,
         "MAPE: start vehicle {:.2} %, fitted (in sample) {:.2} %, fitted on held-out dives {:.2} % ({})",
-        r.prior_mape_pct,
-        r.fitted_mape_pct,
-        r.held_out_mape_pct,
-        r.held_out_status
+        r.prior_mape_pct, r.fitted_mape_pct, r.held_out_mape_pct, r.held_out_status
     );
     if !r.status.is_solved() {
         print_stdout(&out);
@@ -165,7 +172,10 @@ fn pitch_move_gammas(e: &super::dive_logs::Estimated) -> Vec<f64> {
         .dac
         .steps
         .iter()
-        .filter_map(|s| s.gamma_rad.map(|g| (0.5 * (s.t0_s + s.t1_s), g.abs().to_degrees())))
+        .filter_map(|s| {
+            s.gamma_rad
+                .map(|g| (0.5 * (s.t0_s + s.t1_s), g.abs().to_degrees()))
+        })
         .collect();
     log.pitch_moves
         .iter()

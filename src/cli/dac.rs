@@ -50,7 +50,19 @@ pub fn run(a: &DacArgs) -> Result<(), CliError> {
     let _ = writeln!(
         out,
         "{:>5} {:>8} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>7} {:>8} {:>6}",
-        "dive", "time s", "DR N m", "DR E m", "GPS N m", "GPS E m", "DAC N", "DAC E", "own N", "own E", "|diff|", "angle", "glide%"
+        "dive",
+        "time s",
+        "DR N m",
+        "DR E m",
+        "GPS N m",
+        "GPS E m",
+        "DAC N",
+        "DAC E",
+        "own N",
+        "own E",
+        "|diff|",
+        "angle",
+        "glide%"
     );
     for e in &dacs {
         let d = e.difference();
@@ -104,7 +116,11 @@ pub fn run(a: &DacArgs) -> Result<(), CliError> {
             );
         }
         None => {
-            let _ = writeln!(out, "{} dives; the logs carry no DAC of the glider's own", dacs.len());
+            let _ = writeln!(
+                out,
+                "{} dives; the logs carry no DAC of the glider's own",
+                dacs.len()
+            );
         }
     }
     if let Some(p) = &a.output {

@@ -64,7 +64,8 @@ impl LogArgs {
         };
         let glide = match (attack, vehicle) {
             (None, Some(v)) => Some(
-                GlideModel::new(v, None).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?,
+                GlideModel::new(v, None)
+                    .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?,
             ),
             _ => None,
         };

@@ -46,7 +46,15 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     let _ = writeln!(
         out,
         "{}: {:>5} {:>8} {:>6} {:>12} {:>12} {:>8} {:>12} {:>8}",
-        vehicle.name, "dive", "depth m", "cycles", "measured kJ", "DAC kJ", "err %", "no-DAC kJ", "err %"
+        vehicle.name,
+        "dive",
+        "depth m",
+        "cycles",
+        "measured kJ",
+        "DAC kJ",
+        "err %",
+        "no-DAC kJ",
+        "err %"
     );
     for d in &v.dives {
         let _ = writeln!(
@@ -98,7 +106,10 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     if let Some(p) = &a.plot {
         let pts = |f: &dyn Fn(&crate::logs::DiveValidation) -> f64| -> Vec<(f64, f64)> {
-            v.dives.iter().map(|d| (d.measured_j / 1e3, f(d) / 1e3)).collect()
+            v.dives
+                .iter()
+                .map(|d| (d.measured_j / 1e3, f(d) / 1e3))
+                .collect()
         };
         let hi = v
             .dives

@@ -18,13 +18,15 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-    SupportedConeT,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
 };
 
 use super::validate::{SpeedMode, mape_pct, measured_energy_j, model_energy_j};
 use super::{DeviceRole, Dive, FlownDive, LogsError};
 use crate::model::{Ecm, Vehicle};
+
+/// Pump moves shallower than this are surface pumping, left out of the pump lines, m.
+pub const MIN_PUMP_DEPTH_M: f64 = 10.0;
 
 /// A coefficient the calibration can fit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -372,8 +374,13 @@ impl Lsq {
             }
         }
         for (g, hv) in &self.g {
-            a.push((0..n).map(|j| g[j] * s[j]).collect());
-            h.push(*hv);
+            // Scaled, and normalised so that tiny units (m^3/s) do not
+            // look like zero rows to the solver.
+            let row: Vec<f64> = (0..n).map(|j| g[j] * s[j]).collect();
+            let m = row.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let k = if m > 0.0 { 1.0 / m } else { 1.0 };
+            a.push(row.iter().map(|x| x * k).collect());
+            h.push(hv * k);
         }
         let cones: Vec<SupportedConeT<f64>> = if a.is_empty() {
             Vec::new()
@@ -384,9 +391,8 @@ impl Lsq {
             .verbose(false)
             .build()
             .map_err(|e| FitStatus::NotConverged(format!("settings: {e:?}")))?;
-        let mut solver =
-            DefaultSolver::new(&csc(&upper, n), &q, &csc(&a, n), &h, &cones, settings)
-                .map_err(|e| FitStatus::NotConverged(format!("set-up: {e}")))?;
+        let mut solver = DefaultSolver::new(&csc(&upper, n), &q, &csc(&a, n), &h, &cones, settings)
+            .map_err(|e| FitStatus::NotConverged(format!("set-up: {e}")))?;
         solver.solve();
         let st = solver.solution.status;
         match st {
@@ -394,6 +400,11 @@ impl Lsq {
                 Ok((0..n).map(|j| solver.solution.x[j] * s[j]).collect())
             }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Err(
+                FitStatus::Infeasible(format!("the bounds cannot all hold ({st:?})")),
+            ),
+            // A least-squares objective is bounded below, so a dual-infeasibility
+            // certificate can only come from constraints that cannot hold.
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Err(
                 FitStatus::Infeasible(format!("the bounds cannot all hold ({st:?})")),
             ),
             other => Err(FitStatus::NotConverged(format!("{other:?}"))),
@@ -424,11 +435,17 @@ fn parse_bounds(v: &Vehicle, opts: &CalibrationOptions) -> Result<Bounds, LogsEr
         let p = params.iter().find(|p| p.path() == *path).ok_or_else(|| {
             bad(format!(
                 "not a coefficient calibrate fits; one of: {}",
-                params.iter().map(|p| p.path()).collect::<Vec<_>>().join(", ")
+                params
+                    .iter()
+                    .map(|p| p.path())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ))
         })?;
         if lo.is_nan() || hi.is_nan() || lo > hi {
-            return Err(bad(format!("lower bound {lo} must not exceed upper bound {hi}")));
+            return Err(bad(format!(
+                "lower bound {lo} must not exceed upper bound {hi}"
+            )));
         }
         let (dlo, dhi) = p.default_bounds();
         out.push((*p, lo.max(dlo), hi.min(dhi)));
@@ -483,7 +500,11 @@ fn fit(
         .flat_map(|d| d.flown.cycles.iter().map(|c| c.max_depth_m))
         .fold(0.0, f64::max);
     let dev: Vec<&FitDive> = if opts.use_devices {
-        dives.iter().copied().filter(|d| d.dive.devices.is_some()).collect()
+        dives
+            .iter()
+            .copied()
+            .filter(|d| d.dive.devices.is_some())
+            .collect()
     } else {
         Vec::new()
     };
@@ -492,7 +513,14 @@ fn fit(
     let pumps: Vec<_> = dev
         .iter()
         .flat_map(|d| d.dive.devices.iter().flat_map(|l| l.pump_moves.iter()))
-        .filter(|m| m.volume_m3 > 0.0 && m.power_w > 0.0 && m.duration_s > 1.0)
+        // The ECM's pump works at the inflection; surface pumping (the
+        // Seaglider's antenna lift) is not in it and would drag the line.
+        .filter(|m| {
+            m.volume_m3 > 0.0
+                && m.power_w > 0.0
+                && m.duration_s > 1.0
+                && m.depth_m >= MIN_PUMP_DEPTH_M
+        })
         .copied()
         .collect();
     if pumps.len() >= 2 {
@@ -500,14 +528,28 @@ fn fit(
         let ps = [Param::PumpPowerIntercept, Param::PumpPowerSlope];
         let mut l = lsq_for(&v, &ps, bounds);
         for m in &pumps {
-            l.row(vec![1.0, m.depth_m], m.power_w, m.duration_s / (mean_p * mean_p));
+            l.row(
+                vec![1.0, m.depth_m],
+                m.power_w,
+                m.duration_s / (mean_p * mean_p),
+            );
         }
         // A little ridge keeps the slope defined when all moves share a depth.
         l.ridge = 1e-6 * pumps.iter().map(|m| m.duration_s).sum::<f64>();
-        apply(&mut v, &ps, l.solve(), FitSource::Devices, &mut sources, &mut status);
+        apply(
+            &mut v,
+            &ps,
+            l.solve(),
+            FitSource::Devices,
+            &mut sources,
+            &mut status,
+        );
 
         let qs = [Param::PumpFlowIntercept, Param::PumpFlowSlope];
-        let mean_q = pumps.iter().map(|m| m.volume_m3 / m.duration_s).sum::<f64>()
+        let mean_q = pumps
+            .iter()
+            .map(|m| m.volume_m3 / m.duration_s)
+            .sum::<f64>()
             / pumps.len() as f64;
         let mut l = lsq_for(&v, &qs, bounds);
         for m in &pumps {
@@ -520,9 +562,16 @@ fn fit(
         l.ridge = 1e-6 * pumps.iter().map(|m| m.duration_s).sum::<f64>();
         // The flow must stay positive over the depths flown (q(z) > 0 is linear).
         for z in [0.0, max_depth] {
-            l.g.push((vec![-1.0, -z], -1e-3 * mean_q / l.scale[0]));
+            l.g.push((vec![-1.0, -z], -1e-3 * mean_q));
         }
-        apply(&mut v, &qs, l.solve(), FitSource::Devices, &mut sources, &mut status);
+        apply(
+            &mut v,
+            &qs,
+            l.solve(),
+            FitSource::Devices,
+            &mut sources,
+            &mut status,
+        );
     }
     let bleeds: Vec<_> = dev
         .iter()
@@ -547,7 +596,14 @@ fn fit(
             // Time-weighted mean as a one-column LS, so bounds apply.
             let mut l = lsq_for(&v, &[p], bounds);
             l.row(vec![1.0], val, scale / (l.scale[0] * l.scale[0]));
-            apply(&mut v, &[p], l.solve(), FitSource::Devices, &mut sources, &mut status);
+            apply(
+                &mut v,
+                &[p],
+                l.solve(),
+                FitSource::Devices,
+                &mut sources,
+                &mut status,
+            );
         }
     }
     let mut pitch_rows = Vec::new();
@@ -568,7 +624,14 @@ fn fit(
             l.row(vec![1.0, *g], *p, t / (mean * mean));
         }
         l.ridge = 1e-3 * pitch_rows.iter().map(|r| r.2).sum::<f64>();
-        apply(&mut v, &ps, l.solve(), FitSource::Devices, &mut sources, &mut status);
+        apply(
+            &mut v,
+            &ps,
+            l.solve(),
+            FitSource::Devices,
+            &mut sources,
+            &mut status,
+        );
     }
 
     // Model sensitivities with the stage-1 vehicle: columns of the totals fit.
@@ -607,7 +670,14 @@ fn fit(
             }
         }
         if !l.rows.is_empty() {
-            apply(&mut v, &[p], l.solve(), FitSource::Devices, &mut sources, &mut status);
+            apply(
+                &mut v,
+                &[p],
+                l.solve(),
+                FitSource::Devices,
+                &mut sources,
+                &mut status,
+            );
         }
     }
 
@@ -638,7 +708,14 @@ fn fit(
         }
         l.ridge = opts.prior_weight;
         l.prior = ps.iter().map(|p| p.get(start)).collect();
-        apply(&mut v, &ps, l.solve(), FitSource::Totals, &mut sources, &mut status);
+        apply(
+            &mut v,
+            &ps,
+            l.solve(),
+            FitSource::Totals,
+            &mut sources,
+            &mut status,
+        );
     } else if usable.is_empty() {
         set_status(
             &mut status,
@@ -715,9 +792,10 @@ pub fn calibrate(
             model_energy_j(&prior_ecm, &d.flown, SpeedMode::Water),
         ) {
             (None, _) => skipped.push((d.dive.id, "no measured energy".to_string())),
-            (Some(m), _) if !(m > 0.0) => {
-                skipped.push((d.dive.id, format!("measured energy {m:.1} J is not positive")))
-            }
+            (Some(m), _) if !(m > 0.0) => skipped.push((
+                d.dive.id,
+                format!("measured energy {m:.1} J is not positive"),
+            )),
             (_, Err(e)) => skipped.push((d.dive.id, e)),
             _ => used.push(d),
         }
@@ -826,7 +904,10 @@ mod tests {
             l.row(vec![1.0, x], 2.0 + 3.0 * x, 1.0);
         }
         let x = l.solve().unwrap();
-        assert!((x[0] - 2.0).abs() < 1e-6 && (x[1] - 3.0).abs() < 1e-6, "{x:?}");
+        assert!(
+            (x[0] - 2.0).abs() < 1e-6 && (x[1] - 3.0).abs() < 1e-6,
+            "{x:?}"
+        );
         l.hi[1] = 1.0;
         let x = l.solve().unwrap();
         assert!((x[1] - 1.0).abs() < 1e-6, "{x:?}");

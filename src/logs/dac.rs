@@ -127,7 +127,11 @@ pub fn gamma_from_pitch_rad(glide: &GlideModel, theta_rad: f64) -> Option<f64> {
     let s = theta_rad.signum();
     // Search |gamma| in (min steady angle, 89.9 deg); f = gamma + alpha - theta
     // has one sign change there when a root exists.
-    let f = |g_abs: f64| glide.attack_angle_rad(s * g_abs).map(|a| s * g_abs + a - theta_rad);
+    let f = |g_abs: f64| {
+        glide
+            .attack_angle_rad(s * g_abs)
+            .map(|a| s * g_abs + a - theta_rad)
+    };
     let mut lo = glide.min_gamma_rad(phase) * (1.0 + 1e-9) + 1e-12;
     let mut hi = 89.9f64.to_radians();
     let (flo, fhi) = (f(lo)?, f(hi)?);
@@ -151,8 +155,8 @@ impl GlideAngleSource {
     /// Which source this dive will use: the log where every record has a
     /// gliding angle, else the vehicle, else the fixed attack angle.
     pub fn choose(&self, dive: &Dive) -> Result<GlideAngleUsed, LogsError> {
-        let has_log = !dive.samples.is_empty()
-            && dive.samples.iter().all(|s| s.glide_angle_deg.is_some());
+        let has_log =
+            !dive.samples.is_empty() && dive.samples.iter().all(|s| s.glide_angle_deg.is_some());
         if has_log && !self.ignore_log {
             Ok(GlideAngleUsed::Log)
         } else if self.vehicle.is_some() {
@@ -320,7 +324,11 @@ mod tests {
             });
         }
         let (cn, ce) = (0.05, -0.02);
-        let start = Fix { time_s: 0.0, lat_deg: 50.0, lon_deg: 0.0 };
+        let start = Fix {
+            time_s: 0.0,
+            lat_deg: 50.0,
+            lon_deg: 0.0,
+        };
         let north = (u + cn) * 1000.0;
         let east = ce * 1000.0;
         let (lat, lon) = crate::logs::geo::offset(&start, north, east);
@@ -329,13 +337,19 @@ mod tests {
             source: "synthetic".into(),
             samples,
             start_fix: start,
-            end_fix: Fix { time_s: 1000.0, lat_deg: lat, lon_deg: lon },
+            end_fix: Fix {
+                time_s: 1000.0,
+                lat_deg: lat,
+                lon_deg: lon,
+            },
             energy: None,
             own_dac: None,
             comms_time_s: 0.0,
             devices: None,
         };
-        let e = estimate_dac(&dive, &GlideAngleSource::default()).unwrap().unwrap();
+        let e = estimate_dac(&dive, &GlideAngleSource::default())
+            .unwrap()
+            .unwrap();
         assert_eq!(e.angle, GlideAngleUsed::Log);
         assert!((e.dr_north_m - u * 1000.0).abs() < 1e-9);
         // Flat-earth round trip at 50N: well under a mm/s.
@@ -349,10 +363,18 @@ mod tests {
         // Petrel-II: alpha(-30 deg) = 0.0384 rad, so theta = -30 deg + 0.0384 rad.
         let theta = -30f64.to_radians() + 0.0384;
         let gamma = gamma_from_pitch_rad(&g, theta).unwrap();
-        assert!((gamma.to_degrees() + 30.0).abs() < 0.01, "{}", gamma.to_degrees());
+        assert!(
+            (gamma.to_degrees() + 30.0).abs() < 0.01,
+            "{}",
+            gamma.to_degrees()
+        );
         let theta = 30f64.to_radians() - 0.0354;
         let gamma = gamma_from_pitch_rad(&g, theta).unwrap();
-        assert!((gamma.to_degrees() - 30.0).abs() < 0.01, "{}", gamma.to_degrees());
+        assert!(
+            (gamma.to_degrees() - 30.0).abs() < 0.01,
+            "{}",
+            gamma.to_degrees()
+        );
         // Too shallow a pitch for any steady glide.
         assert!(gamma_from_pitch_rad(&g, 5f64.to_radians()).is_none());
     }

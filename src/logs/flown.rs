@@ -204,7 +204,9 @@ mod tests {
     #[test]
     fn finds_yos_with_hysteresis() {
         // Surface, 40 m, 5 m (with a 1 m wiggle), 40 m, surface.
-        let z = [0.0, 20.0, 40.0, 39.0, 20.0, 5.0, 6.0, 5.5, 20.0, 40.0, 20.0, 0.0];
+        let z = [
+            0.0, 20.0, 40.0, 39.0, 20.0, 5.0, 6.0, 5.5, 20.0, 40.0, 20.0, 0.0,
+        ];
         assert_eq!(turning_points(&z, 8.0), vec![0, 2, 5, 9, 11]);
         // One dive: top, bottom, top.
         let z = [0.0, 100.0, 300.0, 150.0, 1.0];

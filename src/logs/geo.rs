@@ -29,13 +29,23 @@ mod tests {
 
     #[test]
     fn one_minute_of_latitude_is_a_nautical_mile() {
-        let a = Fix { time_s: 0.0, lat_deg: 70.0, lon_deg: 8.0 };
-        let b = Fix { lat_deg: 70.0 + 1.0 / 60.0, ..a };
+        let a = Fix {
+            time_s: 0.0,
+            lat_deg: 70.0,
+            lon_deg: 8.0,
+        };
+        let b = Fix {
+            lat_deg: 70.0 + 1.0 / 60.0,
+            ..a
+        };
         let (n, e) = displacement_m(&a, &b);
         // 1' of arc on a 6371 km sphere = 1853.2 m.
         assert!((n - 1853.25).abs() < 0.1, "{n}");
         assert_eq!(e, 0.0);
-        let c = Fix { lon_deg: 8.0 + 1.0 / 60.0, ..a };
+        let c = Fix {
+            lon_deg: 8.0 + 1.0 / 60.0,
+            ..a
+        };
         let (_, e) = displacement_m(&a, &c);
         assert!((e - 1853.25 * 70f64.to_radians().cos()).abs() < 0.1, "{e}");
         let (lat, lon) = offset(&a, n, 0.0);

@@ -3,7 +3,7 @@
 //! speed, the surface time), once with V_r through the water (the DAC taken
 //! out) and once with the ground speed as V_r (the paper's "without DAC").
 
-use super::{Dive, DeviceRole, FlownDive};
+use super::{DeviceRole, Dive, FlownDive};
 use crate::model::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
 
 /// Which speed the model is given as V_r.
@@ -153,10 +153,17 @@ pub fn validate_dive(ecm: &Ecm, dive: &Dive, flown: &FlownDive) -> Result<DiveVa
 }
 
 /// Validates dives paired with their flown forms (`Err` = why a dive cannot be flown).
-pub fn validate_dives(ecm: &Ecm, dives: &[(&Dive, Result<FlownDive, String>)]) -> ValidationSummary {
+pub fn validate_dives(
+    ecm: &Ecm,
+    dives: &[(&Dive, Result<FlownDive, String>)],
+) -> ValidationSummary {
     let mut out = ValidationSummary::default();
     for (d, f) in dives {
-        match f.as_ref().map_err(|e| e.clone()).and_then(|f| validate_dive(ecm, d, f)) {
+        match f
+            .as_ref()
+            .map_err(|e| e.clone())
+            .and_then(|f| validate_dive(ecm, d, f))
+        {
             Ok(v) => out.dives.push(v),
             Err(e) => out.skipped.push((d.id, e)),
         }

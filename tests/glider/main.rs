@@ -3,4 +3,5 @@
 
 mod cli_evaluate;
 mod common;
+mod logs;
 mod model;

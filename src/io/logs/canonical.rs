@@ -15,7 +15,12 @@ fn dive_number(t: &CsvTable, row: &(usize, Vec<String>), c: usize) -> Result<u32
     if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 {
         Ok(v as u32)
     } else {
-        Err(bad(&t.file, row.0, "dive", format!("`{v}` is not a dive number")))
+        Err(bad(
+            &t.file,
+            row.0,
+            "dive",
+            format!("`{v}` is not a dive number"),
+        ))
     }
 }
 
@@ -81,7 +86,12 @@ pub fn read(samples: &Path, dives: &Path) -> Result<DiveSet, IoError> {
     for r in &t.rows {
         let id = dive_number(&t, r, kd)?;
         if seen.contains(&id) {
-            return Err(bad(&t.file, r.0, "dive", format!("dive {id} appears twice")));
+            return Err(bad(
+                &t.file,
+                r.0,
+                "dive",
+                format!("dive {id} appears twice"),
+            ));
         }
         seen.push(id);
         let fix = |kt: usize, klat: usize, klon: usize, what: &str| -> Result<Fix, IoError> {
@@ -103,7 +113,12 @@ pub fn read(samples: &Path, dives: &Path) -> Result<DiveSet, IoError> {
         let start_fix = fix(ks, kslat, kslon, "start")?;
         let end_fix = fix(ke, kelat, kelon, "surfacing")?;
         if !(end_fix.time_s > start_fix.time_s) {
-            return Err(bad(&t.file, r.0, "end_time_s", "must be after start_time_s"));
+            return Err(bad(
+                &t.file,
+                r.0,
+                "end_time_s",
+                "must be after start_time_s",
+            ));
         }
         let energy = opt(r, ken)?.map(|e| -> Result<MeasuredEnergy, IoError> {
             Ok(MeasuredEnergy {

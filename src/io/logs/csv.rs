@@ -43,7 +43,10 @@ fn cells(line: &str) -> Vec<String> {
 impl CsvTable {
     /// Parses CSV text; the first non-empty line is the header.
     pub fn parse(text: &str, file: &str) -> Result<Self, IoError> {
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
         let (_, head) = lines
             .next()
             .ok_or_else(|| bad(file, 1, "header", "the file is empty"))?;

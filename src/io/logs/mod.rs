@@ -183,11 +183,16 @@ fn classify(paths: &[PathBuf]) -> Result<Vec<Dataset>, IoError> {
         } else if p.exists() {
             files.push(p.clone());
         } else {
-            return Err(IoError::NotFound(format!("{}: no such file or folder", p.display())));
+            return Err(IoError::NotFound(format!(
+                "{}: no such file or folder",
+                p.display()
+            )));
         }
     }
     for f in &files {
-        let ext = f.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        let ext = f
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
         match ext.as_deref() {
             Some("eng") | Some("log") => {
                 let pair = seaglider_pair(f)?;
@@ -201,9 +206,16 @@ fn classify(paths: &[PathBuf]) -> Result<Vec<Dataset>, IoError> {
                     Some(Dataset::Slocum(f.clone()))
                 } else if has(&h, "heading_mag") && has(&h, "elaps_t") {
                     let dv = sibling(f, "_eng.csv", "_dives.csv").ok_or_else(|| {
-                        IoError::NotFound(format!("{}: no matching _dives.csv beside it", f.display()))
+                        IoError::NotFound(format!(
+                            "{}: no matching _dives.csv beside it",
+                            f.display()
+                        ))
                     })?;
-                    Some(Dataset::Sg249(f.clone(), dv, sibling(f, "_eng.csv", "_gc.csv")))
+                    Some(Dataset::Sg249(
+                        f.clone(),
+                        dv,
+                        sibling(f, "_eng.csv", "_gc.csv"),
+                    ))
                 } else if has(&h, "time_s") && has(&h, "depth_m") {
                     samples = Some(f.clone());
                     None
@@ -245,7 +257,11 @@ fn classify(paths: &[PathBuf]) -> Result<Vec<Dataset>, IoError> {
     if sets.is_empty() {
         return Err(IoError::NotFound(format!(
             "no dive logs found in {} (Seaglider .eng/.log, SG249 or Slocum CSV, canonical samples + dives CSV)",
-            paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+            paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         )));
     }
     Ok(sets)
@@ -271,8 +287,9 @@ pub fn read_logs(paths: &[PathBuf], opts: &ReadOptions) -> Result<DiveSet, IoErr
         out.extend(part);
     }
     // Skip reasons that apply to any reader: too few records.
-    let (keep, short): (Vec<Dive>, Vec<Dive>) =
-        std::mem::take(&mut out.dives).into_iter().partition(|d| d.samples.len() >= 2);
+    let (keep, short): (Vec<Dive>, Vec<Dive>) = std::mem::take(&mut out.dives)
+        .into_iter()
+        .partition(|d| d.samples.len() >= 2);
     out.dives = keep;
     out.skipped.extend(short.into_iter().map(|d| Skipped {
         dive: d.id,

@@ -75,7 +75,12 @@ impl LogFile {
         e.2.iter()
             .map(|s| {
                 s.parse::<f64>().map_err(|_| {
-                    bad(&self.file, e.0, &format!("${}", e.1), format!("`{s}` is not a number"))
+                    bad(
+                        &self.file,
+                        e.0,
+                        &format!("${}", e.1),
+                        format!("`{s}` is not a number"),
+                    )
                 })
             })
             .collect()
@@ -125,7 +130,12 @@ impl LogFile {
             Some(e) => {
                 let v = self.nums(e)?;
                 if v.len() < 2 {
-                    return Err(bad(&self.file, e.0, &format!("${name}"), "needs volts,amp-hours"));
+                    return Err(bad(
+                        &self.file,
+                        e.0,
+                        &format!("${name}"),
+                        "needs volts,amp-hours",
+                    ));
                 }
                 Ok(Some((v[0], v[1])))
             }
@@ -153,8 +163,7 @@ impl LogFile {
                 format!("{} values for {} devices", sv.len(), n.2.len()),
             ));
         }
-        Ok(n
-            .2
+        Ok(n.2
             .iter()
             .zip(sv.iter().zip(&mv))
             .filter(|(name, _)| name.as_str() != "nil")
@@ -198,9 +207,17 @@ pub fn read_pair(eng: &Path, log: &Path, magnetic_variation_deg: f64) -> Result<
                 "data" => in_data = true,
                 "dive" => dive_no = v.trim().parse().ok(),
                 "start" => {
-                    let f: Vec<f64> = v.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+                    let f: Vec<f64> = v
+                        .split_whitespace()
+                        .filter_map(|x| x.parse().ok())
+                        .collect();
                     if f.len() != 6 {
-                        return Err(bad(&eng_file, line, "%start", "needs `MM DD YYY HH MM SS` (year since 1900)"));
+                        return Err(bad(
+                            &eng_file,
+                            line,
+                            "%start",
+                            "needs `MM DD YYY HH MM SS` (year since 1900)",
+                        ));
                     }
                     start = Some(unix_time_s(
                         1900 + f[2] as i64,
@@ -224,7 +241,12 @@ pub fn read_pair(eng: &Path, log: &Path, magnetic_variation_deg: f64) -> Result<
             .position(|c| c == name)
             .ok_or_else(|| bad(&eng_file, 1, name, "missing column in %columns"))
     };
-    let (ce, cd, ch, cp) = (find("elaps_t")?, find("depth")?, find("head")?, find("pitchAng")?);
+    let (ce, cd, ch, cp) = (
+        find("elaps_t")?,
+        find("depth")?,
+        find("head")?,
+        find("pitchAng")?,
+    );
     let mut samples = Vec::with_capacity(rows.len());
     let mut lines = Vec::with_capacity(rows.len());
     for (line, r) in &rows {
@@ -240,7 +262,14 @@ pub fn read_pair(eng: &Path, log: &Path, magnetic_variation_deg: f64) -> Result<
             r[c].parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(&eng_file, *line, &cols[c], format!("`{}` is not a number", r[c])))
+                .ok_or_else(|| {
+                    bad(
+                        &eng_file,
+                        *line,
+                        &cols[c],
+                        format!("`{}` is not a number", r[c]),
+                    )
+                })
         };
         samples.push(Sample {
             time_s: start + num(ce)?,
@@ -268,9 +297,14 @@ pub fn read_pair(eng: &Path, log: &Path, magnetic_variation_deg: f64) -> Result<
     let start_fix = lf
         .fix("GPS2")?
         .ok_or_else(|| bad(&log_file, lf.last_line, "$GPS2", "no fix before the dive"))?;
-    let end_fix = lf
-        .fix("GPS")?
-        .ok_or_else(|| bad(&log_file, lf.last_line, "$GPS", "no surfacing fix after the dive"))?;
+    let end_fix = lf.fix("GPS")?.ok_or_else(|| {
+        bad(
+            &log_file,
+            lf.last_line,
+            "$GPS",
+            "no surfacing fix after the dive",
+        )
+    })?;
     let c24 = lf.counter("24V_AH")?;
     let c10 = lf.counter("10V_AH")?;
     let volts = c24.map(|c| c.0).unwrap_or(0.0);
@@ -311,7 +345,9 @@ fn gc_moves(lf: &LogFile, start: f64) -> Result<(Vec<PumpMove>, Vec<PitchMove>),
     };
     let cnv = lf.scalar("VBD_CNV")?.unwrap_or(-1.0 / 4.076707);
     let idx = |n: &str| head.2.iter().position(|h| h == n);
-    let need = |n: &str| idx(n).ok_or_else(|| bad(&lf.file, head.0, "$GCHEAD", format!("no `{n}` column")));
+    let need = |n: &str| {
+        idx(n).ok_or_else(|| bad(&lf.file, head.0, "$GCHEAD", format!("no `{n}` column")))
+    };
     let (c_st, c_depth, c_vs, c_vi, c_vv) = (
         need("st_secs")?,
         need("depth")?,
@@ -319,7 +355,11 @@ fn gc_moves(lf: &LogFile, start: f64) -> Result<(Vec<PumpMove>, Vec<PitchMove>),
         need("vbd_i")?,
         need("vbd_volts")?,
     );
-    let (c_a0, c_a1, c_ad) = (need("vbd_pot1_ad_start")?, need("vbd_pot2_ad_start")?, need("vbd_ad")?);
+    let (c_a0, c_a1, c_ad) = (
+        need("vbd_pot1_ad_start")?,
+        need("vbd_pot2_ad_start")?,
+        need("vbd_ad")?,
+    );
     let (c_ps, c_pi, c_pv) = (need("pitch_secs")?, need("pitch_i")?, need("pitch_volts")?);
     let mut pumps = Vec::new();
     let mut pitches = Vec::new();

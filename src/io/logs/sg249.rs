@@ -12,7 +12,9 @@ use std::path::Path;
 use super::csv::{CsvTable, check_increasing};
 use super::{Counter, RawDive, ReadOptions, assemble, device_role};
 use crate::io::IoError;
-use crate::logs::{Current, DeviceLog, DeviceRole, DeviceUse, DiveSet, Fix, PitchMove, PumpMove, Sample};
+use crate::logs::{
+    Current, DeviceLog, DeviceRole, DeviceUse, DiveSet, Fix, PitchMove, PumpMove, Sample,
+};
 
 /// A/D counts per cc of the Seaglider VBD when the file does not give it
 /// (`sg_cal_vbd_cnts_per_cc` is empty in SG249's export): SG561's
@@ -38,10 +40,13 @@ pub fn read(
     let mut samples: BTreeMap<u32, Vec<(usize, f64, f64, f64, f64)>> = BTreeMap::new();
     for r in &e.rows {
         let id = e.num(r, ed)? as u32;
-        samples
-            .entry(id)
-            .or_default()
-            .push((r.0, e.num(r, et)?, e.num(r, ez)?, e.num(r, ep)?, e.num(r, eh)?));
+        samples.entry(id).or_default().push((
+            r.0,
+            e.num(r, et)?,
+            e.num(r, ez)?,
+            e.num(r, ep)?,
+            e.num(r, eh)?,
+        ));
     }
     for recs in samples.values() {
         check_increasing(&e.file, "time", recs.iter().map(|x| (x.0, x.1)))?;

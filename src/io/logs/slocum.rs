@@ -82,11 +82,14 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
                 (t.opt_num(r, clat)?, t.opt_num(r, clon)?, t.opt_num(r, cst)?)
             {
                 if st == 0.0 && z.is_none_or(|z| z < SURFACE_DEPTH_M) {
-                    fixes.push((r.0, Fix {
-                        time_s: time,
-                        lat_deg: la,
-                        lon_deg: lo,
-                    }));
+                    fixes.push((
+                        r.0,
+                        Fix {
+                            time_s: time,
+                            lat_deg: la,
+                            lon_deg: lo,
+                        },
+                    ));
                 }
             }
             if let (Some(vx), Some(vy)) = (t.opt_num(r, cvx)?, t.opt_num(r, cvy)?) {
@@ -111,8 +114,15 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
             });
             continue;
         }
-        let first_deep = samples.iter().find(|s| s.depth_m >= SURFACE_DEPTH_M).map(|s| s.time_s);
-        let last_deep = samples.iter().rev().find(|s| s.depth_m >= SURFACE_DEPTH_M).map(|s| s.time_s);
+        let first_deep = samples
+            .iter()
+            .find(|s| s.depth_m >= SURFACE_DEPTH_M)
+            .map(|s| s.time_s);
+        let last_deep = samples
+            .iter()
+            .rev()
+            .find(|s| s.depth_m >= SURFACE_DEPTH_M)
+            .map(|s| s.time_s);
         let (Some(t0), Some(t1)) = (first_deep, last_deep) else {
             continue;
         };
@@ -122,12 +132,26 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
             .rev()
             .find(|f| f.1.time_s <= t0)
             .map(|f| f.1)
-            .ok_or_else(|| bad(&t.file, rows[0].0, "m_gps_lat", format!("segment {name}: no valid fix before the dive")))?;
+            .ok_or_else(|| {
+                bad(
+                    &t.file,
+                    rows[0].0,
+                    "m_gps_lat",
+                    format!("segment {name}: no valid fix before the dive"),
+                )
+            })?;
         let end_fix = fixes
             .iter()
             .find(|f| f.1.time_s >= t1)
             .map(|f| f.1)
-            .ok_or_else(|| bad(&t.file, last_line, "m_gps_lat", format!("segment {name}: no surfacing fix after the dive")))?;
+            .ok_or_else(|| {
+                bad(
+                    &t.file,
+                    last_line,
+                    "m_gps_lat",
+                    format!("segment {name}: no surfacing fix after the dive"),
+                )
+            })?;
         // The dive's records: from the start fix to the end fix.
         samples.retain(|s| s.time_s >= start_fix.time_s && s.time_s <= end_fix.time_s);
         let energy = match (ah.first(), ah.last()) {
