@@ -130,15 +130,15 @@ pub fn check_increasing(
 ) -> Result<(), IoError> {
     let mut prev: Option<f64> = None;
     for (line, t) in times {
-        if let Some(p) = prev {
-            if !(t > p) {
-                return Err(bad(
-                    file,
-                    line,
-                    field,
-                    format!("time {t} does not increase (previous record {p})"),
-                ));
-            }
+        if let Some(p) = prev
+            && !(t > p)
+        {
+            return Err(bad(
+                file,
+                line,
+                field,
+                format!("time {t} does not increase (previous record {p})"),
+            ));
         }
         prev = Some(t);
     }

@@ -226,10 +226,10 @@ fn classify(paths: &[PathBuf]) -> Result<Vec<Dataset>, IoError> {
                     // Companion files (dives, gc, units) of a known dataset.
                     None
                 };
-                if let Some(d) = d {
-                    if !sets.contains(&d) {
-                        sets.push(d);
-                    }
+                if let Some(d) = d
+                    && !sets.contains(&d)
+                {
+                    sets.push(d);
                 }
             }
             _ => {}

@@ -37,7 +37,9 @@ pub fn read(
         e.col("pitch")?,
         e.col("heading_mag")?,
     );
-    let mut samples: BTreeMap<u32, Vec<(usize, f64, f64, f64, f64)>> = BTreeMap::new();
+    // (line, time, depth, pitch, magnetic heading) by dive.
+    type Rec = (usize, f64, f64, f64, f64);
+    let mut samples: BTreeMap<u32, Vec<Rec>> = BTreeMap::new();
     for r in &e.rows {
         let id = e.num(r, ed)? as u32;
         samples.entry(id).or_default().push((

@@ -44,7 +44,8 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
             .into_iter(),
     )?;
     // Segments in file order.
-    let mut segs: Vec<(String, Vec<&(usize, Vec<String>)>)> = Vec::new();
+    type Row = (usize, Vec<String>);
+    let mut segs: Vec<(String, Vec<&Row>)> = Vec::new();
     for r in &t.rows {
         let name = &r.1[cs];
         match segs.last_mut() {
@@ -80,17 +81,14 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
             }
             if let (Some(la), Some(lo), Some(st)) =
                 (t.opt_num(r, clat)?, t.opt_num(r, clon)?, t.opt_num(r, cst)?)
+                && st == 0.0
+                && z.is_none_or(|z| z < SURFACE_DEPTH_M)
             {
-                if st == 0.0 && z.is_none_or(|z| z < SURFACE_DEPTH_M) {
-                    fixes.push((
-                        r.0,
-                        Fix {
-                            time_s: time,
-                            lat_deg: la,
-                            lon_deg: lo,
-                        },
-                    ));
-                }
+                fixes.push(Fix {
+                    time_s: time,
+                    lat_deg: la,
+                    lon_deg: lo,
+                });
             }
             if let (Some(vx), Some(vy)) = (t.opt_num(r, cvx)?, t.opt_num(r, cvy)?) {
                 own = Some(Current {
@@ -130,8 +128,8 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
         let start_fix = fixes
             .iter()
             .rev()
-            .find(|f| f.1.time_s <= t0)
-            .map(|f| f.1)
+            .find(|f| f.time_s <= t0)
+            .copied()
             .ok_or_else(|| {
                 bad(
                     &t.file,
@@ -142,8 +140,8 @@ pub fn read(path: &Path) -> Result<DiveSet, IoError> {
             })?;
         let end_fix = fixes
             .iter()
-            .find(|f| f.1.time_s >= t1)
-            .map(|f| f.1)
+            .find(|f| f.time_s >= t1)
+            .copied()
             .ok_or_else(|| {
                 bad(
                     &t.file,
