@@ -547,3 +547,29 @@ fn canonical_csv_reproduces_a_converted_dataset() {
         assert_eq!(a.own_dac, b.own_dac);
     }
 }
+
+#[test]
+fn validate_with_the_fitted_vehicle_gives_the_fit_s_in_sample_mape() {
+    let dir = tempfile::tempdir().unwrap();
+    let fitted = dir.path().join("fitted.json");
+    let logs = data("seaglider-sg561");
+    let o = run(&[
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--vehicle",
+        &vehicle_arg(),
+        "--output",
+        fitted.to_str().unwrap(),
+        "--no-devices",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let in_sample = number_after(&out, "fitted (in sample)");
+    // docs/validation.md: 8.75 % on held-out dives, 5.90 % in sample.
+    assert!((number_after(&out, "fitted on held-out dives") - 8.75).abs() < 0.9, "{out}");
+    let o = run(&["validate", logs.to_str().unwrap(), "--vehicle", fitted.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let with = number_after(&stdout(&o), "MAPE with DAC");
+    // Both print two decimals of the same model on the same dives.
+    assert!((with - in_sample).abs() < 0.006, "{with} vs {in_sample}");
+}
