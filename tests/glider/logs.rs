@@ -30,6 +30,21 @@ fn vehicle_arg() -> String {
     repo().join("vehicles/seaglider.json").display().to_string()
 }
 
+/// Runs `calibrate` on `logs` from the Seaglider file, writing `fitted`.
+fn calibrate_run(logs: &Path, fitted: &Path, extra: &[&str]) -> std::process::Output {
+    let v = vehicle_arg();
+    let mut a = vec![
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--vehicle",
+        &v,
+        "--output",
+        fitted.to_str().unwrap(),
+    ];
+    a.extend_from_slice(extra);
+    run(&a)
+}
+
 /// The number after `label` in `text` (e.g. "MAPE with DAC 23.53 %").
 fn number_after(text: &str, label: &str) -> f64 {
     let i = text
@@ -301,14 +316,7 @@ fn measured_energy_less_roll_is_what_validate_compares() {
 fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     let dir = tempfile::tempdir().unwrap();
     let fitted = dir.path().join("fitted.json");
-    let o = run(&[
-        "calibrate",
-        data("seaglider-sg249").to_str().unwrap(),
-        "--vehicle",
-        &vehicle_arg(),
-        "--output",
-        fitted.to_str().unwrap(),
-    ]);
+    let o = calibrate_run(&data("seaglider-sg249"), &fitted, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     let held = number_after(&out, "fitted on held-out dives");
@@ -339,17 +347,11 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     assert!(o.status.success(), "{}", stderr(&o));
 
     // Totals only on SG561: the held-out figure of docs/validation.md.
-    let o = run(&[
-        "calibrate",
-        data("seaglider-sg561").to_str().unwrap(),
-        "--vehicle",
-        &vehicle_arg(),
-        "--output",
-        fitted.to_str().unwrap(),
-        "--no-devices",
-        "--bound",
-        "power.control_power_w=0.05:0.5",
-    ]);
+    let o = calibrate_run(
+        &data("seaglider-sg561"),
+        &fitted,
+        &["--no-devices", "--bound", "power.control_power_w=0.05:0.5"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(!out.contains("device records"), "{out}");
@@ -367,19 +369,7 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
 fn calibrate_errors_and_infeasible_bounds() {
     let dir = tempfile::tempdir().unwrap();
     let fitted = dir.path().join("fitted.json");
-    let base = |extra: &[&str]| {
-        let mut a = vec![
-            "calibrate".to_string(),
-            data("seaglider-sg249").display().to_string(),
-            "--vehicle".into(),
-            vehicle_arg(),
-            "--output".into(),
-            fitted.display().to_string(),
-        ];
-        a.extend(extra.iter().map(|s| s.to_string()));
-        let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
-        run(&refs)
-    };
+    let base = |extra: &[&str]| calibrate_run(&data("seaglider-sg249"), &fitted, extra);
     let o = base(&["--bound", "power.nonsense=0:1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
@@ -553,21 +543,21 @@ fn validate_with_the_fitted_vehicle_gives_the_fit_s_in_sample_mape() {
     let dir = tempfile::tempdir().unwrap();
     let fitted = dir.path().join("fitted.json");
     let logs = data("seaglider-sg561");
-    let o = run(&[
-        "calibrate",
-        logs.to_str().unwrap(),
-        "--vehicle",
-        &vehicle_arg(),
-        "--output",
-        fitted.to_str().unwrap(),
-        "--no-devices",
-    ]);
+    let o = calibrate_run(&logs, &fitted, &["--no-devices"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     let in_sample = number_after(&out, "fitted (in sample)");
     // docs/validation.md: 8.75 % on held-out dives, 5.90 % in sample.
-    assert!((number_after(&out, "fitted on held-out dives") - 8.75).abs() < 0.9, "{out}");
-    let o = run(&["validate", logs.to_str().unwrap(), "--vehicle", fitted.to_str().unwrap()]);
+    assert!(
+        (number_after(&out, "fitted on held-out dives") - 8.75).abs() < 0.9,
+        "{out}"
+    );
+    let o = run(&[
+        "validate",
+        logs.to_str().unwrap(),
+        "--vehicle",
+        fitted.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let with = number_after(&stdout(&o), "MAPE with DAC");
     // Both print two decimals of the same model on the same dives.

@@ -13,9 +13,7 @@ pub mod slocum;
 use std::path::{Path, PathBuf};
 
 use crate::io::IoError;
-use crate::logs::{
-    Current, DeviceLog, DeviceRole, Dive, DiveSet, Fix, MeasuredEnergy, Sample, Skipped,
-};
+use crate::logs::{DeviceRole, Dive, DiveSet, MeasuredEnergy, Skipped};
 
 /// A cumulative battery counter reading at a surfacing.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,27 +28,14 @@ pub struct Counter {
     pub time_s: f64,
 }
 
-/// A dive as read, before counters are differenced between dives.
+/// A dive as read (no measured energy yet) with its counter reading; the
+/// counters are differenced between consecutive dives by [`assemble`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawDive {
-    /// Dive number.
-    pub id: u32,
-    /// Files.
-    pub source: String,
-    /// Records.
-    pub samples: Vec<Sample>,
-    /// Last fix before the dive.
-    pub start_fix: Fix,
-    /// First fix after surfacing.
-    pub end_fix: Fix,
+    /// The dive, `energy` still `None`.
+    pub dive: Dive,
     /// Counter reading at this dive's surfacing.
     pub counter: Option<Counter>,
-    /// The glider's own DAC.
-    pub own_dac: Option<Current>,
-    /// Communication time, s.
-    pub comms_time_s: f64,
-    /// Per-device records.
-    pub devices: Option<DeviceLog>,
 }
 
 /// The role of a Seaglider device by its log name.
@@ -76,37 +61,25 @@ pub fn device_role(name: &str) -> DeviceRole {
 /// without its predecessor has no measured energy (and says so when
 /// validated).
 pub fn assemble(mut raw: Vec<RawDive>) -> DiveSet {
-    raw.sort_by_key(|d| d.id);
+    raw.sort_by_key(|d| d.dive.id);
     let mut out = DiveSet::default();
-    for (i, d) in raw.iter().enumerate() {
-        let prev = i
-            .checked_sub(1)
-            .map(|j| &raw[j])
-            .filter(|p| p.id + 1 == d.id);
-        let energy = match (d.counter, prev.and_then(|p| p.counter)) {
-            (Some(c), Some(p)) if c.time_s > p.time_s => {
-                let mut j = (c.amp_hours - p.amp_hours) * c.volts * 3600.0;
-                if let (Some((v, ah)), Some((_, pah))) = (c.second, p.second) {
-                    j += (ah - pah) * v * 3600.0;
-                }
-                Some(MeasuredEnergy {
-                    energy_j: j,
-                    span_s: c.time_s - p.time_s,
-                })
+    let mut prev: Option<(u32, Option<Counter>)> = None;
+    for RawDive { mut dive, counter } in raw {
+        let before = prev.filter(|p| p.0 + 1 == dive.id).and_then(|p| p.1);
+        if let (Some(c), Some(p)) = (counter, before)
+            && c.time_s > p.time_s
+        {
+            let mut j = (c.amp_hours - p.amp_hours) * c.volts * 3600.0;
+            if let (Some((v, ah)), Some((_, pah))) = (c.second, p.second) {
+                j += (ah - pah) * v * 3600.0;
             }
-            _ => None,
-        };
-        out.dives.push(Dive {
-            id: d.id,
-            source: d.source.clone(),
-            samples: d.samples.clone(),
-            start_fix: d.start_fix,
-            end_fix: d.end_fix,
-            energy,
-            own_dac: d.own_dac,
-            comms_time_s: d.comms_time_s,
-            devices: d.devices.clone(),
-        });
+            dive.energy = Some(MeasuredEnergy {
+                energy_j: j,
+                span_s: c.time_s - p.time_s,
+            });
+        }
+        prev = Some((dive.id, counter));
+        out.dives.push(dive);
     }
     out
 }

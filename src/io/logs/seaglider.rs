@@ -15,7 +15,7 @@ use std::path::Path;
 use super::csv::{bad, check_increasing, read_text};
 use super::{Counter, RawDive, device_role};
 use crate::io::IoError;
-use crate::logs::{DeviceLog, DeviceRole, DeviceUse, Fix, PitchMove, PumpMove, Sample};
+use crate::logs::{DeviceLog, DeviceRole, DeviceUse, Dive, Fix, PitchMove, PumpMove, Sample};
 
 /// Days from 1970-01-01 to a civil date (proleptic Gregorian).
 pub fn days_from_civil(y: i64, m: i64, d: i64) -> i64 {
@@ -318,23 +318,26 @@ pub fn read_pair(eng: &Path, log: &Path, magnetic_variation_deg: f64) -> Result<
     let (pump_moves, pitch_moves) = gc_moves(&lf, start)?;
     let has_devices = !devices.is_empty() || !pump_moves.is_empty();
     Ok(RawDive {
-        id: dive,
-        source: format!("{eng_file} + {log_file}"),
-        samples,
-        start_fix,
-        end_fix,
+        dive: Dive {
+            id: dive,
+            source: format!("{eng_file} + {log_file}"),
+            samples,
+            start_fix,
+            end_fix,
+            energy: None,
+            own_dac: None,
+            comms_time_s: comms,
+            devices: has_devices.then_some(DeviceLog {
+                devices,
+                pump_moves,
+                pitch_moves,
+            }),
+        },
         counter: c24.map(|(v, ah)| Counter {
             volts: v,
             amp_hours: ah,
             second: c10,
             time_s: end_fix.time_s,
-        }),
-        own_dac: None,
-        comms_time_s: comms,
-        devices: has_devices.then_some(DeviceLog {
-            devices,
-            pump_moves,
-            pitch_moves,
         }),
     })
 }

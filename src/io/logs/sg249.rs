@@ -13,7 +13,7 @@ use super::csv::{CsvTable, check_increasing};
 use super::{Counter, RawDive, ReadOptions, assemble, device_role};
 use crate::io::IoError;
 use crate::logs::{
-    Current, DeviceLog, DeviceRole, DeviceUse, DiveSet, Fix, PitchMove, PumpMove, Sample,
+    Current, DeviceLog, DeviceRole, DeviceUse, Dive, DiveSet, Fix, PitchMove, PumpMove, Sample,
 };
 
 /// A/D counts per cc of the Seaglider VBD when the file does not give it
@@ -199,28 +199,31 @@ pub fn read(
         let (pump_moves, pitch_moves) = moves.remove(&id).unwrap_or_default();
         let recs = samples.remove(&id).unwrap_or_default();
         raw.push(RawDive {
-            id,
-            source: format!("{} + {}", e.file, d.file),
-            samples: recs
-                .iter()
-                .map(|x| Sample {
-                    time_s: x.1,
-                    depth_m: x.2,
-                    pitch_deg: x.3,
-                    heading_deg: (x.4 + var).rem_euclid(360.0),
-                    glide_angle_deg: None,
-                })
-                .collect(),
-            start_fix,
-            end_fix,
+            dive: Dive {
+                id,
+                source: format!("{} + {}", e.file, d.file),
+                samples: recs
+                    .iter()
+                    .map(|x| Sample {
+                        time_s: x.1,
+                        depth_m: x.2,
+                        pitch_deg: x.3,
+                        heading_deg: (x.4 + var).rem_euclid(360.0),
+                        glide_angle_deg: None,
+                    })
+                    .collect(),
+                start_fix,
+                end_fix,
+                energy: None,
+                own_dac: own,
+                comms_time_s: comms,
+                devices: (!devices.is_empty()).then_some(DeviceLog {
+                    devices,
+                    pump_moves,
+                    pitch_moves,
+                }),
+            },
             counter,
-            own_dac: own,
-            comms_time_s: comms,
-            devices: (!devices.is_empty()).then_some(DeviceLog {
-                devices,
-                pump_moves,
-                pitch_moves,
-            }),
         });
     }
     Ok(assemble(raw))
