@@ -51,7 +51,7 @@ pub fn run(a: &DacArgs) -> Result<(), CliError> {
         out,
         "{:>5} {:>8} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>7} {:>8} {:>6}",
         "dive",
-        "time s",
+        "dur s",
         "DR N m",
         "DR E m",
         "GPS N m",

@@ -45,7 +45,7 @@ impl GlideAngleUsed {
         match self {
             GlideAngleUsed::Log => "log".into(),
             GlideAngleUsed::Vehicle => "vehicle".into(),
-            GlideAngleUsed::FixedAttack(a) => format!("pitch-{a}"),
+            GlideAngleUsed::FixedAttack(a) => format!("attack{a}"),
         }
     }
 }

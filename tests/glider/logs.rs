@@ -188,7 +188,7 @@ fn dac_matches_the_gliders_own_estimates() {
     let rms = number_after(&out, "RMS difference to the glider's own DAC");
     assert!(rms > 0.05 && rms < 0.15, "Slocum RMS {rms}");
     assert!(
-        out.contains("pitch-3") && out.contains("skipped: no dive"),
+        out.contains("attack3") && out.contains("skipped: no dive"),
         "{out}"
     );
     // No angle in the log and no way to get one: a clear error.
