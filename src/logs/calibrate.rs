@@ -396,9 +396,11 @@ impl Lsq {
         solver.solve();
         let st = solver.solution.status;
         match st {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => {
-                Ok((0..n).map(|j| solver.solution.x[j] * s[j]).collect())
-            }
+            // Interior-point solutions sit within tolerance of a bound, on
+            // either side: clamp, so a bound of 0 never writes -1e-18.
+            SolverStatus::Solved | SolverStatus::AlmostSolved => Ok((0..n)
+                .map(|j| (solver.solution.x[j] * s[j]).clamp(self.lo[j], self.hi[j]))
+                .collect()),
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Err(
                 FitStatus::Infeasible(format!("the bounds cannot all hold ({st:?})")),
             ),

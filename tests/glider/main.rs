@@ -4,4 +4,5 @@
 mod cli_evaluate;
 mod common;
 mod logs;
+mod logs_synthetic;
 mod model;
