@@ -563,3 +563,73 @@ fn validate_with_the_fitted_vehicle_gives_the_fit_s_in_sample_mape() {
     // Both print two decimals of the same model on the same dives.
     assert!((with - in_sample).abs() < 0.006, "{with} vs {in_sample}");
 }
+
+#[test]
+fn malformed_sg249_and_slocum_files_name_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    // SG249: the dives file without its GPSE_t column.
+    let sg = tempfile::tempdir_in(dir.path()).unwrap();
+    let eng = std::fs::read_to_string(data("seaglider-sg249/sg249_eng.csv")).unwrap();
+    let head: String = eng.lines().take(200).map(|l| format!("{l}\n")).collect();
+    write(sg.path(), "sg249_eng.csv", &head);
+    let dives = std::fs::read_to_string(data("seaglider-sg249/sg249_dives.csv")).unwrap();
+    let col = dives
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "GPSE_t")
+        .unwrap();
+    let cut: String = dives
+        .lines()
+        .map(|l| {
+            let mut c: Vec<&str> = l.split(',').collect();
+            c.remove(col);
+            c.join(",") + "\n"
+        })
+        .collect();
+    let dp = write(sg.path(), "sg249_dives.csv", &cut);
+    let o = run(&["dac", sg.path().to_str().unwrap(), "--attack-angle", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!("{}:1:", dp.display()))
+            && e.contains("GPSE_t")
+            && e.contains("missing column"),
+        "{e}"
+    );
+
+    // Slocum: a segment that dives but never gets a fix after surfacing.
+    let sl = tempfile::tempdir_in(dir.path()).unwrap();
+    let mut t = String::from(
+        "segment,time_unix_s,m_depth,m_pitch,m_heading,m_gps_lat,m_gps_lon,m_gps_status,m_water_vx,m_water_vy,m_coulomb_amphr_total,m_battery\n",
+    );
+    t.push_str("s0,0,0.1,-0.4,1.0,54.7,15.1,0,,,1.0,14\n");
+    for i in 1..=20 {
+        let z = if i <= 10 {
+            4.0 * i as f64
+        } else {
+            4.0 * (20 - i) as f64
+        };
+        let p = if i <= 10 { -0.45 } else { 0.45 };
+        t.push_str(&format!("s0,{},{z},{p},1.0,,,,,,1.01,14\n", 10 * i));
+    }
+    let sp = write(sl.path(), "flight_merged.csv", &t);
+    let o = run(&["dac", sl.path().to_str().unwrap(), "--attack-angle", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!("{}:22:", sp.display())) && e.contains("no surfacing fix"),
+        "{e}"
+    );
+    // With the fix, the same segment is a dive with a DAC.
+    t.push_str("s0,210,0.0,-0.1,1.0,54.7005,15.1,0,-0.1,0.05,1.02,14\n");
+    write(sl.path(), "flight_merged.csv", &t);
+    let o = run(&["dac", sl.path().to_str().unwrap(), "--attack-angle", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("1 dives; RMS difference"),
+        "{}",
+        stdout(&o)
+    );
+}
