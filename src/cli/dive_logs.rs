@@ -24,8 +24,9 @@ pub struct LogArgs {
     /// (Seaglider .eng; overrides SG249's own `magnetic_variation`).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub magnetic_variation: Option<f64>,
-    /// Fixed attack angle, degrees: gliding angle = pitch -/+ this, used when
-    /// the log has no gliding angle (instead of the vehicle's steady-glide relation).
+    /// Fixed attack angle, degrees: |gliding angle| = |pitch| + this, used
+    /// when the log has no gliding angle (instead of the vehicle's
+    /// steady-glide relation).
     #[arg(long, value_name = "DEG")]
     pub attack_angle: Option<f64>,
     /// Ignore gliding angles in the logs.
