@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::dive_logs::{LogArgs, flown, logs_error, skipped_lines};
+use super::dive_logs::{LogArgs, angle_line, flown, logs_error, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
 use crate::io::write_atomic;
@@ -79,6 +79,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let fl = flown(&est);
     let mut out = String::new();
     out.push_str(&skipped_lines(&skipped));
+    out.push_str(&angle_line(&est));
     let mut dives = Vec::new();
     for (e, f) in est.iter().zip(fl) {
         match f {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::dive_logs::{LogArgs, skipped_lines};
+use super::dive_logs::{LogArgs, angle_line, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
 use crate::io::plot::{Figure, Panel, Series, SeriesStyle, draw};
@@ -106,6 +106,7 @@ pub fn run(a: &DacArgs) -> Result<(), CliError> {
         );
     }
     out.push_str(&skipped_lines(&skipped));
+    out.push_str(&angle_line(&est));
     let n_own = dacs.iter().filter(|e| e.own.is_some()).count();
     match rms_difference_mps(&dacs) {
         Some(r) => {

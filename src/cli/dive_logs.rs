@@ -120,6 +120,26 @@ pub fn logs_error(e: LogsError) -> CliError {
     CliError::BadInput(e.to_string())
 }
 
+/// Which gliding-angle source the dives used, as one report line.
+pub fn angle_line(est: &[Estimated]) -> String {
+    let mut labels: Vec<String> = Vec::new();
+    for e in est {
+        let l = match e.dac.angle {
+            crate::logs::GlideAngleUsed::Log => "the log".to_string(),
+            crate::logs::GlideAngleUsed::Vehicle => {
+                "pitch through the vehicle's steady-glide relation (Eq. 63)".to_string()
+            }
+            crate::logs::GlideAngleUsed::FixedAttack(a) => {
+                format!("pitch and a fixed attack angle of {a} deg")
+            }
+        };
+        if !labels.contains(&l) {
+            labels.push(l);
+        }
+    }
+    format!("gliding angle from {}\n", labels.join("; "))
+}
+
 /// The skipped dives as report lines.
 pub fn skipped_lines(skipped: &[Skipped]) -> String {
     skipped.iter().map(|s| format!("{s}\n")).collect()

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::dive_logs::{LogArgs, flown, skipped_lines};
+use super::dive_logs::{LogArgs, angle_line, flown, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
 use crate::io::plot::{Figure, Panel, Series, SeriesStyle, draw};
@@ -85,6 +85,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
         );
     }
     out.push_str(&skipped_lines(&skipped));
+    out.push_str(&angle_line(&est));
     for (id, why) in &v.skipped {
         let _ = writeln!(out, "dive {id}: not validated: {why}");
     }
