@@ -105,9 +105,17 @@ enum Dataset {
     Canonical(PathBuf, PathBuf),
 }
 
+/// The first line of a file (only it is read: data files run to megabytes).
 fn header_of(path: &Path) -> Result<String, IoError> {
-    let text = csv::read_text(path)?;
-    Ok(text.lines().next().unwrap_or("").to_string())
+    use std::io::BufRead;
+    let err = |source| IoError::Read {
+        file: path.display().to_string(),
+        source,
+    };
+    let f = std::fs::File::open(path).map_err(err)?;
+    let mut line = String::new();
+    std::io::BufReader::new(f).read_line(&mut line).map_err(err)?;
+    Ok(line.trim_end().to_string())
 }
 
 fn has(header: &str, col: &str) -> bool {
