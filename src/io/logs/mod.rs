@@ -114,7 +114,9 @@ fn header_of(path: &Path) -> Result<String, IoError> {
     };
     let f = std::fs::File::open(path).map_err(err)?;
     let mut line = String::new();
-    std::io::BufReader::new(f).read_line(&mut line).map_err(err)?;
+    std::io::BufReader::new(f)
+        .read_line(&mut line)
+        .map_err(err)?;
     Ok(line.trim_end().to_string())
 }
 
