@@ -23,5 +23,6 @@
 pub mod cli;
 pub mod current;
 pub mod io;
+pub mod logs;
 pub mod model;
 pub mod plan;

@@ -3,10 +3,14 @@
 use clap::{Parser, Subcommand};
 
 pub mod args;
+pub mod calibrate;
+pub mod dac;
+pub mod dive_logs;
 pub mod evaluate;
 pub mod optimize;
 pub mod schema;
 pub mod simulate;
+pub mod validate;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
 #[derive(Debug, Parser)]
@@ -28,6 +32,12 @@ pub enum Command {
     Schema(schema::SchemaArgs),
     /// Fly work cycles with the 6-DOF model under open-loop control.
     Simulate(simulate::SimulateArgs),
+    /// Depth-averaged current of each dive in real logs (Eqs. 81-87).
+    Dac(dac::DacArgs),
+    /// Modelled against measured energy of real dives, with and without DAC.
+    Validate(validate::ValidateArgs),
+    /// Fit a vehicle's energy coefficients to real dives (writes a vehicle file).
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -71,6 +81,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Optimize(a) => optimize::run(&a),
         Command::Schema(a) => schema::run(&a),
         Command::Simulate(a) => simulate::run(&a),
+        Command::Dac(a) => dac::run(&a),
+        Command::Validate(a) => validate::run(&a),
+        Command::Calibrate(a) => calibrate::run(&a),
     }
 }
 

@@ -5,5 +5,7 @@ mod cli_evaluate;
 mod cli_simulate;
 mod common;
 mod dynamics;
+mod logs;
+mod logs_synthetic;
 mod model;
 mod optimize;
