@@ -93,7 +93,7 @@ fn main() {
         rounds: 1,
     };
     let cap = m.bounds.depth_m.1;
-    let leg_energy = |a: Position, b: Position| -> Option<f64> {
+    let leg_energy_with = |a: Position, b: Position, st: &SearchSettings| -> Option<f64> {
         let leg = Leg::new(0, a, b, cap, |p| {
             let (x, y) = p.coords();
             loaded.field.local(x, y)
@@ -107,11 +107,9 @@ fn main() {
             symmetric: m.symmetric,
             time_weight_w: 0.0,
         };
-        optimize_leg(&p, &settings)
-            .best
-            .ok()
-            .map(|f| f.energy_j.total)
+        optimize_leg(&p, st).best.ok().map(|f| f.energy_j.total)
     };
+    let leg_energy = |a: Position, b: Position| leg_energy_with(a, b, &settings);
     // Admissible-in-practice heuristic: straight-line length times the
     // least energy per metre seen on any edge so far (starts at 0: Dijkstra).
     let mut best_per_m = f64::INFINITY;
@@ -192,25 +190,7 @@ fn main() {
     route.reverse();
     // Re-cost the route and the straight leg with the full search, for a
     // fair comparison.
-    let full = |a: Position, b: Position| -> Option<f64> {
-        let leg = Leg::new(0, a, b, cap, |p| {
-            let (x, y) = p.coords();
-            loaded.field.local(x, y)
-        })
-        .ok()?;
-        let p = LegProblem {
-            model: &ecm,
-            leg: &leg,
-            cond: m.cond,
-            bounds: m.bounds,
-            symmetric: m.symmetric,
-            time_weight_w: 0.0,
-        };
-        optimize_leg(&p, &SearchSettings::default())
-            .best
-            .ok()
-            .map(|f| f.energy_j.total)
-    };
+    let full = |a: Position, b: Position| leg_energy_with(a, b, &SearchSettings::default());
     let total: f64 = route
         .windows(2)
         .map(|w| full(at(w[0]), at(w[1])))

@@ -85,25 +85,35 @@ impl TradeoffCurve {
     /// The point or pair of adjacent points whose mix takes time `t`
     /// exactly: [(index, fraction)], one or two entries.
     pub fn mix_at_time(&self, t: f64) -> Vec<(usize, f64)> {
-        let p = &self.points;
-        if p.len() == 1 || t <= p[0].time_s {
-            return vec![(0, 1.0)];
-        }
-        for k in 0..p.len() - 1 {
-            let (t0, t1) = (p[k].time_s, p[k + 1].time_s);
-            if t <= t1 {
-                let f = (t1 - t) / (t1 - t0);
-                if f >= 1.0 - 1e-9 {
-                    return vec![(k, 1.0)];
-                }
-                if f <= 1e-9 {
-                    return vec![(k + 1, 1.0)];
-                }
-                return vec![(k, f), (k + 1, 1.0 - f)];
-            }
-        }
-        vec![(p.len() - 1, 1.0)]
+        mix_at(&self.points, t, |p| p.time_s)
     }
+
+    /// The same for an energy `e` (energy falls along the curve).
+    pub fn mix_at_energy(&self, e: f64) -> Vec<(usize, f64)> {
+        mix_at(&self.points, -e, |p| -p.energy_j.total)
+    }
+}
+
+/// Mix of the two adjacent points bracketing `v` of a measure that rises
+/// along the points.
+fn mix_at(p: &[LegFlight], v: f64, measure: impl Fn(&LegFlight) -> f64) -> Vec<(usize, f64)> {
+    if p.len() == 1 || v <= measure(&p[0]) {
+        return vec![(0, 1.0)];
+    }
+    for k in 0..p.len() - 1 {
+        let (v0, v1) = (measure(&p[k]), measure(&p[k + 1]));
+        if v <= v1 {
+            let f = (v1 - v) / (v1 - v0);
+            if f >= 1.0 - 1e-9 {
+                return vec![(k, 1.0)];
+            }
+            if f <= 1e-9 {
+                return vec![(k + 1, 1.0)];
+            }
+            return vec![(k, f), (k + 1, 1.0 - f)];
+        }
+    }
+    vec![(p.len() - 1, 1.0)]
 }
 
 /// What the allocation minimises and under which budget.
@@ -233,7 +243,7 @@ fn to_vertex(curves: &[TradeoffCurve], x: &[f64], budget: Budget) -> Allocation 
             / sw;
         out.push(match budget {
             Budget::Deadline(_) => c.mix_at_time(mean),
-            Budget::Battery(_) => mix_at_energy(c, mean),
+            Budget::Battery(_) => c.mix_at_energy(mean),
         });
     }
     // Legs between two points start at the end that uses the least budget.
@@ -275,26 +285,4 @@ fn to_vertex(curves: &[TradeoffCurve], x: &[f64], budget: Budget) -> Allocation 
         };
     }
     out
-}
-
-fn mix_at_energy(c: &TradeoffCurve, e: f64) -> Vec<(usize, f64)> {
-    let p = &c.points;
-    // Energy falls along the curve.
-    if p.len() == 1 || e >= p[0].energy_j.total {
-        return vec![(0, 1.0)];
-    }
-    for k in 0..p.len() - 1 {
-        let (e0, e1) = (p[k].energy_j.total, p[k + 1].energy_j.total);
-        if e >= e1 {
-            let f = (e - e1) / (e0 - e1);
-            if f >= 1.0 - 1e-9 {
-                return vec![(k, 1.0)];
-            }
-            if f <= 1e-9 {
-                return vec![(k + 1, 1.0)];
-            }
-            return vec![(k, f), (k + 1, 1.0 - f)];
-        }
-    }
-    vec![(p.len() - 1, 1.0)]
 }
