@@ -23,3 +23,4 @@
 pub mod cli;
 pub mod io;
 pub mod model;
+pub mod sweep;

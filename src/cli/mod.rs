@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod batch;
 pub mod evaluate;
+pub mod sweep;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
 #[derive(Debug, Parser)]
@@ -18,6 +20,11 @@ pub struct Cli {
 pub enum Command {
     /// Energy, times and settings of one work cycle (descent + ascent).
     Evaluate(evaluate::EvaluateArgs),
+    /// The model over a grid of settings, to CSV or JSON lines; --plot draws
+    /// the paper's Figure 8 (or 9 with --ground-speed).
+    Sweep(sweep::SweepArgs),
+    /// JSON lines of cases in, one `evaluate --json` object per case out.
+    Batch(batch::BatchArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -58,6 +65,8 @@ impl From<crate::io::IoError> for CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Evaluate(a) => evaluate::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::Batch(a) => batch::run(&a),
     }
 }
 
@@ -79,4 +88,25 @@ pub fn print_stdout(text: &str) {
     let mut out = std::io::stdout().lock();
     let _ = out.write_all(text.as_bytes());
     let _ = out.flush();
+}
+
+/// A progress display on stderr (a bar with a known `len`, else a counter),
+/// hidden with `quiet` or when stderr is not a terminal.
+pub fn progress_bar(len: Option<u64>, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let style = match len {
+        Some(_) => "{bar:40} {pos}/{len} points, {per_sec}, eta {eta}",
+        None => "{spinner} {pos} lines, {per_sec}",
+    };
+    let bar = match len {
+        Some(n) => indicatif::ProgressBar::new(n),
+        None => indicatif::ProgressBar::new_spinner(),
+    };
+    if let Ok(s) = indicatif::ProgressStyle::with_template(style) {
+        bar.set_style(s);
+    }
+    bar
 }

@@ -1,14 +1,16 @@
 //! The edge of the library: reading vehicle and mission files, writing
 //! outputs atomically. The model never sees a file.
 
+pub mod figures;
 pub mod json;
 pub mod plot;
 pub mod report;
+pub mod rows;
 pub mod vehicle;
 pub mod write;
 
 pub use vehicle::{load_vehicle, parse_vehicle};
-pub use write::write_atomic;
+pub use write::{AtomicStream, Output, write_atomic};
 
 /// Errors reading or writing files. Every variant names the file; parse and
 /// validation errors also the line and the JSON path of the field.

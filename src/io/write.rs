@@ -1,38 +1,170 @@
 //! Atomic output: write a temporary file beside the target, then rename, so
 //! a reader never sees half a file and a failed run leaves nothing behind.
 
-use std::io::Write;
-use std::path::Path;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
 use super::IoError;
 
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
-    let file = path.display().to_string();
-    let err = |source| IoError::Write {
-        file: file.clone(),
+    let mut out = AtomicStream::create(path)?;
+    out.write_all(bytes).map_err(|source| IoError::Write {
+        file: path.display().to_string(),
         source,
-    };
+    })?;
+    out.commit()
+}
+
+/// The temporary file beside `path` that an atomic write goes through.
+fn temp_path(path: &Path) -> PathBuf {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
+        _ => PathBuf::from("."),
     };
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(err(e));
+    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// An output streamed to a temporary file beside the target and renamed
+/// into place by [`AtomicStream::commit`]: memory stays flat for any size,
+/// and a run that fails (or is dropped uncommitted) leaves nothing behind.
+pub struct AtomicStream {
+    path: PathBuf,
+    tmp: PathBuf,
+    file: Option<BufWriter<File>>,
+}
+
+impl AtomicStream {
+    /// Creates the temporary file for `path`.
+    pub fn create(path: &Path) -> Result<Self, IoError> {
+        let tmp = temp_path(path);
+        let file = File::create(&tmp).map_err(|source| IoError::Write {
+            file: path.display().to_string(),
+            source,
+        })?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            file: Some(BufWriter::with_capacity(1 << 20, file)),
+        })
     }
-    Ok(())
+
+    /// Flushes, syncs and renames the temporary file onto the target.
+    pub fn commit(mut self) -> Result<(), IoError> {
+        let result = (|| {
+            let f = self
+                .file
+                .take()
+                .ok_or_else(|| std::io::Error::other("already committed"))?;
+            let f = f.into_inner().map_err(|e| e.into_error())?;
+            f.sync_all()?;
+            std::fs::rename(&self.tmp, &self.path)
+        })();
+        result.map_err(|source| IoError::Write {
+            file: self.path.display().to_string(),
+            source,
+        })
+    }
+}
+
+impl Drop for AtomicStream {
+    fn drop(&mut self) {
+        // Not committed (an error on the way): remove the partial output.
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+impl Write for AtomicStream {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        match &mut self.file {
+            Some(f) => f.write(b),
+            None => Err(std::io::Error::other("already committed")),
+        }
+    }
+    fn write_all(&mut self, b: &[u8]) -> std::io::Result<()> {
+        match &mut self.file {
+            Some(f) => f.write_all(b),
+            None => Err(std::io::Error::other("already committed")),
+        }
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        match &mut self.file {
+            Some(f) => f.flush(),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Where a streamed result goes: a file written atomically, or stdout.
+pub enum Output {
+    /// A file, renamed into place by [`Output::finish`].
+    File(AtomicStream),
+    /// Standard output, buffered.
+    Stdout(BufWriter<std::io::Stdout>),
+}
+
+impl Output {
+    /// The file at `path`, or stdout for `None` or `-`.
+    pub fn open(path: Option<&Path>) -> Result<Self, IoError> {
+        match path {
+            Some(p) if p.as_os_str() != "-" => Ok(Output::File(AtomicStream::create(p)?)),
+            _ => Ok(Output::Stdout(BufWriter::with_capacity(
+                1 << 20,
+                std::io::stdout(),
+            ))),
+        }
+    }
+
+    /// Commits the file, or flushes stdout (a closed pipe, as `head`
+    /// causes, is not an error).
+    pub fn finish(self) -> Result<(), IoError> {
+        match self {
+            Output::File(f) => f.commit(),
+            Output::Stdout(mut s) => match s.flush() {
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(IoError::Write {
+                    file: "stdout".into(),
+                    source: e,
+                }),
+                _ => Ok(()),
+            },
+        }
+    }
+
+    /// Name for error messages.
+    pub fn name(&self) -> String {
+        match self {
+            Output::File(f) => f.path.display().to_string(),
+            Output::Stdout(_) => "stdout".into(),
+        }
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Output::File(f) => f.write(b),
+            Output::Stdout(s) => s.write(b),
+        }
+    }
+    fn write_all(&mut self, b: &[u8]) -> std::io::Result<()> {
+        match self {
+            Output::File(f) => f.write_all(b),
+            Output::Stdout(s) => s.write_all(b),
+        }
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Output::File(f) => f.flush(),
+            Output::Stdout(s) => s.flush(),
+        }
+    }
 }
 
 /// An output being built in memory and committed atomically at the end.

@@ -1,0 +1,95 @@
+//! `glider-plan batch`: JSON lines of cases in, one `evaluate --json`
+//! object per case out, in input order, streaming.
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{CliError, progress_bar};
+use crate::io::rows::write_batch_line;
+use crate::io::{Output, load_vehicle};
+use crate::model::Ecm;
+use crate::sweep::{ModelCache, SweepError, blocks_per_chunk, run_batch};
+
+/// Flags of `batch`.
+#[derive(Debug, Clone, Args)]
+pub struct BatchArgs {
+    /// Input: one JSON case per line (`-` or absent: stdin). Fields:
+    /// speed_mps, gamma_deg, depth_m, and optionally speed_ascent_mps,
+    /// gamma_ascent_deg, current_down_mps, t_add_s, t_com_s, vehicle, id.
+    #[arg(value_name = "FILE")]
+    pub input: Option<PathBuf>,
+    /// Write the results here (atomically) instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Vehicle of cases that name none: built-in name or vehicle JSON file.
+    #[arg(long, value_name = "NAME|PATH", default_value = "petrel-ii")]
+    pub vehicle: String,
+    /// No progress display and no summary on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Builds the model of a vehicle name or file, once per name.
+fn make_model(name: &str) -> Result<Ecm, String> {
+    let v = load_vehicle(name, None).map_err(|e| e.to_string())?;
+    Ecm::new(&v).map_err(|e| format!("vehicle {name}: {e}"))
+}
+
+/// Runs `batch`.
+pub fn run(a: &BatchArgs) -> Result<(), CliError> {
+    let input: Box<dyn BufRead> = match &a.input {
+        Some(p) if p.as_os_str() != "-" => {
+            let f = std::fs::File::open(p)
+                .map_err(|e| CliError::BadInput(format!("{}: cannot read: {e}", p.display())))?;
+            Box::new(BufReader::with_capacity(1 << 20, f))
+        }
+        _ => Box::new(BufReader::with_capacity(1 << 20, std::io::stdin())),
+    };
+    let input_name = a
+        .input
+        .as_ref()
+        .map_or("stdin".to_string(), |p| p.display().to_string());
+    let mut models = ModelCache::new(&a.vehicle, make_model)
+        .map_err(|e| CliError::BadInput(format!("--vehicle: {e}")))?;
+    let mut out = Output::open(a.output.as_deref())?;
+    let name = out.name();
+    let bar = progress_bar(None, a.quiet);
+    let mut bufs: Vec<Vec<u8>> = vec![Vec::new(); blocks_per_chunk()];
+    let result = run_batch(
+        input,
+        &mut models,
+        &mut bufs,
+        |o, buf| write_batch_line(o, buf),
+        |buf| {
+            out.write_all(buf)?;
+            buf.clear();
+            Ok(())
+        },
+        &mut |lines, _| bar.set_position(lines),
+    );
+    bar.finish_and_clear();
+    let stats = match result {
+        Ok(s) => s,
+        Err(SweepError::Write { source }) if source.kind() == std::io::ErrorKind::BrokenPipe => {
+            return Ok(());
+        }
+        Err(SweepError::Write { source }) => {
+            return Err(CliError::Output(format!("{name}: cannot write: {source}")));
+        }
+        Err(e @ SweepError::Read { .. }) => {
+            return Err(CliError::BadInput(format!("{input_name}: {e}")));
+        }
+        Err(e) => return Err(CliError::BadInput(e.to_string())),
+    };
+    out.finish()?;
+    if stats.errors > 0 && !a.quiet {
+        eprintln!(
+            "warning: {input_name}: {} of {} cases were not valid (see the error objects, which give their line numbers)",
+            stats.errors,
+            stats.errors + stats.cases
+        );
+    }
+    Ok(())
+}
