@@ -171,6 +171,20 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
                 color: c,
             });
         }
+        // Headroom above the curves for the legend (upper right): a
+        // one-point line draws nothing but widens the y range.
+        let finite = series.iter().flat_map(|s| &s.points).filter(|p| p.1.is_finite());
+        let (lo, hi, x0) = finite.fold((f64::MAX, f64::MIN, f64::MAX), |(lo, hi, x0), p| {
+            (lo.min(p.1), hi.max(p.1), x0.min(p.0))
+        });
+        if hi > lo {
+            series.push(Series {
+                label: String::new(),
+                points: vec![(x0, hi + 0.45 * (hi - lo))],
+                style: SeriesStyle::Line,
+                color: 6,
+            });
+        }
         if any_hollow {
             series.push(Series {
                 label: "hollow: infeasible (limit broken)".into(),
