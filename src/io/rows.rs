@@ -87,47 +87,121 @@ fn cells<'a>(row: &'a SweepRow, f: &mut impl FnMut(&'static str, Cell<'a>)) {
     f("r_p1_ascent_m", Num(r_p1(&r.ascent)));
 }
 
-/// Appends a finite number in its shortest round-trip form; `false` (and
-/// nothing written) for NaN or infinity.
-#[inline]
-fn push_num(out: &mut Vec<u8>, v: f64) -> bool {
-    if v.is_finite() {
-        out.extend_from_slice(zmij::Buffer::new().format_finite(v).as_bytes());
-        true
-    } else {
-        false
-    }
+/// A row being assembled on the stack. Numbers are a few to 24 bytes;
+/// copying them into a `Vec` one by one costs a `memcpy` call each, which
+/// is most of a row's time. Here each copy is two fixed-size (overlapping)
+/// moves, and the row reaches the `Vec` in one copy.
+struct Line<'a> {
+    buf: [u8; LINE_BYTES],
+    len: usize,
+    out: &'a mut Vec<u8>,
 }
 
-/// Appends the broken limits as `phase:limit` joined by `;` (no commas or
-/// quotes, so the cell needs no CSV quoting).
-fn push_violations(out: &mut Vec<u8>, r: &CycleResult) {
-    let mut first = true;
-    for (name, g) in [("descent", &r.descent), ("ascent", &r.ascent)] {
-        for v in g.violations.as_slice() {
-            if !first {
-                out.push(b';');
+const LINE_BYTES: usize = 512;
+
+impl<'a> Line<'a> {
+    fn new(out: &'a mut Vec<u8>) -> Self {
+        Self {
+            buf: [0; LINE_BYTES],
+            len: 0,
+            out,
+        }
+    }
+
+    #[inline]
+    fn put(&mut self, s: &[u8]) {
+        let n = s.len();
+        if self.len + 32 > LINE_BYTES || n > 32 {
+            self.flush();
+            if n > 32 {
+                self.out.extend_from_slice(s);
+                return;
             }
-            first = false;
-            out.extend_from_slice(name.as_bytes());
-            out.push(b':');
-            out.extend_from_slice(v.limit.name().as_bytes());
+        }
+        let p = self.len;
+        let d = &mut self.buf[p..p + 32];
+        // Two copies of the same width, the second ending at n: together
+        // they cover s exactly, whatever n is within the width's range.
+        if n >= 16 {
+            d[..16].copy_from_slice(&s[..16]);
+            d[n - 16..n].copy_from_slice(&s[n - 16..]);
+        } else if n >= 8 {
+            d[..8].copy_from_slice(&s[..8]);
+            d[n - 8..n].copy_from_slice(&s[n - 8..]);
+        } else if n >= 4 {
+            d[..4].copy_from_slice(&s[..4]);
+            d[n - 4..n].copy_from_slice(&s[n - 4..]);
+        } else {
+            for (i, &b) in s.iter().enumerate() {
+                d[i] = b;
+            }
+        }
+        self.len += n;
+    }
+
+    #[inline]
+    fn byte(&mut self, b: u8) {
+        if self.len == LINE_BYTES {
+            self.flush();
+        }
+        self.buf[self.len] = b;
+        self.len += 1;
+    }
+
+    /// Appends a finite number in its shortest round-trip form; `false`
+    /// (and nothing written) for NaN or infinity.
+    #[inline]
+    fn num(&mut self, v: f64) -> bool {
+        if v.is_finite() {
+            self.put(zmij::Buffer::new().format_finite(v).as_bytes());
+            true
+        } else {
+            false
+        }
+    }
+
+    fn flush(&mut self) {
+        self.out.extend_from_slice(&self.buf[..self.len]);
+        self.len = 0;
+    }
+
+    /// The broken limits as `phase:limit` joined by `;` (no commas or
+    /// quotes, so the cell needs no CSV quoting).
+    fn violations(&mut self, r: &CycleResult) {
+        let mut first = true;
+        for (name, g) in [("descent:", &r.descent), ("ascent:", &r.ascent)] {
+            for v in g.violations.as_slice() {
+                if !first {
+                    self.byte(b';');
+                }
+                first = false;
+                self.put(name.as_bytes());
+                self.put(v.limit.name().as_bytes());
+            }
+        }
+    }
+
+    fn json_str(&mut self, s: &str) {
+        self.flush();
+        // Writing JSON into a Vec cannot fail.
+        let _ = serde_json::to_writer(&mut *self.out, s);
+    }
+
+    fn csv_str(&mut self, s: &str) {
+        if s.contains([',', '"', '\n', '\r']) {
+            self.flush();
+            self.out.push(b'"');
+            self.out.extend_from_slice(s.replace('"', "\"\"").as_bytes());
+            self.out.push(b'"');
+        } else {
+            self.put(s.as_bytes());
         }
     }
 }
 
-fn push_json_str(out: &mut Vec<u8>, s: &str) {
-    // Writing JSON into a Vec cannot fail.
-    let _ = serde_json::to_writer(&mut *out, s);
-}
-
-fn push_csv_str(out: &mut Vec<u8>, s: &str) {
-    if s.contains([',', '"', '\n', '\r']) {
-        out.push(b'"');
-        out.extend_from_slice(s.replace('"', "\"\"").as_bytes());
-        out.push(b'"');
-    } else {
-        out.extend_from_slice(s.as_bytes());
+impl Drop for Line<'_> {
+    fn drop(&mut self) {
+        self.flush();
     }
 }
 
@@ -141,53 +215,54 @@ pub fn write_sweep_header(format: RowFormat, out: &mut Vec<u8>) {
 
 /// Appends one sweep row as a line of `format`.
 pub fn write_sweep_row(format: RowFormat, row: &SweepRow, out: &mut Vec<u8>) {
+    let mut line = Line::new(out);
     let mut first = true;
     match format {
         RowFormat::Csv => cells(row, &mut |_, c| {
             if !first {
-                out.push(b',');
+                line.byte(b',');
             }
             first = false;
             match c {
                 Cell::Num(Some(v)) => {
-                    push_num(out, v);
+                    line.num(v);
                 }
                 Cell::Num(None) => {}
-                Cell::Bool(b) => out.extend_from_slice(if b { b"true" } else { b"false" }),
-                Cell::Str(s) => push_csv_str(out, s),
-                Cell::Violations(r) => push_violations(out, r),
+                Cell::Bool(b) => line.put(if b { b"true" } else { b"false" }),
+                Cell::Str(s) => line.csv_str(s),
+                Cell::Violations(r) => line.violations(r),
             }
         }),
         RowFormat::Jsonl => {
-            out.push(b'{');
+            line.byte(b'{');
             cells(row, &mut |name, c| {
                 if !first {
-                    out.push(b',');
+                    line.byte(b',');
                 }
                 first = false;
-                out.push(b'"');
-                out.extend_from_slice(name.as_bytes());
-                out.extend_from_slice(b"\":");
+                line.byte(b'"');
+                line.put(name.as_bytes());
+                line.put(b"\":");
                 match c {
                     Cell::Num(Some(v)) => {
-                        if !push_num(out, v) {
-                            out.extend_from_slice(b"null");
+                        if !line.num(v) {
+                            line.put(b"null");
                         }
                     }
-                    Cell::Num(None) => out.extend_from_slice(b"null"),
-                    Cell::Bool(b) => out.extend_from_slice(if b { b"true" } else { b"false" }),
-                    Cell::Str(s) => push_json_str(out, s),
+                    Cell::Num(None) => line.put(b"null"),
+                    Cell::Bool(b) => line.put(if b { b"true" } else { b"false" }),
+                    Cell::Str(s) => line.json_str(s),
                     Cell::Violations(r) => {
-                        out.push(b'"');
-                        push_violations(out, r);
-                        out.push(b'"');
+                        line.byte(b'"');
+                        line.violations(r);
+                        line.byte(b'"');
                     }
                 }
             });
-            out.push(b'}');
+            line.byte(b'}');
         }
     }
-    out.push(b'\n');
+    line.byte(b'\n');
 }
 
 fn push_id(out: &mut Vec<u8>, id: Option<&RawValue>) {
@@ -216,7 +291,8 @@ pub fn write_batch_line(o: &CaseOutcome, out: &mut Vec<u8>) {
             out.extend_from_slice(b"\"line\":");
             out.extend_from_slice(itoa::Buffer::new().format(o.line).as_bytes());
             out.extend_from_slice(b",\"error\":");
-            push_json_str(out, message);
+            // Writing JSON into a Vec cannot fail.
+            let _ = serde_json::to_writer(&mut *out, message);
             out.push(b'}');
         }
     }
@@ -282,7 +358,27 @@ mod tests {
     #[test]
     fn csv_quotes_strings_that_need_it() {
         let mut out = Vec::new();
-        push_csv_str(&mut out, "a,\"b\"");
+        Line::new(&mut out).csv_str("a,\"b\"");
         assert_eq!(out, b"\"a,\"\"b\"\"\"");
+    }
+
+    #[test]
+    fn line_copies_every_length_exactly() {
+        let text: Vec<u8> = (0..100u8).map(|i| b'a' + i % 26).collect();
+        let mut want = Vec::new();
+        let mut out = Vec::new();
+        {
+            let mut line = Line::new(&mut out);
+            for round in 0..40 {
+                for n in 0..=40 {
+                    let s = &text[round..round + n];
+                    line.put(s);
+                    want.extend_from_slice(s);
+                    line.byte(b'|');
+                    want.push(b'|');
+                }
+            }
+        }
+        assert_eq!(out, want);
     }
 }
