@@ -108,7 +108,7 @@ impl<'a> Line<'a> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn put(&mut self, s: &[u8]) {
         let n = s.len();
         if self.len + 32 > LINE_BYTES || n > 32 {
@@ -119,6 +119,7 @@ impl<'a> Line<'a> {
             }
         }
         let p = self.len;
+        // In bounds: the check above leaves 32 bytes of room.
         let d = &mut self.buf[p..p + 32];
         // Two copies of the same width, the second ending at n: together
         // they cover s exactly, whatever n is within the width's range.
@@ -150,7 +151,7 @@ impl<'a> Line<'a> {
 
     /// Appends a finite number in its shortest round-trip form; `false`
     /// (and nothing written) for NaN or infinity.
-    #[inline]
+    #[inline(always)]
     fn num(&mut self, v: f64) -> bool {
         if v.is_finite() {
             self.put(zmij::Buffer::new().format_finite(v).as_bytes());

@@ -14,7 +14,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
         file: path.display().to_string(),
         source,
     })?;
-    out.commit()
+    out.commit_durable()
 }
 
 /// The temporary file beside `path` that an atomic write goes through.
@@ -54,17 +54,35 @@ impl AtomicStream {
         })
     }
 
-    /// Flushes, syncs and renames the temporary file onto the target.
-    pub fn commit(mut self) -> Result<(), IoError> {
+    /// Flushes and renames the temporary file onto the target: readers see
+    /// the whole output or none of it. (No fsync: for streams of hundreds of
+    /// megabytes it would cost more than the run; durability across a power
+    /// cut is left to the OS, as for any ordinary write.)
+    pub fn commit(self) -> Result<(), IoError> {
+        self.finish(false)
+    }
+
+    /// As [`AtomicStream::commit`], with the data synced to disk before the
+    /// rename (for small files).
+    pub fn commit_durable(self) -> Result<(), IoError> {
+        self.finish(true)
+    }
+
+    fn finish(mut self, sync: bool) -> Result<(), IoError> {
         let result = (|| {
             let f = self
                 .file
                 .take()
                 .ok_or_else(|| std::io::Error::other("already committed"))?;
             let f = f.into_inner().map_err(|e| e.into_error())?;
-            f.sync_all()?;
+            if sync {
+                f.sync_all()?;
+            }
             std::fs::rename(&self.tmp, &self.path)
         })();
+        if result.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
         result.map_err(|source| IoError::Write {
             file: self.path.display().to_string(),
             source,

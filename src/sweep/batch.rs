@@ -269,7 +269,7 @@ pub fn run_batch<M, F, R, T>(
     models: &mut ModelCache<M, F>,
     bufs: &mut [T],
     per_case: impl Fn(&CaseOutcome, &mut T) + Sync,
-    mut consume: impl FnMut(&mut T) -> std::io::Result<()>,
+    mut consume: impl FnMut(&mut T) -> std::io::Result<()> + Send,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<BatchStats, SweepError>
 where
@@ -337,8 +337,9 @@ where
             }
         }
         let ms = models.models();
-        let blocks = bufs.len().max(1);
-        let block = parsed.len().div_ceil(blocks).max(1);
+        // Four chunks of blocks per chunk of lines: writing one overlaps
+        // computing the next (see `run_ordered`).
+        let block = parsed.len().div_ceil(2 * bufs.len().max(1)).max(1);
         let (lines_ref, parsed_ref) = (&lines, &parsed);
         // Integer counts: their sum does not depend on the order of adding.
         let (cases, errors) = (AtomicU64::new(0), AtomicU64::new(0));

@@ -20,43 +20,76 @@ pub fn blocks_per_chunk() -> usize {
     4 * rayon::current_num_threads().max(1)
 }
 
-/// Runs `range` through `fill` in blocks of `block_len` indices, a chunk of
-/// `bufs.len()` blocks at a time in parallel; then calls `consume` on each
-/// filled buffer in index order (it should write and clear it) and
-/// `progress(done, total)` after each chunk. Memory is `bufs`, whatever
-/// the range.
+/// Runs `range` through `fill` in blocks of `block_len` indices and hands
+/// the filled buffers to `consume` in index order (it should write and
+/// clear them), calling `progress(done, total)` after each chunk.
+///
+/// `bufs` is split in two halves: while `consume` writes one half's chunk,
+/// the other half is filled in parallel with the next chunk, so writing
+/// overlaps computing. Memory is `bufs`, whatever the range.
 pub fn run_ordered<T, E>(
     range: Range<u64>,
     block_len: usize,
     bufs: &mut [T],
     fill: impl Fn(Range<u64>, &mut T) + Sync,
-    mut consume: impl FnMut(&mut T) -> Result<(), E>,
+    mut consume: impl FnMut(&mut T) -> Result<(), E> + Send,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<(), E>
 where
     T: Send,
+    E: Send,
 {
+    assert!(!bufs.is_empty(), "run_ordered needs at least one buffer");
     let total = range.end.saturating_sub(range.start);
     let block = block_len.max(1) as u64;
-    let mut start = range.start;
-    while start < range.end {
-        let n = bufs.len().max(1);
-        bufs.par_iter_mut().enumerate().for_each(|(b, buf)| {
-            let lo = start.saturating_add(b as u64 * block).min(range.end);
+    let half = bufs.len().div_ceil(2);
+    // With one buffer `b` is empty: no overlap, one block at a time.
+    let (mut a, mut b) = bufs.split_at_mut(half);
+    // Fills `bufs` from `start` on; returns the end of what it covered and
+    // how many buffers it used.
+    let fill_chunk = |bufs: &mut [T], start: u64| -> (u64, usize) {
+        bufs.par_iter_mut().enumerate().for_each(|(k, buf)| {
+            let lo = start.saturating_add(k as u64 * block).min(range.end);
             let hi = lo.saturating_add(block).min(range.end);
             if lo < hi {
                 fill(lo..hi, buf);
             }
         });
-        let chunk_end = start.saturating_add(n as u64 * block).min(range.end);
-        let used = (chunk_end - start).div_ceil(block) as usize;
-        for buf in &mut bufs[..used] {
-            consume(buf)?;
-        }
-        start = chunk_end;
-        progress(start - range.start, total);
+        let end = start
+            .saturating_add(bufs.len() as u64 * block)
+            .min(range.end);
+        (end, (end - start).div_ceil(block) as usize)
+    };
+    let consume_all = |bufs: &mut [T], consume: &mut dyn FnMut(&mut T) -> Result<(), E>| {
+        bufs.iter_mut().try_for_each(consume)
+    };
+    let mut start = range.start;
+    if start >= range.end {
+        return Ok(());
     }
-    Ok(())
+    let (mut end, mut used) = fill_chunk(a, start);
+    loop {
+        let next = end;
+        if next >= range.end || b.is_empty() {
+            consume_all(&mut a[..used], &mut consume)?;
+            progress(end - range.start, total);
+            if next >= range.end {
+                return Ok(());
+            }
+            start = next;
+            (end, used) = fill_chunk(a, start);
+            continue;
+        }
+        // Write this chunk while the next one is computed.
+        let (written, (n_end, n_used)) = rayon::join(
+            || consume_all(&mut a[..used], &mut consume),
+            || fill_chunk(b, next),
+        );
+        written?;
+        progress(end - range.start, total);
+        std::mem::swap(&mut a, &mut b);
+        (end, used) = (n_end, n_used);
+    }
 }
 
 /// One evaluated grid point.
@@ -82,12 +115,13 @@ pub fn sweep<M, T, E>(
     range: Range<u64>,
     bufs: &mut [T],
     per_row: impl Fn(&SweepRow, &mut T) + Sync,
-    consume: impl FnMut(&mut T) -> Result<(), E>,
+    consume: impl FnMut(&mut T) -> Result<(), E> + Send,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<(), E>
 where
     M: CycleModel,
     T: Send,
+    E: Send,
 {
     assert_eq!(
         models.len(),
@@ -124,10 +158,11 @@ mod tests {
 
     #[test]
     fn blocks_come_back_in_order() {
-        for (len, block, nbuf) in [(0u64, 3, 2), (10, 3, 2), (100, 7, 5), (5, 10, 4)] {
+        for (len, block, nbuf) in [(0u64, 3, 2), (10, 3, 2), (100, 7, 5), (5, 10, 4), (50, 4, 1), (33, 2, 3)] {
             let mut bufs = vec![Vec::new(); nbuf];
             let mut seen = Vec::new();
             let mut calls = 0;
+            let mut last = 0;
             run_ordered(
                 3..3 + len,
                 block,
@@ -139,12 +174,16 @@ mod tests {
                 },
                 &mut |done, total| {
                     calls += 1;
-                    assert!(done <= total);
+                    assert!(done > last && done <= total);
+                    last = done;
                 },
             )
             .unwrap();
             assert_eq!(seen, (3..3 + len).collect::<Vec<_>>());
-            assert_eq!(calls as u64, len.div_ceil(block as u64 * nbuf as u64));
+            assert_eq!(last, len);
+            // A chunk is at most half the buffers (at least one) of blocks.
+            let per_chunk = block as u64 * nbuf.div_ceil(2) as u64;
+            assert!(calls as u64 >= len.div_ceil(per_chunk));
         }
     }
 }
