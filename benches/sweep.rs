@@ -58,8 +58,17 @@ fn bench(c: &mut Criterion) {
     });
     let out = dir.path().join("sweep.csv");
     let args = [
-        "glider-plan", "sweep", "--depth", DEPTH, "--gamma", GAMMA, "--speed", SPEED,
-        "--quiet", "--output", out.to_str().unwrap(),
+        "glider-plan",
+        "sweep",
+        "--depth",
+        DEPTH,
+        "--gamma",
+        GAMMA,
+        "--speed",
+        SPEED,
+        "--quiet",
+        "--output",
+        out.to_str().unwrap(),
     ];
     g.bench_function("csv_1e6_cli_to_file", |b| {
         b.iter(|| run(Cli::parse_from(args)).unwrap())
@@ -75,15 +84,24 @@ fn bench(c: &mut Criterion) {
         let gamma = 16 + i % 30;
         let z = 100 + (i % 10) * 100;
         if i % 2 == 0 {
-            text += &format!("{{\"id\":{i},\"speed_mps\":{v},\"gamma_deg\":{gamma},\"depth_m\":{z}}}\n");
+            text += &format!(
+                "{{\"id\":{i},\"speed_mps\":{v},\"gamma_deg\":{gamma},\"depth_m\":{z}}}\n"
+            );
         } else {
-            text += &format!("{{\"speed_mps\":{v},\"gamma_deg\":{gamma},\"depth_m\":{z},\"t_add_s\":600}}\n");
+            text += &format!(
+                "{{\"speed_mps\":{v},\"gamma_deg\":{gamma},\"depth_m\":{z},\"t_add_s\":600}}\n"
+            );
         }
     }
     std::fs::write(&input, text).unwrap();
     let out = dir.path().join("out.jsonl");
     let args = [
-        "glider-plan", "batch", input.to_str().unwrap(), "--quiet", "--output", out.to_str().unwrap(),
+        "glider-plan",
+        "batch",
+        input.to_str().unwrap(),
+        "--quiet",
+        "--output",
+        out.to_str().unwrap(),
     ];
     let mut g = c.benchmark_group("batch");
     g.sample_size(10);

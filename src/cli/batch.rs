@@ -61,7 +61,7 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
         input,
         &mut models,
         &mut bufs,
-        |o, buf| write_batch_line(o, buf),
+        write_batch_line,
         |buf| {
             out.write_all(buf)?;
             buf.clear();

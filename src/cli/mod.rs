@@ -22,7 +22,7 @@ pub enum Command {
     Evaluate(evaluate::EvaluateArgs),
     /// The model over a grid of settings, to CSV or JSON lines; --plot draws
     /// the paper's Figure 8 (or 9 with --ground-speed).
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
     /// JSON lines of cases in, one `evaluate --json` object per case out.
     Batch(batch::BatchArgs),
 }

@@ -180,9 +180,12 @@ impl SweepArgs {
     }
 
     fn format(&self) -> RowFormat {
-        let by_ext = self.flags.output.as_ref().and_then(|p| p.extension()).is_some_and(|e| {
-            e.eq_ignore_ascii_case("jsonl") || e.eq_ignore_ascii_case("ndjson")
-        });
+        let by_ext = self
+            .flags
+            .output
+            .as_ref()
+            .and_then(|p| p.extension())
+            .is_some_and(|e| e.eq_ignore_ascii_case("jsonl") || e.eq_ignore_ascii_case("ndjson"));
         match self.flags.format.as_deref() {
             Some("jsonl") => RowFormat::Jsonl,
             Some(_) => RowFormat::Csv,
@@ -202,7 +205,8 @@ pub fn build_models(grid: &Grid) -> Result<Vec<Ecm>, CliError> {
         .iter()
         .map(|name| {
             let v = load_vehicle(name, None)?;
-            let ecm = Ecm::new(&v).map_err(|e| CliError::BadInput(format!("vehicle {name}: {e}")))?;
+            let ecm =
+                Ecm::new(&v).map_err(|e| CliError::BadInput(format!("vehicle {name}: {e}")))?;
             let max = ecm.glide().density().max_depth_m();
             if grid.max_depth_m() > max {
                 return Err(CliError::BadInput(format!(
@@ -224,7 +228,9 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     };
     let range = shard.range(grid.len());
     if let Some(p) = &a.flags.plot {
-        let ext = p.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        let ext = p
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
         if !matches!(ext.as_deref(), Some("svg" | "png")) {
             return Err(CliError::BadInput(format!(
                 "--plot {}: a figure must end in .svg or .png",

@@ -158,7 +158,11 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
             let feasible_any = line.iter().any(|p| p.1.is_finite());
             any_hollow |= !hollow.is_empty();
             series.push(Series {
-                label: if feasible_any { label.clone() } else { String::new() },
+                label: if feasible_any {
+                    label.clone()
+                } else {
+                    String::new()
+                },
                 points: line,
                 style: SeriesStyle::LinePoints,
                 color: c,
@@ -173,7 +177,10 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
         }
         // Headroom above the curves for the legend (upper right): a
         // one-point line draws nothing but widens the y range.
-        let finite = series.iter().flat_map(|s| &s.points).filter(|p| p.1.is_finite());
+        let finite = series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|p| p.1.is_finite());
         let (lo, hi, x0) = finite.fold((f64::MAX, f64::MIN, f64::MAX), |(lo, hi, x0), p| {
             (lo.min(p.1), hi.max(p.1), x0.min(p.0))
         });

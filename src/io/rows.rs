@@ -3,9 +3,7 @@
 //! round-trip formatter (the one serde_json uses), straight into a byte
 //! buffer: no allocation per row.
 
-use serde_json::value::RawValue;
-
-use super::report::CycleReport;
+use super::report::{CycleReport, PhaseReport};
 use crate::model::{CycleResult, PhaseGlide};
 use crate::sweep::{CaseOutcome, Outcome, SweepRow};
 
@@ -161,6 +159,27 @@ impl<'a> Line<'a> {
         }
     }
 
+    /// A JSON number as serde_json writes it (`null` when not finite).
+    #[inline(always)]
+    fn json_num(&mut self, v: f64) {
+        if !self.num(v) {
+            self.put(b"null");
+        }
+    }
+
+    #[inline(always)]
+    fn json_opt(&mut self, v: Option<f64>) {
+        match v {
+            Some(v) => self.json_num(v),
+            None => self.put(b"null"),
+        }
+    }
+
+    #[inline(always)]
+    fn json_bool(&mut self, b: bool) {
+        self.put(if b { b"true" } else { b"false" });
+    }
+
     fn flush(&mut self) {
         self.out.extend_from_slice(&self.buf[..self.len]);
         self.len = 0;
@@ -183,6 +202,16 @@ impl<'a> Line<'a> {
     }
 
     fn json_str(&mut self, s: &str) {
+        // Plain ASCII without quotes, backslashes or controls: as is.
+        if s.len() <= 32
+            && s.bytes()
+                .all(|b| (b' '..0x7f).contains(&b) && b != b'"' && b != b'\\')
+        {
+            self.byte(b'"');
+            self.put(s.as_bytes());
+            self.byte(b'"');
+            return;
+        }
         self.flush();
         // Writing JSON into a Vec cannot fail.
         let _ = serde_json::to_writer(&mut *self.out, s);
@@ -192,7 +221,8 @@ impl<'a> Line<'a> {
         if s.contains([',', '"', '\n', '\r']) {
             self.flush();
             self.out.push(b'"');
-            self.out.extend_from_slice(s.replace('"', "\"\"").as_bytes());
+            self.out
+                .extend_from_slice(s.replace('"', "\"\"").as_bytes());
             self.out.push(b'"');
         } else {
             self.put(s.as_bytes());
@@ -266,44 +296,115 @@ pub fn write_sweep_row(format: RowFormat, row: &SweepRow, out: &mut Vec<u8>) {
     line.byte(b'\n');
 }
 
-fn push_id(out: &mut Vec<u8>, id: Option<&RawValue>) {
-    if let Some(id) = id {
-        out.extend_from_slice(b"\"id\":");
-        out.extend_from_slice(id.get().as_bytes());
-        out.push(b',');
+fn phase_json(l: &mut Line, p: &PhaseReport) {
+    l.put(b"{\"speed_mps\":");
+    l.json_num(p.speed_mps);
+    l.put(b",\"gamma_deg\":");
+    l.json_num(p.gamma_deg);
+    l.put(b",\"alpha_deg\":");
+    l.json_opt(p.alpha_deg);
+    l.put(b",\"pitch_deg\":");
+    l.json_opt(p.pitch_deg);
+    l.put(b",\"ballast_kg\":");
+    l.json_opt(p.ballast_kg);
+    l.put(b",\"oil_ml\":");
+    l.json_opt(p.oil_ml);
+    l.put(b",\"r_p1_m\":");
+    l.json_opt(p.r_p1_m);
+    l.put(b",\"vertical_speed_mps\":");
+    l.json_num(p.vertical_speed_mps);
+    l.put(b",\"feasible\":");
+    l.json_bool(p.feasible);
+    l.put(b",\"violations\":[");
+    for (i, v) in p.violations.iter().enumerate() {
+        if i > 0 {
+            l.byte(b',');
+        }
+        l.put(b"{\"limit\":");
+        l.json_str(v.limit);
+        l.put(b",\"value\":");
+        l.json_num(v.value);
+        l.put(b",\"bound\":");
+        l.json_num(v.bound);
+        l.put(b",\"unit\":");
+        l.json_str(v.unit);
+        l.put(b",\"message\":");
+        l.json_str(&v.message);
+        l.byte(b'}');
     }
+    l.put(b"]}");
 }
 
-/// Appends one batch outcome as a JSON line: the [`CycleReport`] (with the
-/// case's `id` first when it has one), or `{"id":..,"line":N,"error":".."}`.
+/// The fields of a [`CycleReport`] as serde_json writes them (key order
+/// and number format alike), without the opening brace. Written by hand
+/// because serde's generic path costs a third of a batch run; a test holds
+/// it to `serde_json::to_vec` byte for byte.
+fn report_fields_json(l: &mut Line, r: &CycleReport) {
+    l.put(b"\"feasible\":");
+    l.json_bool(r.feasible);
+    l.put(b",\"depth_m\":");
+    l.json_num(r.depth_m);
+    l.put(b",\"descent\":");
+    phase_json(l, &r.descent);
+    l.put(b",\"ascent\":");
+    phase_json(l, &r.ascent);
+    l.put(b",\"oil_volume_m3\":");
+    l.json_opt(r.oil_volume_m3);
+    let t = &r.time_s;
+    l.put(b",\"time_s\":{\"descent\":");
+    l.json_opt(t.descent);
+    l.put(b",\"ascent\":");
+    l.json_opt(t.ascent);
+    l.put(b",\"navigation\":");
+    l.json_opt(t.navigation);
+    l.put(b",\"cycle\":");
+    l.json_opt(t.cycle);
+    let e = &r.energy_j;
+    l.put(b"},\"energy_j\":{\"buoyancy\":");
+    l.json_opt(e.buoyancy);
+    l.put(b",\"pitch\":");
+    l.json_opt(e.pitch);
+    l.put(b",\"control\":");
+    l.json_opt(e.control);
+    l.put(b",\"sensors\":");
+    l.json_opt(e.sensors);
+    l.put(b",\"comms\":");
+    l.json_opt(e.comms);
+    l.put(b",\"total\":");
+    l.json_opt(e.total);
+    l.put(b"}}");
+}
+
+/// Appends one batch outcome as a JSON line: the [`CycleReport`] exactly as
+/// `evaluate --json` serializes it (compact, with the case's `id` first
+/// when it has one), or `{"id":..,"line":N,"error":".."}`.
 pub fn write_batch_line(o: &CaseOutcome, out: &mut Vec<u8>) {
-    out.push(b'{');
-    push_id(out, o.id);
+    let mut l = Line::new(out);
+    l.byte(b'{');
+    if let Some(id) = o.id {
+        l.put(b"\"id\":");
+        l.put(id.get().as_bytes());
+        l.byte(b',');
+    }
     match o.outcome {
         Outcome::Evaluated { depth_m, result } => {
-            let at = out.len();
-            let report = CycleReport::new(&result, depth_m);
-            // Writing JSON into a Vec cannot fail.
-            let _ = serde_json::to_writer(&mut *out, &report);
-            // Drop the report's own `{`: the object is already open.
-            out.remove(at);
+            report_fields_json(&mut l, &CycleReport::new(result, depth_m));
         }
         Outcome::Error(message) => {
-            out.extend_from_slice(b"\"line\":");
-            out.extend_from_slice(itoa::Buffer::new().format(o.line).as_bytes());
-            out.extend_from_slice(b",\"error\":");
-            // Writing JSON into a Vec cannot fail.
-            let _ = serde_json::to_writer(&mut *out, message);
-            out.push(b'}');
+            l.put(b"\"line\":");
+            l.put(itoa::Buffer::new().format(o.line).as_bytes());
+            l.put(b",\"error\":");
+            l.json_str(message);
+            l.byte(b'}');
         }
     }
-    out.push(b'\n');
+    l.byte(b'\n');
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Ecm, Vehicle};
+    use crate::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
     use crate::sweep::{Axis, AxisKind, Grid, SpeedMode};
 
     fn rows(format: RowFormat) -> Vec<String> {
@@ -354,6 +455,75 @@ mod tests {
         assert_eq!(cells.len(), SWEEP_COLUMNS.len());
         assert_eq!(cells[12], "");
         assert_eq!(&cells[..4], ["petrel-ii", "0.4", "15.0", "500.0"]);
+    }
+
+    #[test]
+    fn batch_lines_are_serde_json_byte_for_byte() {
+        let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
+        let mut kinds = std::collections::BTreeSet::new();
+        let mut n = 0;
+        for z in [0.5, 50.0, 400.0, 1000.0, 5000.0] {
+            for g in [10.0, 15.2, 16.0, 25.0, 35.0, 45.0, 60.0, 89.0] {
+                for v in [-0.1, 0.0, 0.05, 0.2, 0.4, 0.7, 1.5] {
+                    for w in [0.0, 0.03, -0.2] {
+                        let mut s = CycleSetting::symmetric(v, g, z);
+                        s.ascent.gamma_rad = (g * 0.8f64).to_radians();
+                        let c = CycleConditions {
+                            current_down_mps: w,
+                            t_add_s: 600.0,
+                            t_com_s: 300.0,
+                        };
+                        let result = ecm.evaluate(&s, &c);
+                        for p in [&result.descent, &result.ascent] {
+                            for x in p.violations.as_slice() {
+                                kinds.insert(x.limit.name());
+                            }
+                        }
+                        let o = CaseOutcome {
+                            line: 1,
+                            id: None,
+                            outcome: Outcome::Evaluated {
+                                depth_m: z,
+                                result: &result,
+                            },
+                        };
+                        let mut mine = Vec::new();
+                        write_batch_line(&o, &mut mine);
+                        let mut want = serde_json::to_vec(&CycleReport::new(&result, z)).unwrap();
+                        want.push(b'\n');
+                        assert_eq!(
+                            String::from_utf8(mine).unwrap(),
+                            String::from_utf8(want).unwrap()
+                        );
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n, 5 * 8 * 7 * 3);
+        // Every kind of violation that these settings can break was written.
+        for k in [
+            "steady_glide",
+            "speed",
+            "vertical_speed",
+            "ballast",
+            "r_p1_min",
+            "r_p1_max",
+        ] {
+            assert!(kinds.contains(k), "{k}");
+        }
+        let raw = serde_json::value::RawValue::from_string("{\"a\": [1]}".into()).unwrap();
+        let o = CaseOutcome {
+            line: 12,
+            id: Some(&raw),
+            outcome: Outcome::Error("bad \"x\"\n"),
+        };
+        let mut out = Vec::new();
+        write_batch_line(&o, &mut out);
+        assert_eq!(
+            out,
+            b"{\"id\":{\"a\": [1]},\"line\":12,\"error\":\"bad \\\"x\\\"\\n\"}\n"
+        );
     }
 
     #[test]

@@ -155,7 +155,10 @@ pub fn parse_values(flag: &str, text: &str) -> Result<Vec<f64>, SweepError> {
         };
         let (start, stop, step) = (number(flag, a)?, number(flag, b)?, number(flag, s)?);
         if step == 0.0 {
-            return Err(SweepError::bad(flag, format!("`{text}`: step must not be 0")));
+            return Err(SweepError::bad(
+                flag,
+                format!("`{text}`: step must not be 0"),
+            ));
         }
         let q = (stop - start) / step;
         // Within rounding: 0.198:0.766:0.004 must include 0.766.
@@ -232,9 +235,22 @@ mod tests {
         assert_eq!(v.len(), 61);
         assert_eq!(v[30], -0.2);
         assert_eq!(v[60], 0.1);
-        assert_eq!(parse_values("--x", " 5 ,10,2").unwrap(), vec![5.0, 10.0, 2.0]);
+        assert_eq!(
+            parse_values("--x", " 5 ,10,2").unwrap(),
+            vec![5.0, 10.0, 2.0]
+        );
         assert_eq!(parse_values("--x", "7").unwrap(), vec![7.0]);
-        for bad in ["", "1:2", "1:2:0", "3:1:1", "a,b", "1:2:x", "nan", "1,,2", "1:1e9:1e-3"] {
+        for bad in [
+            "",
+            "1:2",
+            "1:2:0",
+            "3:1:1",
+            "a,b",
+            "1:2:x",
+            "nan",
+            "1,,2",
+            "1:1e9:1e-3",
+        ] {
             let e = parse_values("--x", bad).unwrap_err().to_string();
             assert!(e.starts_with("--x"), "{bad}: {e}");
         }
@@ -243,7 +259,9 @@ mod tests {
     #[test]
     fn axis_checks_the_range() {
         assert!(Axis::parse(AxisKind::Gamma, "15:45:5").is_ok());
-        let e = Axis::parse(AxisKind::Gamma, "80:95:5").unwrap_err().to_string();
+        let e = Axis::parse(AxisKind::Gamma, "80:95:5")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--gamma: value 90 must be"), "{e}");
         assert!(Axis::parse(AxisKind::Depth, "0,100").is_err());
         assert!(Axis::parse(AxisKind::CurrentNorth, "-0.5:0.1:0.05").is_ok());

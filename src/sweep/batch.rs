@@ -62,7 +62,10 @@ impl BatchCase<'_> {
     /// flags; the error names the field.
     pub fn setting(&self) -> Result<(CycleSetting, CycleConditions), String> {
         use AxisKind as K;
-        let chk = |k: AxisKind, v: f64| k.check(v).map_err(|m| format!("field `{}`: {m}", k.field()));
+        let chk = |k: AxisKind, v: f64| {
+            k.check(v)
+                .map_err(|m| format!("field `{}`: {m}", k.field()))
+        };
         let speed = chk(K::Speed, self.speed_mps)?;
         let gamma = chk(K::Gamma, self.gamma_deg)?;
         let depth = chk(K::Depth, self.depth_m)?;
@@ -176,7 +179,7 @@ pub enum Outcome<'a> {
         /// Dive depth, m.
         depth_m: f64,
         /// The result.
-        result: CycleResult,
+        result: &'a CycleResult,
     },
     /// The line is not a valid case.
     Error(&'a str),
@@ -316,10 +319,7 @@ where
             .map(|l| {
                 let text = &data[l.start..l.end];
                 if l.too_long {
-                    return Parsed::Error(
-                        None,
-                        format!("line longer than {MAX_LINE_BYTES} bytes"),
-                    );
+                    return Parsed::Error(None, format!("line longer than {MAX_LINE_BYTES} bytes"));
                 }
                 if text.iter().all(u8::is_ascii_whitespace) {
                     return Parsed::Blank;
@@ -365,7 +365,7 @@ where
                             ok += 1;
                             Outcome::Evaluated {
                                 depth_m: *depth_m,
-                                result: *result,
+                                result,
                             }
                         }
                         Err(m) => {
@@ -434,11 +434,11 @@ mod tests {
         assert!(e.starts_with("field `speed_mps`: invalid type"), "{e}");
         let e = parse_case(br#"{"speed_mps":0.3,"gamma_deg":30}"#).unwrap_err();
         assert!(e.contains("missing field `depth_m`"), "{e}");
-        let e = parse_case(br#"{"speed_mps":0.3,"gamma_deg":30,"depth_m":1,"spede":1}"#)
-            .unwrap_err();
+        let e =
+            parse_case(br#"{"speed_mps":0.3,"gamma_deg":30,"depth_m":1,"spede":1}"#).unwrap_err();
         assert!(e.contains("unknown field `spede`"), "{e}");
-        let c = parse_case(br#"{"speed_mps":0.3,"gamma_deg":95,"depth_m":100,"id":[1,"a"]}"#)
-            .unwrap();
+        let c =
+            parse_case(br#"{"speed_mps":0.3,"gamma_deg":95,"depth_m":100,"id":[1,"a"]}"#).unwrap();
         assert_eq!(c.id.unwrap().get(), r#"[1,"a"]"#);
         let e = c.setting().unwrap_err();
         assert!(e.contains("field `gamma_deg`: value 95 must be"), "{e}");

@@ -158,7 +158,14 @@ mod tests {
 
     #[test]
     fn blocks_come_back_in_order() {
-        for (len, block, nbuf) in [(0u64, 3, 2), (10, 3, 2), (100, 7, 5), (5, 10, 4), (50, 4, 1), (33, 2, 3)] {
+        for (len, block, nbuf) in [
+            (0u64, 3, 2),
+            (10, 3, 2),
+            (100, 7, 5),
+            (5, 10, 4),
+            (50, 4, 1),
+            (33, 2, 3),
+        ] {
             let mut bufs = vec![Vec::new(); nbuf];
             let mut seen = Vec::new();
             let mut calls = 0;

@@ -82,7 +82,11 @@ impl Grid {
     /// more than one, `axes` must hold [`Axis::vehicles`]. Required: gamma
     /// and depth, plus speed ([`SpeedMode::Water`]) or the north current
     /// ([`SpeedMode::Ground`]). Absent ascent axes follow the descent's.
-    pub fn new(axes: Vec<Axis>, mode: SpeedMode, vehicles: Vec<String>) -> Result<Self, SweepError> {
+    pub fn new(
+        axes: Vec<Axis>,
+        mode: SpeedMode,
+        vehicles: Vec<String>,
+    ) -> Result<Self, SweepError> {
         let has = |k: AxisKind| axes.iter().any(|a| a.kind == k);
         for (i, a) in axes.iter().enumerate() {
             if axes[..i].iter().any(|b| b.kind == a.kind) {
@@ -128,7 +132,10 @@ impl Grid {
                     }
                 }
                 if !has(AxisKind::CurrentNorth) {
-                    return Err(SweepError::bad("--current-north", "required with --ground-speed"));
+                    return Err(SweepError::bad(
+                        "--current-north",
+                        "required with --ground-speed",
+                    ));
                 }
             }
         }
@@ -140,7 +147,10 @@ impl Grid {
                 return Err(SweepError::bad("--vehicle", "axis and vehicle list differ"));
             }
             None if vehicles.len() > 1 => {
-                return Err(SweepError::bad("--vehicle", "several vehicles need a vehicle axis"));
+                return Err(SweepError::bad(
+                    "--vehicle",
+                    "several vehicles need a vehicle axis",
+                ));
             }
             _ => {}
         }
@@ -148,9 +158,9 @@ impl Grid {
         let mut len: u64 = 1;
         for (i, a) in axes.iter().enumerate().rev() {
             strides[i] = len;
-            len = len
-                .checked_mul(a.values.len() as u64)
-                .ok_or_else(|| SweepError::bad(a.kind.flag(), "the grid has more than 2^64 points"))?;
+            len = len.checked_mul(a.values.len() as u64).ok_or_else(|| {
+                SweepError::bad(a.kind.flag(), "the grid has more than 2^64 points")
+            })?;
         }
         Ok(Self {
             axes,
@@ -255,7 +265,12 @@ pub struct Shard {
 impl Shard {
     /// Parses `K/N` with 1 <= K <= N.
     pub fn parse(text: &str) -> Result<Self, SweepError> {
-        let bad = || SweepError::bad("--shard", format!("`{text}`: expected K/N with 1 <= K <= N"));
+        let bad = || {
+            SweepError::bad(
+                "--shard",
+                format!("`{text}`: expected K/N with 1 <= K <= N"),
+            )
+        };
         let (k, n) = text.split_once('/').ok_or_else(bad)?;
         let (k, n): (u64, u64) = (
             k.trim().parse().map_err(|_| bad())?,
@@ -358,7 +373,10 @@ mod tests {
         assert!((g.point(2).speed_ascent_mps + 0.115_470_053_837_925_2).abs() < 1e-12);
         assert!(
             Grid::new(
-                vec![axis(AxisKind::Gamma, &[30.0]), axis(AxisKind::Depth, &[500.0])],
+                vec![
+                    axis(AxisKind::Gamma, &[30.0]),
+                    axis(AxisKind::Depth, &[500.0])
+                ],
                 SpeedMode::Ground {
                     ground_speed_mps: 0.2
                 },

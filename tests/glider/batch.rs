@@ -57,18 +57,44 @@ fn each_line_is_evaluates_report() {
         assert!(o.status.success());
         serde_json::from_str(&stdout(&o)).unwrap()
     };
-    assert_eq!(got[0], ev(&["--speed", "0.4", "--gamma", "25", "--depth", "500"]));
+    assert_eq!(
+        got[0],
+        ev(&["--speed", "0.4", "--gamma", "25", "--depth", "500"])
+    );
     let mut second = got[1].clone();
-    assert_eq!(second.as_object_mut().unwrap().remove("id"), Some("b".into()));
+    assert_eq!(
+        second.as_object_mut().unwrap().remove("id"),
+        Some("b".into())
+    );
     assert_eq!(
         second,
         ev(&[
-            "--speed", "0.35", "--gamma", "30", "--depth", "800", "--speed-ascent", "0.3",
-            "--gamma-ascent", "35", "--current-down", "0.01", "--t-add", "600", "--t-com", "300",
+            "--speed",
+            "0.35",
+            "--gamma",
+            "30",
+            "--depth",
+            "800",
+            "--speed-ascent",
+            "0.3",
+            "--gamma-ascent",
+            "35",
+            "--current-down",
+            "0.01",
+            "--t-add",
+            "600",
+            "--t-com",
+            "300",
         ])
     );
     // The id comes first, verbatim.
-    assert!(stdout(&o).lines().nth(1).unwrap().starts_with(r#"{"id":"b","feasible":"#));
+    assert!(
+        stdout(&o)
+            .lines()
+            .nth(1)
+            .unwrap()
+            .starts_with(r#"{"id":"b","feasible":"#)
+    );
 }
 
 #[test]
@@ -87,7 +113,11 @@ fn bad_lines_give_error_objects_and_the_run_goes_on() {
     .join("\n");
     let o = batch_stdin(&input, &[], "2");
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stderr(&o).contains("6 of 8 cases were not valid"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("6 of 8 cases were not valid"),
+        "{}",
+        stderr(&o)
+    );
     let got = lines(&o);
     // The blank line is skipped, but counted in the line numbers.
     assert_eq!(got.len(), 8);
@@ -124,7 +154,12 @@ fn file_to_file_with_vehicles_by_name_and_path() {
     );
     std::fs::write(&input, text).unwrap();
     let out = dir.path().join("out.jsonl");
-    let o = run(&["batch", input.to_str().unwrap(), "--output", out.to_str().unwrap()]);
+    let o = run(&[
+        "batch",
+        input.to_str().unwrap(),
+        "--output",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).is_empty());
     let text = std::fs::read_to_string(&out).unwrap();
@@ -148,9 +183,8 @@ fn input_order_and_bytes_do_not_depend_on_threads() {
             let v = 0.2 + (i % 50) as f64 * 0.01;
             let g = 16 + i % 30;
             let z = 100 + (i % 9) * 100;
-            input += &format!(
-                "{{\"id\":{i},\"speed_mps\":{v},\"gamma_deg\":{g},\"depth_m\":{z}}}\n"
-            );
+            input +=
+                &format!("{{\"id\":{i},\"speed_mps\":{v},\"gamma_deg\":{g},\"depth_m\":{z}}}\n");
         }
     }
     let one = batch_stdin(&input, &["--quiet"], "1");
@@ -214,7 +248,7 @@ fn library_builds_each_vehicle_once_and_caps_long_lines() {
         input.as_bytes(),
         &mut cache,
         &mut bufs,
-        |o, b| write_batch_line(o, b),
+        write_batch_line,
         |b| {
             out.append(b);
             Ok(())
@@ -230,6 +264,14 @@ fn library_builds_each_vehicle_once_and_caps_long_lines() {
     assert_eq!(l.len(), 7);
     assert_eq!(l[0], l[2]);
     assert_eq!(l[0], l[6]);
-    assert!(l[1].starts_with(r#"{"line":2,"error":"field `vehicle`: unknown bad"#), "{}", l[1]);
-    assert!(l[5].starts_with(r#"{"line":6,"error":"line longer than"#), "{}", l[5]);
+    assert!(
+        l[1].starts_with(r#"{"line":2,"error":"field `vehicle`: unknown bad"#),
+        "{}",
+        l[1]
+    );
+    assert!(
+        l[5].starts_with(r#"{"line":6,"error":"line longer than"#),
+        "{}",
+        l[5]
+    );
 }

@@ -32,13 +32,21 @@ fn table(csv: &str) -> Vec<std::collections::HashMap<String, String>> {
 }
 
 fn num(row: &std::collections::HashMap<String, String>, k: &str) -> f64 {
-    row[k].parse().unwrap_or_else(|_| panic!("{k}: `{}`", row[k]))
+    row[k]
+        .parse()
+        .unwrap_or_else(|_| panic!("{k}: `{}`", row[k]))
 }
 
 #[test]
 fn rows_follow_the_flag_order_last_fastest() {
     let out = ok(&[
-        "sweep", "--depth", "200,400", "--gamma", "20,30", "--speed", "0.3,0.4,0.5",
+        "sweep",
+        "--depth",
+        "200,400",
+        "--gamma",
+        "20,30",
+        "--speed",
+        "0.3,0.4,0.5",
     ]);
     let t = table(&out);
     assert_eq!(t.len(), 12);
@@ -52,7 +60,13 @@ fn rows_follow_the_flag_order_last_fastest() {
     }
     // Another flag order, another (fixed) row order: speed now slowest.
     let t = table(&ok(&[
-        "sweep", "--speed", "0.3,0.4,0.5", "--gamma", "20,30", "--depth", "200,400",
+        "sweep",
+        "--speed",
+        "0.3,0.4,0.5",
+        "--gamma",
+        "20,30",
+        "--depth",
+        "200,400",
     ]));
     assert_eq!(t.len(), 12);
     for (k, r) in t.iter().enumerate() {
@@ -94,17 +108,24 @@ fn csv_columns_and_values_match_evaluate() {
     let t = table(&out);
     // 15 deg: no steady glide, so empty cells where the model has no number.
     assert_eq!(t[0]["feasible"], "false");
-    assert_eq!(t[0]["violations"], "descent:steady_glide;ascent:steady_glide");
+    assert_eq!(
+        t[0]["violations"],
+        "descent:steady_glide;ascent:steady_glide"
+    );
     // (The times exist: they need only V_r sin(gamma).)
     assert!(num(&t[0], "time_navigation_s") > 0.0);
-    for k in ["energy_total_j", "energy_pitch_j", "ballast_descent_kg", "r_p1_ascent_m"] {
+    for k in [
+        "energy_total_j",
+        "energy_pitch_j",
+        "ballast_descent_kg",
+        "r_p1_ascent_m",
+    ] {
         assert_eq!(t[0][k], "", "{k}");
     }
     assert_eq!(t[0]["current_north_mps"], "");
     // 25 deg: the same numbers as `evaluate --json`, to the last bit.
     let ev: serde_json::Value = serde_json::from_str(&ok(&[
-        "evaluate", "--speed", "0.4", "--gamma", "25", "--depth", "500", "--t-add", "600",
-        "--json",
+        "evaluate", "--speed", "0.4", "--gamma", "25", "--depth", "500", "--t-add", "600", "--json",
     ]))
     .unwrap();
     let r = &t[1];
@@ -119,7 +140,11 @@ fn csv_columns_and_values_match_evaluate() {
         ("ballast_descent_kg", "/descent/ballast_kg"),
         ("r_p1_ascent_m", "/ascent/r_p1_m"),
     ] {
-        assert_eq!(num(r, col), ev.pointer(path).unwrap().as_f64().unwrap(), "{col}");
+        assert_eq!(
+            num(r, col),
+            ev.pointer(path).unwrap().as_f64().unwrap(),
+            "{col}"
+        );
     }
     assert_eq!(num(r, "time_cycle_s") - num(r, "time_navigation_s"), 600.0);
 }
@@ -127,7 +152,13 @@ fn csv_columns_and_values_match_evaluate() {
 #[test]
 fn shards_concatenate_to_the_full_sweep() {
     let base = [
-        "sweep", "--depth", "100:700:200", "--gamma", "16:44:4", "--speed", "0.2:0.7:0.1",
+        "sweep",
+        "--depth",
+        "100:700:200",
+        "--gamma",
+        "16:44:4",
+        "--speed",
+        "0.2:0.7:0.1",
     ];
     for format in ["csv", "jsonl"] {
         let mut args = base.to_vec();
@@ -152,7 +183,13 @@ fn shards_concatenate_to_the_full_sweep() {
 fn same_bytes_for_one_and_two_threads() {
     // Several chunks of blocks at either thread count.
     let args = [
-        "sweep", "--depth", "100:1300:100", "--gamma", "16:45:1", "--speed", "0.2:0.7:0.005",
+        "sweep",
+        "--depth",
+        "100:1300:100",
+        "--gamma",
+        "16:45:1",
+        "--speed",
+        "0.2:0.7:0.005",
         "--quiet",
     ];
     let with = |threads: &str| {
@@ -165,7 +202,10 @@ fn same_bytes_for_one_and_two_threads() {
         o.stdout
     };
     let one = with("1");
-    assert_eq!(one.iter().filter(|&&b| b == b'\n').count(), 13 * 30 * 101 + 1);
+    assert_eq!(
+        one.iter().filter(|&&b| b == b'\n').count(),
+        13 * 30 * 101 + 1
+    );
     assert!(one == with("2"), "thread count changed the output");
 }
 
@@ -188,7 +228,12 @@ fn figure9_speeds_by_hand() {
     assert_eq!(t.len(), 3);
     // V_r = (V_i1 - V_f1) / cos(gamma): 0.5 / cos 30 deg and 0.5 / cos 45 deg.
     assert!(rel(num(&t[0], "speed_mps"), 0.5 / 0.866_025_403_784_438_6) < 1e-15);
-    assert!(rel(num(&t[0], "speed_ascent_mps"), 0.5 * std::f64::consts::SQRT_2) < 1e-15);
+    assert!(
+        rel(
+            num(&t[0], "speed_ascent_mps"),
+            0.5 * std::f64::consts::SQRT_2
+        ) < 1e-15
+    );
     assert_eq!(num(&t[0], "current_north_mps"), -0.3);
     // The same point evaluated directly.
     let ev: serde_json::Value = serde_json::from_str(&ok(&[
@@ -215,7 +260,11 @@ fn figure9_speeds_by_hand() {
     assert!(num(&t[2], "speed_mps") < 0.0);
     for r in &t[1..] {
         assert_eq!(r["feasible"], "false");
-        assert!(r["violations"].contains("descent:speed"), "{}", r["violations"]);
+        assert!(
+            r["violations"].contains("descent:speed"),
+            "{}",
+            r["violations"]
+        );
         assert_eq!(r["energy_total_j"], "");
     }
 }
@@ -225,7 +274,10 @@ fn jsonl_rows_have_nulls() {
     let out = ok(&[
         "sweep", "--speed", "0.3", "--gamma", "15,30", "--depth", "300", "--format", "jsonl",
     ]);
-    let rows: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let rows: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(rows.len(), 2);
     assert!(rows[0]["energy_total_j"].is_null());
     assert!(rows[0]["current_north_mps"].is_null());
@@ -239,10 +291,22 @@ fn writes_files_and_figures_atomically() {
     let csv = dir.path().join("f8.csv");
     let svg = dir.path().join("f8.svg");
     ok(&[
-        "sweep", "--depth", "200,1000", "--gamma", "15:35:10", "--speed", "0.2:0.7:0.05",
-        "--output", csv.to_str().unwrap(), "--plot", svg.to_str().unwrap(),
+        "sweep",
+        "--depth",
+        "200,1000",
+        "--gamma",
+        "15:35:10",
+        "--speed",
+        "0.2:0.7:0.05",
+        "--output",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
     ]);
-    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 2 * 3 * 11 + 1);
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        2 * 3 * 11 + 1
+    );
     let s = std::fs::read_to_string(&svg).unwrap();
     for text in [
         "z = 200 m",
@@ -257,8 +321,20 @@ fn writes_files_and_figures_atomically() {
     }
     let png = dir.path().join("f9.png");
     ok(&[
-        "sweep", "--ground-speed", "0.2", "--current-north", "-0.5:0.1:0.1", "--gamma", "25",
-        "--depth", "400", "--output", "-", "--plot", png.to_str().unwrap(), "--quiet",
+        "sweep",
+        "--ground-speed",
+        "0.2",
+        "--current-north",
+        "-0.5:0.1:0.1",
+        "--gamma",
+        "25",
+        "--depth",
+        "400",
+        "--output",
+        "-",
+        "--plot",
+        png.to_str().unwrap(),
+        "--quiet",
     ]);
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
     // Only the outputs: no temporary files left behind.
@@ -272,22 +348,106 @@ fn bad_flags_exit_2_and_write_nothing() {
     let o = out.to_str().unwrap();
     let base = ["sweep", "--output", o];
     for (extra, needle) in [
-        (vec!["--speed", "0.3", "--gamma", "95", "--depth", "100"], "--gamma"),
-        (vec!["--speed", "1:0:1", "--gamma", "30", "--depth", "100"], "--speed"),
-        (vec!["--speed", "0.3:0.5", "--gamma", "30", "--depth", "100"], "start:stop:step"),
-        (vec!["--speed", "x", "--gamma", "30", "--depth", "100"], "--speed"),
+        (
+            vec!["--speed", "0.3", "--gamma", "95", "--depth", "100"],
+            "--gamma",
+        ),
+        (
+            vec!["--speed", "1:0:1", "--gamma", "30", "--depth", "100"],
+            "--speed",
+        ),
+        (
+            vec!["--speed", "0.3:0.5", "--gamma", "30", "--depth", "100"],
+            "start:stop:step",
+        ),
+        (
+            vec!["--speed", "x", "--gamma", "30", "--depth", "100"],
+            "--speed",
+        ),
         (vec!["--speed", "0.3", "--gamma", "30"], "--depth"),
         (vec!["--gamma", "30", "--depth", "100"], "--speed"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--shard", "0/3"], "--shard"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--shard", "4/3"], "--shard"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--current-north", "0.1"], "--ground-speed"),
-        (vec!["--ground-speed", "0.2", "--speed", "0.3", "--gamma", "30", "--depth", "100", "--current-north", "0"], "--speed"),
-        (vec!["--ground-speed", "0.2", "--gamma", "30", "--depth", "100"], "--current-north"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--format", "xml"], "xml"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--vehicle", "nope"], "nope"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--plot", "f.jpg"], "--plot"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--t-add", "0,60", "--plot", "f.svg"], "--t-add"),
-        (vec!["--speed", "0.3", "--gamma", "30", "--depth", "100", "--bogus"], "--bogus"),
+        (
+            vec![
+                "--speed", "0.3", "--gamma", "30", "--depth", "100", "--shard", "0/3",
+            ],
+            "--shard",
+        ),
+        (
+            vec![
+                "--speed", "0.3", "--gamma", "30", "--depth", "100", "--shard", "4/3",
+            ],
+            "--shard",
+        ),
+        (
+            vec![
+                "--speed",
+                "0.3",
+                "--gamma",
+                "30",
+                "--depth",
+                "100",
+                "--current-north",
+                "0.1",
+            ],
+            "--ground-speed",
+        ),
+        (
+            vec![
+                "--ground-speed",
+                "0.2",
+                "--speed",
+                "0.3",
+                "--gamma",
+                "30",
+                "--depth",
+                "100",
+                "--current-north",
+                "0",
+            ],
+            "--speed",
+        ),
+        (
+            vec!["--ground-speed", "0.2", "--gamma", "30", "--depth", "100"],
+            "--current-north",
+        ),
+        (
+            vec![
+                "--speed", "0.3", "--gamma", "30", "--depth", "100", "--format", "xml",
+            ],
+            "xml",
+        ),
+        (
+            vec![
+                "--speed",
+                "0.3",
+                "--gamma",
+                "30",
+                "--depth",
+                "100",
+                "--vehicle",
+                "nope",
+            ],
+            "nope",
+        ),
+        (
+            vec![
+                "--speed", "0.3", "--gamma", "30", "--depth", "100", "--plot", "f.jpg",
+            ],
+            "--plot",
+        ),
+        (
+            vec![
+                "--speed", "0.3", "--gamma", "30", "--depth", "100", "--t-add", "0,60", "--plot",
+                "f.svg",
+            ],
+            "--t-add",
+        ),
+        (
+            vec![
+                "--speed", "0.3", "--gamma", "30", "--depth", "100", "--bogus",
+            ],
+            "--bogus",
+        ),
     ] {
         let mut args = base.to_vec();
         args.extend(&extra);
@@ -317,7 +477,10 @@ impl CycleModel for Doubled {
 }
 
 fn library_csv<M: CycleModel>(models: &[M], grid: &Grid, shard: Shard, threads: usize) -> Vec<u8> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let mut out = Vec::new();
         if shard.is_first() {
@@ -361,16 +524,30 @@ fn library_sweep_is_generic_deterministic_and_shardable() {
     .unwrap();
     assert_eq!(grid.len(), 10 * 30 * 51);
     let one = library_csv(std::slice::from_ref(&ecm), &grid, Shard::whole(), 1);
-    assert_eq!(one, library_csv(std::slice::from_ref(&ecm), &grid, Shard::whole(), 2));
+    assert_eq!(
+        one,
+        library_csv(std::slice::from_ref(&ecm), &grid, Shard::whole(), 2)
+    );
     let mut joined = Vec::new();
     for k in 1..=4 {
-        joined.extend(library_csv(std::slice::from_ref(&ecm), &grid, Shard { index: k, count: 4 }, 2));
+        joined.extend(library_csv(
+            std::slice::from_ref(&ecm),
+            &grid,
+            Shard { index: k, count: 4 },
+            2,
+        ));
     }
     assert_eq!(joined, one);
     // The doubled model: the same rows with twice the energy.
     let dbl = library_csv(&[Doubled(ecm.clone())], &grid, Shard::whole(), 2);
-    let (a, b) = (String::from_utf8(one).unwrap(), String::from_utf8(dbl).unwrap());
-    let col = SWEEP_COLUMNS.iter().position(|&c| c == "energy_total_j").unwrap();
+    let (a, b) = (
+        String::from_utf8(one).unwrap(),
+        String::from_utf8(dbl).unwrap(),
+    );
+    let col = SWEEP_COLUMNS
+        .iter()
+        .position(|&c| c == "energy_total_j")
+        .unwrap();
     let mut compared = 0;
     for (la, lb) in a.lines().zip(b.lines()).skip(1) {
         let (ca, cb): (Vec<&str>, Vec<&str>) = (la.split(',').collect(), lb.split(',').collect());
