@@ -9,7 +9,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glider_plan::cli::{Cli, run};
 use glider_plan::io::rows::{RowFormat, write_sweep_header, write_sweep_row};
 use glider_plan::model::{Ecm, Vehicle};
-use glider_plan::sweep::{Axis, AxisKind, Grid, SpeedMode, blocks_per_chunk, sweep};
+use glider_plan::sweep::{AxisKind, Grid, SpeedMode, blocks_per_chunk, sweep};
 
 const SPEED: &str = "0.2:0.695:0.005";
 const GAMMA: &str = "15.5:45.2:0.3";
@@ -17,16 +17,12 @@ const DEPTH: &str = "10:1000:10";
 
 fn bench(c: &mut Criterion) {
     let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
-    let grid = Grid::new(
-        vec![
-            Axis::parse(AxisKind::Depth, DEPTH).unwrap(),
-            Axis::parse(AxisKind::Gamma, GAMMA).unwrap(),
-            Axis::parse(AxisKind::Speed, SPEED).unwrap(),
-        ],
-        SpeedMode::Water,
-        vec!["petrel-ii".into()],
-    )
-    .unwrap();
+    let axes = [
+        (AxisKind::Depth, DEPTH),
+        (AxisKind::Gamma, GAMMA),
+        (AxisKind::Speed, SPEED),
+    ];
+    let grid = Grid::parse(&axes, SpeedMode::Water, "petrel-ii").unwrap();
     assert_eq!(grid.len(), 1_000_000);
     let dir = tempfile::tempdir().unwrap();
 

@@ -405,20 +405,16 @@ pub fn write_batch_line(o: &CaseOutcome, out: &mut Vec<u8>) {
 mod tests {
     use super::*;
     use crate::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
-    use crate::sweep::{Axis, AxisKind, Grid, SpeedMode};
+    use crate::sweep::{AxisKind, Grid, SpeedMode};
 
     fn rows(format: RowFormat) -> Vec<String> {
         let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
-        let grid = Grid::new(
-            vec![
-                Axis::parse(AxisKind::Gamma, "15,30").unwrap(),
-                Axis::parse(AxisKind::Depth, "500").unwrap(),
-                Axis::parse(AxisKind::Speed, "0.4").unwrap(),
-            ],
-            SpeedMode::Water,
-            vec!["petrel-ii".into()],
-        )
-        .unwrap();
+        let axes = [
+            (AxisKind::Gamma, "15,30"),
+            (AxisKind::Depth, "500"),
+            (AxisKind::Speed, "0.4"),
+        ];
+        let grid = Grid::parse(&axes, SpeedMode::Water, "petrel-ii").unwrap();
         (0..grid.len())
             .map(|i| {
                 let point = grid.point(i);

@@ -171,6 +171,20 @@ impl Grid {
         })
     }
 
+    /// [`Grid::new`] from axis texts (as the flags take them, see
+    /// [`Axis::parse`]), in order, for one vehicle.
+    pub fn parse(
+        axes: &[(AxisKind, &str)],
+        mode: SpeedMode,
+        vehicle: &str,
+    ) -> Result<Self, SweepError> {
+        let axes = axes
+            .iter()
+            .map(|&(k, t)| Axis::parse(k, t))
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::new(axes, mode, vec![vehicle.to_string()])
+    }
+
     /// Number of points.
     pub fn len(&self) -> u64 {
         self.len

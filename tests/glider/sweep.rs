@@ -5,7 +5,7 @@ use std::process::Command;
 
 use glider_plan::io::rows::{RowFormat, SWEEP_COLUMNS, write_sweep_header, write_sweep_row};
 use glider_plan::model::{CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Vehicle};
-use glider_plan::sweep::{Axis, AxisKind, Grid, Shard, SpeedMode, sweep};
+use glider_plan::sweep::{AxisKind, Grid, Shard, SpeedMode, sweep};
 
 use crate::common::*;
 
@@ -512,16 +512,12 @@ fn library_csv<M: CycleModel>(models: &[M], grid: &Grid, shard: Shard, threads: 
 #[test]
 fn library_sweep_is_generic_deterministic_and_shardable() {
     let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
-    let grid = Grid::new(
-        vec![
-            Axis::parse(AxisKind::Depth, "100:1000:100").unwrap(),
-            Axis::parse(AxisKind::Gamma, "16:45:1").unwrap(),
-            Axis::parse(AxisKind::Speed, "0.2:0.7:0.01").unwrap(),
-        ],
-        SpeedMode::Water,
-        vec!["petrel-ii".into()],
-    )
-    .unwrap();
+    let axes = [
+        (AxisKind::Depth, "100:1000:100"),
+        (AxisKind::Gamma, "16:45:1"),
+        (AxisKind::Speed, "0.2:0.7:0.01"),
+    ];
+    let grid = Grid::parse(&axes, SpeedMode::Water, "petrel-ii").unwrap();
     assert_eq!(grid.len(), 10 * 30 * 51);
     let one = library_csv(std::slice::from_ref(&ecm), &grid, Shard::whole(), 1);
     assert_eq!(
