@@ -98,8 +98,8 @@ pub fn progress_bar(len: Option<u64>, quiet: bool) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let style = match len {
-        Some(_) => "{bar:40} {pos}/{len} points, {per_sec}, eta {eta}",
-        None => "{spinner} {pos} lines, {per_sec}",
+        Some(_) => "{bar:40} {human_pos}/{human_len} points ({percent}%), eta {eta}",
+        None => "{spinner} {human_pos} lines",
     };
     let bar = match len {
         Some(n) => indicatif::ProgressBar::new(n),
