@@ -267,6 +267,9 @@ fn read_line_capped<R: BufRead>(
 /// parallel), `consume` takes the buffers in input order. Blank lines are
 /// skipped; a bad line becomes an [`Outcome::Error`] and the run goes on.
 /// `progress(lines_done, 0)` after each chunk (the total is unknown).
+///
+/// # Panics
+/// If `bufs` is empty.
 pub fn run_batch<M, F, R, T>(
     mut input: R,
     models: &mut ModelCache<M, F>,

@@ -27,6 +27,9 @@ pub fn blocks_per_chunk() -> usize {
 /// `bufs` is split in two halves: while `consume` writes one half's chunk,
 /// the other half is filled in parallel with the next chunk, so writing
 /// overlaps computing. Memory is `bufs`, whatever the range.
+///
+/// # Panics
+/// If `bufs` is empty.
 pub fn run_ordered<T, E>(
     range: Range<u64>,
     block_len: usize,
@@ -109,6 +112,10 @@ pub struct SweepRow<'a> {
 /// of the grid, in its order) and streams them: `per_row` turns each row
 /// into the block buffer `T` (in parallel), `consume` takes the buffers in
 /// index order. Generic over the model, so any [`CycleModel`] sweeps.
+///
+/// # Panics
+/// If `models` does not hold one model per vehicle of `grid`, or `bufs`
+/// is empty.
 pub fn sweep<M, T, E>(
     grid: &Grid,
     models: &[M],
