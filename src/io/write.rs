@@ -214,3 +214,27 @@ impl Write for AtomicFile {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn streams_appear_whole_or_not_at_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.csv");
+        let mut s = AtomicStream::create(&p).unwrap();
+        s.write_all(b"half").unwrap();
+        assert!(!p.exists());
+        drop(s);
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        let mut s = AtomicStream::create(&p).unwrap();
+        s.write_all(b"whole\n").unwrap();
+        s.commit().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"whole\n");
+        write_atomic(&p, b"again").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"again");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert!(AtomicStream::create(&dir.path().join("no/such/dir/x")).is_err());
+    }
+}
