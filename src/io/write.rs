@@ -33,20 +33,37 @@ fn temp_path(path: &Path) -> PathBuf {
 /// An output streamed to a temporary file beside the target and renamed
 /// into place by [`AtomicStream::commit`]: memory stays flat for any size,
 /// and a run that fails (or is dropped uncommitted) leaves nothing behind.
+///
+/// A target that exists and is not a regular file (`/dev/null`, a named
+/// pipe, a terminal) is written directly: renaming onto it would replace
+/// the device or pipe with a plain file.
 pub struct AtomicStream {
     path: PathBuf,
-    tmp: PathBuf,
+    /// The temporary file; `None` when writing directly to a special file.
+    tmp: Option<PathBuf>,
     file: Option<BufWriter<File>>,
 }
 
 impl AtomicStream {
-    /// Creates the temporary file for `path`.
+    /// Creates the temporary file for `path` (or opens `path` itself when
+    /// it is a special file).
     pub fn create(path: &Path) -> Result<Self, IoError> {
-        let tmp = temp_path(path);
-        let file = File::create(&tmp).map_err(|source| IoError::Write {
+        let err = |source| IoError::Write {
             file: path.display().to_string(),
             source,
-        })?;
+        };
+        let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        let (tmp, file) = if special {
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(err)?;
+            (None, f)
+        } else {
+            let tmp = temp_path(path);
+            let f = File::create(&tmp).map_err(err)?;
+            (Some(tmp), f)
+        };
         Ok(Self {
             path: path.to_path_buf(),
             tmp,
@@ -75,13 +92,18 @@ impl AtomicStream {
                 .take()
                 .ok_or_else(|| std::io::Error::other("already committed"))?;
             let f = f.into_inner().map_err(|e| e.into_error())?;
-            if sync {
-                f.sync_all()?;
+            match &self.tmp {
+                Some(tmp) => {
+                    if sync {
+                        f.sync_all()?;
+                    }
+                    std::fs::rename(tmp, &self.path)
+                }
+                None => Ok(()),
             }
-            std::fs::rename(&self.tmp, &self.path)
         })();
-        if result.is_err() {
-            let _ = std::fs::remove_file(&self.tmp);
+        if let (Err(_), Some(tmp)) = (&result, &self.tmp) {
+            let _ = std::fs::remove_file(tmp);
         }
         result.map_err(|source| IoError::Write {
             file: self.path.display().to_string(),
@@ -93,8 +115,8 @@ impl AtomicStream {
 impl Drop for AtomicStream {
     fn drop(&mut self) {
         // Not committed (an error on the way): remove the partial output.
-        if self.file.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
+        if let (Some(_), Some(tmp)) = (self.file.take(), &self.tmp) {
+            let _ = std::fs::remove_file(tmp);
         }
     }
 }
@@ -236,5 +258,26 @@ mod tests {
         assert_eq!(std::fs::read(&p).unwrap(), b"again");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         assert!(AtomicStream::create(&dir.path().join("no/such/dir/x")).is_err());
+    }
+
+    #[test]
+    fn special_files_are_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        // A named pipe stands in for /dev/null: a rename onto it would turn
+        // it into a plain file.
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        write_atomic(&fifo, b"through the pipe").unwrap();
+        // Checked before joining: a replaced pipe would leave the reader waiting.
+        let t = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+        assert!(t.is_fifo());
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }
