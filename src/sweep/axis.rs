@@ -256,6 +256,23 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        /// `a:b:s` written with 3 decimals holds every step from a to b,
+        /// b included, each equal to the decimal it stands for.
+        #[test]
+        fn ranges_hit_their_decimals(a in -5000i64..5000, s in 1i64..500, n in 0usize..300) {
+            let (start, step) = (a as f64 / 1000.0, s as f64 / 1000.0);
+            let stop = (a + s * n as i64) as f64 / 1000.0;
+            let text = format!("{start:.3}:{stop:.3}:{step:.3}");
+            let v = parse_values("--x", &text).unwrap();
+            proptest::prop_assert_eq!(v.len(), n + 1);
+            for (i, x) in v.iter().enumerate() {
+                let want: f64 = format!("{:.3}", (a + s * i as i64) as f64 / 1000.0).parse().unwrap();
+                proptest::prop_assert_eq!(*x, want);
+            }
+        }
+    }
+
     #[test]
     fn axis_checks_the_range() {
         assert!(Axis::parse(AxisKind::Gamma, "15:45:5").is_ok());
