@@ -20,8 +20,9 @@ pub struct Cli {
 pub enum Command {
     /// Energy, times and settings of one work cycle (descent + ascent).
     Evaluate(evaluate::EvaluateArgs),
-    /// The model over a grid of settings, to CSV or JSON lines; --plot draws
-    /// the paper's Figure 8 (or 9 with --ground-speed).
+    /// The model over a grid of settings, to CSV or JSON lines (rows follow
+    /// the axes in the order given, the last fastest); --plot draws the
+    /// paper's Figure 8 (or 9 with --ground-speed).
     Sweep(Box<sweep::SweepArgs>),
     /// JSON lines of cases in, one `evaluate --json` object per case out.
     Batch(batch::BatchArgs),
