@@ -55,7 +55,11 @@ fn each_line_is_evaluates_report() {
         a.extend(args);
         let o = run(&a);
         assert!(o.status.success());
-        serde_json::from_str(&stdout(&o)).unwrap()
+        let mut v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        // `evaluate --json` may name its model (`--model`); batch lines are
+        // the report itself.
+        v.as_object_mut().unwrap().remove("model");
+        v
     };
     assert_eq!(
         got[0],
