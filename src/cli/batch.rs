@@ -39,7 +39,7 @@ fn make_model(name: &str) -> Result<Ecm, String> {
 
 /// Runs `batch`.
 pub fn run(a: &BatchArgs) -> Result<(), CliError> {
-    let input: Box<dyn BufRead> = match &a.input {
+    let input: Box<dyn BufRead + Send> = match &a.input {
         Some(p) if p.as_os_str() != "-" => {
             let f = std::fs::File::open(p)
                 .map_err(|e| CliError::BadInput(format!("{}: cannot read: {e}", p.display())))?;

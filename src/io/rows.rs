@@ -3,8 +3,10 @@
 //! round-trip formatter (the one serde_json uses), straight into a byte
 //! buffer: no allocation per row.
 
+use std::fmt::Write as _;
+
 use super::report::{CycleReport, PhaseReport};
-use crate::model::{CycleResult, PhaseGlide};
+use crate::model::{CycleResult, PhaseGlide, Violations};
 use crate::sweep::{CaseOutcome, Outcome, SweepRow};
 
 /// The columns of a sweep row, in order (the CSV header; the JSONL keys).
@@ -230,6 +232,42 @@ impl<'a> Line<'a> {
     }
 }
 
+/// `fmt::Write` into a line as the inside of a JSON string, escaped as
+/// serde_json escapes.
+struct JsonEscaped<'l, 'a>(&'l mut Line<'a>);
+
+impl std::fmt::Write for JsonEscaped<'_, '_> {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let l = &mut *self.0;
+        let mut start = 0;
+        for (i, &b) in s.as_bytes().iter().enumerate() {
+            let esc: &[u8] = match b {
+                b'"' => b"\\\"",
+                b'\\' => b"\\\\",
+                b'\n' => b"\\n",
+                b'\r' => b"\\r",
+                b'\t' => b"\\t",
+                0x08 => b"\\b",
+                0x0c => b"\\f",
+                0..=0x1f => b"",
+                _ => continue,
+            };
+            l.put(&s.as_bytes()[start..i]);
+            if esc.is_empty() {
+                const HEX: &[u8; 16] = b"0123456789abcdef";
+                l.put(b"\\u00");
+                l.byte(HEX[(b >> 4) as usize]);
+                l.byte(HEX[(b & 0xf) as usize]);
+            } else {
+                l.put(esc);
+            }
+            start = i + 1;
+        }
+        l.put(&s.as_bytes()[start..]);
+        Ok(())
+    }
+}
+
 impl Drop for Line<'_> {
     fn drop(&mut self) {
         self.flush();
@@ -296,7 +334,7 @@ pub fn write_sweep_row(format: RowFormat, row: &SweepRow, out: &mut Vec<u8>) {
     line.byte(b'\n');
 }
 
-fn phase_json(l: &mut Line, p: &PhaseReport) {
+fn phase_json(l: &mut Line, p: &PhaseReport, violations: &Violations) {
     l.put(b"{\"speed_mps\":");
     l.json_num(p.speed_mps);
     l.put(b",\"gamma_deg\":");
@@ -316,21 +354,25 @@ fn phase_json(l: &mut Line, p: &PhaseReport) {
     l.put(b",\"feasible\":");
     l.json_bool(p.feasible);
     l.put(b",\"violations\":[");
-    for (i, v) in p.violations.iter().enumerate() {
+    // As `ViolationReport` writes them, with the message formatted straight
+    // into the line: building its `String` costs an allocation per
+    // violation, and two threads allocating contend for malloc's lock.
+    for (i, v) in violations.as_slice().iter().enumerate() {
         if i > 0 {
             l.byte(b',');
         }
         l.put(b"{\"limit\":");
-        l.json_str(v.limit);
+        l.json_str(v.limit.name());
         l.put(b",\"value\":");
         l.json_num(v.value);
         l.put(b",\"bound\":");
         l.json_num(v.bound);
         l.put(b",\"unit\":");
-        l.json_str(v.unit);
-        l.put(b",\"message\":");
-        l.json_str(&v.message);
-        l.byte(b'}');
+        l.json_str(v.limit.unit());
+        l.put(b",\"message\":\"");
+        // Writing into the line cannot fail.
+        let _ = write!(JsonEscaped(l), "{v}");
+        l.put(b"\"}");
     }
     l.put(b"]}");
 }
@@ -339,15 +381,15 @@ fn phase_json(l: &mut Line, p: &PhaseReport) {
 /// and number format alike), without the opening brace. Written by hand
 /// because serde's generic path costs a third of a batch run; a test holds
 /// it to `serde_json::to_vec` byte for byte.
-fn report_fields_json(l: &mut Line, r: &CycleReport) {
+fn report_fields_json(l: &mut Line, r: &CycleReport, result: &CycleResult) {
     l.put(b"\"feasible\":");
     l.json_bool(r.feasible);
     l.put(b",\"depth_m\":");
     l.json_num(r.depth_m);
     l.put(b",\"descent\":");
-    phase_json(l, &r.descent);
+    phase_json(l, &r.descent, &result.descent.violations);
     l.put(b",\"ascent\":");
-    phase_json(l, &r.ascent);
+    phase_json(l, &r.ascent, &result.ascent.violations);
     l.put(b",\"oil_volume_m3\":");
     l.json_opt(r.oil_volume_m3);
     let t = &r.time_s;
@@ -388,7 +430,16 @@ pub fn write_batch_line(o: &CaseOutcome, out: &mut Vec<u8>) {
     }
     match o.outcome {
         Outcome::Evaluated { depth_m, result } => {
-            report_fields_json(&mut l, &CycleReport::new(result, depth_m));
+            // The report of the result without its violations (so without
+            // their message strings), which are written from `result`.
+            let mut bare = *result;
+            bare.descent.violations = Violations::default();
+            bare.ascent.violations = Violations::default();
+            let mut report = CycleReport::new(&bare, depth_m);
+            report.feasible = result.feasible();
+            report.descent.feasible = result.descent.feasible();
+            report.ascent.feasible = result.ascent.feasible();
+            report_fields_json(&mut l, &report, result);
         }
         Outcome::Error(message) => {
             l.put(b"\"line\":");
@@ -520,6 +571,18 @@ mod tests {
             out,
             b"{\"id\":{\"a\": [1]},\"line\":12,\"error\":\"bad \\\"x\\\"\\n\"}\n"
         );
+    }
+
+    #[test]
+    fn escapes_like_serde_json() {
+        let text = "a\"b\\c\nd\re\tf\u{8}g\u{c}h\u{1}i\u{1f}j é ∞";
+        let mut out = Vec::new();
+        {
+            let mut l = Line::new(&mut out);
+            write!(JsonEscaped(&mut l), "{text}").unwrap();
+        }
+        let want = serde_json::to_string(text).unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), want[1..want.len() - 1]);
     }
 
     #[test]

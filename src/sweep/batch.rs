@@ -17,9 +17,9 @@ use super::engine::run_ordered;
 use crate::model::{CycleConditions, CycleModel, CycleResult, CycleSetting, PhaseSetting};
 
 /// Lines read per chunk.
-pub const CHUNK_LINES: usize = 16_384;
+pub const CHUNK_LINES: usize = 65_536;
 /// Bytes read per chunk (a chunk ends at whichever limit comes first).
-pub const CHUNK_BYTES: usize = 8 << 20;
+pub const CHUNK_BYTES: usize = 16 << 20;
 /// Longest accepted line; a longer one is an error line (and is not kept
 /// in memory).
 pub const MAX_LINE_BYTES: usize = 1 << 20;
@@ -271,12 +271,33 @@ fn read_line_capped<R: BufRead>(
 /// # Panics
 /// If `bufs` is empty.
 pub fn run_batch<M, F, R, T>(
+    input: R,
+    models: &mut ModelCache<M, F>,
+    bufs: &mut [T],
+    per_case: impl Fn(&CaseOutcome, &mut T) + Sync,
+    consume: impl FnMut(&mut T) -> std::io::Result<()> + Send,
+    progress: &mut (dyn FnMut(u64, u64) + Send),
+) -> Result<BatchStats, SweepError>
+where
+    M: CycleModel,
+    F: FnMut(&str) -> Result<M, String> + Send,
+    R: BufRead + Send,
+    T: Send,
+{
+    // The serial parts (reading, vehicles) run on a pool thread too: a
+    // caller's thread next to a full pool would be one thread too many for
+    // the cores, and the pool's spinning would slow it down.
+    let per_case = &per_case;
+    rayon::scope(|_| run_batch_on_pool(input, models, bufs, per_case, consume, progress))
+}
+
+fn run_batch_on_pool<M, F, R, T>(
     mut input: R,
     models: &mut ModelCache<M, F>,
     bufs: &mut [T],
     per_case: impl Fn(&CaseOutcome, &mut T) + Sync,
     mut consume: impl FnMut(&mut T) -> std::io::Result<()> + Send,
-    progress: &mut dyn FnMut(u64, u64),
+    progress: &mut (dyn FnMut(u64, u64) + Send),
 ) -> Result<BatchStats, SweepError>
 where
     M: CycleModel,
