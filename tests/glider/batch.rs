@@ -178,7 +178,9 @@ fn file_to_file_with_vehicles_by_name_and_path() {
 
 #[test]
 fn input_order_and_bytes_do_not_depend_on_threads() {
-    // More lines than one chunk, with a bad line now and then.
+    // More bytes than one chunk (some lines padded with 0.9 MB of spaces),
+    // with a bad line now and then.
+    let pad = " ".repeat(900_000);
     let mut input = String::new();
     for i in 0..20_000u32 {
         if i % 997 == 0 {
@@ -187,10 +189,13 @@ fn input_order_and_bytes_do_not_depend_on_threads() {
             let v = 0.2 + (i % 50) as f64 * 0.01;
             let g = 16 + i % 30;
             let z = 100 + (i % 9) * 100;
-            input +=
-                &format!("{{\"id\":{i},\"speed_mps\":{v},\"gamma_deg\":{g},\"depth_m\":{z}}}\n");
+            let sp = if i % 1000 == 500 { pad.as_str() } else { "" };
+            input += &format!(
+                "{{\"id\":{i},{sp}\"speed_mps\":{v},\"gamma_deg\":{g},\"depth_m\":{z}}}\n"
+            );
         }
     }
+    assert!(input.len() > glider_plan::sweep::batch::CHUNK_BYTES);
     let one = batch_stdin(&input, &["--quiet"], "1");
     let two = batch_stdin(&input, &["--quiet"], "2");
     assert!(one.status.success() && two.status.success());
