@@ -5,7 +5,7 @@
 use std::io::Write;
 
 use clap::Parser;
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use glider_plan::cli::{Cli, run};
 use glider_plan::io::rows::{RowFormat, write_sweep_header, write_sweep_row};
 use glider_plan::model::{Ecm, Vehicle};
@@ -67,7 +67,15 @@ fn bench(c: &mut Criterion) {
         out.to_str().unwrap(),
     ];
     g.bench_function("csv_1e6_cli_to_file", |b| {
-        b.iter(|| run(Cli::parse_from(args)).unwrap())
+        // A new file each time, as a real run writes: removing the last
+        // run's output (the kernel freeing its pages) is not timed.
+        b.iter_batched(
+            || {
+                let _ = std::fs::remove_file(&out);
+            },
+            |_| run(Cli::parse_from(args)).unwrap(),
+            BatchSize::PerIteration,
+        )
     });
     g.finish();
 
@@ -103,7 +111,13 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.throughput(Throughput::Elements(n));
     g.bench_function("file_to_file_200k", |b| {
-        b.iter(|| run(Cli::parse_from(args)).unwrap())
+        b.iter_batched(
+            || {
+                let _ = std::fs::remove_file(&out);
+            },
+            |_| run(Cli::parse_from(args)).unwrap(),
+            BatchSize::PerIteration,
+        )
     });
     g.finish();
 }
