@@ -26,3 +26,4 @@ pub mod io;
 pub mod logs;
 pub mod model;
 pub mod plan;
+pub mod sweep;

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 pub mod args;
+pub mod batch;
 pub mod calibrate;
 pub mod dac;
 pub mod dive_logs;
@@ -10,6 +11,7 @@ pub mod evaluate;
 pub mod optimize;
 pub mod schema;
 pub mod simulate;
+pub mod sweep;
 pub mod validate;
 
 /// Energy-optimal mission planning for ocean underwater gliders.
@@ -38,6 +40,12 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// Fit a vehicle's energy coefficients to real dives (writes a vehicle file).
     Calibrate(calibrate::CalibrateArgs),
+    /// The model over a grid of settings, to CSV or JSON lines (rows follow
+    /// the axes in the order given, the last fastest); --plot draws the
+    /// paper's Figure 8 (or 9 with --ground-speed).
+    Sweep(Box<sweep::SweepArgs>),
+    /// JSON lines of cases in, one `evaluate --json` object per case out.
+    Batch(batch::BatchArgs),
 }
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
@@ -84,6 +92,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Dac(a) => dac::run(&a),
         Command::Validate(a) => validate::run(&a),
         Command::Calibrate(a) => calibrate::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::Batch(a) => batch::run(&a),
     }
 }
 
@@ -143,4 +153,25 @@ pub fn print_stdout(text: &str) {
     let mut out = std::io::stdout().lock();
     let _ = out.write_all(text.as_bytes());
     let _ = out.flush();
+}
+
+/// A progress display on stderr (a bar with a known `len`, else a counter),
+/// hidden with `quiet` or when stderr is not a terminal.
+pub fn progress_bar(len: Option<u64>, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let style = match len {
+        Some(_) => "{bar:40} {human_pos}/{human_len} points ({percent}%), eta {eta}",
+        None => "{spinner} {human_pos} lines",
+    };
+    let bar = match len {
+        Some(n) => indicatif::ProgressBar::new(n),
+        None => indicatif::ProgressBar::new_spinner(),
+    };
+    if let Ok(s) = indicatif::ProgressStyle::with_template(style) {
+        bar.set_style(s);
+    }
+    bar
 }

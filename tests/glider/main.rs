@@ -1,6 +1,7 @@
 //! The one integration-test binary (one binary keeps 2-core builds short);
 //! each module tests one area.
 
+mod batch;
 mod cli_evaluate;
 mod cli_simulate;
 mod common;
@@ -9,3 +10,4 @@ mod logs;
 mod logs_synthetic;
 mod model;
 mod optimize;
+mod sweep;
