@@ -6,11 +6,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{CliError, progress_bar};
+use super::{CliError, ModelKind, progress_bar};
 use crate::io::rows::write_batch_line;
 use crate::io::{Output, load_vehicle};
-use crate::model::Ecm;
-use crate::sweep::{ModelCache, SweepError, blocks_per_chunk, run_batch};
+use crate::model::AnyCycleModel;
+use crate::sweep::{CaseOutcome, ModelCache, SweepError, blocks_per_chunk, run_batch};
 
 /// Flags of `batch`.
 #[derive(Debug, Clone, Args)]
@@ -29,12 +29,15 @@ pub struct BatchArgs {
     /// No progress display and no summary on stderr.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Which cycle model: the paper's (final speeds) or depth-resolved.
+    #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
+    pub model: ModelKind,
 }
 
 /// Builds the model of a vehicle name or file, once per name.
-fn make_model(name: &str) -> Result<Ecm, String> {
+fn make_model(kind: ModelKind, name: &str) -> Result<AnyCycleModel, String> {
     let v = load_vehicle(name, None).map_err(|e| e.to_string())?;
-    Ecm::new(&v).map_err(|e| format!("vehicle {name}: {e}"))
+    AnyCycleModel::new(kind.into(), &v, None).map_err(|e| format!("vehicle {name}: {e}"))
 }
 
 /// Runs `batch`.
@@ -51,7 +54,9 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
         .input
         .as_ref()
         .map_or("stdin".to_string(), |p| p.display().to_string());
-    let mut models = ModelCache::new(&a.vehicle, make_model)
+    let kind = a.model;
+    let model_key = format!("\"model\":\"{}\",", kind.name()).into_bytes();
+    let mut models = ModelCache::new(&a.vehicle, |n: &str| make_model(kind, n))
         .map_err(|e| CliError::BadInput(format!("--vehicle: {e}")))?;
     let mut out = Output::open(a.output.as_deref())?;
     let name = out.name();
@@ -61,7 +66,12 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
         input,
         &mut models,
         &mut bufs,
-        write_batch_line,
+        // Each line names its model, as `evaluate --json` does.
+        |o: &CaseOutcome, out: &mut Vec<u8>| {
+            let start = out.len();
+            write_batch_line(o, out);
+            out.splice(start + 1..start + 1, model_key.iter().copied());
+        },
         |buf| {
             out.write_all(buf)?;
             buf.clear();

@@ -5,11 +5,11 @@ use std::path::PathBuf;
 
 use clap::{ArgMatches, Args, FromArgMatches};
 
-use super::{CliError, progress_bar};
+use super::{CliError, ModelKind, progress_bar};
 use crate::io::figures::{PlotPoint, check_plottable, sweep_figure};
 use crate::io::rows::{RowFormat, write_sweep_header, write_sweep_row};
 use crate::io::{Output, load_vehicle, plot};
-use crate::model::Ecm;
+use crate::model::{AnyCycleModel, CycleModel};
 use crate::sweep::{Axis, AxisKind, Grid, Shard, SpeedMode, SweepError, blocks_per_chunk, sweep};
 
 /// The flags of `sweep` (see [`SweepArgs`] for the axis order).
@@ -69,6 +69,9 @@ pub struct SweepFlags {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Which cycle model: the paper's (final speeds) or depth-resolved.
+    #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
+    pub model: ModelKind,
 }
 
 /// The axis flags and their kinds (the arg ids are the field names).
@@ -200,14 +203,14 @@ fn bad(e: SweepError) -> CliError {
 }
 
 /// One model per vehicle of the grid, checked against the grid's depths.
-pub fn build_models(grid: &Grid) -> Result<Vec<Ecm>, CliError> {
+pub fn build_models(grid: &Grid, kind: ModelKind) -> Result<Vec<AnyCycleModel>, CliError> {
     grid.vehicles()
         .iter()
         .map(|name| {
             let v = load_vehicle(name, None)?;
-            let ecm =
-                Ecm::new(&v).map_err(|e| CliError::BadInput(format!("vehicle {name}: {e}")))?;
-            let max = ecm.glide().density().max_depth_m();
+            let ecm = AnyCycleModel::new(kind.into(), &v, None)
+                .map_err(|e| CliError::BadInput(format!("vehicle {name}: {e}")))?;
+            let max = ecm.ecm().glide().density().max_depth_m();
             if grid.max_depth_m() > max {
                 return Err(CliError::BadInput(format!(
                     "--depth {}: beyond the density table's last row of vehicle {name} ({max} m)",
@@ -239,7 +242,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
         }
         check_plottable(&grid, range.end - range.start).map_err(CliError::BadInput)?;
     }
-    let models = build_models(&grid)?;
+    let models = build_models(&grid, a.flags.model)?;
     let format = a.format();
     let plotting = a.flags.plot.is_some();
     let mode = grid.mode();

@@ -55,11 +55,8 @@ fn each_line_is_evaluates_report() {
         a.extend(args);
         let o = run(&a);
         assert!(o.status.success());
-        let mut v: Value = serde_json::from_str(&stdout(&o)).unwrap();
-        // `evaluate --json` may name its model (`--model`); batch lines are
-        // the report itself.
-        v.as_object_mut().unwrap().remove("model");
-        v
+        // Both name their model (`--model`, default paper).
+        serde_json::from_str::<Value>(&stdout(&o)).unwrap()
     };
     assert_eq!(
         got[0],
@@ -91,13 +88,13 @@ fn each_line_is_evaluates_report() {
             "300",
         ])
     );
-    // The id comes first, verbatim.
+    // The model and the id come first, the id verbatim.
     assert!(
         stdout(&o)
             .lines()
             .nth(1)
             .unwrap()
-            .starts_with(r#"{"id":"b","feasible":"#)
+            .starts_with(r#"{"model":"paper","id":"b","feasible":"#)
     );
 }
 
@@ -204,9 +201,9 @@ fn input_order_and_bytes_do_not_depend_on_threads() {
     let mut n = 0;
     for (i, l) in text.lines().enumerate() {
         let prefix = if i % 997 == 0 {
-            format!("{{\"line\":{},\"error\":", i + 1)
+            format!("{{\"model\":\"paper\",\"line\":{},\"error\":", i + 1)
         } else {
-            format!("{{\"id\":{i},\"feasible\":")
+            format!("{{\"model\":\"paper\",\"id\":{i},\"feasible\":")
         };
         assert!(l.starts_with(&prefix), "{i}: {}", &l[..60.min(l.len())]);
         n += 1;

@@ -555,3 +555,40 @@ fn library_sweep_is_generic_deterministic_and_shardable() {
     }
     assert!(compared > 1000);
 }
+
+#[test]
+fn model_flag_swaps_the_physics_not_the_rows() {
+    let args = [
+        "sweep",
+        "--speed",
+        "0.25:0.45:0.1",
+        "--gamma",
+        "20,25",
+        "--depth",
+        "300,900",
+        "--format",
+        "jsonl",
+    ];
+    let mut energies = Vec::new();
+    for model in ["paper", "depth-resolved"] {
+        let mut a = args.to_vec();
+        a.extend(["--model", model, "--quiet"]);
+        let o = crate::common::run(&a);
+        assert!(o.status.success(), "{}", crate::common::stderr(&o));
+        let rows: Vec<serde_json::Value> = crate::common::stdout(&o)
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(rows.len(), 12);
+        energies.push(
+            rows.iter()
+                .map(|r| r["energy_total_j"].as_f64().unwrap())
+                .collect::<Vec<f64>>(),
+        );
+    }
+    // Timing each phase at its final (slowest) speed overestimates: the
+    // depth-resolved cycle never costs more.
+    for (p, d) in energies[0].iter().zip(&energies[1]) {
+        assert!(d <= p && *d > 0.7 * p, "paper {p} vs depth-resolved {d}");
+    }
+}
