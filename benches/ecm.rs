@@ -26,8 +26,13 @@ fn bench(c: &mut Criterion) {
         t_com_s: 300.0,
     };
     let s = CycleSetting::symmetric(0.4, 30.0, 500.0);
+    // The caller keeps what it needs (here the total), as a cost function does.
     c.bench_function("ecm/one_cycle", |b| {
-        b.iter(|| ecm.evaluate(black_box(&s), black_box(&cond)))
+        b.iter(|| {
+            ecm.evaluate(black_box(&s), black_box(&cond))
+                .energy
+                .map_or(0.0, |e| e.total)
+        })
     });
     let pts = grid(1_000_000);
     let mut g = c.benchmark_group("ecm/batch_1e6");

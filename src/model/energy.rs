@@ -74,6 +74,16 @@ pub struct CycleTimes {
     pub cycle: Option<f64>,
 }
 
+impl CycleTimes {
+    /// No times (before they are known).
+    pub const NONE: CycleTimes = CycleTimes {
+        descent: None,
+        ascent: None,
+        navigation: None,
+        cycle: None,
+    };
+}
+
 /// Energy of one cycle by unit, J (Eq. 80).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct EnergyBreakdown {
@@ -296,6 +306,25 @@ impl Ecm {
             ballast_depth,
             current_down_mps,
         );
+        let e = self.phase_energy(&glide, setting, depth_m);
+        PhaseTerms {
+            glide,
+            time_s: e.time_s,
+            oil_m3: e.oil_m3,
+            pitch_j: e.pitch_j,
+            sensors_j: e.sensors_j,
+        }
+    }
+
+    /// The energy terms of a solved phase (everything of [`PhaseTerms`]
+    /// but the glide itself, which stays where it is).
+    #[inline(always)]
+    fn phase_energy(
+        &self,
+        glide: &PhaseGlide,
+        setting: &PhaseSetting,
+        depth_m: f64,
+    ) -> PhaseEnergy {
         let w = glide.vertical_speed_mps;
         let time_s = (depth_m > 0.0 && w > 0.0).then(|| depth_m / w);
         let oil_m3 = glide
@@ -310,8 +339,7 @@ impl Ecm {
             );
             sensors_j = Some(self.sensors_phase_j(depth_m, t, w));
         }
-        PhaseTerms {
-            glide,
+        PhaseEnergy {
             time_s,
             oil_m3,
             pitch_j,
@@ -323,19 +351,46 @@ impl Ecm {
     #[inline(always)]
     pub fn combine(
         &self,
-        mut descent: PhaseTerms,
+        descent: PhaseTerms,
         ascent: PhaseTerms,
         depth_m: f64,
         cond: &CycleConditions,
     ) -> CycleResult {
+        let energy_of = |t: &PhaseTerms| PhaseEnergy {
+            time_s: t.time_s,
+            oil_m3: t.oil_m3,
+            pitch_j: t.pitch_j,
+            sensors_j: t.sensors_j,
+        };
+        let (d, a) = (energy_of(&descent), energy_of(&ascent));
+        let mut r = CycleResult {
+            descent: descent.glide,
+            ascent: ascent.glide,
+            oil_volume_m3: None,
+            times: CycleTimes::NONE,
+            energy: None,
+        };
+        self.finish(&mut r, &d, &a, depth_m, cond);
+        r
+    }
+
+    /// Fills a cycle's shared checks, times, oil and energy in place.
+    #[inline(always)]
+    fn finish(
+        &self,
+        r: &mut CycleResult,
+        descent: &PhaseEnergy,
+        ascent: &PhaseEnergy,
+        depth_m: f64,
+        cond: &CycleConditions,
+    ) {
         let z = depth_m;
         if !(z > 0.0) {
-            descent.glide.violations.push(Limit::Depth, z, 0.0);
+            r.descent.violations.push(Limit::Depth, z, 0.0);
         }
         let oil_cost = self.oil_cost_j_per_m3(z);
         if oil_cost.is_none() {
-            descent
-                .glide
+            r.descent
                 .violations
                 .push(Limit::PumpFlow, self.pump_flow_m3_per_s(z), 0.0);
         }
@@ -343,7 +398,7 @@ impl Ecm {
             (Some(a), Some(b)) => Some(a + b),
             _ => None,
         };
-        let times = CycleTimes {
+        r.times = CycleTimes {
             descent: descent.time_s,
             ascent: ascent.time_s,
             navigation: nav,
@@ -353,7 +408,8 @@ impl Ecm {
             (Some(a), Some(b)) => Some(a + b),
             _ => None,
         };
-        let energy = match (oil, oil_cost, nav, descent.pitch_j, ascent.pitch_j) {
+        r.oil_volume_m3 = oil;
+        r.energy = match (oil, oil_cost, nav, descent.pitch_j, ascent.pitch_j) {
             (Some(v_oil), Some(c), Some(t), Some(p1), Some(p2)) => {
                 let buoyancy = v_oil * c;
                 let pitch = p1 + p2;
@@ -371,13 +427,6 @@ impl Ecm {
             }
             _ => None,
         };
-        CycleResult {
-            descent: descent.glide,
-            ascent: ascent.glide,
-            oil_volume_m3: oil,
-            times,
-            energy,
-        }
     }
 
     /// Evaluates one cycle: every phase quantity, the limits broken, the
@@ -385,10 +434,42 @@ impl Ecm {
     #[inline]
     pub fn evaluate(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
         let z = setting.depth_m;
-        let d = self.phase_terms(Phase::Descent, &setting.descent, z, cond.current_down_mps);
-        let a = self.phase_terms(Phase::Ascent, &setting.ascent, z, cond.current_down_mps);
-        self.combine(d, a, z, cond)
+        let w = cond.current_down_mps;
+        // The glides are built where the result keeps them: no copies of
+        // the (large) phase records on the hot path.
+        let mut r = CycleResult {
+            descent: self.glide.phase(
+                Phase::Descent,
+                setting.descent.speed_mps,
+                setting.descent.gamma_rad,
+                z,
+                w,
+            ),
+            ascent: self.glide.phase(
+                Phase::Ascent,
+                setting.ascent.speed_mps,
+                setting.ascent.gamma_rad,
+                0.0,
+                w,
+            ),
+            oil_volume_m3: None,
+            times: CycleTimes::NONE,
+            energy: None,
+        };
+        let d = self.phase_energy(&r.descent, &setting.descent, z);
+        let a = self.phase_energy(&r.ascent, &setting.ascent, z);
+        self.finish(&mut r, &d, &a, z, cond);
+        r
     }
+}
+
+/// The energy terms of one phase, without its glide.
+#[derive(Debug, Clone, Copy)]
+struct PhaseEnergy {
+    time_s: Option<f64>,
+    oil_m3: Option<f64>,
+    pitch_j: Option<f64>,
+    sensors_j: Option<f64>,
 }
 
 /// One phase's share of a cycle: its glide and the energy terms that

@@ -220,31 +220,47 @@ impl PhaseGlide {
     }
 }
 
-/// sin and cos of an attack angle: Taylor series to the 14th order when
-/// |a| < 0.25 rad (truncation below 1e-21, under an ulp; attack angles of a
-/// steady glide are a few degrees), the library otherwise. It halves the
-/// trigonometry of a cycle evaluation.
+/// sin and cos for |x| <= pi/2 (glide and attack angles), with fdlibm's
+/// kernel polynomials on [-pi/4, pi/4] and the co-function beyond: within
+/// 2 ulp of the library (tested), at a fraction of its cost, which matters
+/// in a cost function called millions of times. Outside that range, the
+/// library.
 #[inline(always)]
-fn small_sin_cos(a: f64) -> (f64, f64) {
-    if a.abs() < 0.25 {
-        let a2 = a * a;
-        let s = a
-            * (1.0
-                + a2 * (-1.0 / 6.0
-                    + a2 * (1.0 / 120.0
-                        + a2 * (-1.0 / 5040.0
-                            + a2 * (1.0 / 362_880.0
-                                + a2 * (-1.0 / 39_916_800.0 + a2 * (1.0 / 6_227_020_800.0)))))));
-        let c = 1.0
-            + a2 * (-0.5
-                + a2 * (1.0 / 24.0
-                    + a2 * (-1.0 / 720.0
-                        + a2 * (1.0 / 40_320.0
-                            + a2 * (-1.0 / 3_628_800.0
-                                + a2 * (1.0 / 479_001_600.0 + a2 * (-1.0 / 87_178_291_200.0)))))));
-        (s, c)
+#[allow(clippy::excessive_precision)] // fdlibm's coefficients, as published
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+    #[inline(always)]
+    fn ksin(x: f64) -> f64 {
+        let z = x * x;
+        let r = 8.333_333_333_322_489e-3
+            + z * (-1.984_126_982_985_795e-4
+                + z * (2.755_731_370_707_006_8e-6
+                    + z * (-2.505_076_025_340_686_3e-8 + z * 1.589_690_995_211_55e-10)));
+        x + x * z * (-1.666_666_666_666_663_2e-1 + z * r)
+    }
+    #[inline(always)]
+    fn kcos(x: f64) -> f64 {
+        let z = x * x;
+        let r = z
+            * (4.166_666_666_666_66e-2
+                + z * (-1.388_888_888_887_411e-3
+                    + z * (2.480_158_728_947_673e-5
+                        + z * (-2.755_731_435_139_066_3e-7
+                            + z * (2.087_572_321_298_175e-9 + z * -1.135_964_755_778_819_5e-11)))));
+        let hz = 0.5 * z;
+        let w = 1.0 - hz;
+        w + (((1.0 - w) - hz) + z * r)
+    }
+    let a = x.abs();
+    if a <= FRAC_PI_4 {
+        (ksin(x), kcos(x))
+    } else if a <= FRAC_PI_2 {
+        // pi/2 - a in two parts keeps the reduced angle exact to an ulp.
+        let y = (FRAC_PI_2 - a) + 6.123_233_995_736_766e-17;
+        let s = kcos(y);
+        (if x < 0.0 { -s } else { s }, ksin(y))
     } else {
-        a.sin_cos()
+        x.sin_cos()
     }
 }
 
@@ -267,6 +283,10 @@ pub struct GlideModel {
     hull_mass: f64,
     k_vh: f64,
     g: f64,
+    /// 1 / g, 1 / (m_p g) and m_hull / rho(0): divisions taken out of the hot path.
+    inv_g: f64,
+    inv_mp_g: f64,
+    hull_volume_m3: f64,
     ballast_max: f64,
     r_p1_min: f64,
     r_p1_max: f64,
@@ -320,6 +340,9 @@ impl GlideModel {
             hull_mass: vehicle.hull_mass_kg(),
             k_vh: m.hull_compressibility_m3_per_m,
             g: vehicle.environment.gravity_mps2,
+            inv_g: 1.0 / vehicle.environment.gravity_mps2,
+            inv_mp_g: 1.0 / (m.moving_mass_kg * vehicle.environment.gravity_mps2),
+            hull_volume_m3: vehicle.hull_mass_kg() / density.surface_density_kg_per_m3(),
             ballast_max: vehicle.limits.ballast_max_kg,
             r_p1_min: vehicle.limits.r_p1_min_m,
             r_p1_max: vehicle.limits.r_p1_max_m,
@@ -385,14 +408,14 @@ impl GlideModel {
     fn required_net_mass(&self, v2: f64, sin_g: f64, cos_g: f64, alpha: f64) -> f64 {
         (-sin_g * (self.k_d0 + self.k_d * alpha * alpha) + cos_g * (self.k_l0 + self.k_l * alpha))
             * v2
-            / self.g
+            * self.inv_g
     }
 
     /// Ballast m_b that gives net mass `net_mass_kg` at depth z with density
     /// rho (Eq. 67), kg.
     #[inline]
     pub fn ballast_for_net_mass_kg(&self, net_mass_kg: f64, rho: f64, depth_m: f64) -> f64 {
-        net_mass_kg + rho * (self.hull_mass / self.rho0 - self.k_vh * depth_m) - self.hull_mass
+        net_mass_kg + rho * (self.hull_volume_m3 - self.k_vh * depth_m) - self.hull_mass
     }
 
     /// Solves one phase.
@@ -413,7 +436,7 @@ impl GlideModel {
             Phase::Descent => -gamma_abs_rad,
             Phase::Ascent => gamma_abs_rad,
         };
-        let (sin_g, cos_g) = gamma.sin_cos();
+        let (sin_g, cos_g) = sin_cos(gamma);
         let vertical = match phase {
             Phase::Descent => -speed_mps * sin_g + current_down_mps,
             Phase::Ascent => speed_mps * sin_g - current_down_mps,
@@ -442,18 +465,19 @@ impl GlideModel {
                     let v2 = speed_mps * speed_mps;
                     let dm = self.required_net_mass(v2, sin_g, cos_g, alpha);
                     let m_b = self.ballast_for_net_mass_kg(dm, rho, ballast_depth_m);
-                    let (sin_a, cos_a) = small_sin_cos(alpha);
+                    let (sin_a, cos_a) = sin_cos(alpha);
                     let sin_t = sin_a * cos_g + cos_a * sin_g;
                     let cos_t = cos_a * cos_g - sin_a * sin_g;
                     let t_dl2 = v2 * (self.k_m0 + self.k_m * alpha);
                     let (u_r, w_r) = (speed_mps * cos_a, speed_mps * sin_a);
                     // Eq. 72 (with m_p in the moving-mass term, as Eq. 59 should read).
-                    let r_p1 = (t_dl2
+                    let r_p1 = ((t_dl2
                         - self.m_s * self.g * (self.r_s1 * cos_t + self.r_s3 * sin_t)
                         - m_b * self.g * self.r_b1 * cos_t
                         + self.lambda33_minus_11 * u_r * w_r)
-                        / (self.m_p * self.g * cos_t)
-                        - self.r_p * sin_t / cos_t;
+                        * self.inv_mp_g
+                        - self.r_p * sin_t)
+                        / cos_t;
                     if m_b.abs() > self.ballast_max {
                         violations.push(Limit::Ballast, m_b.abs(), self.ballast_max);
                     }
@@ -586,14 +610,25 @@ impl GlideModel {
 }
 
 #[cfg(test)]
-mod small_angle_tests {
+mod sin_cos_tests {
     #[test]
-    fn series_matches_the_library_to_an_ulp() {
-        for k in -2499..=2499 {
-            let a = k as f64 * 1e-4;
-            let (s, c) = super::small_sin_cos(a);
-            assert!((s - a.sin()).abs() <= 2.0 * f64::EPSILON * a.abs(), "{a}");
-            assert!((c - a.cos()).abs() <= 2.0 * f64::EPSILON, "{a}");
+    fn kernel_matches_the_library_within_two_ulp() {
+        let ulp = |v: f64| (v.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+        for k in -200_000..=200_000 {
+            let x = k as f64 * (std::f64::consts::FRAC_PI_2 / 200_000.0);
+            let (s, c) = super::sin_cos(x);
+            assert!(
+                (s - x.sin()).abs() <= 2.0 * ulp(x.sin()),
+                "sin {x}: {s} vs {}",
+                x.sin()
+            );
+            assert!(
+                (c - x.cos()).abs() <= 2.0 * ulp(x.cos()).max(1e-17),
+                "cos {x}: {c} vs {}",
+                x.cos()
+            );
         }
+        // Beyond pi/2 it is the library itself.
+        assert_eq!(super::sin_cos(2.0), 2.0f64.sin_cos());
     }
 }
