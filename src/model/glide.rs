@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::ModelError;
-use super::ocean::DensityModel;
+use super::ocean::{DensityModel, buoyant_mass_kg};
 use super::vehicle::Vehicle;
 
 /// Which half of a work cycle.
@@ -415,7 +415,7 @@ impl GlideModel {
     /// rho (Eq. 67), kg.
     #[inline]
     pub fn ballast_for_net_mass_kg(&self, net_mass_kg: f64, rho: f64, depth_m: f64) -> f64 {
-        net_mass_kg + rho * (self.hull_volume_m3 - self.k_vh * depth_m) - self.hull_mass
+        net_mass_kg + buoyant_mass_kg(rho, self.hull_volume_m3, self.k_vh, depth_m) - self.hull_mass
     }
 
     /// Solves one phase.

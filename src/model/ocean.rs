@@ -185,23 +185,21 @@ pub fn net_mass_kg(
 ) -> f64 {
     ballast_kg + hull_mass_kg
         - buoyant_mass_kg(
-            hull_mass_kg,
             density_kg_per_m3,
-            surface_density_kg_per_m3,
+            hull_mass_kg / surface_density_kg_per_m3,
             hull_compressibility_m3_per_m,
             depth_m,
         )
 }
 
-/// Mass of the water the hull displaces at depth z (Eqs. 35-39), kg.
+/// Mass of the water the hull displaces at depth z (Eqs. 35-39), kg:
+/// rho(z) (V_h0 - K_vh z), with the surface volume V_h0 = m_hull / rho(0).
 #[inline]
 pub fn buoyant_mass_kg(
-    hull_mass_kg: f64,
     density_kg_per_m3: f64,
-    surface_density_kg_per_m3: f64,
+    surface_volume_m3: f64,
     hull_compressibility_m3_per_m: f64,
     depth_m: f64,
 ) -> f64 {
-    density_kg_per_m3
-        * (hull_mass_kg / surface_density_kg_per_m3 - hull_compressibility_m3_per_m * depth_m)
+    density_kg_per_m3 * (surface_volume_m3 - hull_compressibility_m3_per_m * depth_m)
 }

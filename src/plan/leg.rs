@@ -222,7 +222,6 @@ pub fn fly_leg_with_cycle(
         cycle.ascent.horizontal_speed_mps,
     ];
     let t = [t1, t2];
-    let phases = [Phase::Descent, Phase::Ascent];
     let z = setting.depth_m;
     let mut cycles = 0.0;
     let mut sin_sum = [0.0; 2];
@@ -230,28 +229,10 @@ pub fn fly_leg_with_cycle(
     let mut s_sum = [0.0; 2];
     for seg in &leg.segments {
         let (ca, cc) = leg.split(seg.current.dac(z));
-        let mut d = 0.0;
-        let mut crab = [0.0; 2];
-        let mut s = [0.0; 2];
-        for k in 0..2 {
-            if cc.abs() >= u[k] {
-                return Err(LegInfeasibility::CrossCurrent {
-                    phase: phases[k],
-                    cross_mps: cc.abs(),
-                    horizontal_mps: u[k],
-                });
-            }
-            // sin(psi - psi_track) = -c_c / U keeps the ground track on the leg.
-            crab[k] = (-cc / u[k]).asin();
-            s[k] = (u[k] * u[k] - cc * cc).sqrt() + ca;
-            if !(s[k] > 0.0) {
-                return Err(LegInfeasibility::HeadCurrent {
-                    phase: phases[k],
-                    ground_mps: s[k],
-                });
-            }
-            d += s[k] * t[k];
-        }
+        let s = ground_speeds(u, ca, cc)?;
+        let d = s[0] * t[0] + s[1] * t[1];
+        // sin(psi - psi_track) = -c_c / U keeps the ground track on the leg.
+        let crab = [(-cc / u[0]).asin(), (-cc / u[1]).asin()];
         let n = seg.length_m / d;
         cycles += n;
         for k in 0..2 {
@@ -280,6 +261,31 @@ pub fn fly_leg_with_cycle(
     })
 }
 
+/// Ground speed of each phase (descent, ascent) in one segment, crabbing
+/// to hold the track: s = sqrt(U^2 - c_c^2) + c_a; `Err` where |c_c| >= U
+/// or s <= 0.
+#[inline]
+fn ground_speeds(u: [f64; 2], ca: f64, cc: f64) -> Result<[f64; 2], LegInfeasibility> {
+    let mut s = [0.0; 2];
+    for (k, phase) in [Phase::Descent, Phase::Ascent].into_iter().enumerate() {
+        if cc.abs() >= u[k] {
+            return Err(LegInfeasibility::CrossCurrent {
+                phase,
+                cross_mps: cc.abs(),
+                horizontal_mps: u[k],
+            });
+        }
+        s[k] = (u[k] * u[k] - cc * cc).sqrt() + ca;
+        if !(s[k] > 0.0) {
+            return Err(LegInfeasibility::HeadCurrent {
+                phase,
+                ground_mps: s[k],
+            });
+        }
+    }
+    Ok(s)
+}
+
 /// The fractional cycles a feasible cycle needs to cover the leg: the leg
 /// cost without the headings and speeds a plan reports, for the search's
 /// inner loop. `cycle` must be feasible with times.
@@ -291,33 +297,15 @@ pub fn leg_cycles(
     t_descent_s: f64,
     t_ascent_s: f64,
 ) -> Result<f64, LegInfeasibility> {
-    let u1 = cycle.descent.horizontal_speed_mps;
-    let u2 = cycle.ascent.horizontal_speed_mps;
+    let u = [
+        cycle.descent.horizontal_speed_mps,
+        cycle.ascent.horizontal_speed_mps,
+    ];
     let mut cycles = 0.0;
     for seg in &leg.segments {
         let (ca, cc) = leg.split(seg.current.dac(depth_m));
-        let mut d = 0.0;
-        for (u, t, phase) in [
-            (u1, t_descent_s, Phase::Descent),
-            (u2, t_ascent_s, Phase::Ascent),
-        ] {
-            if cc.abs() >= u {
-                return Err(LegInfeasibility::CrossCurrent {
-                    phase,
-                    cross_mps: cc.abs(),
-                    horizontal_mps: u,
-                });
-            }
-            let s = (u * u - cc * cc).sqrt() + ca;
-            if !(s > 0.0) {
-                return Err(LegInfeasibility::HeadCurrent {
-                    phase,
-                    ground_mps: s,
-                });
-            }
-            d += s * t;
-        }
-        cycles += seg.length_m / d;
+        let s = ground_speeds(u, ca, cc)?;
+        cycles += seg.length_m / (s[0] * t_descent_s + s[1] * t_ascent_s);
     }
     Ok(cycles)
 }
