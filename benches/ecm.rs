@@ -1,7 +1,7 @@
 //! Speed of the energy model: one cycle, and 1e6 cycles with rayon.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
+use glider_plan::model::{Column, CycleColumns, CycleConditions, CycleSetting, Ecm, Vehicle};
 use rayon::prelude::*;
 use std::hint::black_box;
 
@@ -55,6 +55,54 @@ fn bench(c: &mut Criterion) {
                 },
                 BatchSize::SmallInput,
             )
+        });
+    }
+    g.finish();
+
+    // The same points through the block evaluator (`Ecm::evaluate_lanes`),
+    // laid out as columns: the cost function of a caller with many points.
+    let col = |f: fn(&CycleSetting) -> f64| pts.iter().map(f).collect::<Vec<f64>>();
+    let (v_d, g_d) = (col(|p| p.descent.speed_mps), col(|p| p.descent.gamma_rad));
+    let (v_a, g_a) = (col(|p| p.ascent.speed_mps), col(|p| p.ascent.gamma_rad));
+    let z = col(|p| p.depth_m);
+    let cols = CycleColumns {
+        descent_speed_mps: Column::Values(&v_d),
+        descent_gamma_rad: Column::Values(&g_d),
+        ascent_speed_mps: Column::Values(&v_a),
+        ascent_gamma_rad: Column::Values(&g_a),
+        depth_m: Column::Values(&z),
+        current_down_mps: Column::Const(cond.current_down_mps),
+        t_add_s: Column::Const(cond.t_add_s),
+        t_com_s: Column::Const(cond.t_com_s),
+    };
+    let n = pts.len();
+    let mut g = c.benchmark_group("ecm/lanes_1e6");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(n as u64));
+    for threads in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        g.bench_function(format!("{threads}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    (0..n.div_ceil(4096))
+                        .into_par_iter()
+                        .map(|k| {
+                            let mut sum = 0.0;
+                            ecm.evaluate_lanes(&cols, k * 4096..((k + 1) * 4096).min(n), |_, l| {
+                                for e in &l.total_j[..l.len] {
+                                    if !e.is_nan() {
+                                        sum += e;
+                                    }
+                                }
+                            });
+                            sum
+                        })
+                        .sum::<f64>()
+                })
+            })
         });
     }
     g.finish();

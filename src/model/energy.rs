@@ -163,36 +163,36 @@ impl CycleResult {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct SensorConst {
-    power_w: f64,
-    dz_m: f64,
-    dt_s: f64,
+pub(super) struct SensorConst {
+    pub(super) power_w: f64,
+    pub(super) dz_m: f64,
+    pub(super) dt_s: f64,
 }
 
 /// The energy consumption model of one vehicle in one density field: the
 /// cost function everything else calls. Cheap to clone, `Send + Sync`.
 #[derive(Debug, Clone)]
 pub struct Ecm {
-    glide: GlideModel,
-    vehicle: Vehicle,
-    margins: Margins,
+    pub(super) glide: GlideModel,
+    pub(super) vehicle: Vehicle,
+    pub(super) margins: Margins,
     /// Deepest dive the rating and its margin allow, m (infinite without a rating).
-    dive_depth_limit_m: f64,
-    pump_p0: f64,
-    pump_p1: f64,
-    pump_q0: f64,
-    pump_q1: f64,
-    valve_cost_j_per_m3: f64,
-    pitch_p0: f64,
-    pitch_p1_per_rad: f64,
-    two_over_vp: f64,
-    r_p1_neutral: f64,
-    control_w: f64,
-    comms_w: f64,
+    pub(super) dive_depth_limit_m: f64,
+    pub(super) pump_p0: f64,
+    pub(super) pump_p1: f64,
+    pub(super) pump_q0: f64,
+    pub(super) pump_q1: f64,
+    pub(super) valve_cost_j_per_m3: f64,
+    pub(super) pitch_p0: f64,
+    pub(super) pitch_p1_per_rad: f64,
+    pub(super) two_over_vp: f64,
+    pub(super) r_p1_neutral: f64,
+    pub(super) control_w: f64,
+    pub(super) comms_w: f64,
     /// Largest oil volume per phase, m^3 (infinite without a limit).
-    oil_max_m3: f64,
-    continuous_sensors_w: f64,
-    sampled_sensors: Vec<SensorConst>,
+    pub(super) oil_max_m3: f64,
+    pub(super) continuous_sensors_w: f64,
+    pub(super) sampled_sensors: Vec<SensorConst>,
 }
 
 impl Ecm {
@@ -367,7 +367,7 @@ impl Ecm {
     /// The energy terms of a solved phase (everything of [`PhaseTerms`]
     /// but the glide itself, which stays where it is).
     #[inline(always)]
-    fn phase_energy(
+    pub(super) fn phase_energy(
         &self,
         glide: &PhaseGlide,
         setting: &PhaseSetting,
@@ -527,11 +527,11 @@ impl Ecm {
 
 /// The energy terms of one phase, without its glide.
 #[derive(Debug, Clone, Copy)]
-struct PhaseEnergy {
-    time_s: Option<f64>,
-    oil_m3: Option<f64>,
-    pitch_j: Option<f64>,
-    sensors_j: Option<f64>,
+pub(super) struct PhaseEnergy {
+    pub(super) time_s: Option<f64>,
+    pub(super) oil_m3: Option<f64>,
+    pub(super) pitch_j: Option<f64>,
+    pub(super) sensors_j: Option<f64>,
 }
 
 /// One phase's share of a cycle: its glide and the energy terms that

@@ -263,6 +263,33 @@ impl PhaseGlide {
     }
 }
 
+/// fdlibm's sine kernel on [-pi/4, pi/4].
+#[inline(always)]
+#[allow(clippy::excessive_precision)] // fdlibm's coefficients, as published
+pub(super) fn ksin(x: f64) -> f64 {
+    let z = x * x;
+    let r = 8.333_333_333_322_489e-3
+        + z * (-1.984_126_982_985_795e-4
+            + z * (2.755_731_370_707_006_8e-6
+                + z * (-2.505_076_025_340_686_3e-8 + z * 1.589_690_995_211_55e-10)));
+    x + x * z * (-1.666_666_666_666_663_2e-1 + z * r)
+}
+/// fdlibm's cosine kernel on [-pi/4, pi/4].
+#[inline(always)]
+#[allow(clippy::excessive_precision)] // fdlibm's coefficients, as published
+pub(super) fn kcos(x: f64) -> f64 {
+    let z = x * x;
+    let r = z
+        * (4.166_666_666_666_66e-2
+            + z * (-1.388_888_888_887_411e-3
+                + z * (2.480_158_728_947_673e-5
+                    + z * (-2.755_731_435_139_066_3e-7
+                        + z * (2.087_572_321_298_175e-9 + z * -1.135_964_755_778_819_5e-11)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + z * r)
+}
+
 /// sin and cos for |x| <= pi/2 (glide and attack angles), with fdlibm's
 /// kernel polynomials on [-pi/4, pi/4] and the co-function beyond: within
 /// 2 ulp of the library (tested), at a fraction of its cost, which matters
@@ -272,28 +299,6 @@ impl PhaseGlide {
 #[allow(clippy::excessive_precision)] // fdlibm's coefficients, as published
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-    #[inline(always)]
-    fn ksin(x: f64) -> f64 {
-        let z = x * x;
-        let r = 8.333_333_333_322_489e-3
-            + z * (-1.984_126_982_985_795e-4
-                + z * (2.755_731_370_707_006_8e-6
-                    + z * (-2.505_076_025_340_686_3e-8 + z * 1.589_690_995_211_55e-10)));
-        x + x * z * (-1.666_666_666_666_663_2e-1 + z * r)
-    }
-    #[inline(always)]
-    fn kcos(x: f64) -> f64 {
-        let z = x * x;
-        let r = z
-            * (4.166_666_666_666_66e-2
-                + z * (-1.388_888_888_887_411e-3
-                    + z * (2.480_158_728_947_673e-5
-                        + z * (-2.755_731_435_139_066_3e-7
-                            + z * (2.087_572_321_298_175e-9 + z * -1.135_964_755_778_819_5e-11)))));
-        let hz = 0.5 * z;
-        let w = 1.0 - hz;
-        w + (((1.0 - w) - hz) + z * r)
-    }
     let a = x.abs();
     if a <= FRAC_PI_4 {
         (ksin(x), kcos(x))
@@ -339,39 +344,39 @@ pub(crate) fn stall_attack_rad(vehicle: &Vehicle) -> (f64, f64) {
 /// The per-vehicle constants of the steady-glide equations, computed once.
 #[derive(Debug, Clone)]
 pub struct GlideModel {
-    k_d0: f64,
-    k_d: f64,
-    k_l0: f64,
-    k_l: f64,
-    k_m0: f64,
-    k_m: f64,
-    lambda33_minus_11: f64,
-    m_s: f64,
-    r_s1: f64,
-    r_s3: f64,
-    m_p: f64,
-    r_p: f64,
-    r_b1: f64,
-    hull_mass: f64,
-    k_vh: f64,
-    g: f64,
+    pub(super) k_d0: f64,
+    pub(super) k_d: f64,
+    pub(super) k_l0: f64,
+    pub(super) k_l: f64,
+    pub(super) k_m0: f64,
+    pub(super) k_m: f64,
+    pub(super) lambda33_minus_11: f64,
+    pub(super) m_s: f64,
+    pub(super) r_s1: f64,
+    pub(super) r_s3: f64,
+    pub(super) m_p: f64,
+    pub(super) r_p: f64,
+    pub(super) r_b1: f64,
+    pub(super) hull_mass: f64,
+    pub(super) k_vh: f64,
+    pub(super) g: f64,
     /// 1 / g, 1 / (m_p g) and m_hull / rho(0): divisions taken out of the hot path.
-    inv_g: f64,
-    inv_mp_g: f64,
-    hull_volume_m3: f64,
-    ballast_max: f64,
-    r_p1_min: f64,
-    r_p1_max: f64,
+    pub(super) inv_g: f64,
+    pub(super) inv_mp_g: f64,
+    pub(super) hull_volume_m3: f64,
+    pub(super) ballast_max: f64,
+    pub(super) r_p1_min: f64,
+    pub(super) r_p1_max: f64,
     /// Stall limit on |alpha|, rad (infinite without one).
-    max_attack_rad: f64,
+    pub(super) max_attack_rad: f64,
     /// 4 K_D / K_L^2, the discriminant's factor.
-    disc_factor: f64,
-    min_gamma_descent_rad: f64,
-    min_gamma_ascent_rad: f64,
-    density: DensityModel,
+    pub(super) disc_factor: f64,
+    pub(super) min_gamma_descent_rad: f64,
+    pub(super) min_gamma_ascent_rad: f64,
+    pub(super) density: DensityModel,
     /// Deepest depth where the density model stays physical, m.
-    density_valid_m: f64,
-    rho0: f64,
+    pub(super) density_valid_m: f64,
+    pub(super) rho0: f64,
 }
 
 impl GlideModel {

@@ -2,6 +2,7 @@
 //! over `f64`: no files, no CLI, no threads, so any planner can call it as a
 //! cost function.
 
+pub mod batch;
 pub mod dynamics;
 pub mod energy;
 pub mod glide;
@@ -10,6 +11,7 @@ pub mod ocean;
 pub mod ranges;
 pub mod vehicle;
 
+pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseLanes};
 pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
     PhaseSetting, PhaseTerms,
