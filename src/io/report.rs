@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::model::{CycleResult, PhaseGlide, Violation};
+use crate::model::{CycleLanes, CycleResult, LANES, Limit, PhaseGlide, PhaseLanes, Violation};
 
 /// One violation as written out.
 #[derive(Debug, Clone, Serialize)]
@@ -169,6 +169,75 @@ pub fn cycle_numbers(r: &CycleResult, depth_m: f64) -> [Option<f64>; 28] {
     ]
 }
 
+/// Column `k` of [`CYCLE_NUMBERS`] for the first `out.len()` lanes of a
+/// block (NaN where the report has `null`): the same numbers as
+/// [`cycle_numbers`] gives for each point, bit for bit, written a column
+/// at a time.
+pub fn lanes_number_column(l: &CycleLanes, k: usize, out: &mut [f64]) {
+    let n = out.len();
+    let phase = |p: &PhaseLanes, j: usize, out: &mut [f64]| match j {
+        0 => out.copy_from_slice(&p.speed_mps[..n]),
+        1 => out
+            .iter_mut()
+            .zip(&p.gamma_rad)
+            .for_each(|(o, g)| *o = g.to_degrees()),
+        2 => out
+            .iter_mut()
+            .zip(&p.alpha_rad)
+            .for_each(|(o, a)| *o = a.to_degrees()),
+        3 => out
+            .iter_mut()
+            .zip(&p.pitch_rad)
+            .for_each(|(o, t)| *o = t.to_degrees()),
+        4 => out.copy_from_slice(&p.ballast_kg[..n]),
+        5 => out
+            .iter_mut()
+            .zip(p.ballast_kg.iter().zip(&p.density_kg_per_m3))
+            .for_each(|(o, (m, rho))| *o = -m / rho * 1e6),
+        6 => out.copy_from_slice(&p.r_p1_m[..n]),
+        _ => out.copy_from_slice(&p.vertical_speed_mps[..n]),
+    };
+    let cycle: [&[f64; LANES]; 11] = [
+        &l.oil_volume_m3,
+        &l.descent.time_s,
+        &l.ascent.time_s,
+        &l.navigation_s,
+        &l.cycle_s,
+        &l.buoyancy_j,
+        &l.pitch_j,
+        &l.control_j,
+        &l.sensors_j,
+        &l.comms_j,
+        &l.total_j,
+    ];
+    match k {
+        0 => out.copy_from_slice(&l.depth_m[..n]),
+        1..=8 => phase(&l.descent, k - 1, out),
+        9..=16 => phase(&l.ascent, k - 9, out),
+        _ => out.copy_from_slice(&cycle[k - 17][..n]),
+    }
+}
+
+/// Flag `k` of a block's lanes: [`CYCLE_FLAGS`] (`k` < 3), then each
+/// phase's violation of each [`Limit`] in [`Limit::ALL`] order (descent
+/// first), as the Python bindings' `violations` dicts hold them.
+pub fn lanes_flag_column(l: &CycleLanes, k: usize, out: &mut [bool]) {
+    let nl = Limit::ALL.len();
+    let (d, a) = (&l.descent.violations, &l.ascent.violations);
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = match k {
+            0 => (d[i] | a[i]) == 0,
+            1 => d[i] == 0,
+            2 => a[i] == 0,
+            _ => {
+                let (phase, limit) = ((k - 3) / nl, (k - 3) % nl);
+                let bits = if phase == 0 { d[i] } else { a[i] };
+                bits & (1 << limit) != 0
+            }
+        };
+    }
+}
+
 /// The values at [`CYCLE_FLAGS`] of the report of `r`.
 #[inline]
 pub fn cycle_flags(r: &CycleResult) -> [bool; 3] {
@@ -256,6 +325,73 @@ impl CycleReport {
 mod tests {
     use super::*;
     use crate::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
+
+    #[test]
+    fn lane_columns_are_cycle_numbers_and_flags_bit_for_bit() {
+        use crate::model::{Column, CycleColumns};
+        let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
+        // Feasible, out of the ballast's reach, stalled and never ending
+        // points side by side in the blocks.
+        let n = 29;
+        let v: Vec<f64> = (0..n).map(|i| 0.05 + 0.03 * i as f64).collect();
+        let g: Vec<f64> = (0..n)
+            .map(|i| (5.0 + 2.9 * i as f64).to_radians())
+            .collect();
+        let z: Vec<f64> = (0..n).map(|i| 40.0 * i as f64).collect();
+        let cols = CycleColumns {
+            descent_speed_mps: Column::Values(&v),
+            descent_gamma_rad: Column::Values(&g),
+            ascent_speed_mps: Column::Values(&v),
+            ascent_gamma_rad: Column::Const(0.5),
+            depth_m: Column::Values(&z),
+            current_down_mps: Column::Const(0.02),
+            t_add_s: Column::Const(60.0),
+            t_com_s: Column::Const(30.0),
+        };
+        let mut kinds = [0usize; 2];
+        ecm.evaluate_lanes(&cols, 0..n, |start, l| {
+            for k in 0..CYCLE_NUMBERS.len() {
+                let mut col = vec![0.0; l.len];
+                lanes_number_column(l, k, &mut col);
+                for (j, got) in col.iter().enumerate() {
+                    let (s, c) = cols.point(start + j);
+                    let want = cycle_numbers(&ecm.evaluate(&s, &c), s.depth_m)[k];
+                    assert_eq!(
+                        got.to_bits(),
+                        want.unwrap_or(f64::NAN).to_bits(),
+                        "{} at {}",
+                        CYCLE_NUMBERS[k],
+                        start + j
+                    );
+                }
+            }
+            for k in 0..3 + 2 * Limit::ALL.len() {
+                let mut col = vec![false; l.len];
+                lanes_flag_column(l, k, &mut col);
+                for (j, got) in col.iter().enumerate() {
+                    let (s, c) = cols.point(start + j);
+                    let r = ecm.evaluate(&s, &c);
+                    let want = match k {
+                        0..3 => cycle_flags(&r)[k],
+                        _ => {
+                            let nl = Limit::ALL.len();
+                            let p = if (k - 3) / nl == 0 {
+                                &r.descent
+                            } else {
+                                &r.ascent
+                            };
+                            p.violations.contains(Limit::ALL[(k - 3) % nl])
+                        }
+                    };
+                    assert_eq!(*got, want, "flag {k} at {}", start + j);
+                    if k == 0 {
+                        kinds[usize::from(want)] += 1;
+                    }
+                }
+            }
+        });
+        assert!(kinds[0] > 3 && kinds[1] > 3, "{kinds:?}");
+    }
 
     #[test]
     fn cycle_numbers_are_the_reports_values_at_their_paths() {

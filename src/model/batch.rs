@@ -14,7 +14,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::ops::Range;
 
 use super::energy::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
-use super::glide::{Limit, PhaseGlide, kcos, ksin};
+use super::glide::{Limit, Phase, PhaseGlide, kcos, ksin};
 use super::ocean::DensityModel;
 
 /// Points per block.
@@ -377,31 +377,7 @@ impl Ecm {
     fn block(&self, b: &Block, out: &mut CycleLanes) {
         let gm = &self.glide;
         // Descent ballast at the dive depth, ascent ballast at the surface.
-        let mut rho_d = [0.0; LANES];
-        let mut rho_d_ok = [false; LANES];
-        match &gm.density {
-            DensityModel::Polynomial(p) => {
-                let max = p.max_depth_m.unwrap_or(f64::INFINITY);
-                for i in 0..LANES {
-                    let z = b.z[i];
-                    rho_d[i] = (((p.p1_kg_per_m7 * z + p.p2_kg_per_m6) * z + p.p3_kg_per_m5) * z
-                        + p.p4_kg_per_m4)
-                        * z
-                        + p.p5_kg_per_m3;
-                    rho_d_ok[i] = (z <= max) & (z <= gm.density_valid_m);
-                }
-            }
-            DensityModel::Table(_) => {
-                for i in 0..LANES {
-                    let r = gm
-                        .density
-                        .density_kg_per_m3(b.z[i])
-                        .filter(|_| b.z[i] <= gm.density_valid_m);
-                    rho_d[i] = r.unwrap_or(f64::NAN);
-                    rho_d_ok[i] = r.is_some();
-                }
-            }
-        }
+        let (rho_d, rho_d_ok) = self.density_lanes(&b.z);
         let rho_a = gm
             .density
             .density_kg_per_m3(0.0)
@@ -432,6 +408,39 @@ impl Ecm {
             &mut out.ascent,
         );
         self.finish_lanes(b, out);
+    }
+
+    /// Density at each lane's depth, and whether the model answers there
+    /// (as `GlideModel::phase` asks it).
+    #[inline(always)]
+    fn density_lanes(&self, z: &Lanes) -> (Lanes, [bool; LANES]) {
+        let gm = &self.glide;
+        let mut rho = [0.0; LANES];
+        let mut ok = [false; LANES];
+        match &gm.density {
+            DensityModel::Polynomial(p) => {
+                let max = p.max_depth_m.unwrap_or(f64::INFINITY);
+                for i in 0..LANES {
+                    let z = z[i];
+                    rho[i] = (((p.p1_kg_per_m7 * z + p.p2_kg_per_m6) * z + p.p3_kg_per_m5) * z
+                        + p.p4_kg_per_m4)
+                        * z
+                        + p.p5_kg_per_m3;
+                    ok[i] = (z <= max) & (z <= gm.density_valid_m);
+                }
+            }
+            DensityModel::Table(_) => {
+                for i in 0..LANES {
+                    let r = gm
+                        .density
+                        .density_kg_per_m3(z[i])
+                        .filter(|_| z[i] <= gm.density_valid_m);
+                    rho[i] = r.unwrap_or(f64::NAN);
+                    ok[i] = r.is_some();
+                }
+            }
+        }
+        (rho, ok)
     }
 
     /// One phase of a block, as `GlideModel::phase` and `Ecm::phase_energy`.
@@ -596,36 +605,136 @@ impl Ecm {
 }
 
 impl Ecm {
+    /// One phase of a dive to `depth_m` for the settings `range` of
+    /// `speed_mps` and `gamma_rad` (|gamma|) under the vertical current
+    /// `current_down_mps`, in blocks of [`LANES`]: `f(first_index, lanes_used, &block)`.
+    /// Each lane is [`Ecm::phase_terms`] bit for bit: the phase's own
+    /// limits only (the cycle's depth, rating, pump and oil-volume checks
+    /// are not made), `None` as NaN. What a planner's grid of phase
+    /// options needs, at half the work of whole cycles.
+    pub fn evaluate_phase_lanes<F: FnMut(usize, usize, &PhaseLanes)>(
+        &self,
+        phase: Phase,
+        speed_mps: Column<'_>,
+        gamma_rad: Column<'_>,
+        depth_m: f64,
+        current_down_mps: f64,
+        range: Range<usize>,
+        mut f: F,
+    ) {
+        if range.is_empty() {
+            return;
+        }
+        assert!(
+            speed_mps.holds(range.end - 1) && gamma_rad.holds(range.end - 1),
+            "a column is shorter than the range"
+        );
+        let q = PhaseQuery {
+            phase,
+            speed_mps,
+            gamma_rad,
+            depth_m,
+            current_down_mps,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            unsafe { self.phase_avx2(&q, range, &mut f) };
+            return;
+        }
+        self.phase_run(&q, range, &mut f);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn phase_avx2<F: FnMut(usize, usize, &PhaseLanes)>(
+        &self,
+        q: &PhaseQuery<'_>,
+        range: Range<usize>,
+        f: &mut F,
+    ) {
+        self.phase_run(q, range, f);
+    }
+
+    #[inline(always)]
+    fn phase_run<F: FnMut(usize, usize, &PhaseLanes)>(
+        &self,
+        q: &PhaseQuery<'_>,
+        range: Range<usize>,
+        f: &mut F,
+    ) {
+        let descent = q.phase == Phase::Descent;
+        let z = [q.depth_m; LANES];
+        let w = [q.current_down_mps; LANES];
+        let z_ballast = if descent { z } else { [0.0; LANES] };
+        let (rho, rho_ok) = self.density_lanes(&z_ballast);
+        let mut out = PhaseLanes::default();
+        let mut start = range.start;
+        while start < range.end {
+            let len = (range.end - start).min(LANES);
+            let v = load(&q.speed_mps, start, len);
+            let g = load(&q.gamma_rad, start, len);
+            if g.iter().all(|g| g.abs() <= FRAC_PI_2) {
+                self.phase_lanes(descent, &v, &g, &z_ballast, &z, &w, &rho, &rho_ok, &mut out);
+            } else {
+                for i in 0..LANES {
+                    let set = PhaseSetting {
+                        speed_mps: v[i],
+                        gamma_rad: g[i],
+                    };
+                    let t = self.phase_terms(q.phase, &set, q.depth_m, q.current_down_mps);
+                    self.put_phase(&mut out, i, &t.glide, &set, q.depth_m);
+                }
+            }
+            f(start, len, &out);
+            start += len;
+        }
+    }
+
+    /// Lane `i` of a phase's lanes from the scalar model's glide.
+    fn put_phase(&self, o: &mut PhaseLanes, i: usize, p: &PhaseGlide, set: &PhaseSetting, z: f64) {
+        let nan = f64::NAN;
+        let e = self.phase_energy(p, set, z);
+        o.speed_mps[i] = p.speed_mps;
+        o.gamma_rad[i] = p.gamma_rad;
+        o.vertical_speed_mps[i] = p.vertical_speed_mps;
+        o.horizontal_speed_mps[i] = p.horizontal_speed_mps;
+        let st = p.steady;
+        o.alpha_rad[i] = st.map_or(nan, |s| s.alpha_rad);
+        o.pitch_rad[i] = st.map_or(nan, |s| s.pitch_rad);
+        o.ballast_kg[i] = st.map_or(nan, |s| s.ballast_kg);
+        o.density_kg_per_m3[i] = st.map_or(nan, |s| s.density_kg_per_m3);
+        o.r_p1_m[i] = st.map_or(nan, |s| s.r_p1_m);
+        o.time_s[i] = e.time_s.unwrap_or(nan);
+        o.oil_m3[i] = e.oil_m3.unwrap_or(nan);
+        o.pitch_j[i] = e.pitch_j.unwrap_or(nan);
+        o.sensors_j[i] = e.sensors_j.unwrap_or(nan);
+        o.violations[i] = p
+            .violations
+            .as_slice()
+            .iter()
+            .fold(0, |m, v| m | bit(v.limit));
+    }
+}
+
+/// The inputs of [`Ecm::evaluate_phase_lanes`].
+struct PhaseQuery<'a> {
+    phase: Phase,
+    speed_mps: Column<'a>,
+    gamma_rad: Column<'a>,
+    depth_m: f64,
+    current_down_mps: f64,
+}
+
+impl Ecm {
     /// Lane `i` of `out` by the scalar model (the way points the vector
     /// path does not cover are filled).
     fn put_lane(&self, out: &mut CycleLanes, i: usize, s: &CycleSetting, c: &CycleConditions) {
         let r = self.evaluate(s, c);
         let z = s.depth_m;
         let nan = f64::NAN;
-        let phase = |o: &mut PhaseLanes, p: &PhaseGlide, set: &PhaseSetting| {
-            let e = self.phase_energy(p, set, z);
-            o.speed_mps[i] = p.speed_mps;
-            o.gamma_rad[i] = p.gamma_rad;
-            o.vertical_speed_mps[i] = p.vertical_speed_mps;
-            o.horizontal_speed_mps[i] = p.horizontal_speed_mps;
-            let st = p.steady;
-            o.alpha_rad[i] = st.map_or(nan, |s| s.alpha_rad);
-            o.pitch_rad[i] = st.map_or(nan, |s| s.pitch_rad);
-            o.ballast_kg[i] = st.map_or(nan, |s| s.ballast_kg);
-            o.density_kg_per_m3[i] = st.map_or(nan, |s| s.density_kg_per_m3);
-            o.r_p1_m[i] = st.map_or(nan, |s| s.r_p1_m);
-            o.time_s[i] = e.time_s.unwrap_or(nan);
-            o.oil_m3[i] = e.oil_m3.unwrap_or(nan);
-            o.pitch_j[i] = e.pitch_j.unwrap_or(nan);
-            o.sensors_j[i] = e.sensors_j.unwrap_or(nan);
-            o.violations[i] = p
-                .violations
-                .as_slice()
-                .iter()
-                .fold(0, |m, v| m | bit(v.limit));
-        };
-        phase(&mut out.descent, &r.descent, &s.descent);
-        phase(&mut out.ascent, &r.ascent, &s.ascent);
+        self.put_phase(&mut out.descent, i, &r.descent, &s.descent, z);
+        self.put_phase(&mut out.ascent, i, &r.ascent, &s.ascent, z);
         out.depth_m[i] = z;
         out.oil_volume_m3[i] = r.oil_volume_m3.unwrap_or(nan);
         out.navigation_s[i] = r.times.navigation.unwrap_or(nan);
@@ -804,6 +913,60 @@ mod tests {
                 "model {m}: {ok} of {n} feasible in the wide box"
             );
         }
+    }
+
+    #[test]
+    fn phase_lanes_equal_phase_terms_bit_for_bit() {
+        let ecm = Ecm::with_margins(&Vehicle::petrel_ii(), None, Margins::default()).unwrap();
+        let mut g = Lcg(42);
+        let n = 2003;
+        let v: Vec<f64> = (0..n).map(|_| g.range(-0.1, 1.2)).collect();
+        let gam: Vec<f64> = (0..n).map(|_| g.range(0.0, 1.8)).collect();
+        let mut feasible = 0;
+        for phase in [Phase::Descent, Phase::Ascent] {
+            for (z, w) in [(1.0, 0.0), (350.0, 0.004), (1400.0, -0.02)] {
+                let (vc, gc) = (Column::Values(&v), Column::Values(&gam));
+                let mut seen = 0;
+                ecm.evaluate_phase_lanes(phase, vc, gc, z, w, 1..n, |start, len, p| {
+                    for i in 0..len {
+                        let k = start + i;
+                        seen += 1;
+                        let set = PhaseSetting {
+                            speed_mps: v[k],
+                            gamma_rad: gam[k],
+                        };
+                        let t = ecm.phase_terms(phase, &set, z, w);
+                        let bits = t
+                            .glide
+                            .violations
+                            .as_slice()
+                            .iter()
+                            .fold(0, |m, x| m | bit(x.limit));
+                        assert_eq!(p.violations[i], bits, "{phase:?} at {k}");
+                        feasible += usize::from(bits == 0);
+                        same(
+                            p.vertical_speed_mps[i],
+                            Some(t.glide.vertical_speed_mps),
+                            "w",
+                            k,
+                        );
+                        same(
+                            p.ballast_kg[i],
+                            t.glide.steady.map(|s| s.ballast_kg),
+                            "m_b",
+                            k,
+                        );
+                        same(p.r_p1_m[i], t.glide.steady.map(|s| s.r_p1_m), "r_p1", k);
+                        same(p.time_s[i], t.time_s, "time", k);
+                        same(p.oil_m3[i], t.oil_m3, "oil", k);
+                        same(p.pitch_j[i], t.pitch_j, "pitch_j", k);
+                        same(p.sensors_j[i], t.sensors_j, "sensors_j", k);
+                    }
+                });
+                assert_eq!(seen, n - 1);
+            }
+        }
+        assert!(feasible > 100, "{feasible}");
     }
 
     #[test]

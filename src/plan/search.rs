@@ -5,11 +5,11 @@
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
+use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
 use rayon::prelude::*;
 
 use crate::model::{
-    CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase, PhaseSetting,
-    PhaseTerms,
+    Column, CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase, PhaseSetting,
 };
 
 use super::leg::{Leg, LegFlight, LegInfeasibility, describe_position, fly_leg, leg_cycles};
@@ -124,6 +124,72 @@ impl<M: CycleModel + ?Sized> Clone for LegProblem<'_, M> {
     }
 }
 
+/// Normalised search coordinates (3 symmetric, 5 otherwise) held on the
+/// stack: argmin's Nelder-Mead builds a new point at every step, and a
+/// `Vec` would be a heap allocation each time. The arithmetic is
+/// element-wise, exactly as argmin's `Vec<f64>` implementation does it, so
+/// the search takes the same steps either way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimplexPoint {
+    x: [f64; 5],
+    n: usize,
+}
+
+impl SimplexPoint {
+    /// A point of the given coordinates (at most 5).
+    pub fn new(x: &[f64]) -> Self {
+        let mut p = Self {
+            x: [0.0; 5],
+            n: x.len().min(5),
+        };
+        p.x[..p.n].copy_from_slice(&x[..p.n]);
+        p
+    }
+
+    #[inline]
+    fn zip(&self, o: &Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let mut r = *self;
+        for k in 0..self.n {
+            r.x[k] = f(self.x[k], o.x[k]);
+        }
+        r
+    }
+}
+
+impl std::ops::Deref for SimplexPoint {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.x[..self.n]
+    }
+}
+
+impl std::ops::DerefMut for SimplexPoint {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        &mut self.x[..self.n]
+    }
+}
+
+impl ArgminAdd<SimplexPoint, SimplexPoint> for SimplexPoint {
+    #[inline]
+    fn add(&self, o: &SimplexPoint) -> SimplexPoint {
+        self.zip(o, |a, b| a + b)
+    }
+}
+
+impl ArgminSub<SimplexPoint, SimplexPoint> for SimplexPoint {
+    #[inline]
+    fn sub(&self, o: &SimplexPoint) -> SimplexPoint {
+        self.zip(o, |a, b| a - b)
+    }
+}
+
+impl ArgminMul<f64, SimplexPoint> for SimplexPoint {
+    #[inline]
+    fn mul(&self, k: &f64) -> SimplexPoint {
+        self.zip(self, |a, _| a * k)
+    }
+}
+
 /// Infeasible points cost at least this, so every feasible point beats them.
 const PENALTY: f64 = 1e15;
 
@@ -225,7 +291,7 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
 }
 
 impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
-    type Param = Vec<f64>;
+    type Param = SimplexPoint;
     type Output = f64;
 
     fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
@@ -359,58 +425,111 @@ pub(crate) fn depth_levels(b: &SearchBounds, st: &SearchSettings) -> Vec<f64> {
     levels(b.depth_m, st.grid_depth)
 }
 
-/// Ascent terms at 1 m: they scale with depth (time and sampling are
-/// linear in it), so one table serves every depth level.
-pub(crate) fn ascent_terms_1m(
+/// One phase option's own energy terms (`Ecm::phase_terms` less the
+/// glide); NaN where the model has `None`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct OptionTerms {
+    /// Within the phase's own limits (the cycle's checks aside).
+    pub feasible: bool,
+    /// Phase duration, s.
+    pub time_s: f64,
+    /// Oil moved for the phase, m^3.
+    pub oil_m3: f64,
+    /// Pitch motor energy, J.
+    pub pitch_j: f64,
+    /// Sensor energy, J.
+    pub sensors_j: f64,
+}
+
+/// The terms of `phase` for every option, at depth `z`: `Ecm::phase_terms`
+/// through the block evaluator (bit for bit the same numbers, several
+/// options at once).
+fn option_terms(
     ecm: &Ecm,
     options: &[PhaseSetting],
-    current_down_mps: f64,
-) -> Vec<PhaseTerms> {
-    options
-        .iter()
-        .map(|s| ecm.phase_terms(Phase::Ascent, s, 1.0, current_down_mps))
-        .collect()
+    phase: Phase,
+    z: f64,
+    w: f64,
+) -> Vec<OptionTerms> {
+    let v: Vec<f64> = options.iter().map(|s| s.speed_mps).collect();
+    let g: Vec<f64> = options.iter().map(|s| s.gamma_rad).collect();
+    let mut out = Vec::with_capacity(options.len());
+    let (v, g) = (Column::Values(&v), Column::Values(&g));
+    ecm.evaluate_phase_lanes(phase, v, g, z, w, 0..options.len(), |_, len, p| {
+        for i in 0..len {
+            out.push(OptionTerms {
+                feasible: p.violations[i] == 0,
+                time_s: p.time_s[i],
+                oil_m3: p.oil_m3[i],
+                pitch_j: p.pitch_j[i],
+                sensors_j: p.sensors_j[i],
+            });
+        }
+    });
+    out
+}
+
+/// The option grid of a search with what does not depend on the depth:
+/// each option's horizontal speed and its ascent terms at 1 m (they scale
+/// with depth, time and sampling being linear in it, so one table serves
+/// every depth level).
+pub(crate) struct OptionGrid {
+    /// The phase settings (speed-major).
+    pub settings: Vec<PhaseSetting>,
+    /// V_r cos(|gamma|) of each, m/s.
+    pub u_mps: Vec<f64>,
+    /// Ascent terms at 1 m of each.
+    pub ascent_1m: Vec<OptionTerms>,
+}
+
+impl OptionGrid {
+    /// The grid of `b` and `st` under the vertical current `current_down_mps`.
+    pub fn new(ecm: &Ecm, b: &SearchBounds, st: &SearchSettings, current_down_mps: f64) -> Self {
+        let settings = option_grid(b, st);
+        Self {
+            u_mps: settings
+                .iter()
+                .map(|s| s.speed_mps * s.gamma_rad.cos())
+                .collect(),
+            ascent_1m: option_terms(ecm, &settings, Phase::Ascent, 1.0, current_down_mps),
+            settings,
+        }
+    }
 }
 
 /// The phase options at depth `z`, or `None` where the pump cannot work.
 pub(crate) fn depth_options(
     ecm: &Ecm,
-    options: &[PhaseSetting],
-    ascent_1m: &[PhaseTerms],
+    grid: &OptionGrid,
     z: f64,
     current_down_mps: f64,
 ) -> Option<DepthOptions> {
     let oil_cost = ecm.oil_cost_j_per_m3(z)?;
+    let options = &grid.settings;
+    let descent = option_terms(ecm, options, Phase::Descent, z, current_down_mps);
     let mut fastest_u: f64 = 0.0;
     let mut phases: [Vec<Option<PhaseOption>>; 2] = [Vec::new(), Vec::new()];
     for (k, table) in phases.iter_mut().enumerate() {
+        let (terms, scale) = if k == 0 {
+            (&descent[..], 1.0)
+        } else {
+            (&grid.ascent_1m[..], z)
+        };
         table.reserve(options.len());
-        for (id, s) in options.iter().enumerate() {
-            let t = if k == 0 {
-                ecm.phase_terms(Phase::Descent, s, z, current_down_mps)
-            } else {
-                ascent_1m[id]
-            };
-            let scale = if k == 0 { 1.0 } else { z };
-            let entry = match (
-                t.glide.feasible(),
-                t.time_s,
-                t.oil_m3,
-                t.pitch_j,
-                t.sensors_j,
-            ) {
-                (true, Some(time), Some(oil), Some(pj), Some(sj)) => {
-                    let u = s.speed_mps * s.gamma_rad.cos();
-                    fastest_u = fastest_u.max(u);
-                    Some(PhaseOption {
-                        setting: *s,
-                        base_j: oil_cost * oil + pj + sj * scale,
-                        time_s: time * scale,
-                        u_mps: u,
-                    })
+        for ((s, t), &u) in options.iter().zip(terms).zip(&grid.u_mps) {
+            let known = !(t.time_s.is_nan()
+                || t.oil_m3.is_nan()
+                || t.pitch_j.is_nan()
+                || t.sensors_j.is_nan());
+            let entry = (t.feasible && known).then(|| {
+                fastest_u = fastest_u.max(u);
+                PhaseOption {
+                    setting: *s,
+                    base_j: oil_cost * t.oil_m3 + t.pitch_j + t.sensors_j * scale,
+                    time_s: t.time_s * scale,
+                    u_mps: u,
                 }
-                _ => None,
-            };
+            });
             table.push(entry);
         }
     }
@@ -514,8 +633,7 @@ fn grid_candidates<M: CycleModel + ?Sized>(
     let power = &ecm.vehicle().power;
     let mu = p.time_weight_w;
     let c0 = (power.control_power_w + mu) * p.cond.t_add_s + power.comms_power_w * p.cond.t_com_s;
-    let options = option_grid(b, st);
-    let ascent_1m = ascent_terms_1m(ecm, &options, p.cond.current_down_mps);
+    let grid = OptionGrid::new(ecm, b, st, p.cond.current_down_mps);
     let pair_cost = PairCost::Energy {
         control_w: power.control_power_w,
         price_w: mu,
@@ -524,8 +642,7 @@ fn grid_candidates<M: CycleModel + ?Sized>(
     // Depth levels run in parallel and are collected in order.
     let per_depth = |z: f64| -> DepthPick {
         let mut worst_cross: f64 = 0.0;
-        let Some(opts) = depth_options(ecm, &options, &ascent_1m, z, p.cond.current_down_mps)
-        else {
+        let Some(opts) = depth_options(ecm, &grid, z, p.cond.current_down_mps) else {
             return DepthPick::default();
         };
         // Mean along/cross current over the leg at this depth, and the
@@ -621,9 +738,9 @@ fn nelder_mead<M: CycleModel + ?Sized>(
     tol: f64,
 ) -> Option<(Vec<f64>, u64)> {
     let n = x0.len();
-    let mut simplex = vec![x0.to_vec()];
+    let mut simplex = vec![SimplexPoint::new(x0)];
     for k in 0..n {
-        let mut x = x0.to_vec();
+        let mut x = SimplexPoint::new(x0);
         // Step inward from a face of the box.
         x[k] = if x[k] + step <= 1.0 {
             x[k] + step
@@ -638,7 +755,7 @@ fn nelder_mead<M: CycleModel + ?Sized>(
         .run()
         .ok()?;
     let st = res.state();
-    Some((st.get_best_param()?.clone(), st.get_iter()))
+    Some((st.get_best_param()?.to_vec(), st.get_iter()))
 }
 
 /// Optimises one leg: the grid, then Nelder-Mead from the best few grid

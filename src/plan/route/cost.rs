@@ -11,8 +11,7 @@ use crate::current::Current;
 use crate::model::{CycleConditions, CycleModel, CycleSetting};
 use crate::plan::geometry::Position;
 use crate::plan::search::{
-    DepthOptions, PairCost, ascent_terms_1m, best_option_pair, depth_levels, depth_options,
-    option_grid,
+    DepthOptions, OptionGrid, PairCost, best_option_pair, depth_levels, depth_options,
 };
 use crate::plan::{
     Leg, LegFlight, LegProblem, SearchBounds, SearchSettings, fly_leg, optimize_leg,
@@ -139,8 +138,7 @@ impl CostTable {
     ) -> Self {
         let ecm = model.ecm();
         let depths_m = depth_levels(bounds, grid);
-        let options = option_grid(bounds, grid);
-        let ascent_1m = ascent_terms_1m(ecm, &options, cond.current_down_mps);
+        let options = OptionGrid::new(ecm, bounds, grid, cond.current_down_mps);
         let power = &ecm.vehicle().power;
         let c0_energy = power.control_power_w * cond.t_add_s + power.comms_power_w * cond.t_com_s;
         let (pair, c0) = match objective {
@@ -163,7 +161,7 @@ impl CostTable {
                 let n_cross = (cmax / step_mps).ceil() as usize + 2;
                 let c_mps = (n_cross - 1) as f64 * step_mps;
                 let n_along = 2 * n_cross - 1;
-                let opts = depth_options(ecm, &options, &ascent_1m, z, cond.current_down_mps);
+                let opts = depth_options(ecm, &options, z, cond.current_down_mps);
                 let vals: Vec<[f64; 3]> = (0..n_along * n_cross)
                     .into_par_iter()
                     .map(|id| {
