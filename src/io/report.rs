@@ -350,7 +350,7 @@ mod tests {
         };
         let mut kinds = [0usize; 2];
         ecm.evaluate_lanes(&cols, 0..n, |start, l| {
-            for k in 0..CYCLE_NUMBERS.len() {
+            for (k, name) in CYCLE_NUMBERS.iter().enumerate() {
                 let mut col = vec![0.0; l.len];
                 lanes_number_column(l, k, &mut col);
                 for (j, got) in col.iter().enumerate() {
@@ -359,8 +359,7 @@ mod tests {
                     assert_eq!(
                         got.to_bits(),
                         want.unwrap_or(f64::NAN).to_bits(),
-                        "{} at {}",
-                        CYCLE_NUMBERS[k],
+                        "{name} at {}",
                         start + j
                     );
                 }

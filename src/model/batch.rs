@@ -605,20 +605,16 @@ impl Ecm {
 }
 
 impl Ecm {
-    /// One phase of a dive to `depth_m` for the settings `range` of
-    /// `speed_mps` and `gamma_rad` (|gamma|) under the vertical current
-    /// `current_down_mps`, in blocks of [`LANES`]: `f(first_index, lanes_used, &block)`.
+    /// One phase of a dive to `q.depth_m` for the settings `range` of
+    /// `q.speed_mps` and `q.gamma_rad` (|gamma|) under the vertical current
+    /// `q.current_down_mps`, in blocks of [`LANES`]: `f(first_index, lanes_used, &block)`.
     /// Each lane is [`Ecm::phase_terms`] bit for bit: the phase's own
     /// limits only (the cycle's depth, rating, pump and oil-volume checks
     /// are not made), `None` as NaN. What a planner's grid of phase
     /// options needs, at half the work of whole cycles.
     pub fn evaluate_phase_lanes<F: FnMut(usize, usize, &PhaseLanes)>(
         &self,
-        phase: Phase,
-        speed_mps: Column<'_>,
-        gamma_rad: Column<'_>,
-        depth_m: f64,
-        current_down_mps: f64,
+        q: &PhaseColumns<'_>,
         range: Range<usize>,
         mut f: F,
     ) {
@@ -626,30 +622,23 @@ impl Ecm {
             return;
         }
         assert!(
-            speed_mps.holds(range.end - 1) && gamma_rad.holds(range.end - 1),
+            q.speed_mps.holds(range.end - 1) && q.gamma_rad.holds(range.end - 1),
             "a column is shorter than the range"
         );
-        let q = PhaseQuery {
-            phase,
-            speed_mps,
-            gamma_rad,
-            depth_m,
-            current_down_mps,
-        };
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2 (checked just above).
-            unsafe { self.phase_avx2(&q, range, &mut f) };
+            unsafe { self.phase_avx2(q, range, &mut f) };
             return;
         }
-        self.phase_run(&q, range, &mut f);
+        self.phase_run(q, range, &mut f);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn phase_avx2<F: FnMut(usize, usize, &PhaseLanes)>(
         &self,
-        q: &PhaseQuery<'_>,
+        q: &PhaseColumns<'_>,
         range: Range<usize>,
         f: &mut F,
     ) {
@@ -659,7 +648,7 @@ impl Ecm {
     #[inline(always)]
     fn phase_run<F: FnMut(usize, usize, &PhaseLanes)>(
         &self,
-        q: &PhaseQuery<'_>,
+        q: &PhaseColumns<'_>,
         range: Range<usize>,
         f: &mut F,
     ) {
@@ -717,13 +706,20 @@ impl Ecm {
     }
 }
 
-/// The inputs of [`Ecm::evaluate_phase_lanes`].
-struct PhaseQuery<'a> {
-    phase: Phase,
-    speed_mps: Column<'a>,
-    gamma_rad: Column<'a>,
-    depth_m: f64,
-    current_down_mps: f64,
+/// The inputs of [`Ecm::evaluate_phase_lanes`]: phase settings at one
+/// depth and vertical current.
+#[derive(Debug, Clone, Copy)]
+pub struct PhaseColumns<'a> {
+    /// Descent (ballast set at the dive depth) or ascent (at the surface).
+    pub phase: Phase,
+    /// Speed through the water V_r, m/s.
+    pub speed_mps: Column<'a>,
+    /// |gamma|, rad.
+    pub gamma_rad: Column<'a>,
+    /// Dive depth z, m.
+    pub depth_m: f64,
+    /// Vertical current V_f3, m/s, positive down.
+    pub current_down_mps: f64,
 }
 
 impl Ecm {
@@ -925,9 +921,15 @@ mod tests {
         let mut feasible = 0;
         for phase in [Phase::Descent, Phase::Ascent] {
             for (z, w) in [(1.0, 0.0), (350.0, 0.004), (1400.0, -0.02)] {
-                let (vc, gc) = (Column::Values(&v), Column::Values(&gam));
+                let q = PhaseColumns {
+                    phase,
+                    speed_mps: Column::Values(&v),
+                    gamma_rad: Column::Values(&gam),
+                    depth_m: z,
+                    current_down_mps: w,
+                };
                 let mut seen = 0;
-                ecm.evaluate_phase_lanes(phase, vc, gc, z, w, 1..n, |start, len, p| {
+                ecm.evaluate_phase_lanes(&q, 1..n, |start, len, p| {
                     for i in 0..len {
                         let k = start + i;
                         seen += 1;

@@ -11,7 +11,7 @@ pub mod ocean;
 pub mod ranges;
 pub mod vehicle;
 
-pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseLanes};
+pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseColumns, PhaseLanes};
 pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
     PhaseSetting, PhaseTerms,

@@ -9,7 +9,8 @@ use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
 use rayon::prelude::*;
 
 use crate::model::{
-    Column, CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase, PhaseSetting,
+    Column, CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase,
+    PhaseColumns, PhaseSetting,
 };
 
 use super::leg::{Leg, LegFlight, LegInfeasibility, describe_position, fly_leg, leg_cycles};
@@ -454,8 +455,14 @@ fn option_terms(
     let v: Vec<f64> = options.iter().map(|s| s.speed_mps).collect();
     let g: Vec<f64> = options.iter().map(|s| s.gamma_rad).collect();
     let mut out = Vec::with_capacity(options.len());
-    let (v, g) = (Column::Values(&v), Column::Values(&g));
-    ecm.evaluate_phase_lanes(phase, v, g, z, w, 0..options.len(), |_, len, p| {
+    let q = PhaseColumns {
+        phase,
+        speed_mps: Column::Values(&v),
+        gamma_rad: Column::Values(&g),
+        depth_m: z,
+        current_down_mps: w,
+    };
+    ecm.evaluate_phase_lanes(&q, 0..options.len(), |_, len, p| {
         for i in 0..len {
             out.push(OptionTerms {
                 feasible: p.violations[i] == 0,
