@@ -2,10 +2,13 @@
 //! answer, (a) the straight leg, (b) a GGS2-style route (time-optimal A*
 //! over the depth-averaged current of one fixed dive depth at one fixed
 //! speed) and (c) glider-plan's route, each re-flown by the same leg cost
-//! (every leg at its least-energy setting). Prints the Markdown table.
+//! (every leg at its least-energy setting). Prints the Markdown tables:
+//! the synthetic fields, then missions/netcdf-route.json over its NetCDF
+//! forecast fixture.
 //!
-//! Run: `cargo run --example route_comparison`
+//! Run: `cargo run --example route_comparison [synthetic|netcdf]`
 
+use glider_plan::io::mission::{ReadArea, load_mission_reading};
 use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
 use glider_plan::plan::route::synthetic::{self, Synthetic};
 use glider_plan::plan::route::*;
@@ -45,37 +48,18 @@ fn mission(s: &Synthetic) -> Mission {
 /// The GGS2-style route's waypoints: A* on travel time at one depth and
 /// speed; its lattice nodes are the waypoints.
 fn ggs2(s: &Synthetic, m: &Mission, st: &RouteSettings) -> Vec<Position> {
-    let ocean = s.ocean();
     let (a, b) = (m.legs[0].start, m.legs[0].end);
-    let lat = Lattice::between(
-        &a,
-        &b,
-        st.resolution_m.unwrap(),
-        st.margin_m.unwrap(),
-        16,
-        ocean.extent(),
+    fixed_depth_time_route(
+        &s.ocean(),
+        a,
+        b,
+        m.bounds.depth_m.0,
+        GGS2_DEPTH_M,
+        GGS2_SPEED_MPS,
+        0.0,
+        st,
     )
-    .unwrap();
-    // GGS2 knows land but not the floor: every water node is open to its
-    // one dive depth.
-    let depth = (0..lat.len())
-        .map(|n| ocean.local(&lat.position(n)).map(|_| f64::INFINITY))
-        .collect();
-    let graph = RouteGraph::new(lat, depth, m.bounds.depth_m, 20.0);
-    let cur = NodeCurrents::new(&ocean, &graph.lattice, &graph.water, &[GGS2_DEPTH_M]).unwrap();
-    let cost = FixedDepthTimeCost {
-        currents: &cur,
-        speed_mps: GGS2_SPEED_MPS,
-    };
-    let (sn, gn) = (
-        graph.lattice.node_at(&a).unwrap(),
-        graph.lattice.node_at(&b).unwrap(),
-    );
-    let path = search(&graph, &cost, sn, gn, 0.0, true).expect("GGS2-style path");
-    path.nodes
-        .iter()
-        .map(|&n| graph.lattice.position(n))
-        .collect()
+    .expect("GGS2-style path")
 }
 
 fn cell(p: &Plan) -> String {
@@ -90,6 +74,23 @@ fn cell(p: &Plan) -> String {
 }
 
 fn main() {
+    // `synthetic` or `netcdf` runs one table; no argument runs both.
+    let which = std::env::args().nth(1).unwrap_or_default();
+    if which != "netcdf" {
+        synthetic_table();
+    }
+    if which != "synthetic" {
+        netcdf_table();
+    }
+}
+
+/// Signed percentage of `b` over `a`'s energy, or "-" if either is infeasible.
+fn pct(a: &Plan, b: &Plan) -> String {
+    pct_of(a, b, RouteObjective::Energy)
+}
+
+/// The five synthetic fields: a 60 km route due east.
+fn synthetic_table() {
     let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
     let st = RouteSettings {
         resolution_m: Some(2_000.0),
@@ -122,16 +123,6 @@ fn main() {
         let g = plan_routed(&ecm, &fly_waypoints(&p, &g_wp, &caps, &st).unwrap());
         let r = route_mission(&p, true, &st).unwrap();
         let route = plan_routed(&ecm, &r);
-        let pct = |a: &Plan, b: &Plan| {
-            if a.status == PlanStatus::Infeasible || b.status == PlanStatus::Infeasible {
-                "-".to_string()
-            } else {
-                format!(
-                    "{:+.1}%",
-                    100.0 * (b.energy_j.unwrap() - a.energy_j.unwrap()) / a.energy_j.unwrap()
-                )
-            }
-        };
         let st_r = &r.pairs[0].stats;
         println!(
             "| {} | {} | {} | {} | {} | {} | {} | {:.0} -> {:.0} |",
@@ -144,6 +135,96 @@ fn main() {
             r.mission.legs.len(),
             st_r.lattice_cost,
             st_r.route_cost
+        );
+    }
+}
+
+/// Signed percentage of `b` over `a` in energy (or time), or "-" if
+/// either is infeasible.
+fn pct_of(a: &Plan, b: &Plan, objective: RouteObjective) -> String {
+    if a.status == PlanStatus::Infeasible || b.status == PlanStatus::Infeasible {
+        return "-".to_string();
+    }
+    let f = |p: &Plan| match objective {
+        RouteObjective::Energy => p.energy_j.unwrap(),
+        RouteObjective::Time => p.time_s.unwrap(),
+    };
+    format!("{:+.1}%", 100.0 * (f(b) - f(a)) / f(a))
+}
+
+/// missions/netcdf-route.json over its NetCDF fixture, at `glider-plan
+/// route`'s default settings (so (c) is what the command prints, and with
+/// `--objective time` the second row); the GGS2-style route dives to the
+/// mission's deepest allowed depth. Each row flies all three routes by the
+/// leg cost of its objective (least energy, or least time).
+fn netcdf_table() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/netcdf-route.json");
+    let area = ReadArea::Route {
+        margin_fraction: MARGIN_FRACTION,
+    };
+    let loaded = load_mission_reading(&path, area).expect("the mission loads");
+    let ecm = Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins).unwrap();
+    let ocean = Ocean {
+        field: &loaded.field,
+        floor: loaded.floor.as_ref(),
+        altitude_m: loaded.altitude_m,
+    };
+    let m = &loaded.mission;
+    let p = RouteProblem {
+        model: &ecm,
+        field: &ocean,
+        mission: m,
+        leg_caps_m: Some(&loaded.leg_caps_m),
+    };
+    let depth_m = m.bounds.depth_m.1;
+    let (a, b) = (m.legs[0].start, m.legs[m.legs.len() - 1].end);
+    let g_wp = fixed_depth_time_route(
+        &ocean,
+        a,
+        b,
+        m.bounds.depth_m.0,
+        depth_m,
+        GGS2_SPEED_MPS,
+        m.start_s.unwrap_or(0.0),
+        &RouteSettings::default(),
+    )
+    .expect("GGS2-style path");
+    println!();
+    println!(
+        "| field | flown for least | (a) straight leg | (b) GGS2-style ({depth_m:.0} m, {GGS2_SPEED_MPS} m/s, least time) | (c) glider-plan route | (c) vs (a) | (c) vs (b) | legs (b) | legs (c) | lattice -> route |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for objective in [RouteObjective::Energy, RouteObjective::Time] {
+        let st = RouteSettings {
+            altitude_m: loaded.altitude_m,
+            objective,
+            ..RouteSettings::default()
+        };
+        let straight = plan_routed(&ecm, &fly_straight(&p, &st).unwrap());
+        let caps = vec![depth_m; g_wp.len() - 1];
+        let g = plan_routed(&ecm, &fly_waypoints(&p, &g_wp, &caps, &st).unwrap());
+        let r = route_mission(&p, loaded.route_free, &st).unwrap();
+        let route = plan_routed(&ecm, &r);
+        let s = &r.pairs[0].stats;
+        let (name, unit, k) = match objective {
+            RouteObjective::Energy => ("energy", "J", 1.0),
+            RouteObjective::Time => ("time", "h", 1.0 / 3600.0),
+        };
+        println!(
+            "| {} ({} x {} lattice at {:.2} km) | {name} | {} | {} | {} | {} | {} | {} | {} | {:.1} -> {:.1} {unit} |",
+            m.name,
+            s.rows,
+            s.cols,
+            s.spacing_m.0 / 1e3,
+            cell(&straight),
+            cell(&g),
+            cell(&route),
+            pct_of(&straight, &route, objective),
+            pct_of(&g, &route, objective),
+            g_wp.len() - 1,
+            r.mission.legs.len(),
+            s.lattice_cost * k,
+            s.route_cost * k
         );
     }
 }

@@ -9,7 +9,7 @@ use serde_json::{Value, json};
 
 use super::{CliError, ModelKind, check_range, print_stdout};
 use crate::current::Current;
-use crate::io::mission::{LoadedMission, load_mission};
+use crate::io::mission::{LoadedMission, ReadArea, load_mission_reading};
 use crate::io::plan_out::{plan_json, plan_table};
 use crate::io::plot::{check_figure_path, draw_bytes};
 use crate::io::route_map::{RouteMap, route_figure};
@@ -17,8 +17,8 @@ use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::io::write::Outputs;
 use crate::model::AnyCycleModel;
 use crate::plan::route::{
-    Ocean, RouteError, RouteField, RouteObjective, RouteProblem, RouteSettings, RoutedMission,
-    fly_straight, plan_routed, route_mission,
+    MARGIN_FRACTION, Ocean, RouteError, RouteField, RouteObjective, RouteProblem, RouteSettings,
+    RoutedMission, fly_straight, plan_routed, route_mission,
 };
 use crate::plan::{Objective, Plan, PlanStatus, Position, SearchSettings, plan_mission};
 
@@ -71,7 +71,12 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     if let Some(p) = &a.plot {
         check_figure_path("--plot", p)?;
     }
-    let loaded = load_mission(&a.mission)?;
+    // A NetCDF field is read over the lattice's area, not only the track,
+    // so the route can go round what lies on the track.
+    let area = ReadArea::Route {
+        margin_fraction: MARGIN_FRACTION,
+    };
+    let loaded = load_mission_reading(&a.mission, area)?;
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
@@ -110,6 +115,8 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     let st = RouteSettings {
         resolution_m,
         headings: a.headings,
+        // The lattice's walls keep the clearance the legs keep.
+        altitude_m: loaded.altitude_m,
         objective: match a.objective {
             ObjectiveArg::Energy => RouteObjective::Energy,
             ObjectiveArg::Time => RouteObjective::Time,

@@ -398,10 +398,32 @@ pub struct LoadedMission {
 /// The name standing for standard input where a mission path is expected.
 pub const STDIN_PATH: &str = "-";
 
+/// How much of a NetCDF current or bathymetry file a mission reads.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum ReadArea {
+    /// The box of the waypoints' track and a few cells around it: what
+    /// flying the legs looks up.
+    #[default]
+    Track,
+    /// Also, where the file has it, the area a route search lays its
+    /// lattice over: the box of each pair of waypoints it routes (of the
+    /// first and last with `"route": "free"`) widened on every side by
+    /// `margin_fraction` of the pair's distance.
+    Route {
+        /// The lattice's margin as a fraction of the pair's distance.
+        margin_fraction: f64,
+    },
+}
+
 /// Reads and validates a mission file; `-` reads standard input (its
 /// relative paths resolve against the working directory, and errors name
 /// it `<stdin>`).
 pub fn load_mission(path: &Path) -> Result<LoadedMission, IoError> {
+    load_mission_reading(path, ReadArea::Track)
+}
+
+/// [`load_mission`], reading NetCDF files over `area`.
+pub fn load_mission_reading(path: &Path, area: ReadArea) -> Result<LoadedMission, IoError> {
     if path.as_os_str() == STDIN_PATH {
         // Bounded: a mission is kilobytes; an endless pipe must not fill memory.
         const MAX_STDIN_BYTES: u64 = 64 << 20;
@@ -421,12 +443,12 @@ pub fn load_mission(path: &Path) -> Result<LoadedMission, IoError> {
                 MAX_STDIN_BYTES >> 20
             ))));
         }
-        return parse_mission(&text, "<stdin>", Path::new(""));
+        return parse_mission_reading(&text, "<stdin>", Path::new(""), area);
     }
     let file = path.display().to_string();
     let text = json::read_text(path, json::MAX_JSON_BYTES)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse_mission(&text, &file, &base)
+    parse_mission_reading(&text, &file, &base, area)
 }
 
 /// m/s in one knot.
@@ -489,6 +511,16 @@ fn join_path(outer: &str, inner: &str) -> String {
 
 /// Parses and validates mission text; `base` resolves relative paths.
 pub fn parse_mission(text: &str, file: &str, base: &Path) -> Result<LoadedMission, IoError> {
+    parse_mission_reading(text, file, base, ReadArea::Track)
+}
+
+/// [`parse_mission`], reading NetCDF files over `area`.
+pub fn parse_mission_reading(
+    text: &str,
+    file: &str,
+    base: &Path,
+    area: ReadArea,
+) -> Result<LoadedMission, IoError> {
     let text = json::strip_bom(text);
     let m: MissionFile = json::parse_explained(text, file)?;
     let bad = |path: &str, msg: String| IoError::invalid(file, text, path, msg);
@@ -833,7 +865,8 @@ pub fn parse_mission(text: &str, file: &str, base: &Path) -> Result<LoadedMissio
                 ));
             }
             let window = start_s.map(|t| (t, t + mission_horizon_s(&positions)));
-            let r = read_netcdf_current(spec, base, &positions, window, b.depth_m[1])
+            let around = area_points(&positions, area, m.route == RouteMode::Free);
+            let r = read_netcdf_current(spec, base, &positions, &around, window, b.depth_m[1])
                 .map_err(|(p, e)| bad(p, e))?;
             own_floor = Some(r.floor);
             current_source = r.source;
@@ -851,10 +884,12 @@ pub fn parse_mission(text: &str, file: &str, base: &Path) -> Result<LoadedMissio
                 ));
             }
             let route = route_points(&positions);
+            let around = area_points(&positions, area, m.route == RouteMode::Free);
             let req = super::netcdf::BathymetryRequest {
                 path: &base.join(bp),
                 variable: variable.as_deref(),
                 route: &route,
+                around: &around,
             };
             let (f, src) = super::netcdf::read_bathymetry(&req)
                 .map_err(|e| bad("bathymetry.netcdf.path", e.to_string()))?;
@@ -1082,6 +1117,36 @@ fn route_points(positions: &[Position]) -> Vec<(f64, f64)> {
     out
 }
 
+/// The corners (lat, lon) of the boxes `area` adds to the track: each
+/// routed pair's box widened by the margin (none for [`ReadArea::Track`]).
+fn area_points(positions: &[Position], area: ReadArea, free: bool) -> Vec<(f64, f64)> {
+    let ReadArea::Route { margin_fraction } = area else {
+        return Vec::new();
+    };
+    let pairs: Vec<(Position, Position)> = match (free, positions.first(), positions.last()) {
+        (true, Some(a), Some(b)) => vec![(*a, *b)],
+        _ => positions.windows(2).map(|w| (w[0], w[1])).collect(),
+    };
+    let m_per_deg = crate::plan::route::lattice::metres_per_degree();
+    let mut out = Vec::new();
+    for (a, b) in pairs {
+        let (dist_m, _) = crate::plan::geometry::length_and_bearing(&a, &b);
+        let ((la, lo), (lb, mut ob)) = (a.coords(), b.coords());
+        // The pair's longitudes one interval, as the track unrolls them.
+        ob = lo + (ob - lo + 180.0).rem_euclid(360.0) - 180.0;
+        let (lat0, lat1) = (la.min(lb), la.max(lb));
+        let dlat = margin_fraction * dist_m / m_per_deg;
+        let (lat0, lat1) = ((lat0 - dlat).max(-90.0), (lat1 + dlat).min(90.0));
+        let cos = lat0.abs().max(lat1.abs()).to_radians().cos().max(0.05);
+        // Under half a turn in all, so the corners unroll as one interval.
+        let most = (0.5 * (179.0 - (ob - lo).abs())).max(0.0);
+        let dlon = (margin_fraction * dist_m / (m_per_deg * cos)).min(most);
+        let (lon0, lon1) = (lo.min(ob) - dlon, lo.max(ob) + dlon);
+        out.extend([(lat0, lon0), (lat1, lon0), (lat1, lon1), (lat0, lon1)]);
+    }
+    out
+}
+
 /// The longest a mission can take, s: its length at 5 cm/s over ground
 /// (slower than any glider worth planning), plus a day. Bounds the time
 /// steps read.
@@ -1098,6 +1163,7 @@ fn read_netcdf_current(
     spec: &NetcdfSpec,
     base: &Path,
     positions: &[Position],
+    around: &[(f64, f64)],
     window_s: Option<(f64, f64)>,
     max_depth_m: f64,
 ) -> Result<super::netcdf::FieldRead, (&'static str, String)> {
@@ -1117,6 +1183,7 @@ fn read_netcdf_current(
         u: spec.u.as_deref(),
         v: spec.v.as_deref(),
         route: &route,
+        around,
         window_s,
         max_depth_m,
     };

@@ -30,6 +30,10 @@ pub struct FieldRequest<'a> {
     pub v: Option<&'a str>,
     /// Points along the route (lat, lon in degrees), in route order.
     pub route: &'a [(f64, f64)],
+    /// Further points (lat, lon in degrees) to read where the file has
+    /// them, clipped to its box: the area a route search may go round
+    /// through. Empty: the route's box alone.
+    pub around: &'a [(f64, f64)],
     /// The mission's start and the latest it can end, s since 1970 UTC;
     /// `None` when the mission gives no start_time.
     pub window_s: Option<(f64, f64)>,
@@ -192,8 +196,47 @@ fn describe_box(lat: (f64, f64), lon: (f64, f64)) -> String {
 }
 
 /// Picks the horizontal axes for the route, naming the first route point
-/// outside the file's box.
+/// outside the file's box; then widens them to the box of the route and
+/// `around` together, clipped to the file's box.
 fn pick_horizontal(
+    path: &Path,
+    dims: &[Dim],
+    route: &[(f64, f64)],
+    around: &[(f64, f64)],
+) -> Result<(AxisPick, AxisPick), NetcdfError> {
+    let picks = pick_route(path, dims, route)?;
+    if around.is_empty() {
+        return Ok(picks);
+    }
+    let values = |r| &dims.iter().find(|d| d.role == r).expect("checked").values;
+    let (lat_v, lon_v) = (values(Role::Lat), values(Role::Lon));
+    let all: Vec<(f64, f64)> = route.iter().chain(around).copied().collect();
+    let ((la0, la1), (lo0, lo1)) = route_box(&all);
+    let (ya, yb) = axis_range(lat_v);
+    let lat = pick_plain(lat_v, la0.max(ya), la1.min(yb), MARGIN_CELLS).unwrap_or(picks.0);
+    let lon = pick_lon(lon_v, lo0, lo1, MARGIN_CELLS).or_else(|_| {
+        // A regional axis: shift by the whole turns that bring the route
+        // in (as pick_lon does), clip there, and shift back.
+        let (xa, xb) = axis_range(lon_v);
+        let track_lo = route_box(route).1.0;
+        let shift = 360.0 * ((xa - track_lo) / 360.0).ceil();
+        let (a, b) = ((lo0 + shift).max(xa) - shift, (lo1 + shift).min(xb) - shift);
+        pick_lon(lon_v, a, b, MARGIN_CELLS)
+    });
+    Ok((lat, lon.unwrap_or(picks.1)))
+}
+
+/// The least and greatest values of an axis.
+fn axis_range(v: &[f64]) -> (f64, f64) {
+    (
+        v.iter().copied().fold(f64::INFINITY, f64::min),
+        v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    )
+}
+
+/// Picks the horizontal axes for the route's box, naming the first route
+/// point outside the file's box.
+fn pick_route(
     path: &Path,
     dims: &[Dim],
     route: &[(f64, f64)],
@@ -289,7 +332,7 @@ fn read_one(
             }
         }
     }
-    let (lat, lon) = pick_horizontal(path, &dims, req.route)?;
+    let (lat, lon) = pick_horizontal(path, &dims, req.route, req.around)?;
     let tdim = dims.iter().find(|d| d.role == Role::Time);
     let times_s = match tdim {
         Some(d) => {
@@ -591,6 +634,9 @@ pub struct BathymetryRequest<'a> {
     pub variable: Option<&'a str>,
     /// Points along the route (lat, lon in degrees), in route order.
     pub route: &'a [(f64, f64)],
+    /// Further points to read where the file has them (see
+    /// [`FieldRequest::around`]).
+    pub around: &'a [(f64, f64)],
 }
 
 /// Reads a bathymetry grid over the route's box: GEBCO-style elevation
@@ -629,7 +675,7 @@ pub fn read_bathymetry(req: &BathymetryRequest<'_>) -> Result<(SeaFloor, Value),
             format!("`{}` must be a 2-D (lat, lon) grid", var.name()),
         ));
     }
-    let (lat, lon) = pick_horizontal(path, &dims, req.route)?;
+    let (lat, lon) = pick_horizontal(path, &dims, req.route, req.around)?;
     if lat.len() * lon.len() > MAX_VALUES {
         return Err(err(
             path,

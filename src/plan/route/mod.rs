@@ -20,6 +20,7 @@
 //! less than lambda per metre, and the path to the goal is at least the
 //! great-circle distance long: the heuristic is admissible and consistent.
 
+pub mod compare;
 pub mod cost;
 pub mod field;
 pub mod lattice;
@@ -27,6 +28,7 @@ pub mod search;
 pub mod smooth;
 pub mod synthetic;
 
+pub use compare::fixed_depth_time_route;
 pub use cost::{
     CostTable, EdgeCost, EdgeQuery, EdgeValue, FixedDepthTimeCost, LegCost, RouteObjective,
     TableCost,
@@ -62,6 +64,10 @@ pub enum RouteError {
     },
 }
 
+/// The lattice's default margin beyond the box of the two waypoints, as a
+/// fraction of their distance.
+pub const MARGIN_FRACTION: f64 = 0.4;
+
 /// How routes are searched.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RouteSettings {
@@ -69,7 +75,7 @@ pub struct RouteSettings {
     /// the distance, at least 1 km, for fields without a grid).
     pub resolution_m: Option<f64>,
     /// How far the lattice reaches beyond the box of the two waypoints,
-    /// m; `None`: 40 % of their distance.
+    /// m; `None`: [`MARGIN_FRACTION`] (40 %) of their distance.
     pub margin_m: Option<f64>,
     /// Headings per node: 16 or 32.
     pub headings: usize,
@@ -192,7 +198,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     let res = st
         .resolution_m
         .unwrap_or_else(|| default_resolution_m(p.field, &from, dist));
-    let margin = st.margin_m.unwrap_or(0.4 * dist);
+    let margin = st.margin_m.unwrap_or(MARGIN_FRACTION * dist);
     let lattice = Lattice::between(&from, &to, res, margin, st.headings, p.field.extent())?;
     let mut bounds = m.bounds;
     bounds.depth_m.1 = bounds.depth_m.1.min(cap_m);

@@ -14,6 +14,11 @@ Files (next to this script):
 - hycom-like.nc: HYCOM / GOFS layout (water_u/water_v, lon 0..360 east,
   lat, depth, time in "hours since 2000-01-01 00:00:00"), shorts with
   scale_factor 0.001, _FillValue and missing_value -30000, zlib.
+- routing-eddy.nc: a CMEMS-like 5-day forecast for routing (uo/vo packed
+  shorts, zlib): a surface-intensified cyclonic eddy drifting north-west
+  across a west-to-east route at 36 N, an island north of the route, a
+  coast with a shelf along the north edge and a bank (floor 130 m) south of
+  the route, land and the floor given by fill values. See routing_field.
 - expected.json: per file, unpacked values at a few nodes read back with
   netCDF4 (NaN written as null), for the Rust reader to match.
 """
@@ -137,6 +142,89 @@ def make_hycom(path):
             var[:] = vals
 
 
+ROUTING_DEPTHS = [0.494, 10.536, 29.444, 65.807, 130.666, 266.04, 541.089, 1062.44]
+
+# The routing fixture's features (degrees, m, m/s, hours); the Rust tests
+# name the island and the bank by these boxes.
+EDDY_LAT0, EDDY_LON0 = 35.93, 14.70  # centre at the first step
+EDDY_DRIFT_MPS = (-0.03, 0.03)  # east, north
+EDDY_RADIUS_M = 15_000.0  # radius of the fastest swirl
+EDDY_SPEED_MPS = 0.35
+EDDY_DECAY_M = 300.0
+BACKGROUND_EAST_MPS = 0.04
+ISLAND = ((36.08, 36.17), (14.79, 14.92))  # (lat range, lon range), land
+BANK = ((35.75, 35.85), (14.75, 14.96))  # floor at the 130.666 m level
+COAST_LAT = 36.4  # land north of this; the shelf shoals toward it from 36.25
+
+
+def routing_field(t_h, z, lat, lon):
+    """Velocities, m/s: a cyclonic (anticlockwise) eddy, its swirl
+    v(r) = V (r/R) exp((1 - (r/R)^2) / 2) decaying as exp(-z/D), its centre
+    drifting at EDDY_DRIFT_MPS, over a weak eastward background."""
+    m_lat = 111_195.0
+    m_lon = m_lat * np.cos(np.radians(36.0))
+    dx = (lon - EDDY_LON0) * m_lon - EDDY_DRIFT_MPS[0] * t_h * 3600.0
+    dy = (lat - EDDY_LAT0) * m_lat - EDDY_DRIFT_MPS[1] * t_h * 3600.0
+    r = np.hypot(dx, dy)
+    q = r / EDDY_RADIUS_M
+    swirl = EDDY_SPEED_MPS * q * np.exp(0.5 * (1.0 - q * q)) * np.exp(-z / EDDY_DECAY_M)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = np.where(r > 0, -dy / r, 0.0)
+        uy = np.where(r > 0, dx / r, 0.0)
+    return BACKGROUND_EAST_MPS + swirl * ux, swirl * uy
+
+
+def routing_floor(lat, lon):
+    """Sea floor depth, m (NaN on land): 2000 m, the shelf shoaling from
+    2000 m at 36.25 N to 40 m at the coast, the bank's 130.666 m."""
+    shelf = 2000.0 - (2000.0 - 40.0) * np.clip((lat - 36.25) / (COAST_LAT - 36.25), 0.0, 1.0)
+    inside = lambda box: (lat >= box[0][0]) & (lat <= box[0][1]) & (lon >= box[1][0]) & (lon <= box[1][1])
+    floor = np.where(inside(BANK), 130.666, shelf)
+    return np.where(inside(ISLAND) | (lat > COAST_LAT), np.nan, floor)
+
+
+def make_routing(path):
+    lat = np.round(35.5 + np.arange(25) / 24.0, 6)
+    lon = np.round(14.0 + np.arange(37) / 24.0, 6)
+    depth = np.array(ROUTING_DEPTHS)
+    base_h = 666_000.0  # 2025-12-23T00:00:00Z in hours since 1950-01-01
+    times = base_h + 24.0 * np.arange(6)
+    with Dataset(path, "w", format="NETCDF4") as ds:
+        ds.Conventions = "CF-1.6"
+        ds.title = "CMEMS-like synthetic forecast with a drifting eddy (glider-plan routing fixture)"
+        for name, n in [("time", len(times)), ("depth", len(depth)), ("latitude", len(lat)), ("longitude", len(lon))]:
+            ds.createDimension(name, n)
+        for name, vals, attrs, typ in [
+            ("time", times, {"units": "hours since 1950-01-01", "calendar": "gregorian",
+                             "standard_name": "time", "axis": "T"}, "f8"),
+            ("depth", depth, {"units": "m", "positive": "down", "standard_name": "depth", "axis": "Z"}, "f4"),
+            ("latitude", lat, {"units": "degrees_north", "standard_name": "latitude", "axis": "Y"}, "f4"),
+            ("longitude", lon, {"units": "degrees_east", "standard_name": "longitude", "axis": "X"}, "f4"),
+        ]:
+            var = ds.createVariable(name, typ, (name,))
+            for k, v in attrs.items():
+                setattr(var, k, v)
+            var[:] = vals
+        T, Z, Y, X = np.meshgrid(times - base_h, depth, lat, lon, indexing="ij")
+        u, v = routing_field(T, Z, Y, X)
+        floor = routing_floor(Y, X)
+        # Land (NaN floor) and every level below the floor are fill values.
+        mask = np.isnan(floor) | (Z > np.nan_to_num(floor, nan=-1.0) + 1e-3)
+        for name, std, vals in [
+            ("uo", "eastward_sea_water_velocity", u),
+            ("vo", "northward_sea_water_velocity", v),
+        ]:
+            var = ds.createVariable(
+                name, "i2", ("time", "depth", "latitude", "longitude"),
+                zlib=True, complevel=4, shuffle=True, chunksizes=(1, 8, 25, 37), fill_value=-32767,
+            )
+            var.standard_name = std
+            var.units = "m s-1"
+            var.scale_factor = 0.001
+            var.add_offset = 0.0
+            var[:] = np.ma.masked_array(vals, mask=mask)
+
+
 def read_back(path, u_name, v_name, lat_name, lon_name, nodes):
     """Unpacked values at (t, z, i, j) nodes read with netCDF4, and the axes."""
     out = {"nodes": []}
@@ -161,6 +249,7 @@ def main():
     hy = os.path.join(HERE, "hycom-like.nc")
     make_cmems(cm)
     make_hycom(hy)
+    make_routing(os.path.join(HERE, "routing-eddy.nc"))
     expected = {
         "cmems-like.nc": read_back(cm, "uo", "vo", "latitude", "longitude",
                                    [(0, 0, 0, 0), (1, 3, 6, 9), (2, 7, 2, 4), (3, 9, 0, 0), (0, 9, 6, 15), (0, 0, 12, 18)]),
