@@ -1,11 +1,12 @@
 //! Route search: exactness against exhaustive search, the leg cost
 //! re-flown, smoothing, determinism and the physics of synthetic fields.
 
+use glider_plan::io::mission::ReadArea;
 use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
 use glider_plan::plan::route::synthetic::{self, Synthetic};
 use glider_plan::plan::route::*;
 use glider_plan::plan::{
-    Mission, Objective, Position, SearchBounds, SearchSettings, fly_leg, plan_mission,
+    Mission, Objective, PlanStatus, Position, SearchBounds, SearchSettings, fly_leg, plan_mission,
 };
 
 const LENGTH_M: f64 = 60_000.0;
@@ -593,4 +594,301 @@ fn route_cli_refuses_bad_flags_and_writes_nothing() {
         );
         assert!(!out.exists());
     }
+}
+
+// --- The NetCDF forecast fixture (tests/data/netcdf/routing-eddy.nc) ---
+
+/// The fixture's land, as tests/data/netcdf/make_fixtures.py lays it (its
+/// ISLAND box and COAST_LAT): nodes inside are fill values at every level.
+const ISLAND_LAT: (f64, f64) = (36.08, 36.17);
+const ISLAND_LON: (f64, f64) = (14.79, 14.92);
+const COAST_LAT: f64 = 36.4;
+/// The eddy's centre at the field's first step (2025-12-23T00:00Z) and its
+/// drift northward, m/s (make_fixtures.py's EDDY_LAT0, EDDY_DRIFT_MPS).
+const EDDY_LAT0: f64 = 35.93;
+const EDDY_NORTH_MPS: f64 = 0.03;
+const FIELD_T0_S: f64 = 1_766_448_000.0;
+
+fn netcdf_mission(area: ReadArea) -> glider_plan::io::mission::LoadedMission {
+    let path = crate::common::repo().join("missions/netcdf-route.json");
+    glider_plan::io::mission::load_mission_reading(&path, area).unwrap()
+}
+
+/// The NetCDF mission with its waypoints moved to `waypoints` (lat, lon).
+fn netcdf_mission_between(waypoints: &[(f64, f64)]) -> glider_plan::io::mission::LoadedMission {
+    let dir = crate::common::repo().join("missions");
+    let text = std::fs::read_to_string(dir.join("netcdf-route.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["waypoints"] = waypoints
+        .iter()
+        .map(|&(lat, lon)| serde_json::json!({"lat": lat, "lon": lon}))
+        .collect();
+    glider_plan::io::mission::parse_mission_reading(
+        &v.to_string(),
+        "moved.json",
+        &dir,
+        route_area(),
+    )
+    .unwrap()
+}
+
+fn route_area() -> ReadArea {
+    ReadArea::Route {
+        margin_fraction: MARGIN_FRACTION,
+    }
+}
+
+/// The tests' light settings at a 5 km lattice, the margin the CLI's.
+fn netcdf_settings(objective: RouteObjective) -> RouteSettings {
+    RouteSettings {
+        margin_m: None,
+        objective,
+        ..settings(5_000.0)
+    }
+}
+
+/// The three routes of docs/routing.md's NetCDF comparison, each flown by
+/// the leg cost of `objective`: (a) the straight leg, (b) the GGS2-style
+/// route (least time over the DAC to 1000 m at 0.3 m/s), (c) the route.
+struct Compared {
+    straight: RoutedMission,
+    ggs2: RoutedMission,
+    route: RoutedMission,
+}
+
+fn compare(
+    loaded: &glider_plan::io::mission::LoadedMission,
+    ecm: &Ecm,
+    objective: RouteObjective,
+) -> Compared {
+    let ocean = Ocean {
+        field: &loaded.field,
+        floor: loaded.floor.as_ref(),
+        altitude_m: loaded.altitude_m,
+    };
+    let m = &loaded.mission;
+    let p = RouteProblem {
+        model: ecm,
+        field: &ocean,
+        mission: m,
+        leg_caps_m: Some(&loaded.leg_caps_m),
+    };
+    let st = netcdf_settings(objective);
+    let (a, b) = (m.legs[0].start, m.legs[0].end);
+    let wp = fixed_depth_time_route(
+        &ocean,
+        a,
+        b,
+        m.bounds.depth_m.0,
+        m.bounds.depth_m.1,
+        0.3,
+        m.start_s.unwrap(),
+        &st,
+    )
+    .unwrap();
+    let caps = vec![m.bounds.depth_m.1; wp.len() - 1];
+    Compared {
+        straight: fly_straight(&p, &st).unwrap(),
+        ggs2: fly_waypoints(&p, &wp, &caps, &st).unwrap(),
+        route: route_mission(&p, false, &st).unwrap(),
+    }
+}
+
+/// Each leg rebuilt from the field at its departure time and flown by
+/// `fly_leg` at the plan's setting: the total energy, J.
+fn reflown_energy_j(
+    loaded: &glider_plan::io::mission::LoadedMission,
+    ecm: &Ecm,
+    r: &RoutedMission,
+) -> f64 {
+    let ocean = Ocean {
+        field: &loaded.field,
+        floor: loaded.floor.as_ref(),
+        altitude_m: loaded.altitude_m,
+    };
+    r.mission
+        .legs
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let leg = ocean
+                .leg(k, l.start, l.end, l.depth_cap_m, r.depart_s[k])
+                .unwrap();
+            let s = r.settings[k].as_ref().unwrap();
+            fly_leg(ecm, &leg, s, &loaded.mission.cond)
+                .unwrap()
+                .energy_j
+                .total
+        })
+        .sum()
+}
+
+#[test]
+fn netcdf_route_beats_the_straight_leg_and_the_ggs2_style_route() {
+    let loaded = netcdf_mission(route_area());
+    let ecm = Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins).unwrap();
+    let e = compare(&loaded, &ecm, RouteObjective::Energy);
+    let plans: Vec<_> = [&e.straight, &e.ggs2, &e.route]
+        .iter()
+        .map(|r| plan_routed(&ecm, r))
+        .collect();
+    let energy: Vec<f64> = plans.iter().map(|p| p.energy_j.unwrap()).collect();
+    // Least energy: (c) under both, by more than the table's error
+    // (measured at 5 km: 1060.7 kJ against 1191.5 and 1097.5 kJ).
+    assert!(energy[2] < 0.95 * energy[0], "{energy:?}");
+    assert!(energy[2] < 0.98 * energy[1], "{energy:?}");
+    // Every figure is the leg cost's own: re-flown leg by leg with fly_leg.
+    for (r, p) in [&e.straight, &e.ggs2, &e.route].iter().zip(&plans) {
+        let again = reflown_energy_j(&loaded, &ecm, r);
+        let reported = p.energy_j.unwrap();
+        assert!(
+            (again - reported).abs() <= 1e-9 * reported,
+            "{again} vs {reported}"
+        );
+    }
+    let pair = &e.route.pairs[0];
+    assert!((pair.route.cost - energy[2]).abs() <= 1e-9 * energy[2]);
+    assert!(pair.stats.route_cost <= pair.stats.lattice_cost * (1.0 + 1e-12));
+    // The physics: a cyclonic eddy south of the line heads the straight leg
+    // on its northern flank; the route crosses to its eastward southern
+    // flank, south of where the drifting centre is when it passes.
+    let south_of_centre = e
+        .route
+        .mission
+        .legs
+        .iter()
+        .zip(&e.route.depart_s)
+        .any(|(l, &t)| {
+            let centre_lat = EDDY_LAT0 + EDDY_NORTH_MPS * (t - FIELD_T0_S) / 111_195.0;
+            l.start.coords().0 < centre_lat - 0.03
+        });
+    assert!(south_of_centre, "{:?}", e.route.mission.legs);
+    // Least time: each flown at its least-time setting, glider-plan's
+    // least-time route is faster than both (measured: 60.7 h against 64.6
+    // and 61.8 h).
+    let t = compare(&loaded, &ecm, RouteObjective::Time);
+    let time: Vec<f64> = [&t.straight, &t.ggs2, &t.route]
+        .iter()
+        .map(|r| plan_routed(&ecm, r).time_s.unwrap())
+        .collect();
+    assert!(time[2] < 0.98 * time[0], "{time:?}");
+    assert!(time[2] < time[1], "{time:?}");
+}
+
+/// Every leg of `r` sampled every fortieth: off the fixture's land (by
+/// its own boxes) and over water as the reader sees it; with `floor_known`
+/// also over water deep enough to dive, and its dives capped above the
+/// shallowest water it crosses.
+fn assert_over_water(
+    loaded: &glider_plan::io::mission::LoadedMission,
+    name: &str,
+    r: &RoutedMission,
+    floor_known: bool,
+) {
+    let ocean = Ocean {
+        field: &loaded.field,
+        floor: loaded.floor.as_ref(),
+        altitude_m: loaded.altitude_m,
+    };
+    let least_m = loaded.mission.bounds.depth_m.0 + loaded.altitude_m;
+    {
+        for l in &r.mission.legs {
+            if floor_known {
+                let (shallowest, _) = l.shallowest.unwrap();
+                assert!(
+                    l.depth_cap_m <= shallowest - loaded.altitude_m + 1e-9,
+                    "{name}: {l:?}"
+                );
+            }
+            for k in 0..=40 {
+                let p = glider_plan::plan::geometry::interpolate(&l.start, &l.end, k as f64 / 40.0);
+                let (lat, lon) = p.coords();
+                // Off the fixture's land, by its own boxes.
+                let on_island = (ISLAND_LAT.0..=ISLAND_LAT.1).contains(&lat)
+                    && (ISLAND_LON.0..=ISLAND_LON.1).contains(&lon);
+                assert!(
+                    !on_island && lat < COAST_LAT,
+                    "{name} crosses land at {p:?}"
+                );
+                // And over water, as the reader sees it; glider-plan's
+                // route also over water deep enough to dive.
+                assert!(
+                    ocean.local(&p).is_some(),
+                    "{name} leaves the water at {p:?}"
+                );
+                if floor_known {
+                    let d = ocean.water_depth_m(&p).unwrap();
+                    assert!(d >= least_m, "{name} crosses {d} m of water at {p:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn netcdf_routes_stay_over_water_deep_enough_and_off_the_land() {
+    let loaded = netcdf_mission(route_area());
+    let ecm = Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins).unwrap();
+    let e = compare(&loaded, &ecm, RouteObjective::Energy);
+    assert_over_water(&loaded, "ggs2", &e.ggs2, false);
+    assert_over_water(&loaded, "route", &e.route, true);
+    // The route crosses the edge of the 130 m bank: dives capped there.
+    let capped = e
+        .route
+        .mission
+        .legs
+        .iter()
+        .filter(|l| l.depth_cap_m < 120.0)
+        .count();
+    assert!(capped > 0, "{:?}", e.route.mission.legs);
+    // Waypoints either side of the island: the straight leg crosses it
+    // and cannot be flown; the route goes round, over water all along.
+    let across = netcdf_mission_between(&[(36.125, 14.6), (36.125, 15.1)]);
+    let a = compare(&across, &ecm, RouteObjective::Energy);
+    assert!(a.straight.mission.legs[0].blocked.is_some());
+    assert_eq!(
+        plan_routed(&ecm, &a.straight).status,
+        PlanStatus::Infeasible
+    );
+    assert!(a.route.pairs[0].stats.walls > 0);
+    assert_over_water(&across, "route round the island", &a.route, true);
+    assert_over_water(&across, "ggs2 round the island", &a.ggs2, false);
+    assert_eq!(plan_routed(&ecm, &a.route).status, PlanStatus::Optimal);
+}
+
+#[test]
+fn netcdf_route_reads_the_lattice_area_and_is_identical_for_any_thread_count() {
+    let st = netcdf_settings(RouteObjective::Energy);
+    let run = |area: ReadArea, threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let loaded = netcdf_mission(area);
+            let ecm =
+                Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins).unwrap();
+            let ocean = Ocean {
+                field: &loaded.field,
+                floor: loaded.floor.as_ref(),
+                altitude_m: loaded.altitude_m,
+            };
+            let p = RouteProblem {
+                model: &ecm,
+                field: &ocean,
+                mission: &loaded.mission,
+                leg_caps_m: Some(&loaded.leg_caps_m),
+            };
+            route_mission(&p, false, &st).unwrap()
+        })
+    };
+    let (one, two) = (run(route_area(), 1), run(route_area(), 2));
+    assert_eq!(format!("{one:?}"), format!("{two:?}"));
+    // The lattice reaches 40 % of the 99 km distance north and south
+    // (ceil(39.6 km / 5 km) = 8 rows each side): the field was read over
+    // it. Read over the track's box alone, it is clipped to a few rows.
+    let s = &two.pairs[0].stats;
+    assert_eq!(s.rows, 2 * 8 + 1, "{s:?}");
+    let track = run(ReadArea::Track, 2);
+    assert!(track.pairs[0].stats.rows < 8, "{:?}", track.pairs[0].stats);
 }
