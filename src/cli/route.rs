@@ -12,7 +12,7 @@ use crate::current::Current;
 use crate::io::mission::{LoadedMission, ReadArea, load_mission_reading};
 use crate::io::plan_out::{plan_json, plan_table};
 use crate::io::plot::{check_figure_path, draw_bytes};
-use crate::io::route_map::{RouteMap, route_figure};
+use crate::io::route_map::{RouteMap, Walls, route_figure};
 use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::io::write::Outputs;
 use crate::model::AnyCycleModel;
@@ -303,8 +303,10 @@ fn summary(plan: &Plan, straight: &Plan, routed: &RoutedMission) -> String {
     o + "\n"
 }
 
-/// The route map: arrows of the depth-averaged current (deepest allowed
-/// dive, at the start) on a 25 x 25 grid over the routes' box.
+/// The route map: land and water too shallow to dive on a 100-cell grid
+/// along the longer side of the routes' box, arrows of the depth-averaged
+/// current (to the deepest allowed dive, or the clearance above the floor
+/// where the water is shallower; at the start) 25 along the longer side.
 fn plot(
     loaded: &LoadedMission,
     routed: &RoutedMission,
@@ -337,6 +339,7 @@ fn plot(
     // Pad each side by a tenth, and the narrow axis up to half the wide one.
     let pad = |w: f64, u: f64| (0.1 * w).max(0.5 * (side - w)).max(0.0) / u;
     let (p0, p1) = (pad(w0, unit.0), pad(w1, unit.1));
+    let (lo, hi) = ((lo.0 - p0, lo.1 - p1), (hi.0 + p0, hi.1 + p1));
     let depth = m.bounds.depth_m.1;
     let t = m.start_s.unwrap_or(0.0);
     let make = |a: f64, b: f64| match straight[0] {
@@ -346,15 +349,54 @@ fn plot(
         },
         Position::Local { .. } => Position::Local { x_m: a, y_m: b },
     };
-    let mut arrows: Vec<(Position, Current)> = Vec::new();
-    let n = 25;
-    for i in 0..n {
-        for j in 0..n {
-            let a = lo.0 - p0 + (hi.0 - lo.0 + 2.0 * p0) * i as f64 / (n - 1) as f64;
-            let b = lo.1 - p1 + (hi.1 - lo.1 + 2.0 * p1) * j as f64 / (n - 1) as f64;
+    let ocean = Ocean {
+        field: &loaded.field,
+        floor: loaded.floor.as_ref(),
+        altitude_m: loaded.altitude_m,
+    };
+    let least_m = m.bounds.depth_m.0 + loaded.altitude_m;
+    // Cells: square in metres, 100 along the longer side.
+    let cell_m = ((hi.0 - lo.0) * unit.0).max((hi.1 - lo.1) * unit.1) / 100.0;
+    let cell = (cell_m / unit.0, cell_m / unit.1);
+    let extent = RouteField::extent(&ocean);
+    let inside = |a: f64, b: f64| {
+        extent.is_none_or(|((a0, a1), (b0, b1))| a >= a0 && a <= a1 && b >= b0 && b <= b1)
+    };
+    let (mut land, mut shallow) = (Vec::new(), Vec::new());
+    let n = |w: f64, c: f64| ((w / c).ceil() as usize).max(1);
+    for i in 0..n(hi.0 - lo.0, cell.0) {
+        for j in 0..n(hi.1 - lo.1, cell.1) {
+            let (a, b) = (
+                lo.0 + (i as f64 + 0.5) * cell.0,
+                lo.1 + (j as f64 + 0.5) * cell.1,
+            );
             let p = make(a, b);
-            if let Some(l) = RouteField::local(&loaded.field, &p) {
-                arrows.push((p, l.dac_at(depth, t)));
+            if !inside(a, b) {
+                continue;
+            }
+            match (ocean.local(&p), ocean.water_depth_m(&p)) {
+                (None, _) => land.push(p),
+                (Some(_), Some(d)) if d < least_m => shallow.push(p),
+                _ => {}
+            }
+        }
+    }
+    let mut arrows: Vec<(Position, Current)> = Vec::new();
+    // Arrows 25 along the longer side, as far apart on the shorter.
+    let step_m = cell_m * 100.0 / 24.0;
+    let count = |w: f64, u: f64| ((w * u / step_m).round() as usize).max(1);
+    let (k0, k1) = (count(hi.0 - lo.0, unit.0), count(hi.1 - lo.1, unit.1));
+    for i in 0..=k0 {
+        for j in 0..=k1 {
+            let a = lo.0 + (hi.0 - lo.0) * i as f64 / k0 as f64;
+            let b = lo.1 + (hi.1 - lo.1) * j as f64 / k1 as f64;
+            let p = make(a, b);
+            let water = ocean.water_depth_m(&p).unwrap_or(f64::INFINITY);
+            if let Some(l) = ocean.local(&p)
+                && water >= least_m
+            {
+                let dive = depth.min(water - loaded.altitude_m);
+                arrows.push((p, l.dac_at(dive, t)));
             }
         }
     }
@@ -363,7 +405,12 @@ fn plot(
         straight: &straight,
         route: &route,
         arrows: &arrows,
-        arrow_label: format!("depth-averaged current to {depth:.0} m"),
+        arrow_label: format!("depth-averaged current to {depth:.0} m or the floor, at the start"),
+        walls: Walls {
+            land: &land,
+            shallow: &shallow,
+            cell,
+        },
     });
     draw_bytes(&fig, path).map_err(CliError::from)
 }

@@ -21,6 +21,12 @@ pub enum SeriesStyle {
     HollowPoints,
     /// A line with filled circles on it.
     LinePoints,
+    /// Filled polygons (e.g. land on a map), one per run of points between
+    /// NaN points, in a light tint of the colour.
+    Filled,
+    /// Not drawn: points that only widen the axes' ranges (e.g. room for
+    /// the legend).
+    Room,
 }
 
 /// One series of (x, y) points.
@@ -295,6 +301,27 @@ fn draw_panel<DB: DrawingBackend>(
                     }
                     if s.style == SeriesStyle::LinePoints {
                         chart.draw_series(run.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+                    }
+                }
+            }
+            SeriesStyle::Room => {}
+            SeriesStyle::Filled => {
+                // Opaque (the grid lines stay under it): the colour 45 %
+                // over white.
+                let tint = |v: u8| (255.0 - 0.45 * (255.0 - f64::from(v))).round() as u8;
+                let fill = RGBColor(tint(c.0), tint(c.1), tint(c.2)).filled();
+                let mut first = true;
+                for run in pts.split(|p| !(p.0.is_finite() && p.1.is_finite())) {
+                    if run.len() < 3 {
+                        continue;
+                    }
+                    let a = chart.draw_series(std::iter::once(Polygon::new(run.to_vec(), fill)))?;
+                    if first && !s.label.is_empty() {
+                        a.label(s.label.as_str()).legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 5), (x + 20, y + 5)], fill)
+                        });
+                        any_label = true;
+                        first = false;
                     }
                 }
             }
