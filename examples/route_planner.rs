@@ -6,9 +6,11 @@
 
 use std::path::PathBuf;
 
-use glider_plan::io::mission::load_mission;
+use glider_plan::io::mission::{ReadArea, load_mission_reading};
 use glider_plan::model::Ecm;
-use glider_plan::plan::route::{RouteProblem, RouteSettings, plan_routed, route_mission};
+use glider_plan::plan::route::{
+    MARGIN_FRACTION, Ocean, RouteProblem, RouteSettings, plan_routed, route_mission,
+};
 use glider_plan::plan::{SearchSettings, plan_mission};
 
 fn main() {
@@ -17,7 +19,11 @@ fn main() {
             .nth(1)
             .unwrap_or_else(|| "missions/counter-current-grid.json".into()),
     );
-    let loaded = match load_mission(&path) {
+    // A NetCDF field is read over the lattice's area, not only the track.
+    let area = ReadArea::Route {
+        margin_fraction: MARGIN_FRACTION,
+    };
+    let loaded = match load_mission_reading(&path, area) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");
@@ -26,14 +32,24 @@ fn main() {
     };
     let ecm = Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins)
         .expect("validated vehicle");
+    // The field with its sea floor: land and shallow water are walls.
+    let ocean = Ocean {
+        field: &loaded.field,
+        floor: loaded.floor.as_ref(),
+        altitude_m: loaded.altitude_m,
+    };
     let problem = RouteProblem {
         model: &ecm,
-        field: &loaded.field,
+        field: &ocean,
         mission: &loaded.mission,
         leg_caps_m: Some(&loaded.leg_caps_m),
     };
     // Start to goal only, as `"route": "free"` asks.
-    let routed = match route_mission(&problem, true, &RouteSettings::default()) {
+    let st = RouteSettings {
+        altitude_m: loaded.altitude_m,
+        ..RouteSettings::default()
+    };
+    let routed = match route_mission(&problem, true, &st) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
