@@ -49,17 +49,12 @@ fn mission(s: &Synthetic) -> Mission {
 /// speed; its lattice nodes are the waypoints.
 fn ggs2(s: &Synthetic, m: &Mission, st: &RouteSettings) -> Vec<Position> {
     let (a, b) = (m.legs[0].start, m.legs[0].end);
-    fixed_depth_time_route(
-        &s.ocean(),
-        a,
-        b,
-        m.bounds.depth_m.0,
-        GGS2_DEPTH_M,
-        GGS2_SPEED_MPS,
-        0.0,
-        st,
-    )
-    .expect("GGS2-style path")
+    let glider = FixedDepthGlider {
+        least_depth_m: m.bounds.depth_m.0,
+        depth_m: GGS2_DEPTH_M,
+        speed_mps: GGS2_SPEED_MPS,
+    };
+    fixed_depth_time_route(&s.ocean(), a, b, &glider, 0.0, st).expect("GGS2-style path")
 }
 
 fn cell(p: &Plan) -> String {
@@ -178,13 +173,16 @@ fn netcdf_table() {
     };
     let depth_m = m.bounds.depth_m.1;
     let (a, b) = (m.legs[0].start, m.legs[m.legs.len() - 1].end);
+    let glider = FixedDepthGlider {
+        least_depth_m: m.bounds.depth_m.0,
+        depth_m,
+        speed_mps: GGS2_SPEED_MPS,
+    };
     let g_wp = fixed_depth_time_route(
         &ocean,
         a,
         b,
-        m.bounds.depth_m.0,
-        depth_m,
-        GGS2_SPEED_MPS,
+        &glider,
         m.start_s.unwrap_or(0.0),
         &RouteSettings::default(),
     )

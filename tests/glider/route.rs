@@ -675,17 +675,12 @@ fn compare(
     };
     let st = netcdf_settings(objective);
     let (a, b) = (m.legs[0].start, m.legs[0].end);
-    let wp = fixed_depth_time_route(
-        &ocean,
-        a,
-        b,
-        m.bounds.depth_m.0,
-        m.bounds.depth_m.1,
-        0.3,
-        m.start_s.unwrap(),
-        &st,
-    )
-    .unwrap();
+    let glider = FixedDepthGlider {
+        least_depth_m: m.bounds.depth_m.0,
+        depth_m: m.bounds.depth_m.1,
+        speed_mps: 0.3,
+    };
+    let wp = fixed_depth_time_route(&ocean, a, b, &glider, m.start_s.unwrap(), &st).unwrap();
     let caps = vec![m.bounds.depth_m.1; wp.len() - 1];
     Compared {
         straight: fly_straight(&p, &st).unwrap(),
@@ -891,4 +886,50 @@ fn netcdf_route_reads_the_lattice_area_and_is_identical_for_any_thread_count() {
     assert_eq!(s.rows, 2 * 8 + 1, "{s:?}");
     let track = run(ReadArea::Track, 2);
     assert!(track.pairs[0].stats.rows < 8, "{:?}", track.pairs[0].stats);
+}
+
+#[test]
+fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
+    let dir = tempfile::tempdir().unwrap();
+    let mission = crate::common::repo().join("missions/netcdf-route.json");
+    let (out, map) = (dir.path().join("plan.json"), dir.path().join("map.svg"));
+    let o = run_route(
+        &[
+            mission.to_str().unwrap(),
+            "--resolution-km",
+            "5",
+            "--output",
+            out.to_str().unwrap(),
+            "--plot",
+            map.to_str().unwrap(),
+            "--quiet",
+        ],
+        "2",
+    );
+    assert!(o.status.success(), "{}", crate::common::stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    let e = v["total"]["energy_j"].as_f64().unwrap();
+    let s = v["route"]["straight"]["energy_j"].as_f64().unwrap();
+    assert!(e < 0.95 * s, "{e} vs {s}");
+    // The island north of the line is in the map's box: drawn as land
+    // cells (light grey polygons), and named in the legend.
+    let svg = std::fs::read_to_string(&map).unwrap();
+    let land = svg
+        .matches(r##"<polygon opacity="1" fill="#C2C2C2""##)
+        .count();
+    assert!(land > 50, "{land} land cells");
+    assert!(svg.contains(">\nland\n</text>"), "no legend entry");
+    // A field with no land draws none.
+    let grid = crate::common::repo().join("missions/counter-current-grid.json");
+    let o = run_route(
+        &[
+            grid.to_str().unwrap(),
+            "--plot",
+            map.to_str().unwrap(),
+            "-q",
+        ],
+        "2",
+    );
+    assert!(o.status.success(), "{}", crate::common::stderr(&o));
+    assert!(!std::fs::read_to_string(&map).unwrap().contains("<polygon"));
 }

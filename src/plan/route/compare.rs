@@ -11,20 +11,30 @@ use super::search::search;
 use super::{MARGIN_FRACTION, RouteError, RouteSettings, default_resolution_m};
 use crate::plan::geometry::{Position, length_and_bearing};
 
+/// How a GGS2-style planner assumes the glider flies: one dive depth and
+/// one speed through the water.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedDepthGlider {
+    /// The least dive depth, m (only sets the graph's dive range: every
+    /// water node is open to the one depth).
+    pub least_depth_m: f64,
+    /// The one dive depth the current is averaged to, m.
+    pub depth_m: f64,
+    /// Horizontal speed through the water, m/s.
+    pub speed_mps: f64,
+}
+
 /// A GGS2-style route from `from` to `to`, leaving at `t0_s` (s, on the
 /// field's clock): the least-time lattice path over the depth-averaged
-/// current to `depth_m` (m) at `speed_mps` (m/s through the water). It
-/// knows land but not the sea floor: every water node is open to its one
-/// dive depth (`least_depth_m` only sets the graph's dive range). The
-/// lattice is the one glider-plan's route lays with the same settings
-/// (`st`: resolution, margin, headings); its nodes are the waypoints.
+/// current to `glider.depth_m` at `glider.speed_mps` through the water. It
+/// knows land but not the sea floor. The lattice is the one glider-plan's
+/// route lays with the same settings (`st`: resolution, margin,
+/// headings); its nodes are the waypoints.
 pub fn fixed_depth_time_route<F: RouteField + ?Sized>(
     field: &F,
     from: Position,
     to: Position,
-    least_depth_m: f64,
-    depth_m: f64,
-    speed_mps: f64,
+    glider: &FixedDepthGlider,
     t0_s: f64,
     st: &RouteSettings,
 ) -> Result<Vec<Position>, RouteError> {
@@ -37,11 +47,16 @@ pub fn fixed_depth_time_route<F: RouteField + ?Sized>(
     let depth = (0..lattice.len())
         .map(|n| field.local(&lattice.position(n)).map(|_| f64::INFINITY))
         .collect();
-    let graph = RouteGraph::new(lattice, depth, (least_depth_m, depth_m), st.altitude_m);
-    let currents = NodeCurrents::new(field, &graph.lattice, &graph.water, &[depth_m])?;
+    let graph = RouteGraph::new(
+        lattice,
+        depth,
+        (glider.least_depth_m, glider.depth_m),
+        st.altitude_m,
+    );
+    let currents = NodeCurrents::new(field, &graph.lattice, &graph.water, &[glider.depth_m])?;
     let cost = FixedDepthTimeCost {
         currents: &currents,
-        speed_mps,
+        speed_mps: glider.speed_mps,
     };
     let no_route = |reason: &str| RouteError::NoRoute {
         from: 0,

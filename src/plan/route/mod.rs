@@ -28,7 +28,7 @@ pub mod search;
 pub mod smooth;
 pub mod synthetic;
 
-pub use compare::fixed_depth_time_route;
+pub use compare::{FixedDepthGlider, fixed_depth_time_route};
 pub use cost::{
     CostTable, EdgeCost, EdgeQuery, EdgeValue, FixedDepthTimeCost, LegCost, RouteObjective,
     TableCost,
