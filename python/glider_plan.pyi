@@ -21,6 +21,9 @@ Model = Literal["paper", "depth-resolved"]
 PathLike = Union[str, "os.PathLike[str]"]
 # Nested dicts of arrays (float64 numbers, bool flags), or NumPy scalars for scalar inputs.
 Result = Dict[str, Any]
+# A mission's `margins` object (docs/margins.md): ballast_fraction (0.1), r_p1_m (m, 0.002),
+# depth_rating_fraction (0.05), altitude_m (m, 20); a missing field takes its default.
+Margins = Mapping[str, float]
 
 class Vehicle:
     """A glider in the energy model's terms (Tables A1-A4), validated on construction."""
@@ -91,15 +94,23 @@ def leg_cost(
     t_add_s: ArrayLike = 0.0,
     t_com_s: ArrayLike = 0.0,
     model: Model = "paper",
+    margins: Optional[Margins] = None,
 ) -> Result:
     """Energy (J) and time (s) to fly straight legs of length_m (m) at cycle
     settings through a depth-averaged current along/across the track (m/s,
     across positive to starboard); with current_depth_m (1-D, m) the currents
     are 1-D profiles at those depths shared by every point.
 
+    margins: the reserves kept on the vehicle's limits, as a mission's
+    ``margins`` (None or {}: the mission defaults, as ``optimize``; zero
+    ballast_fraction, r_p1_m and depth_rating_fraction: the bare limits, as
+    ``evaluate``). A setting inside a reserve is infeasible.
+
     Returns feasible, reason (None or why not), cycles, time_s, energy_j,
     energy_breakdown_j {...}, cycle_time_s, cycle_energy_j, ground_speed_mps,
-    descent/ascent {heading_deg (relative to the track), ground_speed_mps}.
+    descent/ascent {heading_deg (relative to the track), ground_speed_mps,
+    margins_kept {ballast_kg, ballast_fraction, r_p1_m (m), attack_deg,
+    depth_rating_m, depth_rating_fraction}, on the true limits}.
     Infeasible points: energy_j, time_s, cycles = +inf, other numbers NaN.
     """
 
@@ -119,10 +130,15 @@ def optimize_leg(
     t_com_s: float = 0.0,
     time_weight_w: float = 0.0,
     model: Model = "paper",
+    margins: Optional[Margins] = None,
 ) -> Dict[str, Any]:
     """The least energy + time_weight_w x time setting for one straight leg,
-    searched in the box (min, max) of speed (m/s), |gamma| (deg) and depth (m).
-    Returns the leg as a plan file writes it, or {"feasible": False, "reason": ...}."""
+    searched in the box (min, max) of speed (m/s), |gamma| (deg) and depth (m),
+    within margins (as in leg_cost; None: the mission defaults) and no deeper
+    than the rated depth less its reserve.
+    Returns the leg as a plan file writes it (phases with margins_kept), the
+    numbers of ``glider-plan optimize`` of the one-leg mission, or
+    {"feasible": False, "reason": ...}."""
 
 def plan(
     mission: Union[Mapping[str, Any], PathLike],

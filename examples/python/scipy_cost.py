@@ -47,7 +47,10 @@ def main():
           f"{r['time_s']['cycle'] / 3600:.2f} h, pitch {r['descent']['pitch_deg']:.2f} deg")
 
     length = 100_000.0
-    best = gp.optimize_leg(VEHICLE, length, 0.0, 0.0, symmetric=True, **SURFACE)
+    # evaluate reports on the vehicle's bare limits; optimize_leg keeps the
+    # mission's margins unless told not to: the same problem for both here.
+    bare = {"ballast_fraction": 0.0, "r_p1_m": 0.0, "depth_rating_fraction": 0.0}
+    best = gp.optimize_leg(VEHICLE, length, 0.0, 0.0, symmetric=True, margins=bare, **SURFACE)
     d = best["descent"]
     print("glider_plan.optimize_leg (100 km, still water, symmetric):")
     print(f"  V_r {d['speed_mps']:.4f} m/s, |gamma| {abs(d['gamma_deg']):.3f} deg, "

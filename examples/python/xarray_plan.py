@@ -126,7 +126,7 @@ def whole_mission(ds, folder):
           f"{plan['total']['energy_j'] / 1e3:.1f} kJ, {plan['total']['time_s'] / 3600:.1f} h, "
           f"{plan['total']['distance_m'] / 1e3:.1f} km; baseline saving {plan['baseline']['saving_percent']:.1f}%")
     for leg in plan["legs"]:
-        print(f"  leg {leg['index'] + 1}: depth {leg['depth_m']:.0f} m, {leg['energy_j'] / 1e3:.1f} kJ, "
+        print(f"  leg {leg['leg']}: depth {leg['depth_m']:.0f} m, {leg['energy_j'] / 1e3:.1f} kJ, "
               f"headings {leg['descent']['heading_deg']:.1f}/{leg['ascent']['heading_deg']:.1f}° "
               f"on track {leg['track_deg']:.1f}°")
     return plan["total"]["energy_j"]

@@ -3,8 +3,10 @@
 //! (uniform, or a profile against depth).
 
 use glider::current::{Current, CurrentError, DepthProfile, LocalCurrent};
+use glider::io::IoError;
 use glider::io::plan_out::{FLIGHT_NUMBERS, flight_json, flight_numbers};
-use glider::model::CycleConditions;
+use glider::model::ranges;
+use glider::model::{CycleConditions, CycleModel, Margins, MarginsKept};
 use glider::plan::{
     Leg, LegProblem, SearchBounds, SearchSettings, fly_leg, optimize_leg as search,
 };
@@ -17,6 +19,67 @@ use crate::arrays::{Col, broadcast, fill, point_error, put, real_array, to_numpy
 use crate::errors::{detached, value_error};
 use crate::json;
 use crate::vehicle::{Vehicle, model_kind};
+
+/// A `margins=` argument as a mission's `margins` object, read by the
+/// mission loader's own steps in its order (serde, the schema's ranges,
+/// the check against the vehicle's limits), so a bad value gets the
+/// loader's message under the loader's path (`margins.r_p1_m`). `None` is a
+/// mission without `margins`: the defaults, checked against the vehicle
+/// as the loader checks them.
+fn margins(
+    py: Python<'_>,
+    obj: Option<&Bound<'_, PyAny>>,
+    vehicle: &glider::model::Vehicle,
+) -> PyResult<Margins> {
+    let bad = |path: &str, message: &str| {
+        let sep = if path.is_empty() { "" } else { "." };
+        value_error(format!("field `margins{sep}{path}`: {message}"))
+    };
+    let m = match obj {
+        None => Margins::default(),
+        Some(obj) => {
+            let text = json::dumps(py, obj)?;
+            let m: Margins =
+                glider::io::json::parse_explained(&text, "margins").map_err(|e| match e {
+                    IoError::Parse { path, message, .. } => bad(&path, &message),
+                    other => value_error(other.to_string()),
+                })?;
+            let raw: serde_json::Value =
+                serde_json::from_str(&text).map_err(|e| bad("", &e.to_string()))?;
+            ranges::check::<Margins>(&raw).map_err(|e| bad(e.path(), e.message()))?;
+            m
+        }
+    };
+    m.validate(&vehicle.limits)
+        .map_err(|e| bad(e.path(), e.message()))?;
+    Ok(m)
+}
+
+/// `margins_kept`'s numbers, by name (plan.json's names; NaN for null).
+const KEPT_NUMBERS: [&str; 6] = [
+    "ballast_kg",
+    "ballast_fraction",
+    "r_p1_m",
+    "attack_deg",
+    "depth_rating_m",
+    "depth_rating_fraction",
+];
+
+/// The numbers of one phase's [`MarginsKept`] at [`KEPT_NUMBERS`], NaN
+/// where plan.json has null (no stall limit, no rating, no steady glide).
+fn kept_numbers(k: &Option<MarginsKept>) -> [f64; 6] {
+    let nan = f64::NAN;
+    k.as_ref().map_or([nan; 6], |k| {
+        [
+            k.ballast_kg,
+            k.ballast_fraction,
+            k.r_p1_m,
+            k.attack_deg.unwrap_or(nan),
+            k.depth_rating_m.unwrap_or(nan),
+            k.depth_rating_fraction.unwrap_or(nan),
+        ]
+    })
+}
 
 /// The library's names for a profile's parts, and the arguments that hold them.
 const PROFILE_NAMES: [(&str, &str); 3] = [
@@ -73,23 +136,38 @@ fn profile(
 ///   average over 0..depth_m);
 /// - ``speed_mps``, ``gamma_deg``, ``depth_m``, ``speed_ascent_mps``,
 ///   ``gamma_ascent_deg``, ``current_down_mps``, ``t_add_s``, ``t_com_s``,
-///   ``model``: the cycle, as in ``evaluate``.
+///   ``model``: the cycle, as in ``evaluate``;
+/// - ``margins``: the reserves kept on the vehicle's limits, a dict as a
+///   mission's ``margins`` object (docs/margins.md): ``ballast_fraction``
+///   (default 0.1), ``r_p1_m`` (m, default 0.002), ``depth_rating_fraction``
+///   (default 0.05), ``altitude_m`` (m, default 20; no sea floor here, so
+///   unused); a missing field takes its default, so ``None`` (a mission
+///   without ``margins``) and ``{}`` both plan with the defaults, as
+///   ``optimize`` does. ``{"ballast_fraction": 0, "r_p1_m": 0,
+///   "depth_rating_fraction": 0}`` costs on the bare limits, as
+///   ``evaluate`` does.
 ///
 /// Returns a dict named as a plan file's leg: ``feasible`` (bool),
-/// ``reason`` (None, or why the setting cannot fly the leg), ``cycles``,
-/// ``time_s`` (s, with surface time), ``energy_j`` (J),
-/// ``energy_breakdown_j`` (by unit, J), ``cycle_time_s``,
+/// ``reason`` (None, or why the setting cannot fly the leg within the
+/// margins), ``cycles``, ``time_s`` (s, with surface time), ``energy_j``
+/// (J), ``energy_breakdown_j`` (by unit, J), ``cycle_time_s``,
 /// ``cycle_energy_j``, ``ground_speed_mps`` (length over gliding time),
 /// and ``descent``/``ascent`` with ``heading_deg`` (relative to the track,
-/// clockwise, 0..360: the crab angle) and ``ground_speed_mps``. Where a
-/// setting cannot fly the leg, ``energy_j``, ``time_s`` and ``cycles`` are
-/// +inf (an infinite cost) and the other numbers NaN.
+/// clockwise, 0..360: the crab angle), ``ground_speed_mps`` and
+/// ``margins_kept`` (what the phase keeps on the vehicle's true limits:
+/// ``ballast_kg``, ``ballast_fraction``, ``r_p1_m`` in m, ``attack_deg``,
+/// ``depth_rating_m``, ``depth_rating_fraction``; NaN where a plan file has
+/// null: no stall limit, no rating). Where a setting cannot fly the leg,
+/// ``energy_j``, ``time_s`` and ``cycles`` are +inf (an infinite cost) and
+/// the other numbers NaN.
 ///
-/// Raises ``ValueError`` naming the field and index of a bad value.
+/// Raises ``ValueError`` naming the field and index of a bad value
+/// (``field `margins.r_p1_m`: ...`` with the mission loader's message for
+/// a bad margin).
 #[pyfunction]
 #[pyo3(signature = (vehicle, length_m, current_along_mps, current_across_mps, speed_mps,
     gamma_deg, depth_m, *, speed_ascent_mps=None, gamma_ascent_deg=None, current_depth_m=None,
-    current_down_mps=None, t_add_s=None, t_com_s=None, model="paper"))]
+    current_down_mps=None, t_add_s=None, t_com_s=None, model="paper", margins=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn leg_cost<'py>(
     py: Python<'py>,
@@ -107,9 +185,12 @@ pub fn leg_cost<'py>(
     t_add_s: Option<&Bound<'py, PyAny>>,
     t_com_s: Option<&Bound<'py, PyAny>>,
     model: &str,
+    margins: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = model_kind(model)?;
-    let m = vehicle.model(kind)?;
+    let margins = self::margins(py, margins, &vehicle.inner)?;
+    let planner = vehicle.planning_model(kind, margins)?;
+    let m = &*planner;
     let shared = match current_depth_m {
         Some(d) => Some(profile(py, d, current_along_mps, current_across_mps)?),
         None => None,
@@ -135,6 +216,7 @@ pub fn leg_cost<'py>(
     let c = &b.cols;
     let get = |k: usize| c[k].as_ref().unwrap_or(&zero);
     let nf = FLIGHT_NUMBERS.len();
+    let nk = KEPT_NUMBERS.len();
     // Costs that are infinite where the leg cannot be flown.
     let infinite = ["cycles", "time_s", "energy_j"].map(|p| {
         FLIGHT_NUMBERS
@@ -143,7 +225,7 @@ pub fn leg_cost<'py>(
             .unwrap_or_default()
     });
     let table = detached(py, "leg_cost", || {
-        fill(b.n, (nf, 1, 1), |i, j, cols| {
+        fill(b.n, (nf + 2 * nk, 1, 1), |i, j, cols| {
             let current = match &shared {
                 Some(p) => p.clone(),
                 None => LocalCurrent::Uniform(Current {
@@ -166,8 +248,10 @@ pub fn leg_cost<'py>(
             let (s, cond) = case.setting_for(m)?;
             match fly_leg(m, &leg, &s, &cond) {
                 Ok(f) => {
-                    for (col, v) in cols.numbers.iter_mut().zip(flight_numbers(&f)) {
-                        col[j] = v.unwrap_or(f64::NAN);
+                    let kept = f.margins_kept.iter().flat_map(kept_numbers);
+                    let numbers = flight_numbers(&f).map(|v| v.unwrap_or(f64::NAN));
+                    for (col, v) in cols.numbers.iter_mut().zip(numbers.into_iter().chain(kept)) {
+                        col[j] = v;
                     }
                     cols.flags[0][j] = true;
                 }
@@ -192,8 +276,12 @@ pub fn leg_cost<'py>(
     put(&out, "feasible", to_numpy(py, flags.remove(0), &b.shape)?)?;
     let reasons = table.texts.into_iter().next().unwrap_or_default();
     put(&out, "reason", object_array(py, reasons, &b.shape)?)?;
-    for (path, col) in FLIGHT_NUMBERS.iter().zip(table.numbers) {
-        put(&out, path, to_numpy(py, col, &b.shape)?)?;
+    let kept = ["descent", "ascent"]
+        .into_iter()
+        .flat_map(|p| KEPT_NUMBERS.map(|k| format!("{p}.margins_kept.{k}")));
+    let paths = FLIGHT_NUMBERS.map(String::from).into_iter().chain(kept);
+    for (path, col) in paths.zip(table.numbers) {
+        put(&out, &path, to_numpy(py, col, &b.shape)?)?;
     }
     Ok(out)
 }
@@ -228,21 +316,28 @@ fn object_array<'py>(
 ///   ``evaluate``;
 /// - ``time_weight_w``: price of time, W (J per s): minimises energy +
 ///   time_weight_w x time; 0 minimises energy alone;
-/// - ``model``: ``"paper"`` or ``"depth-resolved"``.
+/// - ``model``: ``"paper"`` or ``"depth-resolved"``;
+/// - ``margins``: the reserves kept on the vehicle's limits, as in
+///   ``leg_cost`` (a mission's ``margins`` object; ``None`` or ``{}``: the
+///   mission defaults, 10% of the ballast range, 2 mm of battery travel at
+///   each end, 5% of the rated depth). The search stops at the rated depth
+///   less its margin, as ``optimize`` does.
 ///
-/// Returns the leg as a plan file writes it: ``feasible`` True, ``reason``
-/// None, ``depth_m``, ``descent``/``ascent`` (``speed_mps``, ``gamma_deg``,
-/// ``pitch_deg``, ``attack_deg``, ``ballast_kg``, ``oil_ml``, ``r_p1_m``,
-/// ``heading_deg`` relative to the track, ``vertical_speed_mps``,
-/// ``ground_speed_mps``), ``cycle_time_s``, ``cycle_energy_j``, ``cycles``,
-/// ``time_s``, ``energy_j``, ``energy_breakdown_j``, ``ground_speed_mps``;
-/// or ``{"feasible": False, "reason": ...}`` when no setting in the box
-/// can fly the leg.
+/// Returns the leg as a plan file writes it, the same numbers as
+/// ``glider-plan optimize`` of the one-leg mission: ``feasible`` True,
+/// ``reason`` None, ``depth_m``, ``descent``/``ascent`` (``speed_mps``,
+/// ``gamma_deg``, ``pitch_deg``, ``attack_deg``, ``ballast_kg``,
+/// ``oil_ml``, ``r_p1_m``, ``heading_deg`` relative to the track,
+/// ``vertical_speed_mps``, ``ground_speed_mps``, ``margins_kept``),
+/// ``cycle_time_s``, ``cycle_energy_j``, ``cycles``, ``time_s``,
+/// ``energy_j``, ``energy_breakdown_j``, ``ground_speed_mps``; or
+/// ``{"feasible": False, "reason": ...}`` when no setting in the box can
+/// fly the leg.
 #[pyfunction]
 #[pyo3(signature = (vehicle, length_m, current_along_mps=None, current_across_mps=None, *,
     current_depth_m=None, speed_mps=(0.1, 0.8), gamma_deg=(15.0, 45.0), depth_m=(50.0, 1000.0),
     symmetric=false, current_down_mps=0.0, t_add_s=0.0, t_com_s=0.0, time_weight_w=0.0,
-    model="paper"))]
+    model="paper", margins=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn optimize_leg<'py>(
     py: Python<'py>,
@@ -260,10 +355,13 @@ pub fn optimize_leg<'py>(
     t_com_s: f64,
     time_weight_w: f64,
     model: &str,
+    margins: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let kind = model_kind(model)?;
-    let m = vehicle.model(kind)?;
-    let bounds = SearchBounds::from_ranges(
+    let margins = self::margins(py, margins, &vehicle.inner)?;
+    let planner = vehicle.planning_model(kind, margins)?;
+    let m = &*planner;
+    let mut bounds = SearchBounds::from_ranges(
         [speed_mps.0, speed_mps.1],
         [gamma_deg.0, gamma_deg.1],
         [depth_m.0, depth_m.1],
@@ -284,6 +382,13 @@ pub fn optimize_leg<'py>(
     };
     let leg = Leg::straight(length_m, current, bounds.depth_m.1)
         .map_err(|e| value_error(format!("field `{}`: {}", e.path(), e.message())))?;
+    // As the planner caps a mission's legs: the search spends no effort
+    // past the rated depth less its margin, or the density model's range.
+    bounds.depth_m.1 = bounds
+        .depth_m
+        .1
+        .min(leg.depth_cap_m)
+        .min(m.ecm().max_dive_depth_m());
     let check = |k: AxisKind, v: f64| k.check_field(v).map_err(value_error);
     let cond = CycleConditions {
         current_down_mps: check(AxisKind::CurrentDown, current_down_mps)?,

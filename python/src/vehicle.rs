@@ -2,10 +2,10 @@
 //! once on first use.
 
 use std::path::PathBuf;
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use glider::model::vehicle::BUILTIN_VEHICLES;
-use glider::model::{AnyCycleModel, CycleModelKind};
+use glider::model::{AnyCycleModel, CycleModelKind, Margins};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -23,14 +23,50 @@ use crate::json;
 pub struct Vehicle {
     pub inner: glider::model::Vehicle,
     models: [OnceLock<AnyCycleModel>; 2],
+    /// Models planning with margins, most recently used first.
+    planners: Mutex<Vec<Planner>>,
 }
+
+/// A model built with margins, and what it was built for.
+type Planner = (CycleModelKind, Margins, Arc<AnyCycleModel>);
+
+/// How many planning models a vehicle keeps: building one costs about
+/// 0.3 ms, six times a scalar `leg_cost`, and callers use one or two.
+const PLANNERS_KEPT: usize = 4;
 
 impl Vehicle {
     fn new(inner: glider::model::Vehicle) -> Self {
         Self {
             inner,
             models: [OnceLock::new(), OnceLock::new()],
+            planners: Mutex::new(Vec::new()),
         }
+    }
+
+    /// The cycle model of this kind planning with `margins`, as `optimize`
+    /// builds it (`AnyCycleModel::with_margins`); built once per margins
+    /// while in use.
+    pub fn planning_model(
+        &self,
+        kind: CycleModelKind,
+        margins: Margins,
+    ) -> PyResult<Arc<AnyCycleModel>> {
+        let mut kept = self.planners.lock().unwrap_or_else(PoisonError::into_inner);
+        let hit = kept
+            .iter()
+            .position(|(k, m, _)| *k == kind && *m == margins);
+        let entry = match hit {
+            Some(i) => kept.remove(i),
+            None => {
+                let m = AnyCycleModel::with_margins(kind, &self.inner, None, margins)
+                    .map_err(|e| value_error(format!("vehicle: {e}")))?;
+                (kind, margins, Arc::new(m))
+            }
+        };
+        let model = Arc::clone(&entry.2);
+        kept.insert(0, entry);
+        kept.truncate(PLANNERS_KEPT);
+        Ok(model)
     }
 
     /// The cycle model of this kind for this vehicle (built once).

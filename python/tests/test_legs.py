@@ -2,6 +2,7 @@
 arithmetic on top of `evaluate`, a plan of the same one-leg mission, and a
 brute-force search the optimizer must match or beat."""
 
+import json
 import math
 
 import numpy as np
@@ -40,26 +41,170 @@ def test_leg_cost_is_the_hand_checked_crab_arithmetic(petrel):
         assert r["energy_breakdown_j"]["total"][i] == r["energy_j"][i]
 
 
+NO_MARGINS = {"ballast_fraction": 0.0, "r_p1_m": 0.0, "depth_rating_fraction": 0.0}
+
+
 def test_leg_cost_equals_the_plans_baseline(petrel):
     # A one-leg local mission flies its baseline setting through the same leg cost.
     mission = {
         "name": "one leg", "symmetric": True, "surface": {"t_add_s": 600.0, "t_com_s": 300.0},
-        # optimize_leg plans against the vehicle's own limits: no margins here either.
-        "margins": {"ballast_fraction": 0.0, "r_p1_m": 0.0, "depth_rating_fraction": 0.0, "altitude_m": 0.0},
+        "margins": NO_MARGINS,
         "current": {"uniform": {"north_mps": 0.08, "east_mps": -0.05}},
         "baseline": {"speed_mps": 0.35, "gamma_deg": 25.0, "depth_m": 700.0},
         "waypoints": [{"x_m": 0.0, "y_m": 0.0}, {"x_m": 30_000.0, "y_m": 0.0}],
     }
     plan = gp.plan(mission)
-    r = gp.leg_cost(petrel, 30_000.0, 0.08, -0.05, 0.35, 25.0, 700.0, t_add_s=600.0, t_com_s=300.0)
-    assert r["energy_j"] == pytest.approx(plan["legs"][0]["baseline_energy_j"], rel=1e-13)
-    best = gp.optimize_leg(petrel, 30_000.0, 0.08, -0.05, symmetric=True, t_add_s=600.0, t_com_s=300.0)
+    r = gp.leg_cost(petrel, 30_000.0, 0.08, -0.05, 0.35, 25.0, 700.0, t_add_s=600.0, t_com_s=300.0,
+                    margins=NO_MARGINS)
+    assert r["energy_j"] == plan["legs"][0]["baseline_energy_j"]
+    best = gp.optimize_leg(petrel, 30_000.0, 0.08, -0.05, symmetric=True, t_add_s=600.0, t_com_s=300.0,
+                           margins=NO_MARGINS)
     leg = plan["legs"][0]
     assert best["feasible"] and best["reason"] is None
-    assert best["energy_j"] == pytest.approx(leg["energy_j"], rel=1e-12)
-    for k in ("speed_mps", "gamma_deg", "pitch_deg", "heading_deg"):
-        assert best["descent"][k] == pytest.approx(leg["descent"][k], rel=1e-9, abs=1e-9)
-    assert best["depth_m"] == pytest.approx(leg["depth_m"], rel=1e-9)
+    assert {k: leg[k] for k in best} == best
+
+
+def one_leg_mission(length, along, across, margins, depth=None, **kw):
+    """The mission optimize_leg's arguments describe: a leg due north (x_m is
+    north), so the current's north component runs along it."""
+    if depth is None:
+        current = {"uniform": {"north_mps": along, "east_mps": across}}
+    else:
+        current = {"profile": {"depth_m": depth, "north_mps": along, "east_mps": across}}
+    m = {
+        "name": "one leg",
+        "symmetric": kw.get("symmetric", False),
+        "surface": {"t_add_s": kw.get("t_add_s", 0.0), "t_com_s": kw.get("t_com_s", 0.0)},
+        "bounds": {k: list(kw.get(k, d)) for k, d in
+                   [("speed_mps", (0.1, 0.8)), ("gamma_deg", (15.0, 45.0)), ("depth_m", (50.0, 1000.0))]},
+        "current_down_mps": kw.get("current_down_mps", 0.0),
+        "current": current,
+        "waypoints": [{"x_m": 0.0, "y_m": 0.0}, {"x_m": length, "y_m": 0.0}],
+    }
+    if margins is not None:
+        m["margins"] = margins
+    return m
+
+
+# (length, along, across, current_depth_m, margins, keywords, model)
+CLI_CASES = {
+    "defaults": (30_000.0, 0.08, -0.05, None, None, {"t_add_s": 600.0, "t_com_s": 300.0}, "paper"),
+    "profile, symmetric, wider ballast reserve": (
+        45_000.0, [0.25, 0.05, -0.1], [0.0, 0.12, 0.08], [0.0, 150.0, 1000.0],
+        {"ballast_fraction": 0.2, "r_p1_m": 0.004}, {"symmetric": True, "t_add_s": 900.0, "t_com_s": 300.0},
+        "paper"),
+    "rating reserve caps the depth": (
+        60_000.0, -0.15, 0.1, None, {"depth_rating_fraction": 0.6},
+        {"t_add_s": 600.0, "t_com_s": 300.0, "current_down_mps": 0.002, "gamma_deg": (18.0, 40.0)}, "paper"),
+    "no margins": (20_000.0, 0.0, 0.2, None, NO_MARGINS, {"t_add_s": 600.0}, "paper"),
+    "depth-resolved, defaults": (25_000.0, 0.1, 0.1, None, {}, {"t_add_s": 600.0, "t_com_s": 300.0},
+                                 "depth-resolved"),
+}
+
+
+@pytest.mark.parametrize("case", list(CLI_CASES))
+def test_optimize_leg_is_the_clis_one_leg_plan_bit_for_bit(petrel, cli_json, tmp_path, case):
+    length, along, across, depth, margins, kw, model = CLI_CASES[case]
+    path = tmp_path / "one-leg.json"
+    path.write_text(json.dumps(one_leg_mission(length, along, across, margins, depth, **kw)))
+    plan = cli_json("optimize", path, "--json", "-q", "--model", model)
+    leg = plan["legs"][0]
+    assert plan["status"] == "optimal" and leg["parts"][0]["fraction"] == 1.0
+    best = gp.optimize_leg(petrel, length, along, across, current_depth_m=depth, margins=margins,
+                           model=model, **kw)
+    # Every field optimize_leg returns is the plan's, to the last bit (JSON
+    # floats round-trip exactly), margins_kept included.
+    assert {k: leg[k] for k in best} == best
+    assert best["depth_m"] <= 1500.0 * (1.0 - plan["margins"]["depth_rating_fraction"])
+    for phase in ("descent", "ascent"):
+        kept = best[phase]["margins_kept"]
+        asked = plan["margins"]
+        assert kept["ballast_fraction"] >= asked["ballast_fraction"] - 1e-9
+        assert kept["r_p1_m"] >= asked["r_p1_m"] - 1e-9
+        assert kept["depth_rating_fraction"] >= asked["depth_rating_fraction"] - 1e-9
+        # Against the true limits: 0.7 kg of ballast, a 1500 m rating.
+        assert kept["ballast_kg"] == pytest.approx(0.7 - abs(best[phase]["ballast_kg"]), abs=1e-15)
+        assert kept["depth_rating_m"] == pytest.approx(1500.0 - best["depth_m"], abs=1e-12)
+    if model != "paper":
+        return  # the depth-resolved phases report time-mean velocities, not the setting
+    # The same setting through leg_cost (margins_kept as columns).
+    d, a = best["descent"], best["ascent"]
+    r = gp.leg_cost(petrel, length, along, across, d["speed_mps"], abs(d["gamma_deg"]), best["depth_m"],
+                    speed_ascent_mps=a["speed_mps"], gamma_ascent_deg=a["gamma_deg"], current_depth_m=depth,
+                    margins=margins, model=model,
+                    **{k: v for k, v in kw.items() if k in ("current_down_mps", "t_add_s", "t_com_s")})
+    assert r["energy_j"] == pytest.approx(best["energy_j"], rel=1e-12)
+    for phase in ("descent", "ascent"):
+        for k, v in best[phase]["margins_kept"].items():
+            assert r[phase]["margins_kept"][k] == pytest.approx(v, rel=1e-9, abs=1e-12), (phase, k)
+
+
+def test_margins_defaults_match_the_mission_format(petrel):
+    # None (no `margins` key), {} (every field defaulted) and the documented
+    # defaults written out are one and the same.
+    written = {"ballast_fraction": 0.1, "r_p1_m": 0.002, "depth_rating_fraction": 0.05, "altitude_m": 20.0}
+    args = (petrel, 30_000.0, 0.05, 0.05)
+    ref = gp.optimize_leg(*args, t_add_s=600.0)
+    assert gp.optimize_leg(*args, t_add_s=600.0, margins={}) == ref
+    assert gp.optimize_leg(*args, t_add_s=600.0, margins=written) == ref
+    # The default ballast reserve binds on Petrel-II: 10.0% kept, not more.
+    assert min(ref[p]["margins_kept"]["ballast_fraction"] for p in ("descent", "ascent")) \
+        == pytest.approx(0.1, abs=1e-6)
+    bare = gp.optimize_leg(*args, t_add_s=600.0, margins=NO_MARGINS)
+    assert bare["energy_j"] < ref["energy_j"]
+    assert gp.optimize_leg(*args, t_add_s=600.0, margins={**NO_MARGINS, "altitude_m": 0.0}) == bare
+
+
+def test_leg_cost_refuses_settings_inside_the_margins(petrel):
+    # A setting whose ballast lies between 90% and 100% of Petrel-II's
+    # 0.7 kg flies on the bare limits and not with the default reserve.
+    speed, gamma, depth = np.array([0.35, 0.4]), 25.0, 600.0
+    ev = gp.evaluate(petrel, speed, gamma, depth)
+    ballast = np.maximum(abs(ev["descent"]["ballast_kg"]), abs(ev["ascent"]["ballast_kg"]))
+    assert ballast[0] < 0.63 < ballast[1] < 0.7
+    on = gp.leg_cost(petrel, 10_000.0, 0.0, 0.0, speed, gamma, depth)
+    off = gp.leg_cost(petrel, 10_000.0, 0.0, 0.0, speed, gamma, depth, margins=NO_MARGINS)
+    assert list(on["feasible"]) == [True, False] and list(off["feasible"]) == [True, True]
+    assert "exceeds 0.630 kg" in on["reason"][1] and np.isinf(on["energy_j"][1])
+    assert on["energy_j"][0] == off["energy_j"][0]
+    # margins_kept is measured against the true limits, by hand.
+    lim = petrel.to_dict()["limits"]
+    for phase in ("descent", "ascent"):
+        m_b, r_p1 = ev[phase]["ballast_kg"], ev[phase]["r_p1_m"]
+        kept = off[phase]["margins_kept"]
+        assert kept["ballast_kg"] == pytest.approx(0.7 - abs(m_b), abs=1e-15)
+        assert kept["ballast_fraction"] == pytest.approx((0.7 - abs(m_b)) / 0.7, rel=1e-14)
+        assert kept["r_p1_m"] == pytest.approx(
+            np.minimum(r_p1 - lim["r_p1_min_m"], lim["r_p1_max_m"] - r_p1), abs=1e-15)
+        assert kept["depth_rating_m"] == pytest.approx(1500.0 - depth)
+        assert np.isnan(on[phase]["margins_kept"]["ballast_kg"][1])
+
+
+BAD_MARGINS = [
+    {"ballast_fraction": 1.0},
+    {"r_p1_m": 0.05},
+    {"ballast_fraction": "ten"},
+    {"ballast": 0.1},
+    {"altitude_m": -1.0},
+    {"depth_rating_fraction": float("nan")},
+    "on",
+]
+
+
+@pytest.mark.parametrize("bad", BAD_MARGINS, ids=[json.dumps(b) for b in BAD_MARGINS])
+def test_bad_margins_raise_the_loaders_message(petrel, cli, tmp_path, bad):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(one_leg_mission(10_000.0, 0.0, 0.0, bad)))
+    code, _, err = cli("optimize", path, "-q")
+    assert code == 2
+    for call in (lambda: gp.optimize_leg(petrel, 10_000.0, margins=bad),
+                 lambda: gp.leg_cost(petrel, 10_000.0, 0.0, 0.0, 0.35, 25.0, 500.0, margins=bad)):
+        with pytest.raises(ValueError) as e:
+            call()
+        msg = str(e.value)
+        assert msg.startswith("field `margins")
+        # The CLI's line is `error: FILE:LINE[:COLUMN]: field `margins...`: ...`.
+        assert err.strip().endswith(msg), (msg, err)
 
 
 def test_optimize_leg_beats_a_brute_force_grid(petrel):
