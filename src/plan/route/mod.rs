@@ -87,7 +87,8 @@ pub struct RouteSettings {
     pub altitude_m: f64,
     /// The grid of settings and depth levels the cost table uses.
     pub table_grid: SearchSettings,
-    /// The leg optimiser's settings for smoothing and the final legs.
+    /// The leg optimiser's settings for smoothing, the final legs and the
+    /// straight legs compared with (default: one start, see `Default`).
     pub leg_search: SearchSettings,
     /// A* (true) or plain Dijkstra (false); both exact.
     pub astar: bool,
@@ -109,7 +110,14 @@ impl Default for RouteSettings {
                 grid_depth: 16,
                 ..SearchSettings::default()
             },
-            leg_search: SearchSettings::default(),
+            // One Nelder-Mead start from the best grid point (plus the
+            // seeds smoothing passes): `optimize`'s second start changes a
+            // leg's energy by under 0.1 % on the missions routed here, and
+            // smoothing flies hundreds of legs.
+            leg_search: SearchSettings {
+                starts: 1,
+                ..SearchSettings::default()
+            },
             astar: true,
             max_leg_m: 100_000.0,
         }
