@@ -4,7 +4,7 @@
 //! any thread count), and nested dicts of arrays out.
 
 use numpy::ndarray::IxDyn;
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -18,20 +18,34 @@ const BLOCK: usize = 2048;
 const PARALLEL_MIN: usize = 8 * BLOCK;
 
 /// One input, broadcast to the output's shape, in C order.
-pub enum Col {
+pub enum Col<'a> {
     /// One value for every point.
     Const(f64),
     /// A value per point.
     Data(Vec<f64>),
+    /// A value per point, read in place from a C-contiguous float64 array
+    /// of the output's shape (no copy).
+    View(&'a [f64]),
 }
 
-impl Col {
+impl Col<'_> {
     /// The value at flat index `i`.
     #[inline(always)]
     pub fn at(&self, i: usize) -> f64 {
         match self {
             Col::Const(v) => *v,
             Col::Data(d) => d[i],
+            Col::View(d) => d[i],
+        }
+    }
+
+    /// The values per point, `None` for a constant.
+    #[inline]
+    pub fn values(&self) -> Option<&[f64]> {
+        match self {
+            Col::Const(_) => None,
+            Col::Data(d) => Some(d),
+            Col::View(d) => Some(d),
         }
     }
 }
@@ -88,7 +102,7 @@ pub fn broadcast_shape(shapes: &[(&str, Vec<usize>)]) -> PyResult<Vec<usize>> {
 }
 
 /// An array's values broadcast to `shape`, in C order.
-pub fn column(a: &Bound<'_, PyArrayDyn<f64>>, shape: &[usize]) -> PyResult<Col> {
+pub fn column(a: &Bound<'_, PyArrayDyn<f64>>, shape: &[usize]) -> PyResult<Col<'static>> {
     let r = a.readonly();
     let v = r.as_array();
     if v.len() == 1 {
@@ -153,6 +167,26 @@ pub fn fill<F>(n: usize, widths: (usize, usize, usize), point: F) -> Result<Tabl
 where
     F: Fn(usize, usize, &mut Cols) -> Result<(), String> + Sync,
 {
+    fill_blocks(n, widths, |start, len, cols| {
+        for j in 0..len {
+            point(start + j, j, cols).map_err(|m| (start + j, m))?;
+        }
+        Ok(())
+    })
+}
+
+/// As [`fill`], a block at a time: `block(start, len, cols)` fills points
+/// `start..start + len` at `[k][0..len]` of each column, and returns the
+/// first failing point's flat index and message. Blocks run in parallel
+/// for large `n`; the error is the first in C order whatever the threads.
+pub fn fill_blocks<F>(
+    n: usize,
+    widths: (usize, usize, usize),
+    block: F,
+) -> Result<Table, (usize, String)>
+where
+    F: Fn(usize, usize, &mut Cols) -> Result<(), (usize, String)> + Sync,
+{
     let (nf, nb, ns) = widths;
     let mut t = Table {
         numbers: (0..nf).map(|_| vec![0.0; n]).collect(),
@@ -174,10 +208,7 @@ where
             })
             .collect();
         let run = |(start, mut cols): (usize, Cols)| -> Result<(), (usize, String)> {
-            for j in 0..(n - start).min(BLOCK) {
-                point(start + j, j, &mut cols).map_err(|m| (start + j, m))?;
-            }
-            Ok(())
+            block(start, (n - start).min(BLOCK), &mut cols)
         };
         let results: Vec<Result<(), (usize, String)>> = if n >= PARALLEL_MIN {
             blocks.into_par_iter().map(run).collect()
@@ -231,17 +262,17 @@ pub fn put<'py>(root: &Bound<'py, PyDict>, path: &str, value: Bound<'py, PyAny>)
 
 /// The arguments of a vectorised call, converted and broadcast: each
 /// present argument's column, `None` for an absent optional one.
-pub struct Broadcast {
+pub struct Broadcast<'a> {
     pub shape: Vec<usize>,
     pub n: usize,
-    pub cols: Vec<Option<Col>>,
+    pub cols: Vec<Option<Col<'a>>>,
 }
 
 /// Converts and broadcasts `args` (name, value; `None` for absent).
 pub fn broadcast<'py>(
     py: Python<'py>,
     args: &[(&str, Option<&Bound<'py, PyAny>>)],
-) -> PyResult<Broadcast> {
+) -> PyResult<Broadcast<'static>> {
     let mut arrays = Vec::with_capacity(args.len());
     for (name, v) in args {
         arrays.push(match v {
@@ -275,5 +306,53 @@ pub fn point_error(what: &str, shape: &[usize], (i, message): (usize, String)) -
             "{what}: at index {}: {message}",
             tuple(&unravel(i, shape))
         ))
+    }
+}
+
+/// Arguments converted to float64 arrays and borrowed read-only, so that
+/// [`Converted::broadcast`] can read those already of the output's shape
+/// in place (a million-point call then copies none of its inputs).
+pub struct Converted<'py> {
+    names: Vec<String>,
+    guards: Vec<Option<PyReadonlyArrayDyn<'py, f64>>>,
+}
+
+impl<'py> Converted<'py> {
+    /// Converts `args` (name, value; `None` for absent).
+    pub fn new(py: Python<'py>, args: &[(&str, Option<&Bound<'py, PyAny>>)]) -> PyResult<Self> {
+        let mut guards = Vec::with_capacity(args.len());
+        for (name, v) in args {
+            guards.push(match v {
+                Some(v) => Some(real_array(py, name, v)?.try_readonly()?),
+                None => None,
+            });
+        }
+        Ok(Self {
+            names: args.iter().map(|(n, _)| n.to_string()).collect(),
+            guards,
+        })
+    }
+
+    /// The broadcast columns, borrowing the arrays that need no broadcast.
+    pub fn broadcast(&self) -> PyResult<Broadcast<'_>> {
+        let shapes: Vec<(&str, Vec<usize>)> = self
+            .names
+            .iter()
+            .zip(&self.guards)
+            .filter_map(|(name, g)| g.as_ref().map(|g| (name.as_str(), g.shape().to_vec())))
+            .collect();
+        let shape = broadcast_shape(&shapes)?;
+        let n = shape.iter().product();
+        let mut cols = Vec::with_capacity(self.guards.len());
+        for g in &self.guards {
+            cols.push(match g {
+                None => None,
+                Some(g) => Some(match g.as_slice() {
+                    Ok(s) if g.shape() == shape.as_slice() && s.len() > 1 => Col::View(s),
+                    _ => column(g, &shape)?,
+                }),
+            });
+        }
+        Ok(Broadcast { shape, n, cols })
     }
 }

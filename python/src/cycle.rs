@@ -1,12 +1,14 @@
 //! `glider_plan.evaluate`: the cycle model over NumPy arrays.
 
-use glider::io::report::{CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers};
-use glider::model::{CycleModel, Limit};
-use glider::sweep::BatchCase;
+use glider::io::report::{
+    CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers, lanes_flag_column, lanes_number_column,
+};
+use glider::model::{AnyCycleModel, Column, CycleColumns, CycleModel, Limit};
+use glider::sweep::{AxisKind, BatchCase};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{Col, broadcast, fill, point_error, put, to_numpy};
+use crate::arrays::{Col, Converted, fill, fill_blocks, point_error, put, to_numpy};
 use crate::errors::{detached, value_error};
 use crate::vehicle::{Vehicle, model_kind};
 
@@ -70,7 +72,7 @@ pub fn evaluate<'py>(
     let names = output_names();
     let chosen = select(&names, fields.as_deref())?;
     let m = vehicle.model(kind)?;
-    let b = broadcast(
+    let converted = Converted::new(
         py,
         &[
             ("speed_mps", Some(speed_mps)),
@@ -83,6 +85,7 @@ pub fn evaluate<'py>(
             ("t_com_s", t_com_s),
         ],
     )?;
+    let b = converted.broadcast()?;
     let zero = Col::Const(0.0);
     let c = &b.cols;
     let get = |k: usize| c[k].as_ref().unwrap_or(&zero);
@@ -94,19 +97,64 @@ pub fn evaluate<'py>(
         .filter(|&&j| j >= nn)
         .map(|j| j - nn)
         .collect();
-    let table = detached(py, "evaluate", || {
-        fill(b.n, (nums.len(), flag_idx.len(), 0), |i, j, cols| {
-            let case = BatchCase::new(
-                get(0).at(i),
-                get(1).at(i),
-                get(2).at(i),
-                c[3].as_ref().map(|c| c.at(i)),
-                c[4].as_ref().map(|c| c.at(i)),
-                get(5).at(i),
-                get(6).at(i),
-                get(7).at(i),
-            );
-            let (s, cond) = case.setting_for(m)?;
+    let case = |i: usize| {
+        BatchCase::new(
+            get(0).at(i),
+            get(1).at(i),
+            get(2).at(i),
+            c[3].as_ref().map(|c| c.at(i)),
+            c[4].as_ref().map(|c| c.at(i)),
+            get(5).at(i),
+            get(6).at(i),
+            get(7).at(i),
+        )
+    };
+    let widths = (nums.len(), flag_idx.len(), 0);
+    let table = detached(py, "evaluate", || match m {
+        // The paper's model through the block evaluator: the same numbers
+        // as the per-point path below, bit for bit, several times faster.
+        AnyCycleModel::Paper(ecm) => fill_blocks(b.n, widths, |start, len, cols| {
+            // The range checks a column at a time; a block with a bad value
+            // goes point by point for the first one's message.
+            let max_depth = ecm.glide().density().max_depth_m();
+            let ok = KINDS.iter().enumerate().all(|(k, kind)| {
+                let (lo, hi) = kind.range();
+                let hi = if k == 2 { hi.min(max_depth) } else { hi };
+                c[k].as_ref()
+                    .is_none_or(|col| in_range(col, start, len, lo, hi))
+            });
+            if !ok {
+                for i in start..start + len {
+                    case(i).setting_for(m).map_err(|e| (i, e))?;
+                }
+            }
+            let (mut g_d, mut g_a) = (Vec::new(), Vec::new());
+            let descent_gamma = radians(get(1), start, len, &mut g_d);
+            let columns = CycleColumns {
+                descent_speed_mps: block(get(0), start, len),
+                descent_gamma_rad: descent_gamma,
+                ascent_speed_mps: block(c[3].as_ref().unwrap_or(get(0)), start, len),
+                ascent_gamma_rad: match &c[4] {
+                    Some(g) => radians(g, start, len, &mut g_a),
+                    None => descent_gamma,
+                },
+                depth_m: block(get(2), start, len),
+                current_down_mps: block(get(5), start, len),
+                t_add_s: block(get(6), start, len),
+                t_com_s: block(get(7), start, len),
+            };
+            ecm.evaluate_lanes(&columns, 0..len, |off, l| {
+                for (col, &k) in cols.numbers.iter_mut().zip(&nums) {
+                    lanes_number_column(l, k, &mut col[off..off + l.len]);
+                }
+                for (col, &k) in cols.flags.iter_mut().zip(&flag_idx) {
+                    lanes_flag_column(l, k, &mut col[off..off + l.len]);
+                }
+            });
+            Ok(())
+        }),
+        _ => fill(b.n, widths, |i, j, cols| {
+            let (s, cond) = case(i).setting_for(m)?;
             let r = m.evaluate_cycle(&s, &cond);
             let numbers = cycle_numbers(&r, s.depth_m);
             for (col, &k) in cols.numbers.iter_mut().zip(&nums) {
@@ -125,7 +173,7 @@ pub fn evaluate<'py>(
                 }
             }
             Ok(())
-        })
+        }),
     })?
     .map_err(|e| point_error("evaluate", &b.shape, e))?;
 
@@ -144,6 +192,47 @@ pub fn evaluate<'py>(
         }
     }
     Ok(out)
+}
+
+/// The inputs' ranges, in argument order (as `BatchCase::setting` checks them).
+const KINDS: [AxisKind; 8] = [
+    AxisKind::Speed,
+    AxisKind::Gamma,
+    AxisKind::Depth,
+    AxisKind::SpeedAscent,
+    AxisKind::GammaAscent,
+    AxisKind::CurrentDown,
+    AxisKind::TAdd,
+    AxisKind::TCom,
+];
+
+/// Whether points `start..start + len` of a column are all in `[lo, hi]`
+/// (NaN is not).
+fn in_range(c: &Col<'_>, start: usize, len: usize, lo: f64, hi: f64) -> bool {
+    let ok = |v: &f64| *v >= lo && *v <= hi;
+    match c.values() {
+        None => ok(&c.at(0)),
+        Some(d) => d[start..start + len].iter().all(ok),
+    }
+}
+
+/// Points `start..start + len` of a column as a batch column.
+fn block<'a>(c: &'a Col<'_>, start: usize, len: usize) -> Column<'a> {
+    match c.values() {
+        None => Column::Const(c.at(0)),
+        Some(d) => Column::Values(&d[start..start + len]),
+    }
+}
+
+/// As [`block`], degrees to radians (as `PhaseSetting::from_deg`), into `buf`.
+fn radians<'a>(c: &Col<'_>, start: usize, len: usize, buf: &'a mut Vec<f64>) -> Column<'a> {
+    match c.values() {
+        None => Column::Const(c.at(0).to_radians()),
+        Some(d) => {
+            buf.extend(d[start..start + len].iter().map(|g| g.to_radians()));
+            Column::Values(buf)
+        }
+    }
 }
 
 /// Every output by dotted path, in the JSON's key order: the cycle's flag,

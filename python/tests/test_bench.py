@@ -2,12 +2,17 @@
 plain NumPy implementation of the same equations, asserting that both
 agree and that the compiled path is faster.
 
-The issue's target is 5x. Measured on the project's 2-core AVX-512 VM the
-speedup is far lower (see the README's performance table): NumPy's
-vectorised loops run the same arithmetic in SIMD, while the library's
-cycle model is scalar per point (about 73 ns a cycle), and writing the 49
-output arrays costs as much again. The assertion holds what is measured,
-with a margin, rather than the target."""
+The issue's target is 5x. The paper's model runs through the block
+evaluator (`Ecm::evaluate_lanes`: 8 points at a time in AVX2, bit for bit
+the scalar model) and reads C-contiguous inputs in place. Measured on this
+2-core AMD EPYC VM (see the README's performance table): 5.1-5.4x with
+only the cost fields (`fields=["energy_j.total", "feasible"]`, 38-40 ms
+against NumPy's 200 ms; 4.5x once inside pytest), 1.1-1.2x with every
+output, where writing the 49 arrays (390 MB) costs more than the model.
+NumPy computes every equation either way: no output of its can be had
+without the others. The assertions hold what is measured with a margin
+for a loaded machine (the per-point path measured 1.4-1.8x): they fail if
+the block path is lost, without making CI depend on the machine's load."""
 
 import json
 import os
@@ -35,5 +40,5 @@ def test_evaluate_against_numpy_on_one_core(capsys):
     assert 0.05 < r["feasible_fraction"] < 0.95
     assert r["worst_relative_difference"] < 1e-9
     assert r["flag_mismatches"] == 0
-    assert r["speedup_cost_fields"] >= 1.1
-    assert r["speedup"] >= 0.4
+    assert r["speedup_cost_fields"] >= 3.0
+    assert r["speedup"] >= 0.7
