@@ -60,17 +60,23 @@ fn settings(resolution_m: f64) -> RouteSettings {
             grid_depth: 8,
             ..SearchSettings::default()
         },
-        leg_search: SearchSettings {
-            grid_speed: 10,
-            grid_gamma: 10,
-            grid_depth: 8,
-            starts: 1,
-            max_iters: 60,
-            rounds: 1,
-        },
+        leg_search: LIGHT_SEARCH,
+        // The same light optimiser for the legs flown as given, so the
+        // comparisons run fast in the test profile.
+        flight_search: LIGHT_SEARCH,
         ..RouteSettings::default()
     }
 }
+
+/// A light leg optimiser for tests.
+const LIGHT_SEARCH: SearchSettings = SearchSettings {
+    grid_speed: 10,
+    grid_gamma: 10,
+    grid_depth: 8,
+    starts: 1,
+    max_iters: 60,
+    rounds: 1,
+};
 
 /// The lattice, graph, currents and table cost of a field's route.
 struct Setup {

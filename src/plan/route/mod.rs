@@ -87,9 +87,14 @@ pub struct RouteSettings {
     pub altitude_m: f64,
     /// The grid of settings and depth levels the cost table uses.
     pub table_grid: SearchSettings,
-    /// The leg optimiser's settings for smoothing, the final legs and the
-    /// straight legs compared with (default: one start, see `Default`).
+    /// The leg optimiser's settings for smoothing and the route's own legs
+    /// (default: one Nelder-Mead start, see `Default`).
     pub leg_search: SearchSettings,
+    /// The leg optimiser's settings for waypoints flown as given
+    /// ([`fly_waypoints`]: the straight legs and other planners' routes a
+    /// route is compared with), `optimize`'s own (two starts): a handful of
+    /// legs, flown as well as `optimize` flies them.
+    pub flight_search: SearchSettings,
     /// A* (true) or plain Dijkstra (false); both exact.
     pub astar: bool,
     /// Longest leg smoothing makes, m (bounds the leg optimiser's work
@@ -111,13 +116,14 @@ impl Default for RouteSettings {
                 ..SearchSettings::default()
             },
             // One Nelder-Mead start from the best grid point (plus the
-            // seeds smoothing passes): `optimize`'s second start changes a
-            // leg's energy by under 0.1 % on the missions routed here, and
-            // smoothing flies hundreds of legs.
+            // seeds smoothing passes): smoothing flies hundreds of legs, and
+            // `optimize`'s second start changes a routed leg's energy by
+            // under 0.1 % on the fields of docs/routing.md.
             leg_search: SearchSettings {
                 starts: 1,
                 ..SearchSettings::default()
             },
+            flight_search: SearchSettings::default(),
             astar: true,
             max_leg_m: 100_000.0,
         }
@@ -434,7 +440,7 @@ pub fn fly_waypoints<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         bounds: m.bounds,
         symmetric: m.symmetric,
         objective: st.objective,
-        settings: st.leg_search,
+        settings: st.flight_search,
     };
     let mut t = m.start_s.unwrap_or(0.0);
     let (mut legs, mut settings, mut depart_s) = (Vec::new(), Vec::new(), Vec::new());
