@@ -173,6 +173,7 @@ pub fn cycle_numbers(r: &CycleResult, depth_m: f64) -> [Option<f64>; 28] {
 /// block (NaN where the report has `null`): the same numbers as
 /// [`cycle_numbers`] gives for each point, bit for bit, written a column
 /// at a time.
+#[inline]
 pub fn lanes_number_column(l: &CycleLanes, k: usize, out: &mut [f64]) {
     let n = out.len();
     let phase = |p: &PhaseLanes, j: usize, out: &mut [f64]| match j {
@@ -221,20 +222,22 @@ pub fn lanes_number_column(l: &CycleLanes, k: usize, out: &mut [f64]) {
 /// Flag `k` of a block's lanes: [`CYCLE_FLAGS`] (`k` < 3), then each
 /// phase's violation of each [`Limit`] in [`Limit::ALL`] order (descent
 /// first), as the Python bindings' `violations` dicts hold them.
+#[inline]
 pub fn lanes_flag_column(l: &CycleLanes, k: usize, out: &mut [bool]) {
     let nl = Limit::ALL.len();
     let (d, a) = (&l.descent.violations, &l.ascent.violations);
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = match k {
-            0 => (d[i] | a[i]) == 0,
-            1 => d[i] == 0,
-            2 => a[i] == 0,
-            _ => {
-                let (phase, limit) = ((k - 3) / nl, (k - 3) % nl);
-                let bits = if phase == 0 { d[i] } else { a[i] };
-                bits & (1 << limit) != 0
+    let lanes = out.iter_mut().zip(d.iter().zip(a));
+    match k {
+        0 => lanes.for_each(|(o, (d, a))| *o = (d | a) == 0),
+        1 => lanes.for_each(|(o, (d, _))| *o = *d == 0),
+        2 => lanes.for_each(|(o, (_, a))| *o = *a == 0),
+        _ => {
+            let (phase, mask) = ((k - 3) / nl, 1u32 << ((k - 3) % nl));
+            let bits = if phase == 0 { d } else { a };
+            for (o, b) in out.iter_mut().zip(bits) {
+                *o = b & mask != 0;
             }
-        };
+        }
     }
 }
 
