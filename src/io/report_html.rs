@@ -41,7 +41,8 @@ const UNITS: [(&str, &str); 5] = [
 
 /// Energy by unit per leg, kJ, stacked bars.
 pub struct EnergyChart {
-    /// Per leg: its label and energy per unit (in [`UNITS`] order), kJ.
+    /// Per leg: its label and energy per unit (buoyancy, pitch, control,
+    /// sensors, comms), kJ.
     pub legs: Vec<(String, [f64; 5])>,
 }
 
