@@ -939,3 +939,99 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
     assert!(o.status.success(), "{}", crate::common::stderr(&o));
     assert!(!std::fs::read_to_string(&map).unwrap().contains("<polygon"));
 }
+
+/// The cost table's error against the leg optimiser it stands in for
+/// (issue 14's alternative to a faster `optimize_leg`): every seventh
+/// lattice edge of two steady fields, the default table grid against
+/// `optimize`'s own search on the same edge. The table is the exact
+/// Dinkelbach optimum over its (V_r, |gamma|) grid and depth levels at
+/// bilinearly interpolated currents; the optimiser is continuous.
+#[test]
+fn cost_table_error_against_the_leg_optimiser_is_bounded() {
+    let (mut worst_over, mut worst_under, mut sum, mut count) = (0.0f64, 0.0f64, 0.0, 0usize);
+    for field in [
+        synthetic::eddy(LENGTH_M, 0.3, 0.0),
+        synthetic::jet_across(LENGTH_M, 0.45),
+    ] {
+        let m = mission(&field, 1000.0);
+        // At the fields' own grid spacing (2 km), the CLI's default: the
+        // table takes an edge's current as the mean of its two nodes', the
+        // leg cost integrates it along the edge, so a coarser lattice
+        // across a narrow jet errs more (tens of per cent at 6 km).
+        let mut st = settings(2000.0);
+        st.margin_m = Some(6000.0);
+        st.table_grid = RouteSettings::default().table_grid;
+        let s = setup(&field, &m, &st, RouteObjective::Energy);
+        let ocean = field.ocean();
+        let ecm = ecm();
+        let real = LegCost {
+            model: &ecm,
+            field: &ocean,
+            cond: m.cond,
+            bounds: m.bounds,
+            symmetric: false,
+            objective: RouteObjective::Energy,
+            settings: SearchSettings::default(),
+        };
+        let table = TableCost {
+            table: &s.table,
+            currents: &s.currents,
+        };
+        let lat = &s.graph.lattice;
+        let mut k = 0usize;
+        for n in 0..lat.len() {
+            for mv in 0..lat.moves.len() {
+                let (Some(cap), Some(nb)) = (s.graph.edge_cap_m(n, mv), lat.neighbour(n, mv))
+                else {
+                    continue;
+                };
+                k += 1;
+                if k % 23 != 0 {
+                    continue;
+                }
+                let (length_m, bearing_rad) = s.graph.edge_geometry(n, mv);
+                let q = EdgeQuery {
+                    from: n,
+                    to: nb,
+                    from_pos: lat.position(n),
+                    to_pos: lat.position(nb),
+                    length_m,
+                    bearing_rad,
+                    depth_cap_m: cap,
+                    depart_s: 0.0,
+                };
+                let (Some(t), Some(r)) = (table.cost(&q), real.cost(&q)) else {
+                    // Both agree on which edges can be flown.
+                    assert_eq!(
+                        table.cost(&q).is_some(),
+                        real.cost(&q).is_some(),
+                        "edge {n}->{nb}"
+                    );
+                    continue;
+                };
+                let rel = (t.cost - r.cost) / r.cost;
+                worst_over = worst_over.max(rel);
+                worst_under = worst_under.min(rel);
+                sum += rel;
+                count += 1;
+            }
+        }
+    }
+    let mean = sum / count as f64;
+    println!(
+        "cost table vs optimize_leg over {count} edges: mean {:+.3} %, from {:+.3} % to {:+.3} %",
+        100.0 * mean,
+        100.0 * worst_under,
+        100.0 * worst_over
+    );
+    assert!(count > 200, "{count}");
+    // Measured: mean +0.14 %, from -18.2 % to +8.2 % (docs/routing.md).
+    assert!(mean.abs() < 0.01, "mean {mean}");
+    assert!(
+        worst_under > -0.25 && worst_over < 0.12,
+        "{worst_under} .. {worst_over}"
+    );
+    // The table is a grid optimum: it cannot beat the continuous optimiser
+    // by much where the current is smooth, and on most edges it does not.
+    assert!(worst_over > 0.0);
+}
