@@ -986,7 +986,7 @@ fn cost_table_error_against_the_leg_optimiser_is_bounded() {
                     continue;
                 };
                 k += 1;
-                if k % 23 != 0 {
+                if !k.is_multiple_of(23) {
                     continue;
                 }
                 let (length_m, bearing_rad) = s.graph.edge_geometry(n, mv);
