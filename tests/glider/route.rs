@@ -135,21 +135,17 @@ fn setup(syn: &Synthetic, m: &Mission, st: &RouteSettings, objective: RouteObjec
     }
 }
 
-/// Exhaustive label-correcting search (Bellman-Ford to a fixed point) over
-/// every edge of the lattice: the least cost to the goal, independent of
-/// the search under test. Steady edge costs only.
-fn exhaustive(s: &Setup, cost: &dyn EdgeCost) -> f64 {
+/// Every open edge of the lattice as the search queries it, leaving at 0 s.
+fn open_edges(s: &Setup) -> Vec<EdgeQuery> {
     let lat = &s.graph.lattice;
-    let mut best = vec![f64::INFINITY; lat.len()];
-    best[s.start] = 0.0;
-    let mut edges = Vec::new();
+    let mut out = Vec::new();
     for n in 0..lat.len() {
         for m in 0..lat.moves.len() {
             let (Some(cap), Some(nb)) = (s.graph.edge_cap_m(n, m), lat.neighbour(n, m)) else {
                 continue;
             };
             let (length_m, bearing_rad) = s.graph.edge_geometry(n, m);
-            let q = EdgeQuery {
+            out.push(EdgeQuery {
                 from: n,
                 to: nb,
                 from_pos: lat.position(n),
@@ -158,12 +154,25 @@ fn exhaustive(s: &Setup, cost: &dyn EdgeCost) -> f64 {
                 bearing_rad,
                 depth_cap_m: cap,
                 depart_s: 0.0,
-            };
-            if let Some(v) = cost.cost(&q) {
-                // The heuristic is admissible on every edge.
-                assert!(cost.lower_bound_per_m() * length_m <= v.cost * (1.0 + 1e-12));
-                edges.push((n, nb, v.cost));
-            }
+            });
+        }
+    }
+    out
+}
+
+/// Exhaustive label-correcting search (Bellman-Ford to a fixed point) over
+/// every edge of the lattice: the least cost to the goal, independent of
+/// the search under test. Steady edge costs only.
+fn exhaustive(s: &Setup, cost: &dyn EdgeCost) -> f64 {
+    let lat = &s.graph.lattice;
+    let mut best = vec![f64::INFINITY; lat.len()];
+    best[s.start] = 0.0;
+    let mut edges = Vec::new();
+    for q in open_edges(s) {
+        if let Some(v) = cost.cost(&q) {
+            // The heuristic is admissible on every edge.
+            assert!(cost.lower_bound_per_m() * q.length_m <= v.cost * (1.0 + 1e-12));
+            edges.push((q.from, q.to, v.cost));
         }
     }
     loop {
@@ -941,7 +950,7 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
 }
 
 /// The cost table's error against the leg optimiser it stands in for
-/// (issue 14's alternative to a faster `optimize_leg`): every seventh
+/// (issue 14's alternative to a faster `optimize_leg`): every 23rd
 /// lattice edge of two steady fields, the default table grid against
 /// `optimize`'s own search on the same edge. The table is the exact
 /// Dinkelbach optimum over its (V_r, |gamma|) grid and depth levels at
@@ -977,44 +986,23 @@ fn cost_table_error_against_the_leg_optimiser_is_bounded() {
             table: &s.table,
             currents: &s.currents,
         };
-        let lat = &s.graph.lattice;
-        let mut k = 0usize;
-        for n in 0..lat.len() {
-            for mv in 0..lat.moves.len() {
-                let (Some(cap), Some(nb)) = (s.graph.edge_cap_m(n, mv), lat.neighbour(n, mv))
-                else {
-                    continue;
-                };
-                k += 1;
-                if !k.is_multiple_of(23) {
-                    continue;
-                }
-                let (length_m, bearing_rad) = s.graph.edge_geometry(n, mv);
-                let q = EdgeQuery {
-                    from: n,
-                    to: nb,
-                    from_pos: lat.position(n),
-                    to_pos: lat.position(nb),
-                    length_m,
-                    bearing_rad,
-                    depth_cap_m: cap,
-                    depart_s: 0.0,
-                };
-                let (Some(t), Some(r)) = (table.cost(&q), real.cost(&q)) else {
-                    // Both agree on which edges can be flown.
-                    assert_eq!(
-                        table.cost(&q).is_some(),
-                        real.cost(&q).is_some(),
-                        "edge {n}->{nb}"
-                    );
-                    continue;
-                };
-                let rel = (t.cost - r.cost) / r.cost;
-                worst_over = worst_over.max(rel);
-                worst_under = worst_under.min(rel);
-                sum += rel;
-                count += 1;
-            }
+        for q in open_edges(&s).into_iter().skip(22).step_by(23) {
+            let (Some(t), Some(r)) = (table.cost(&q), real.cost(&q)) else {
+                // Both agree on which edges can be flown.
+                assert_eq!(
+                    table.cost(&q).is_some(),
+                    real.cost(&q).is_some(),
+                    "edge {}->{}",
+                    q.from,
+                    q.to
+                );
+                continue;
+            };
+            let rel = (t.cost - r.cost) / r.cost;
+            worst_over = worst_over.max(rel);
+            worst_under = worst_under.min(rel);
+            sum += rel;
+            count += 1;
         }
     }
     let mean = sum / count as f64;
