@@ -193,35 +193,68 @@ where
         flags: (0..nb).map(|_| vec![false; n]).collect(),
         texts: (0..ns).map(|_| vec![None; n]).collect(),
     };
-    {
-        let mut fc: Vec<_> = t.numbers.iter_mut().map(|c| c.chunks_mut(BLOCK)).collect();
-        let mut bc: Vec<_> = t.flags.iter_mut().map(|c| c.chunks_mut(BLOCK)).collect();
-        let mut sc: Vec<_> = t.texts.iter_mut().map(|c| c.chunks_mut(BLOCK)).collect();
-        let blocks: Vec<(usize, Cols)> = (0..n.div_ceil(BLOCK))
-            .map(|k| {
-                let cols = Cols {
-                    numbers: fc.iter_mut().filter_map(Iterator::next).collect(),
-                    flags: bc.iter_mut().filter_map(Iterator::next).collect(),
-                    texts: sc.iter_mut().filter_map(Iterator::next).collect(),
-                };
-                (k * BLOCK, cols)
-            })
-            .collect();
-        let run = |(start, mut cols): (usize, Cols)| -> Result<(), (usize, String)> {
-            block(start, (n - start).min(BLOCK), &mut cols)
-        };
-        let results: Vec<Result<(), (usize, String)>> = if n >= PARALLEL_MIN {
-            blocks.into_par_iter().map(run).collect()
-        } else {
-            blocks.into_iter().map(run).collect()
-        };
-        // Each block stops at its first failure, so the first failing block
-        // holds the first failing point.
-        if let Some(Err(e)) = results.into_iter().find(Result::is_err) {
-            return Err(e);
-        }
-    }
+    fill_into(
+        n,
+        t.numbers.iter_mut().map(|c| &mut c[..]).collect(),
+        t.flags.iter_mut().map(|c| &mut c[..]).collect(),
+        t.texts.iter_mut().map(|c| &mut c[..]).collect(),
+        block,
+    )?;
     Ok(t)
+}
+
+/// As [`fill_blocks`], into columns the caller holds (each `n` long), such
+/// as NumPy arrays allocated beforehand.
+pub fn fill_into<F>(
+    n: usize,
+    mut numbers: Vec<&mut [f64]>,
+    mut flags: Vec<&mut [bool]>,
+    mut texts: Vec<&mut [Option<String>]>,
+    block: F,
+) -> Result<(), (usize, String)>
+where
+    F: Fn(usize, usize, &mut Cols) -> Result<(), (usize, String)> + Sync,
+{
+    let mut fc: Vec<_> = numbers.iter_mut().map(|c| c.chunks_mut(BLOCK)).collect();
+    let mut bc: Vec<_> = flags.iter_mut().map(|c| c.chunks_mut(BLOCK)).collect();
+    let mut sc: Vec<_> = texts.iter_mut().map(|c| c.chunks_mut(BLOCK)).collect();
+    let blocks: Vec<(usize, Cols)> = (0..n.div_ceil(BLOCK))
+        .map(|k| {
+            let cols = Cols {
+                numbers: fc.iter_mut().filter_map(Iterator::next).collect(),
+                flags: bc.iter_mut().filter_map(Iterator::next).collect(),
+                texts: sc.iter_mut().filter_map(Iterator::next).collect(),
+            };
+            (k * BLOCK, cols)
+        })
+        .collect();
+    let run = |(start, mut cols): (usize, Cols)| -> Result<(), (usize, String)> {
+        block(start, (n - start).min(BLOCK), &mut cols)
+    };
+    let results: Vec<Result<(), (usize, String)>> = if n >= PARALLEL_MIN {
+        blocks.into_par_iter().map(run).collect()
+    } else {
+        blocks.into_iter().map(run).collect()
+    };
+    // Each block stops at its first failure, so the first failing block
+    // holds the first failing point.
+    match results.into_iter().find(Result::is_err) {
+        Some(Err(e)) => Err(e),
+        _ => Ok(()),
+    }
+}
+
+/// An array of `shape` as it is returned (a NumPy scalar for shape `()`).
+pub fn returned<'py, T: numpy::Element>(
+    a: Bound<'py, PyArrayDyn<T>>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = a.into_any();
+    if shape.is_empty() {
+        a.get_item(PyTuple::empty(a.py()))
+    } else {
+        Ok(a)
+    }
 }
 
 /// A column as a NumPy array of `shape` (a NumPy scalar for shape `()`).
