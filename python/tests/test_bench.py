@@ -7,7 +7,7 @@ evaluator (`Ecm::evaluate_lanes`: 8 points at a time in AVX2, bit for bit
 the scalar model) and reads C-contiguous inputs in place. Measured on this
 2-core AMD EPYC VM (see the README's performance table): 5.1-5.9x with
 only the cost fields (`fields=["energy_j.total", "feasible"]`, 37-40 ms
-against NumPy's 200-215 ms; 4.5x once inside pytest), 1.2-1.3x with every
+against NumPy's 200-215 ms; 4.5-5.4x inside pytest), 1.3x with every
 output, where writing the 49 arrays (250 MB) costs more than the model.
 NumPy computes every equation either way: no output of its can be had
 without the others. The assertions hold what is measured with a margin

@@ -1,6 +1,7 @@
 //! `glider-plan route MISSION`: the least-energy (or least-time) route
 //! through the current field, as a normal plan, with the straight legs'
-//! energy and the saving.
+//! energy and the saving, and what a fixed-depth least-time (GGS2-style)
+//! route would cost.
 
 use std::path::PathBuf;
 
@@ -17,8 +18,9 @@ use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::io::write::Outputs;
 use crate::model::AnyCycleModel;
 use crate::plan::route::{
-    MARGIN_FRACTION, Ocean, RouteError, RouteField, RouteObjective, RouteProblem, RouteSettings,
-    RoutedMission, fly_straight, plan_routed, route_mission,
+    FixedDepthGlider, MARGIN_FRACTION, Ocean, RouteError, RouteField, RouteObjective, RouteProblem,
+    RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
+    route_mission,
 };
 use crate::plan::{Objective, Plan, PlanStatus, Position, SearchSettings, plan_mission};
 
@@ -142,7 +144,12 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     say("route: flying the straight legs for comparison");
     let straight = fly_straight(&problem, &st).map_err(|e| CliError::BadInput(e.to_string()))?;
     let (plan, straight_plan) = plans(&model, &loaded, &routed, &straight, &st)?;
-    let text = plan_text(&plan, &straight_plan, &routed, &loaded, a)?;
+    say("route: a fixed-depth least-time (GGS2-style) route for comparison");
+    let fixed = match fixed_depth_route(&problem, &loaded, &straight, &st) {
+        Ok((r, glider)) => Ok((plan_of(&model, &loaded, &r, &st)?, glider)),
+        Err(e) => Err(e),
+    };
+    let text = plan_text(&plan, &straight_plan, &fixed, &routed, &loaded, a)?;
     if let Some(id) = out_plan {
         outs.put(id, text.as_bytes())?;
     }
@@ -162,7 +169,9 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         print_stdout(&text)?;
     } else {
         print_stdout(
-            &(plan_table(&plan, &loaded.vehicle.name) + &summary(&plan, &straight_plan, &routed)),
+            &(plan_table(&plan, &loaded.vehicle.name)
+                + &summary(&plan, &straight_plan, &routed)
+                + &fixed_summary(&plan, &fixed)),
         )?;
     }
     match plan.status {
@@ -187,14 +196,88 @@ fn plans(
 ) -> Result<(Plan, Plan), CliError> {
     let budget = !matches!(loaded.mission.objective, Objective::Energy);
     if budget && st.objective == RouteObjective::Energy {
-        let s = SearchSettings::default();
-        let run = |m| {
-            plan_mission(model, m, &s, &|| {})
-                .map_err(|e| CliError::Output(format!("allocation failed: {e}")))
-        };
-        return Ok((run(&routed.mission)?, run(&loaded.mission)?));
+        // The straight legs are the mission's own, as `optimize` plans them.
+        return Ok((
+            plan_of(model, loaded, routed, st)?,
+            plan_of_mission(model, &loaded.mission)?,
+        ));
     }
     Ok((plan_routed(model, routed), plan_routed(model, straight)))
+}
+
+/// One routed mission's plan, as [`plans`] makes it.
+fn plan_of(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    r: &RoutedMission,
+    st: &RouteSettings,
+) -> Result<Plan, CliError> {
+    let budget = !matches!(loaded.mission.objective, Objective::Energy);
+    if budget && st.objective == RouteObjective::Energy {
+        return plan_of_mission(model, &r.mission);
+    }
+    Ok(plan_routed(model, r))
+}
+
+fn plan_of_mission(model: &AnyCycleModel, m: &crate::plan::Mission) -> Result<Plan, CliError> {
+    plan_mission(model, m, &SearchSettings::default(), &|| {})
+        .map_err(|e| CliError::Output(format!("allocation failed: {e}")))
+}
+
+/// The route a fixed-depth, least-time planner (GGS2-style) would give:
+/// A* on travel time over the depth-averaged current to the mission's
+/// baseline dive depth at the baseline's horizontal speed, on the lattice
+/// glider-plan's route uses, for each pair it routes (leaving when the
+/// straight legs do); its waypoints then flown by the same leg cost as the
+/// straight legs. `Err` says why there is none.
+fn fixed_depth_route(
+    problem: &RouteProblem<'_, AnyCycleModel, Ocean<'_>>,
+    loaded: &LoadedMission,
+    straight: &RoutedMission,
+    st: &RouteSettings,
+) -> Result<(RoutedMission, FixedDepthGlider), String> {
+    let m = &loaded.mission;
+    let b = &m.baseline;
+    let glider = FixedDepthGlider {
+        least_depth_m: m.bounds.depth_m.0,
+        depth_m: b.depth_m.min(m.bounds.depth_m.1),
+        speed_mps: b.descent.speed_mps * b.descent.gamma_rad.cos(),
+    };
+    let (Some(first), Some(last)) = (m.legs.first(), m.legs.last()) else {
+        return Err("the mission has no legs".into());
+    };
+    let t0 = m.start_s.unwrap_or(0.0);
+    let pairs: Vec<(Position, Position, f64, f64)> = if loaded.route_free {
+        let cap = loaded.leg_caps_m.iter().copied().fold(0.0, f64::max);
+        vec![(first.start, last.end, cap, t0)]
+    } else {
+        m.legs
+            .iter()
+            .enumerate()
+            .map(|(k, l)| {
+                let cap = loaded.leg_caps_m.get(k).copied().unwrap_or(l.depth_cap_m);
+                (
+                    l.start,
+                    l.end,
+                    cap,
+                    straight.depart_s.get(k).copied().unwrap_or(t0),
+                )
+            })
+            .collect()
+    };
+    let mut waypoints = vec![first.start];
+    let mut caps = Vec::new();
+    for (from, to, cap, t) in pairs {
+        let path = fixed_depth_time_route(problem.field, from, to, &glider, t, st)
+            .map_err(|e| e.to_string())?;
+        // The lattice's end nodes stand for the exact waypoints.
+        let inner = &path[1..path.len().saturating_sub(1).max(1)];
+        waypoints.extend_from_slice(inner);
+        waypoints.push(to);
+        caps.extend(std::iter::repeat_n(cap, inner.len() + 1));
+    }
+    let flown = fly_waypoints(problem, &waypoints, &caps, st).map_err(|e| e.to_string())?;
+    Ok((flown, glider))
 }
 
 fn saving(straight: Option<f64>, route: Option<f64>) -> Option<f64> {
@@ -207,6 +290,7 @@ fn saving(straight: Option<f64>, route: Option<f64>) -> Option<f64> {
 fn plan_text(
     plan: &Plan,
     straight: &Plan,
+    fixed: &Result<(Plan, FixedDepthGlider), String>,
     routed: &RoutedMission,
     loaded: &LoadedMission,
     a: &RouteArgs,
@@ -267,6 +351,21 @@ fn plan_text(
         },
         "energy_saving_percent": saving(straight.energy_j, plan.energy_j),
         "time_saving_percent": saving(straight.time_s, plan.time_s),
+        "fixed_depth": match fixed {
+            Ok((f, g)) => json!({
+                "planner": "least time at one dive depth and one speed (GGS2-style), flown by the same leg cost",
+                "depth_m": g.depth_m,
+                "speed_mps": g.speed_mps,
+                "status": f.status.name(),
+                "legs": f.legs.len(),
+                "energy_j": f.energy_j,
+                "time_s": f.time_s,
+                "distance_m": f.distance_m,
+                "energy_saving_percent": saving(f.energy_j, plan.energy_j),
+                "time_saving_percent": saving(f.time_s, plan.time_s),
+            }),
+            Err(why) => json!({"status": "none", "reason": why}),
+        },
         "searches": searches,
     });
     Ok(serde_json::to_string_pretty(&json).map_err(|e| CliError::Output(e.to_string()))? + "\n")
@@ -298,6 +397,42 @@ fn summary(plan: &Plan, straight: &Plan, routed: &RoutedMission) -> String {
             "; the route saves {:.1}% energy, {:.1}% time",
             saving(straight.energy_j, plan.energy_j).unwrap_or(0.0),
             saving(straight.time_s, plan.time_s).unwrap_or(0.0)
+        );
+    }
+    o + "\n"
+}
+
+/// The line under the summary: the fixed-depth least-time route and what
+/// the route saves against it.
+fn fixed_summary(plan: &Plan, fixed: &Result<(Plan, FixedDepthGlider), String>) -> String {
+    let (f, g) = match fixed {
+        Err(why) => return format!("fixed-depth least-time route (GGS2-style): none ({why})\n"),
+        Ok(x) => x,
+    };
+    let head = format!(
+        "fixed-depth least-time route (GGS2-style, {:.0} m at {:.2} m/s): ",
+        g.depth_m, g.speed_mps
+    );
+    if f.status == PlanStatus::Infeasible {
+        return head
+            + &format!(
+                "cannot be flown ({})\n",
+                f.reason.clone().unwrap_or_default()
+            );
+    }
+    let mut o = head
+        + &format!(
+            "{} legs, {:.1} kJ, {:.1} h, {:.1} km",
+            f.legs.len(),
+            f.energy_j.unwrap_or(f64::NAN) / 1e3,
+            f.time_s.unwrap_or(f64::NAN) / 3600.0,
+            f.distance_m / 1e3
+        );
+    if plan.status != PlanStatus::Infeasible {
+        o += &format!(
+            "; the route saves {:.1}% energy, {:.1}% time",
+            saving(f.energy_j, plan.energy_j).unwrap_or(0.0),
+            saving(f.time_s, plan.time_s).unwrap_or(0.0)
         );
     }
     o + "\n"

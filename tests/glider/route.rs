@@ -926,6 +926,26 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
     let e = v["total"]["energy_j"].as_f64().unwrap();
     let s = v["route"]["straight"]["energy_j"].as_f64().unwrap();
     assert!(e < 0.95 * s, "{e} vs {s}");
+    // The fixed-depth least-time (GGS2-style) route at the baseline's
+    // 1000 m and V_r cos(gamma) = 0.35 cos 25 deg, flown by the same leg
+    // cost: a lattice path of many legs, cheaper than the straight leg
+    // and dearer than glider-plan's route.
+    let f = &v["route"]["fixed_depth"];
+    assert_eq!(f["status"], "optimal", "{f}");
+    assert_eq!(f["depth_m"], 1000.0);
+    let g_mps = f["speed_mps"].as_f64().unwrap();
+    assert!(
+        (g_mps - 0.35 * 25f64.to_radians().cos()).abs() < 1e-12,
+        "{g_mps}"
+    );
+    let fe = f["energy_j"].as_f64().unwrap();
+    assert!(
+        e < 0.97 * fe && fe < s,
+        "route {e}, fixed depth {fe}, straight {s}"
+    );
+    let pct = f["energy_saving_percent"].as_f64().unwrap();
+    assert!((pct - 100.0 * (fe - e) / fe).abs() < 1e-9, "{pct}");
+    assert!(f["legs"].as_u64().unwrap() > v["legs"].as_array().unwrap().len() as u64);
     // The island north of the line is in the map's box: drawn as land
     // cells (light grey polygons), and named in the legend.
     let svg = std::fs::read_to_string(&map).unwrap();
