@@ -143,7 +143,10 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     })?;
     say("route: flying the straight legs for comparison");
     let straight = fly_straight(&problem, &st).map_err(|e| CliError::BadInput(e.to_string()))?;
-    let (plan, straight_plan) = plans(&model, &loaded, &routed, &straight, &st)?;
+    let (mut plan, straight_plan) = plans(&model, &loaded, &routed, &straight, &st)?;
+    // The loader's warnings (assumed units, a start past the forecast)
+    // first, as `optimize` puts them.
+    plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
     say("route: a fixed-depth least-time (GGS2-style) route for comparison");
     let fixed = match fixed_depth_route(&problem, &loaded, &straight, &st) {
         Ok((r, glider)) => Ok((plan_of(&model, &loaded, &r, &st)?, glider)),
@@ -296,6 +299,9 @@ fn plan_text(
     a: &RouteArgs,
 ) -> Result<String, CliError> {
     let mut json = plan_json(plan, &loaded.vehicle.name, a.model.name());
+    // Which forecast the route was searched in: the files, the box and
+    // the time steps read, as `optimize` states it.
+    json["current_source"] = loaded.current_source.clone();
     let waypoints: Vec<Value> = routed
         .mission
         .legs

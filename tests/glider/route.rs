@@ -930,6 +930,20 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
     // 1000 m and V_r cos(gamma) = 0.35 cos 25 deg, flown by the same leg
     // cost: a lattice path of many legs, cheaper than the straight leg
     // and dearer than glider-plan's route.
+    // The forecast it was searched in, read over the lattice's area (wider
+    // than the track's box `optimize` reads).
+    let src = &v["current_source"];
+    assert_eq!(src["kind"], "netcdf", "{src}");
+    assert!(
+        src["files"][0]
+            .as_str()
+            .unwrap()
+            .ends_with("routing-eddy.nc")
+    );
+    assert_eq!(src["time_steps"], 6);
+    let lat = src["box"]["lat"].as_array().unwrap();
+    let span = lat[1].as_f64().unwrap() - lat[0].as_f64().unwrap();
+    assert!(span > 0.5, "latitude span {span} deg: the track's box only");
     let f = &v["route"]["fixed_depth"];
     assert_eq!(f["status"], "optimal", "{f}");
     assert_eq!(f["depth_m"], 1000.0);
