@@ -340,6 +340,7 @@ impl Ecm {
         f: &mut F,
     ) {
         let mut out = CycleLanes::default();
+        let surface = self.density_lanes(&[0.0; LANES]);
         let mut start = range.start;
         while start < range.end {
             let len = (range.end - start).min(LANES);
@@ -359,7 +360,7 @@ impl Ecm {
                 b.g_d[i].abs() <= FRAC_PI_2 && b.g_a[i].abs() <= FRAC_PI_2
             });
             if vector {
-                self.block(&b, &mut out);
+                self.block(&b, &surface, &mut out);
             } else {
                 for i in 0..LANES {
                     let k = start + i.min(len - 1);
@@ -372,18 +373,14 @@ impl Ecm {
         }
     }
 
-    /// One block through the vector path.
+    /// One block through the vector path; `surface` is
+    /// [`Ecm::density_lanes`] at the surface, where the ascent's ballast
+    /// is set (the same for every block).
     #[inline(always)]
-    fn block(&self, b: &Block, out: &mut CycleLanes) {
-        let gm = &self.glide;
+    fn block(&self, b: &Block, surface: &(Lanes, [bool; LANES]), out: &mut CycleLanes) {
         // Descent ballast at the dive depth, ascent ballast at the surface.
         let (rho_d, rho_d_ok) = self.density_lanes(&b.z);
-        let rho_a = gm
-            .density
-            .density_kg_per_m3(0.0)
-            .filter(|_| 0.0 <= gm.density_valid_m);
-        let rho_a_ok = [rho_a.is_some(); LANES];
-        let rho_a = [rho_a.unwrap_or(f64::NAN); LANES];
+        let (rho_a, rho_a_ok) = surface;
         self.phase_lanes(
             true,
             &b.v_d,
@@ -403,8 +400,8 @@ impl Ecm {
             &zero,
             &b.z,
             &b.w_c,
-            &rho_a,
-            &rho_a_ok,
+            rho_a,
+            rho_a_ok,
             &mut out.ascent,
         );
         self.finish_lanes(b, out);
