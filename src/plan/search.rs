@@ -442,27 +442,27 @@ pub(crate) struct OptionTerms {
     pub sensors_j: f64,
 }
 
-/// The terms of `phase` for every option, at depth `z`: `Ecm::phase_terms`
-/// through the block evaluator (bit for bit the same numbers, several
-/// options at once).
+/// The terms of `phase` for every option of `speed_mps` x `gamma_rad`
+/// (columns of the same length), at depth `z`: `Ecm::phase_terms` through
+/// the block evaluator (bit for bit the same numbers, several options at
+/// once).
 fn option_terms(
     ecm: &Ecm,
-    options: &[PhaseSetting],
+    speed_mps: &[f64],
+    gamma_rad: &[f64],
     phase: Phase,
     z: f64,
     w: f64,
 ) -> Vec<OptionTerms> {
-    let v: Vec<f64> = options.iter().map(|s| s.speed_mps).collect();
-    let g: Vec<f64> = options.iter().map(|s| s.gamma_rad).collect();
-    let mut out = Vec::with_capacity(options.len());
+    let mut out = Vec::with_capacity(speed_mps.len());
     let q = PhaseColumns {
         phase,
-        speed_mps: Column::Values(&v),
-        gamma_rad: Column::Values(&g),
+        speed_mps: Column::Values(speed_mps),
+        gamma_rad: Column::Values(gamma_rad),
         depth_m: z,
         current_down_mps: w,
     };
-    ecm.evaluate_phase_lanes(&q, 0..options.len(), |_, len, p| {
+    ecm.evaluate_phase_lanes(&q, 0..speed_mps.len(), |_, len, p| {
         for i in 0..len {
             out.push(OptionTerms {
                 feasible: p.violations[i] == 0,
@@ -477,12 +477,17 @@ fn option_terms(
 }
 
 /// The option grid of a search with what does not depend on the depth:
-/// each option's horizontal speed and its ascent terms at 1 m (they scale
-/// with depth, time and sampling being linear in it, so one table serves
-/// every depth level).
+/// the settings as columns for the block evaluator, each option's
+/// horizontal speed and its ascent terms at 1 m (they scale with depth,
+/// time and sampling being linear in it, so one table serves every depth
+/// level).
 pub(crate) struct OptionGrid {
     /// The phase settings (speed-major).
     pub settings: Vec<PhaseSetting>,
+    /// Their speeds V_r, m/s.
+    pub speed_mps: Vec<f64>,
+    /// Their |gamma|, rad.
+    pub gamma_rad: Vec<f64>,
     /// V_r cos(|gamma|) of each, m/s.
     pub u_mps: Vec<f64>,
     /// Ascent terms at 1 m of each.
@@ -493,13 +498,18 @@ impl OptionGrid {
     /// The grid of `b` and `st` under the vertical current `current_down_mps`.
     pub fn new(ecm: &Ecm, b: &SearchBounds, st: &SearchSettings, current_down_mps: f64) -> Self {
         let settings = option_grid(b, st);
+        let speed_mps: Vec<f64> = settings.iter().map(|s| s.speed_mps).collect();
+        let gamma_rad: Vec<f64> = settings.iter().map(|s| s.gamma_rad).collect();
+        let w = current_down_mps;
         Self {
             u_mps: settings
                 .iter()
                 .map(|s| s.speed_mps * s.gamma_rad.cos())
                 .collect(),
-            ascent_1m: option_terms(ecm, &settings, Phase::Ascent, 1.0, current_down_mps),
+            ascent_1m: option_terms(ecm, &speed_mps, &gamma_rad, Phase::Ascent, 1.0, w),
             settings,
+            speed_mps,
+            gamma_rad,
         }
     }
 }
@@ -513,7 +523,8 @@ pub(crate) fn depth_options(
 ) -> Option<DepthOptions> {
     let oil_cost = ecm.oil_cost_j_per_m3(z)?;
     let options = &grid.settings;
-    let descent = option_terms(ecm, options, Phase::Descent, z, current_down_mps);
+    let (v, g) = (&grid.speed_mps, &grid.gamma_rad);
+    let descent = option_terms(ecm, v, g, Phase::Descent, z, current_down_mps);
     let mut fastest_u: f64 = 0.0;
     let mut phases: [Vec<Option<PhaseOption>>; 2] = [Vec::new(), Vec::new()];
     for (k, table) in phases.iter_mut().enumerate() {
