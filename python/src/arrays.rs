@@ -167,26 +167,6 @@ pub fn fill<F>(n: usize, widths: (usize, usize, usize), point: F) -> Result<Tabl
 where
     F: Fn(usize, usize, &mut Cols) -> Result<(), String> + Sync,
 {
-    fill_blocks(n, widths, |start, len, cols| {
-        for j in 0..len {
-            point(start + j, j, cols).map_err(|m| (start + j, m))?;
-        }
-        Ok(())
-    })
-}
-
-/// As [`fill`], a block at a time: `block(start, len, cols)` fills points
-/// `start..start + len` at `[k][0..len]` of each column, and returns the
-/// first failing point's flat index and message. Blocks run in parallel
-/// for large `n`; the error is the first in C order whatever the threads.
-pub fn fill_blocks<F>(
-    n: usize,
-    widths: (usize, usize, usize),
-    block: F,
-) -> Result<Table, (usize, String)>
-where
-    F: Fn(usize, usize, &mut Cols) -> Result<(), (usize, String)> + Sync,
-{
     let (nf, nb, ns) = widths;
     let mut t = Table {
         numbers: (0..nf).map(|_| vec![0.0; n]).collect(),
@@ -198,13 +178,22 @@ where
         t.numbers.iter_mut().map(|c| &mut c[..]).collect(),
         t.flags.iter_mut().map(|c| &mut c[..]).collect(),
         t.texts.iter_mut().map(|c| &mut c[..]).collect(),
-        block,
+        |start, len, cols| {
+            for j in 0..len {
+                point(start + j, j, cols).map_err(|m| (start + j, m))?;
+            }
+            Ok(())
+        },
     )?;
     Ok(t)
 }
 
-/// As [`fill_blocks`], into columns the caller holds (each `n` long), such
-/// as NumPy arrays allocated beforehand.
+/// Fills `n` points of columns the caller holds (each `n` long, such as
+/// NumPy arrays allocated beforehand) a block at a time:
+/// `block(start, len, cols)` fills points `start..start + len` at
+/// `[k][0..len]` of each column and returns the first failing point's flat
+/// index and message. Blocks run in parallel for large `n`; the error is
+/// the first in C order whatever the threads.
 pub fn fill_into<F>(
     n: usize,
     mut numbers: Vec<&mut [f64]>,
@@ -299,35 +288,6 @@ pub struct Broadcast<'a> {
     pub shape: Vec<usize>,
     pub n: usize,
     pub cols: Vec<Option<Col<'a>>>,
-}
-
-/// Converts and broadcasts `args` (name, value; `None` for absent).
-pub fn broadcast<'py>(
-    py: Python<'py>,
-    args: &[(&str, Option<&Bound<'py, PyAny>>)],
-) -> PyResult<Broadcast<'static>> {
-    let mut arrays = Vec::with_capacity(args.len());
-    for (name, v) in args {
-        arrays.push(match v {
-            Some(v) => Some(real_array(py, name, v)?),
-            None => None,
-        });
-    }
-    let shapes: Vec<(&str, Vec<usize>)> = args
-        .iter()
-        .zip(&arrays)
-        .filter_map(|((name, _), a)| a.as_ref().map(|a| (*name, a.shape().to_vec())))
-        .collect();
-    let shape = broadcast_shape(&shapes)?;
-    let n = shape.iter().product();
-    let mut cols = Vec::with_capacity(arrays.len());
-    for a in &arrays {
-        cols.push(match a {
-            Some(a) => Some(column(a, &shape)?),
-            None => None,
-        });
-    }
-    Ok(Broadcast { shape, n, cols })
 }
 
 /// The `ValueError` of a failing point: `what: at index (i, j): message`.

@@ -10,7 +10,7 @@ use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{Col, Converted, fill, fill_into, point_error, put, returned, to_numpy};
+use crate::arrays::{Col, Converted, fill_into, point_error, put, returned};
 use crate::errors::{detached, value_error};
 use crate::vehicle::{Vehicle, model_kind};
 
@@ -111,121 +111,108 @@ pub fn evaluate<'py>(
             get(7).at(i),
         )
     };
-    let widths = (nums.len(), flag_idx.len(), 0);
-    let out = PyDict::new(py);
-    out.set_item("model", kind.name())?;
-    let mut values: Vec<Bound<'py, PyAny>> = Vec::with_capacity(chosen.len());
-    if let AnyCycleModel::Paper(ecm) = m {
-        // The paper's model through the block evaluator: the same numbers
-        // as the per-point path below, bit for bit, several times faster.
-        // The outputs are NumPy's own arrays, filled in place: NumPy asks
-        // the kernel for huge pages on large arrays, which saves most of
-        // the page faults of writing a million points to 49 arrays.
-        let dims = IxDyn(&b.shape);
-        let num_arrays: Vec<Bound<'py, PyArrayDyn<f64>>> = (0..nums.len())
-            .map(|_| PyArrayDyn::<f64>::zeros(py, dims.clone(), false))
-            .collect();
-        let flag_arrays: Vec<Bound<'py, PyArrayDyn<bool>>> = (0..flag_idx.len())
-            .map(|_| PyArrayDyn::<bool>::zeros(py, dims.clone(), false))
-            .collect();
-        {
-            let mut ng: Vec<_> = num_arrays.iter().map(|a| a.readwrite()).collect();
-            let mut fg: Vec<_> = flag_arrays.iter().map(|a| a.readwrite()).collect();
-            let ns = ng
-                .iter_mut()
-                .map(|g| g.as_slice_mut())
-                .collect::<Result<Vec<_>, _>>()?;
-            let fs = fg
-                .iter_mut()
-                .map(|g| g.as_slice_mut())
-                .collect::<Result<Vec<_>, _>>()?;
-            detached(py, "evaluate", || {
-                fill_into(b.n, ns, fs, Vec::new(), |start, len, cols| {
-                    // The range checks a column at a time; a block with a bad value
-                    // goes point by point for the first one's message.
-                    let max_depth = ecm.glide().density().max_depth_m();
-                    let ok = KINDS.iter().enumerate().all(|(k, kind)| {
-                        let (lo, hi) = kind.range();
-                        let hi = if k == 2 { hi.min(max_depth) } else { hi };
-                        c[k].as_ref()
-                            .is_none_or(|col| in_range(col, start, len, lo, hi))
-                    });
-                    if !ok {
-                        for i in start..start + len {
-                            case(i).setting_for(m).map_err(|e| (i, e))?;
-                        }
+    // The outputs are NumPy's own arrays, filled in place (no copy per
+    // column, and NumPy's allocator for 250 MB of a million points).
+    let dims = IxDyn(&b.shape);
+    let num_arrays: Vec<Bound<'py, PyArrayDyn<f64>>> = (0..nums.len())
+        .map(|_| PyArrayDyn::<f64>::zeros(py, dims.clone(), false))
+        .collect();
+    let flag_arrays: Vec<Bound<'py, PyArrayDyn<bool>>> = (0..flag_idx.len())
+        .map(|_| PyArrayDyn::<bool>::zeros(py, dims.clone(), false))
+        .collect();
+    {
+        let mut ng: Vec<_> = num_arrays.iter().map(|a| a.readwrite()).collect();
+        let mut fg: Vec<_> = flag_arrays.iter().map(|a| a.readwrite()).collect();
+        let ns = ng
+            .iter_mut()
+            .map(|g| g.as_slice_mut())
+            .collect::<Result<Vec<_>, _>>()?;
+        let fs = fg
+            .iter_mut()
+            .map(|g| g.as_slice_mut())
+            .collect::<Result<Vec<_>, _>>()?;
+        let max_depth = m.ecm().glide().density().max_depth_m();
+        detached(py, "evaluate", || match m {
+            // The paper's model through the block evaluator: the same
+            // numbers as the per-point path below, bit for bit, several
+            // times faster.
+            AnyCycleModel::Paper(ecm) => fill_into(b.n, ns, fs, Vec::new(), |start, len, cols| {
+                // The range checks a column at a time; a block with a bad
+                // value goes point by point for the first one's message.
+                let ok = KINDS.iter().enumerate().all(|(k, kind)| {
+                    let (lo, hi) = kind.range();
+                    let hi = if k == 2 { hi.min(max_depth) } else { hi };
+                    c[k].as_ref()
+                        .is_none_or(|col| in_range(col, start, len, lo, hi))
+                });
+                if !ok {
+                    for i in start..start + len {
+                        case(i).setting_for(m).map_err(|e| (i, e))?;
                     }
-                    let (mut g_d, mut g_a) = (Vec::new(), Vec::new());
-                    let descent_gamma = radians(get(1), start, len, &mut g_d);
-                    let columns = CycleColumns {
-                        descent_speed_mps: block(get(0), start, len),
-                        descent_gamma_rad: descent_gamma,
-                        ascent_speed_mps: block(c[3].as_ref().unwrap_or(get(0)), start, len),
-                        ascent_gamma_rad: match &c[4] {
-                            Some(g) => radians(g, start, len, &mut g_a),
-                            None => descent_gamma,
-                        },
-                        depth_m: block(get(2), start, len),
-                        current_down_mps: block(get(5), start, len),
-                        t_add_s: block(get(6), start, len),
-                        t_com_s: block(get(7), start, len),
-                    };
-                    ecm.evaluate_lanes(&columns, 0..len, |off, l| {
-                        for (col, &k) in cols.numbers.iter_mut().zip(&nums) {
-                            lanes_number_column(l, k, &mut col[off..off + l.len]);
-                        }
-                        for (col, &k) in cols.flags.iter_mut().zip(&flag_idx) {
-                            lanes_flag_column(l, k, &mut col[off..off + l.len]);
-                        }
-                    });
-                    Ok(())
-                })
-            })?
-            .map_err(|e| point_error("evaluate", &b.shape, e))?;
-        }
-        let mut numbers = num_arrays.into_iter();
-        let mut flags = flag_arrays.into_iter();
-        for &j in &chosen {
-            values.push(if j < nn {
-                returned(numbers.next().expect("one array per number"), &b.shape)?
-            } else {
-                returned(flags.next().expect("one array per flag"), &b.shape)?
-            });
-        }
-    } else {
-        let table = detached(py, "evaluate", || {
-            fill(b.n, widths, |i, j, cols| {
-                let (s, cond) = case(i).setting_for(m)?;
-                let r = m.evaluate_cycle(&s, &cond);
-                let numbers = cycle_numbers(&r, s.depth_m);
-                for (col, &k) in cols.numbers.iter_mut().zip(&nums) {
-                    col[j] = numbers[k].unwrap_or(f64::NAN);
                 }
-                if !flag_idx.is_empty() {
-                    let mut flags = [false; CYCLE_FLAGS.len() + 2 * Limit::ALL.len()];
-                    flags[..CYCLE_FLAGS.len()].copy_from_slice(&cycle_flags(&r));
-                    for (k, phase) in [&r.descent, &r.ascent].into_iter().enumerate() {
-                        for v in phase.violations.as_slice() {
-                            flags[CYCLE_FLAGS.len() + k * nl + v.limit as usize] = true;
-                        }
+                let (mut g_d, mut g_a) = (Vec::new(), Vec::new());
+                let descent_gamma = radians(get(1), start, len, &mut g_d);
+                let columns = CycleColumns {
+                    descent_speed_mps: block(get(0), start, len),
+                    descent_gamma_rad: descent_gamma,
+                    ascent_speed_mps: block(c[3].as_ref().unwrap_or(get(0)), start, len),
+                    ascent_gamma_rad: match &c[4] {
+                        Some(g) => radians(g, start, len, &mut g_a),
+                        None => descent_gamma,
+                    },
+                    depth_m: block(get(2), start, len),
+                    current_down_mps: block(get(5), start, len),
+                    t_add_s: block(get(6), start, len),
+                    t_com_s: block(get(7), start, len),
+                };
+                ecm.evaluate_lanes(&columns, 0..len, |off, l| {
+                    for (col, &k) in cols.numbers.iter_mut().zip(&nums) {
+                        lanes_number_column(l, k, &mut col[off..off + l.len]);
                     }
                     for (col, &k) in cols.flags.iter_mut().zip(&flag_idx) {
-                        col[j] = flags[k];
+                        lanes_flag_column(l, k, &mut col[off..off + l.len]);
+                    }
+                });
+                Ok(())
+            }),
+            _ => fill_into(b.n, ns, fs, Vec::new(), |start, len, cols| {
+                for j in 0..len {
+                    let i = start + j;
+                    let (s, cond) = case(i).setting_for(m).map_err(|e| (i, e))?;
+                    let r = m.evaluate_cycle(&s, &cond);
+                    let numbers = cycle_numbers(&r, s.depth_m);
+                    for (col, &k) in cols.numbers.iter_mut().zip(&nums) {
+                        col[j] = numbers[k].unwrap_or(f64::NAN);
+                    }
+                    if !flag_idx.is_empty() {
+                        let mut flags = [false; CYCLE_FLAGS.len() + 2 * Limit::ALL.len()];
+                        flags[..CYCLE_FLAGS.len()].copy_from_slice(&cycle_flags(&r));
+                        for (k, phase) in [&r.descent, &r.ascent].into_iter().enumerate() {
+                            for v in phase.violations.as_slice() {
+                                flags[CYCLE_FLAGS.len() + k * nl + v.limit as usize] = true;
+                            }
+                        }
+                        for (col, &k) in cols.flags.iter_mut().zip(&flag_idx) {
+                            col[j] = flags[k];
+                        }
                     }
                 }
                 Ok(())
-            })
+            }),
         })?
         .map_err(|e| point_error("evaluate", &b.shape, e))?;
-        let mut numbers = table.numbers.into_iter();
-        let mut flags = table.flags.into_iter();
-        for &j in &chosen {
-            values.push(if j < nn {
-                to_numpy(py, numbers.next().unwrap_or_default(), &b.shape)?
-            } else {
-                to_numpy(py, flags.next().unwrap_or_default(), &b.shape)?
-            });
-        }
+    }
+    let out = PyDict::new(py);
+    out.set_item("model", kind.name())?;
+    let mut numbers = num_arrays.into_iter();
+    let mut flags = flag_arrays.into_iter();
+    let mut values: Vec<Bound<'py, PyAny>> = Vec::with_capacity(chosen.len());
+    for &j in &chosen {
+        values.push(if j < nn {
+            returned(numbers.next().expect("one array per number"), &b.shape)?
+        } else {
+            returned(flags.next().expect("one array per flag"), &b.shape)?
+        });
     }
     for (&j, v) in chosen.iter().zip(values) {
         put(&out, &names[j], v)?;

@@ -15,7 +15,7 @@ use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{Col, broadcast, fill, point_error, put, real_array, to_numpy};
+use crate::arrays::{Col, Converted, fill, point_error, put, real_array, to_numpy};
 use crate::errors::{detached, value_error};
 use crate::json;
 use crate::vehicle::{Vehicle, model_kind};
@@ -196,7 +196,7 @@ pub fn leg_cost<'py>(
         None => None,
     };
     let uniform = shared.is_none();
-    let b = broadcast(
+    let converted = Converted::new(
         py,
         &[
             ("length_m", Some(length_m)),
@@ -212,6 +212,7 @@ pub fn leg_cost<'py>(
             ("t_com_s", t_com_s),
         ],
     )?;
+    let b = converted.broadcast()?;
     let zero = Col::Const(0.0);
     let c = &b.cols;
     let get = |k: usize| c[k].as_ref().unwrap_or(&zero);
