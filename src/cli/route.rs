@@ -189,7 +189,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
 
 /// The route's plan and the straight legs' plan: flown at the settings the
 /// leg cost chose, or (a deadline or battery with the energy objective)
-/// allocated by `plan_mission` on the routed legs.
+/// allocated by `plan_mission` on the routed legs and on the mission's own.
 fn plans(
     model: &AnyCycleModel,
     loaded: &LoadedMission,
@@ -197,15 +197,18 @@ fn plans(
     straight: &RoutedMission,
     st: &RouteSettings,
 ) -> Result<(Plan, Plan), CliError> {
-    let budget = !matches!(loaded.mission.objective, Objective::Energy);
-    if budget && st.objective == RouteObjective::Energy {
-        // The straight legs are the mission's own, as `optimize` plans them.
-        return Ok((
-            plan_of(model, loaded, routed, st)?,
-            plan_of_mission(model, &loaded.mission)?,
-        ));
-    }
-    Ok((plan_routed(model, routed), plan_routed(model, straight)))
+    let straight = if allocates(loaded, st) {
+        plan_of_mission(model, &loaded.mission)?
+    } else {
+        plan_routed(model, straight)
+    };
+    Ok((plan_of(model, loaded, routed, st)?, straight))
+}
+
+/// Whether plans are allocated by `plan_mission` (a deadline or a battery
+/// with the energy objective) rather than flown at the leg cost's settings.
+fn allocates(loaded: &LoadedMission, st: &RouteSettings) -> bool {
+    !matches!(loaded.mission.objective, Objective::Energy) && st.objective == RouteObjective::Energy
 }
 
 /// One routed mission's plan, as [`plans`] makes it.
@@ -215,8 +218,7 @@ fn plan_of(
     r: &RoutedMission,
     st: &RouteSettings,
 ) -> Result<Plan, CliError> {
-    let budget = !matches!(loaded.mission.objective, Objective::Energy);
-    if budget && st.objective == RouteObjective::Energy {
+    if allocates(loaded, st) {
         return plan_of_mission(model, &r.mission);
     }
     Ok(plan_routed(model, r))
@@ -392,17 +394,23 @@ fn summary(plan: &Plan, straight: &Plan, routed: &RoutedMission) -> String {
         );
         return o;
     }
-    o += &format!(
-        "straight legs {:.1} kJ, {:.1} h, {:.1} km",
-        straight.energy_j.unwrap_or(f64::NAN) / 1e3,
-        straight.time_s.unwrap_or(f64::NAN) / 3600.0,
-        straight.distance_m / 1e3
+    o + "straight legs " + &compared(straight, plan)
+}
+
+/// `E kJ, t h, d km` of a plan flown for comparison and, where the route
+/// can be flown, what it saves against it; one line.
+fn compared(other: &Plan, plan: &Plan) -> String {
+    let mut o = format!(
+        "{:.1} kJ, {:.1} h, {:.1} km",
+        other.energy_j.unwrap_or(f64::NAN) / 1e3,
+        other.time_s.unwrap_or(f64::NAN) / 3600.0,
+        other.distance_m / 1e3
     );
     if plan.status != PlanStatus::Infeasible {
         o += &format!(
             "; the route saves {:.1}% energy, {:.1}% time",
-            saving(straight.energy_j, plan.energy_j).unwrap_or(0.0),
-            saving(straight.time_s, plan.time_s).unwrap_or(0.0)
+            saving(other.energy_j, plan.energy_j).unwrap_or(0.0),
+            saving(other.time_s, plan.time_s).unwrap_or(0.0)
         );
     }
     o + "\n"
@@ -426,22 +434,7 @@ fn fixed_summary(plan: &Plan, fixed: &Result<(Plan, FixedDepthGlider), String>) 
                 f.reason.clone().unwrap_or_default()
             );
     }
-    let mut o = head
-        + &format!(
-            "{} legs, {:.1} kJ, {:.1} h, {:.1} km",
-            f.legs.len(),
-            f.energy_j.unwrap_or(f64::NAN) / 1e3,
-            f.time_s.unwrap_or(f64::NAN) / 3600.0,
-            f.distance_m / 1e3
-        );
-    if plan.status != PlanStatus::Infeasible {
-        o += &format!(
-            "; the route saves {:.1}% energy, {:.1}% time",
-            saving(f.energy_j, plan.energy_j).unwrap_or(0.0),
-            saving(f.time_s, plan.time_s).unwrap_or(0.0)
-        );
-    }
-    o + "\n"
+    head + &format!("{} legs, ", f.legs.len()) + &compared(f, plan)
 }
 
 /// The route map: land and water too shallow to dive on a 100-cell grid
