@@ -35,14 +35,20 @@ fn bench(c: &mut Criterion) {
         })
     });
     let pts = grid(1_000_000);
+    // One pool per thread count, for both groups.
+    let pools: Vec<(usize, rayon::ThreadPool)> = [1usize, 2]
+        .map(|threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            (threads, pool)
+        })
+        .into();
     let mut g = c.benchmark_group("ecm/batch_1e6");
     g.sample_size(10);
     g.throughput(Throughput::Elements(pts.len() as u64));
-    for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+    for (threads, pool) in &pools {
         g.bench_function(format!("{threads}_threads"), |b| {
             b.iter_batched(
                 || (),
@@ -79,11 +85,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("ecm/lanes_1e6");
     g.sample_size(10);
     g.throughput(Throughput::Elements(n as u64));
-    for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+    for (threads, pool) in &pools {
         g.bench_function(format!("{threads}_threads"), |b| {
             b.iter(|| {
                 pool.install(|| {

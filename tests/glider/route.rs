@@ -926,10 +926,6 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
     let e = v["total"]["energy_j"].as_f64().unwrap();
     let s = v["route"]["straight"]["energy_j"].as_f64().unwrap();
     assert!(e < 0.95 * s, "{e} vs {s}");
-    // The fixed-depth least-time (GGS2-style) route at the baseline's
-    // 1000 m and V_r cos(gamma) = 0.35 cos 25 deg, flown by the same leg
-    // cost: a lattice path of many legs, cheaper than the straight leg
-    // and dearer than glider-plan's route.
     // The forecast it was searched in, read over the lattice's area (wider
     // than the track's box `optimize` reads).
     let src = &v["current_source"];
@@ -944,6 +940,10 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
     let lat = src["box"]["lat"].as_array().unwrap();
     let span = lat[1].as_f64().unwrap() - lat[0].as_f64().unwrap();
     assert!(span > 0.5, "latitude span {span} deg: the track's box only");
+    // The fixed-depth least-time (GGS2-style) route at the baseline's
+    // 1000 m and V_r cos(gamma) = 0.35 cos 25 deg, flown by the same leg
+    // cost: a lattice path of many legs, cheaper than the straight leg
+    // and dearer than glider-plan's route.
     let f = &v["route"]["fixed_depth"];
     assert_eq!(f["status"], "optimal", "{f}");
     assert_eq!(f["depth_m"], 1000.0);
