@@ -478,7 +478,7 @@ impl Ecm {
     /// Density at each lane's depth, and whether the model answers there
     /// (as `GlideModel::phase` asks it).
     #[inline(always)]
-    fn density_lanes(&self, z: &Lanes) -> (Lanes, [bool; LANES]) {
+    pub(super) fn density_lanes(&self, z: &Lanes) -> (Lanes, [bool; LANES]) {
         let gm = &self.glide;
         let mut rho = [0.0; LANES];
         let mut ok = [false; LANES];
@@ -829,7 +829,7 @@ impl Ecm {
     }
 
     /// Lane `i` of a phase's lanes from the scalar model's glide.
-    fn put_phase(&self, o: &mut PhaseLanes, i: usize, p: &PhaseGlide, set: &PhaseSetting, z: f64) {
+    pub(super) fn put_phase(&self, o: &mut PhaseLanes, i: usize, p: &PhaseGlide, set: &PhaseSetting, z: f64) {
         let nan = f64::NAN;
         let e = self.phase_energy(p, set, z);
         o.speed_mps[i] = p.speed_mps;
@@ -894,12 +894,12 @@ impl Ecm {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::model::{DensityTable, Margins, Vehicle};
 
     /// A small deterministic generator (no dependency, same points on every machine).
-    struct Lcg(u64);
+    pub(crate) struct Lcg(pub(crate) u64);
     impl Lcg {
         fn next(&mut self) -> f64 {
             self.0 = self
@@ -908,12 +908,12 @@ mod tests {
                 .wrapping_add(1_442_695_040_888_963_407);
             (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
-        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        pub(crate) fn range(&mut self, lo: f64, hi: f64) -> f64 {
             lo + (hi - lo) * self.next()
         }
     }
 
-    fn same(a: f64, b: Option<f64>, what: &str, k: usize) {
+    pub(crate) fn same(a: f64, b: Option<f64>, what: &str, k: usize) {
         match b {
             None => assert!(
                 a.is_nan(),
@@ -921,6 +921,117 @@ mod tests {
             ),
             Some(b) => assert_eq!(a.to_bits(), b.to_bits(), "{what} at {k}: {a} vs {b}"),
         }
+    }
+
+    /// Asserts that lane `i` of `b` is `Ecm::evaluate(s, c)` bit for bit
+    /// (`k` names the point in messages); returns whether it is feasible.
+    pub(crate) fn assert_lane(
+        ecm: &Ecm,
+        s: &CycleSetting,
+        c: &CycleConditions,
+        b: &CycleLanes,
+        i: usize,
+        k: usize,
+    ) -> bool {
+        let r = ecm.evaluate(s, c);
+        assert_eq!(b.feasible(i), r.feasible(), "feasible at {k}");
+        for (lanes, p, set) in [
+            (&b.descent, &r.descent, &s.descent),
+            (&b.ascent, &r.ascent, &s.ascent),
+        ] {
+            let bits = p
+                .violations
+                .as_slice()
+                .iter()
+                .fold(0, |m, v| m | bit(v.limit));
+            assert_eq!(
+                lanes.violations[i], bits,
+                "violations at {k}: {:?}",
+                p.violations
+            );
+            same(lanes.speed_mps[i], Some(p.speed_mps), "speed", k);
+            same(lanes.gamma_rad[i], Some(p.gamma_rad), "gamma", k);
+            same(
+                lanes.vertical_speed_mps[i],
+                Some(p.vertical_speed_mps),
+                "w",
+                k,
+            );
+            same(
+                lanes.horizontal_speed_mps[i],
+                Some(p.horizontal_speed_mps),
+                "u",
+                k,
+            );
+            let st = p.steady;
+            same(lanes.alpha_rad[i], st.map(|s| s.alpha_rad), "alpha", k);
+            same(lanes.pitch_rad[i], st.map(|s| s.pitch_rad), "pitch", k);
+            same(lanes.ballast_kg[i], st.map(|s| s.ballast_kg), "m_b", k);
+            same(
+                lanes.density_kg_per_m3[i],
+                st.map(|s| s.density_kg_per_m3),
+                "rho",
+                k,
+            );
+            same(lanes.r_p1_m[i], st.map(|s| s.r_p1_m), "r_p1", k);
+            let e = ecm.phase_energy(p, set, s.depth_m);
+            same(lanes.time_s[i], e.time_s, "time", k);
+            same(lanes.oil_m3[i], e.oil_m3, "oil", k);
+            same(lanes.pitch_j[i], e.pitch_j, "pitch_j", k);
+            same(lanes.sensors_j[i], e.sensors_j, "sensors_j", k);
+        }
+        same(b.depth_m[i], Some(s.depth_m), "z", k);
+        same(b.oil_volume_m3[i], r.oil_volume_m3, "oil volume", k);
+        same(b.navigation_s[i], r.times.navigation, "navigation", k);
+        same(b.cycle_s[i], r.times.cycle, "cycle", k);
+        let e = r.energy;
+        same(b.buoyancy_j[i], e.map(|e| e.buoyancy), "E_b", k);
+        same(b.pitch_j[i], e.map(|e| e.pitch), "E_p", k);
+        same(b.control_j[i], e.map(|e| e.control), "E_c", k);
+        same(b.sensors_j[i], e.map(|e| e.sensors), "E_d", k);
+        same(b.comms_j[i], e.map(|e| e.comms), "E_com", k);
+        same(b.total_j[i], e.map(|e| e.total), "E", k);
+        r.feasible()
+    }
+
+    /// Asserts that lane `i` of `p` is `Ecm::phase_terms` at `set`, `z`,
+    /// `w` bit for bit (`k` names the point); returns whether the phase
+    /// keeps its own limits.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn assert_phase_lane(
+        ecm: &Ecm,
+        phase: Phase,
+        set: &PhaseSetting,
+        z: f64,
+        w: f64,
+        p: &PhaseLanes,
+        i: usize,
+        k: usize,
+    ) -> bool {
+        let t = ecm.phase_terms(phase, set, z, w);
+        let bits = t
+            .glide
+            .violations
+            .as_slice()
+            .iter()
+            .fold(0, |m, x| m | bit(x.limit));
+        assert_eq!(p.violations[i], bits, "{phase:?} at {k}");
+        let g = &t.glide;
+        same(p.speed_mps[i], Some(g.speed_mps), "speed", k);
+        same(p.gamma_rad[i], Some(g.gamma_rad), "gamma", k);
+        same(p.vertical_speed_mps[i], Some(g.vertical_speed_mps), "w", k);
+        same(p.horizontal_speed_mps[i], Some(g.horizontal_speed_mps), "u", k);
+        let st = g.steady;
+        same(p.alpha_rad[i], st.map(|s| s.alpha_rad), "alpha", k);
+        same(p.pitch_rad[i], st.map(|s| s.pitch_rad), "pitch", k);
+        same(p.ballast_kg[i], st.map(|s| s.ballast_kg), "m_b", k);
+        same(p.density_kg_per_m3[i], st.map(|s| s.density_kg_per_m3), "rho", k);
+        same(p.r_p1_m[i], st.map(|s| s.r_p1_m), "r_p1", k);
+        same(p.time_s[i], t.time_s, "time", k);
+        same(p.oil_m3[i], t.oil_m3, "oil", k);
+        same(p.pitch_j[i], t.pitch_j, "pitch_j", k);
+        same(p.sensors_j[i], t.sensors_j, "sensors_j", k);
+        bits == 0
     }
 
     /// Every lane equals `Ecm::evaluate` and `Ecm::phase_terms` bit for bit.
@@ -965,86 +1076,33 @@ mod tests {
                 let k = start + i;
                 seen += 1;
                 let (s, c) = cols.point(k);
-                let r = ecm.evaluate(&s, &c);
-                feasible += usize::from(r.feasible());
-                assert_eq!(b.feasible(i), r.feasible(), "feasible at {k}");
-                for (lanes, p, set) in [
-                    (&b.descent, &r.descent, &s.descent),
-                    (&b.ascent, &r.ascent, &s.ascent),
-                ] {
-                    let bits = p
-                        .violations
-                        .as_slice()
-                        .iter()
-                        .fold(0, |m, v| m | bit(v.limit));
-                    assert_eq!(
-                        lanes.violations[i], bits,
-                        "violations at {k}: {:?}",
-                        p.violations
-                    );
-                    same(lanes.speed_mps[i], Some(p.speed_mps), "speed", k);
-                    same(lanes.gamma_rad[i], Some(p.gamma_rad), "gamma", k);
-                    same(
-                        lanes.vertical_speed_mps[i],
-                        Some(p.vertical_speed_mps),
-                        "w",
-                        k,
-                    );
-                    same(
-                        lanes.horizontal_speed_mps[i],
-                        Some(p.horizontal_speed_mps),
-                        "u",
-                        k,
-                    );
-                    let st = p.steady;
-                    same(lanes.alpha_rad[i], st.map(|s| s.alpha_rad), "alpha", k);
-                    same(lanes.pitch_rad[i], st.map(|s| s.pitch_rad), "pitch", k);
-                    same(lanes.ballast_kg[i], st.map(|s| s.ballast_kg), "m_b", k);
-                    same(
-                        lanes.density_kg_per_m3[i],
-                        st.map(|s| s.density_kg_per_m3),
-                        "rho",
-                        k,
-                    );
-                    same(lanes.r_p1_m[i], st.map(|s| s.r_p1_m), "r_p1", k);
-                    let e = ecm.phase_energy(p, set, s.depth_m);
-                    same(lanes.time_s[i], e.time_s, "time", k);
-                    same(lanes.oil_m3[i], e.oil_m3, "oil", k);
-                    same(lanes.pitch_j[i], e.pitch_j, "pitch_j", k);
-                    same(lanes.sensors_j[i], e.sensors_j, "sensors_j", k);
-                }
-                same(b.depth_m[i], Some(s.depth_m), "z", k);
-                same(b.oil_volume_m3[i], r.oil_volume_m3, "oil volume", k);
-                same(b.navigation_s[i], r.times.navigation, "navigation", k);
-                same(b.cycle_s[i], r.times.cycle, "cycle", k);
-                let e = r.energy;
-                same(b.buoyancy_j[i], e.map(|e| e.buoyancy), "E_b", k);
-                same(b.pitch_j[i], e.map(|e| e.pitch), "E_p", k);
-                same(b.control_j[i], e.map(|e| e.control), "E_c", k);
-                same(b.sensors_j[i], e.map(|e| e.sensors), "E_d", k);
-                same(b.comms_j[i], e.map(|e| e.comms), "E_com", k);
-                same(b.total_j[i], e.map(|e| e.total), "E", k);
+                feasible += usize::from(assert_lane(ecm, &s, &c, b, i, k));
             }
         });
         assert_eq!(seen, n - 5);
         (seen, feasible)
     }
 
-    #[test]
-    fn lanes_equal_the_scalar_model_bit_for_bit() {
+    /// The models the bit-for-bit tests run: bare, with margins, with a
+    /// density table (to 1200 m), and the Seaglider.
+    pub(crate) fn models() -> [Ecm; 4] {
         let petrel = Vehicle::petrel_ii();
         let seaglider = Vehicle::builtin("seaglider").unwrap();
         let table = DensityModel::Table(DensityTable {
             depth_m: vec![0.0, 100.0, 400.0, 1200.0],
             density_kg_per_m3: vec![1021.0, 1024.5, 1027.0, 1031.0],
         });
-        let models = [
+        [
             Ecm::new(&petrel).unwrap(),
             Ecm::with_margins(&petrel, None, Margins::default()).unwrap(),
             Ecm::with_density(&petrel, Some(table)).unwrap(),
             Ecm::with_margins(&seaglider, None, Margins::default()).unwrap(),
-        ];
-        for (m, ecm) in models.iter().enumerate() {
+        ]
+    }
+
+    #[test]
+    fn lanes_equal_the_scalar_model_bit_for_bit() {
+        for (m, ecm) in models().iter().enumerate() {
             let (n, ok) = check(ecm, 4001, 7 + m as u64, false);
             // Both sides of the feasibility boundary are exercised.
             assert!(
@@ -1085,32 +1143,8 @@ mod tests {
                             speed_mps: v[k],
                             gamma_rad: gam[k],
                         };
-                        let t = ecm.phase_terms(phase, &set, z, w);
-                        let bits = t
-                            .glide
-                            .violations
-                            .as_slice()
-                            .iter()
-                            .fold(0, |m, x| m | bit(x.limit));
-                        assert_eq!(p.violations[i], bits, "{phase:?} at {k}");
-                        feasible += usize::from(bits == 0);
-                        same(
-                            p.vertical_speed_mps[i],
-                            Some(t.glide.vertical_speed_mps),
-                            "w",
-                            k,
-                        );
-                        same(
-                            p.ballast_kg[i],
-                            t.glide.steady.map(|s| s.ballast_kg),
-                            "m_b",
-                            k,
-                        );
-                        same(p.r_p1_m[i], t.glide.steady.map(|s| s.r_p1_m), "r_p1", k);
-                        same(p.time_s[i], t.time_s, "time", k);
-                        same(p.oil_m3[i], t.oil_m3, "oil", k);
-                        same(p.pitch_j[i], t.pitch_j, "pitch_j", k);
-                        same(p.sensors_j[i], t.sensors_j, "sensors_j", k);
+                        let ok = assert_phase_lane(&ecm, phase, &set, z, w, p, i, k);
+                        feasible += usize::from(ok);
                     }
                 });
                 assert_eq!(seen, n - 1);

@@ -6,6 +6,7 @@ pub mod batch;
 pub mod dynamics;
 pub mod energy;
 pub mod glide;
+pub mod grid;
 pub mod margins;
 pub mod ocean;
 pub mod ranges;
@@ -16,6 +17,7 @@ pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
     PhaseSetting, PhaseTerms,
 };
+pub use grid::{AngleTerms, CycleGrid, DepthTerms, Pairing, PhaseBlockAt};
 pub use glide::{
     GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,
 };

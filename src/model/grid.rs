@@ -1,0 +1,787 @@
+//! The cycle model over tensor grids of settings: what depends on |gamma|
+//! alone (sines and cosines, the attack angle, the pitch and the angle
+//! factors of Eqs. 66 and 72, the pitch motor power) is computed once per
+//! angle ([`AngleTerms`]), what depends on the depth alone (density,
+//! buoyant mass, pump flow and oil cost) once per depth ([`DepthTerms`]),
+//! and each point does only the arithmetic left: v^2, the net mass, the
+//! ballast, r_p1, oil, time, pitch and sensor energy, sums and limits.
+//!
+//! Grids are laid out with the angles fastest, in blocks of [`LANES`]
+//! angles at one depth and speed, so the angle terms load as vectors and
+//! the speed and depth terms are the same in every lane. Every number is
+//! bit for bit [`Ecm::evaluate`] and [`Ecm::phase_terms`] (the block
+//! evaluator's kernel on shared terms: same operations, same order, no
+//! fused multiply-add); `None` is NaN. Angles beyond 90 degrees, and NaN,
+//! go through the scalar model as in [`Ecm::evaluate_lanes`].
+
+use std::f64::consts::FRAC_PI_2;
+use std::ops::Range;
+
+use super::batch::{AngleLanes, CycleDepth, CycleDepthLanes, CycleLanes, LANES, Lanes, PhaseLanes};
+use super::energy::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
+use super::glide::Phase;
+
+/// The |gamma|-only terms of one phase for a list of angles, built by
+/// [`Ecm::angle_terms`] and usable with that model only.
+#[derive(Debug, Clone)]
+pub struct AngleTerms<'m> {
+    ecm: &'m Ecm,
+    phase: Phase,
+    gamma_rad: Vec<f64>,
+    /// Blocks of [`LANES`] angles; the last repeats its last angle.
+    blocks: Vec<AngleLanes>,
+    /// Whether every angle of a block is within the vector path.
+    vector: Vec<bool>,
+}
+
+impl AngleTerms<'_> {
+    /// The phase the terms are for.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The angles |gamma|, rad, in the order given.
+    pub fn gamma_rad(&self) -> &[f64] {
+        &self.gamma_rad
+    }
+
+    /// Angles in block `b` (at most [`LANES`]).
+    #[inline(always)]
+    fn block_len(&self, b: usize) -> usize {
+        (self.gamma_rad.len() - b * LANES).min(LANES)
+    }
+}
+
+/// The depth-only terms for a list of dive depths, built by
+/// [`Ecm::depth_terms`] and usable with that model only.
+#[derive(Debug, Clone)]
+pub struct DepthTerms<'m> {
+    ecm: &'m Ecm,
+    depth_m: Vec<f64>,
+    /// The descent's ballast terms at each depth.
+    descent: Vec<BallastTerms>,
+    /// The ascent's, at the surface (the same for every depth).
+    ascent: BallastTerms,
+    /// The cycle's shared checks and oil cost at each depth.
+    cycle: Vec<CycleDepth>,
+}
+
+impl DepthTerms<'_> {
+    /// The dive depths, m, in the order given.
+    pub fn depth_m(&self) -> &[f64] {
+        &self.depth_m
+    }
+}
+
+/// What a phase's ballast takes from the depth where it is set.
+#[derive(Debug, Clone, Copy)]
+struct BallastTerms {
+    /// Density there, kg/m^3.
+    rho_kg_per_m3: f64,
+    /// Whether the density model answers there.
+    rho_ok: bool,
+    /// Buoyant mass rho (V_hull - k_vh z), kg.
+    buoyant_kg: f64,
+}
+
+/// Where a block of [`Ecm::evaluate_phase_grid`] lies: lane `i` is the
+/// point (`depth`, `speed`, `first_gamma + i`) for `i < len`; the lanes
+/// past `len` repeat the last point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PhaseBlockAt {
+    /// Index of the depth in the [`DepthTerms`].
+    pub depth: usize,
+    /// Index of the speed.
+    pub speed: usize,
+    /// Index of the first angle in the [`AngleTerms`].
+    pub first_gamma: usize,
+    /// Lanes that hold points.
+    pub len: usize,
+}
+
+/// How a [`CycleGrid`] pairs its descents with its ascents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pairing {
+    /// Descent option k with ascent option k (both phases' speed and angle
+    /// lists of the same lengths): the points are depth x speed x |gamma|,
+    /// index `(depth * n_speed + speed) * n_gamma + gamma`.
+    Matched,
+    /// Every descent option with every ascent option: the points are
+    /// depth x descent speed x descent |gamma| x ascent speed x ascent
+    /// |gamma|, index `(((depth * n_vd + vd) * n_gd + gd) * n_va + va) *
+    /// n_ga + ga`. Each phase is solved once per option and depth and
+    /// shared by every cycle it is part of.
+    Cross,
+}
+
+/// A tensor grid of cycles: dive depths x descent options x ascent
+/// options (an option is a speed and an |gamma|), under one vertical
+/// current and one set of surface times.
+#[derive(Debug, Clone, Copy)]
+pub struct CycleGrid<'a> {
+    /// The dive depths.
+    pub depths: &'a DepthTerms<'a>,
+    /// Descent speeds V_r, m/s.
+    pub descent_speed_mps: &'a [f64],
+    /// Descent angles (built for [`Phase::Descent`]).
+    pub descent_angles: &'a AngleTerms<'a>,
+    /// Ascent speeds V_r, m/s.
+    pub ascent_speed_mps: &'a [f64],
+    /// Ascent angles (built for [`Phase::Ascent`]).
+    pub ascent_angles: &'a AngleTerms<'a>,
+    /// How descents and ascents are paired.
+    pub pairing: Pairing,
+    /// Vertical current V_f3, m/s, positive down.
+    pub current_down_mps: f64,
+    /// Surface time per cycle t_add, s.
+    pub t_add_s: f64,
+    /// Communication time per cycle t_com, s.
+    pub t_com_s: f64,
+}
+
+impl CycleGrid<'_> {
+    /// Points per depth.
+    fn per_depth(&self) -> usize {
+        let d = self.descent_speed_mps.len() * self.descent_angles.gamma_rad.len();
+        match self.pairing {
+            Pairing::Matched => d,
+            Pairing::Cross => d * self.ascent_speed_mps.len() * self.ascent_angles.gamma_rad.len(),
+        }
+    }
+
+    /// Number of cycles in the grid.
+    pub fn len(&self) -> usize {
+        self.depths.depth_m.len() * self.per_depth()
+    }
+
+    /// Whether the grid has no cycles.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The setting and conditions of cycle `index` (see [`Pairing`] for
+    /// the order), as [`Ecm::evaluate`] takes them. Panics past the end.
+    pub fn point(&self, index: usize) -> (CycleSetting, CycleConditions) {
+        assert!(index < self.len(), "cycle {index} is past the grid's end");
+        let (vd, gd) = (self.descent_speed_mps, &self.descent_angles.gamma_rad);
+        let (va, ga) = (self.ascent_speed_mps, &self.ascent_angles.gamma_rad);
+        let k = index / self.per_depth();
+        let rest = index % self.per_depth();
+        let (d, a) = match self.pairing {
+            Pairing::Matched => {
+                let (s, g) = (rest / gd.len(), rest % gd.len());
+                ((vd[s], gd[g]), (va[s], ga[g]))
+            }
+            Pairing::Cross => {
+                let n_a = va.len() * ga.len();
+                let (di, ai) = (rest / n_a, rest % n_a);
+                (
+                    (vd[di / gd.len()], gd[di % gd.len()]),
+                    (va[ai / ga.len()], ga[ai % ga.len()]),
+                )
+            }
+        };
+        let set = |(speed_mps, gamma_rad): (f64, f64)| PhaseSetting {
+            speed_mps,
+            gamma_rad,
+        };
+        (
+            CycleSetting {
+                descent: set(d),
+                ascent: set(a),
+                depth_m: self.depths.depth_m[k],
+            },
+            CycleConditions {
+                current_down_mps: self.current_down_mps,
+                t_add_s: self.t_add_s,
+                t_com_s: self.t_com_s,
+            },
+        )
+    }
+}
+
+impl Ecm {
+    /// The |gamma|-only terms of `phase` for the angles `gamma_rad`
+    /// (|gamma|, rad), computed once for every grid that uses them.
+    pub fn angle_terms(&self, phase: Phase, gamma_rad: &[f64]) -> AngleTerms<'_> {
+        let descent = phase == Phase::Descent;
+        let n = gamma_rad.len();
+        let (mut blocks, mut vector) = (Vec::new(), Vec::new());
+        for start in (0..n).step_by(LANES) {
+            let len = (n - start).min(LANES);
+            let g: Lanes = std::array::from_fn(|i| gamma_rad[start + i.min(len - 1)]);
+            // Not `<=` on a NaN: NaN angles go the scalar way.
+            vector.push(g.iter().all(|g| g.abs() <= FRAC_PI_2));
+            blocks.push(self.angle_lanes(descent, &g));
+        }
+        AngleTerms {
+            ecm: self,
+            phase,
+            gamma_rad: gamma_rad.to_vec(),
+            blocks,
+            vector,
+        }
+    }
+
+    /// The depth-only terms for the dive depths `depth_m` (m).
+    pub fn depth_terms(&self, depth_m: &[f64]) -> DepthTerms<'_> {
+        let ballast = |z: &Lanes| {
+            let (rho, ok) = self.density_lanes(z);
+            let buoyant = self.buoyant_lanes(&rho, z);
+            (rho, ok, buoyant)
+        };
+        let mut descent = Vec::with_capacity(depth_m.len());
+        for chunk in depth_m.chunks(LANES) {
+            let z: Lanes = std::array::from_fn(|i| chunk[i.min(chunk.len() - 1)]);
+            let (rho, ok, buoyant) = ballast(&z);
+            descent.extend((0..chunk.len()).map(|i| BallastTerms {
+                rho_kg_per_m3: rho[i],
+                rho_ok: ok[i],
+                buoyant_kg: buoyant[i],
+            }));
+        }
+        let (rho, ok, buoyant) = ballast(&[0.0; LANES]);
+        DepthTerms {
+            ecm: self,
+            depth_m: depth_m.to_vec(),
+            descent,
+            ascent: BallastTerms {
+                rho_kg_per_m3: rho[0],
+                rho_ok: ok[0],
+                buoyant_kg: buoyant[0],
+            },
+            cycle: depth_m.iter().map(|&z| self.cycle_depth_terms(z)).collect(),
+        }
+    }
+
+    /// One phase over the grid depths x `speed_mps` (V_r, m/s) x the angles
+    /// of `angles`, under the vertical current `current_down_mps` (m/s,
+    /// positive down): `f(at, &block)` for each block of [`LANES`] angles
+    /// at one depth and speed, depths slowest, angles fastest. Each lane
+    /// is [`Ecm::phase_terms`] bit for bit, with the phase's own limits
+    /// only (as [`Ecm::evaluate_phase_lanes`]). Panics if the terms were
+    /// built by another model.
+    pub fn evaluate_phase_grid<F: FnMut(PhaseBlockAt, &PhaseLanes)>(
+        &self,
+        angles: &AngleTerms<'_>,
+        speed_mps: &[f64],
+        depths: &DepthTerms<'_>,
+        current_down_mps: f64,
+        mut f: F,
+    ) {
+        self.check_terms(angles, depths);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            unsafe { self.phase_grid_avx2(angles, speed_mps, depths, current_down_mps, &mut f) };
+            return;
+        }
+        self.phase_grid_run(angles, speed_mps, depths, current_down_mps, &mut f);
+    }
+
+    /// The cycles of `grid` at the depths `depth_range` (indices into
+    /// `grid.depths`): `f(first_index, &block)` for each block of
+    /// [`LANES`] consecutive cycles (see [`Pairing`] for the order; blocks
+    /// never straddle an ascent speed, or a descent speed when matched).
+    /// Every value is [`Ecm::evaluate`]'s for [`CycleGrid::point`] bit for
+    /// bit (`None` is NaN). Splitting the depths lets threads share a grid.
+    /// Panics if the terms were built by another model or for the wrong
+    /// phase, if matched lists differ in length, or past the last depth.
+    pub fn evaluate_cycle_grid<F: FnMut(usize, &CycleLanes)>(
+        &self,
+        grid: &CycleGrid<'_>,
+        depth_range: Range<usize>,
+        mut f: F,
+    ) {
+        self.check_terms(grid.descent_angles, grid.depths);
+        self.check_terms(grid.ascent_angles, grid.depths);
+        assert!(
+            grid.descent_angles.phase == Phase::Descent && grid.ascent_angles.phase == Phase::Ascent,
+            "the descent and ascent angle terms are for the other phase"
+        );
+        if grid.pairing == Pairing::Matched {
+            assert!(
+                grid.descent_speed_mps.len() == grid.ascent_speed_mps.len()
+                    && grid.descent_angles.gamma_rad.len() == grid.ascent_angles.gamma_rad.len(),
+                "a matched grid needs speed and angle lists of the same lengths in both phases"
+            );
+        }
+        assert!(
+            depth_range.end <= grid.depths.depth_m.len(),
+            "depth range {depth_range:?} is past the grid's depths"
+        );
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            unsafe { self.cycle_grid_avx2(grid, depth_range, &mut f) };
+            return;
+        }
+        self.cycle_grid_run(grid, depth_range, &mut f);
+    }
+
+    fn check_terms(&self, angles: &AngleTerms<'_>, depths: &DepthTerms<'_>) {
+        assert!(
+            std::ptr::eq(angles.ecm, self) && std::ptr::eq(depths.ecm, self),
+            "grid terms built by another model"
+        );
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn phase_grid_avx2<F: FnMut(PhaseBlockAt, &PhaseLanes)>(
+        &self,
+        angles: &AngleTerms<'_>,
+        speed_mps: &[f64],
+        depths: &DepthTerms<'_>,
+        current_down_mps: f64,
+        f: &mut F,
+    ) {
+        self.phase_grid_run(angles, speed_mps, depths, current_down_mps, f);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn cycle_grid_avx2<F: FnMut(usize, &CycleLanes)>(
+        &self,
+        grid: &CycleGrid<'_>,
+        depth_range: Range<usize>,
+        f: &mut F,
+    ) {
+        self.cycle_grid_run(grid, depth_range, f);
+    }
+
+    #[inline(always)]
+    fn phase_grid_run<F: FnMut(PhaseBlockAt, &PhaseLanes)>(
+        &self,
+        angles: &AngleTerms<'_>,
+        speed_mps: &[f64],
+        depths: &DepthTerms<'_>,
+        current_down_mps: f64,
+        f: &mut F,
+    ) {
+        let mut out = PhaseLanes::default();
+        for depth in 0..depths.depth_m.len() {
+            for (speed, &v) in speed_mps.iter().enumerate() {
+                for b in 0..angles.blocks.len() {
+                    self.grid_phase(angles, b, v, depths, depth, current_down_mps, &mut out);
+                    let at = PhaseBlockAt {
+                        depth,
+                        speed,
+                        first_gamma: b * LANES,
+                        len: angles.block_len(b),
+                    };
+                    f(at, &out);
+                }
+            }
+        }
+    }
+
+    /// Block `b` of `angles` at speed `v` and depth `depth` of `depths`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn grid_phase(
+        &self,
+        angles: &AngleTerms<'_>,
+        b: usize,
+        v: f64,
+        depths: &DepthTerms<'_>,
+        depth: usize,
+        current_down_mps: f64,
+        out: &mut PhaseLanes,
+    ) {
+        let z = depths.depth_m[depth];
+        if angles.vector[b] {
+            let ballast = match angles.phase {
+                Phase::Descent => depths.descent[depth],
+                Phase::Ascent => depths.ascent,
+            };
+            self.phase_rest(
+                angles.phase == Phase::Descent,
+                &angles.blocks[b],
+                &[v; LANES],
+                &[z; LANES],
+                &[current_down_mps; LANES],
+                &[ballast.rho_kg_per_m3; LANES],
+                &[ballast.rho_ok; LANES],
+                &[ballast.buoyant_kg; LANES],
+                out,
+            );
+        } else {
+            let len = angles.block_len(b);
+            for i in 0..LANES {
+                let set = PhaseSetting {
+                    speed_mps: v,
+                    gamma_rad: angles.gamma_rad[b * LANES + i.min(len - 1)],
+                };
+                let t = self.phase_terms(angles.phase, &set, z, current_down_mps);
+                self.put_phase(out, i, &t.glide, &set, z);
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn cycle_grid_run<F: FnMut(usize, &CycleLanes)>(
+        &self,
+        grid: &CycleGrid<'_>,
+        depth_range: Range<usize>,
+        f: &mut F,
+    ) {
+        let (da, aa) = (grid.descent_angles, grid.ascent_angles);
+        let (vd, va) = (grid.descent_speed_mps, grid.ascent_speed_mps);
+        let (t_add, t_com) = ([grid.t_add_s; LANES], [grid.t_com_s; LANES]);
+        let w = grid.current_down_mps;
+        let mut out = CycleLanes::default();
+        // Cross pairing: every ascent block of one depth, shared by all its descents.
+        let mut ascents = Vec::new();
+        let mut descent = PhaseLanes::default();
+        for k in depth_range {
+            let z = [grid.depths.depth_m[k]; LANES];
+            let cycle = CycleDepthLanes::splat(grid.depths.cycle[k]);
+            let first_of_depth = k * grid.per_depth();
+            match grid.pairing {
+                Pairing::Matched => {
+                    let n_g = da.gamma_rad.len();
+                    for s in 0..vd.len() {
+                        for b in 0..da.blocks.len() {
+                            self.grid_phase(da, b, vd[s], grid.depths, k, w, &mut out.descent);
+                            self.grid_phase(aa, b, va[s], grid.depths, k, w, &mut out.ascent);
+                            self.finish_rest(&z, &cycle, &t_add, &t_com, &mut out);
+                            out.len = da.block_len(b);
+                            f(first_of_depth + s * n_g + b * LANES, &out);
+                        }
+                    }
+                }
+                Pairing::Cross => {
+                    ascents.clear();
+                    for &v in va {
+                        for b in 0..aa.blocks.len() {
+                            let mut p = PhaseLanes::default();
+                            self.grid_phase(aa, b, v, grid.depths, k, w, &mut p);
+                            ascents.push(p);
+                        }
+                    }
+                    let n_a = va.len() * aa.gamma_rad.len();
+                    let mut first = first_of_depth;
+                    for &v in vd {
+                        for b in 0..da.blocks.len() {
+                            self.grid_phase(da, b, v, grid.depths, k, w, &mut descent);
+                            for i in 0..da.block_len(b) {
+                                let d = lane(&descent, i);
+                                for (j, asc) in ascents.iter().enumerate() {
+                                    out.descent = d;
+                                    out.ascent = *asc;
+                                    self.finish_rest(&z, &cycle, &t_add, &t_com, &mut out);
+                                    let (s, ab) = (j / aa.blocks.len(), j % aa.blocks.len());
+                                    out.len = aa.block_len(ab);
+                                    f(first + s * aa.gamma_rad.len() + ab * LANES, &out);
+                                }
+                                first += n_a;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Lane `i` of a phase's block in every lane.
+#[inline(always)]
+fn lane(p: &PhaseLanes, i: usize) -> PhaseLanes {
+    let s = |x: &Lanes| [x[i]; LANES];
+    PhaseLanes {
+        speed_mps: s(&p.speed_mps),
+        gamma_rad: s(&p.gamma_rad),
+        vertical_speed_mps: s(&p.vertical_speed_mps),
+        horizontal_speed_mps: s(&p.horizontal_speed_mps),
+        alpha_rad: s(&p.alpha_rad),
+        pitch_rad: s(&p.pitch_rad),
+        ballast_kg: s(&p.ballast_kg),
+        density_kg_per_m3: s(&p.density_kg_per_m3),
+        r_p1_m: s(&p.r_p1_m),
+        time_s: s(&p.time_s),
+        oil_m3: s(&p.oil_m3),
+        pitch_j: s(&p.pitch_j),
+        sensors_j: s(&p.sensors_j),
+        violations: [p.violations[i]; LANES],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Limit;
+    use crate::model::batch::tests::{Lcg, assert_lane, assert_phase_lane, models};
+    use std::panic::{AssertUnwindSafe, catch_unwind};
+
+    /// `n` values spread over [lo, hi]: evenly spaced, each moved at
+    /// random within its own step (so no two grids share values).
+    fn column(g: &mut Lcg, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        let step = (hi - lo) / n as f64;
+        (0..n)
+            .map(|i| lo + step * (i as f64 + g.range(0.0, 1.0)))
+            .collect()
+    }
+
+    /// Axes of a test grid: (descent speeds, descent angles, ascent speeds,
+    /// ascent angles, depths). `wide` reaches past every limit: stalls,
+    /// negative speeds and depths, angles beyond 90 degrees and NaN, dives
+    /// past the density table and the rating. Lengths are not multiples
+    /// of the block, so every row ends in a partial block.
+    type Axes = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+    fn axes(seed: u64, wide: bool, pairing: Pairing) -> Axes {
+        let mut g = Lcg(seed);
+        let (n_vd, n_gd, n_va, n_ga, n_z) = match pairing {
+            Pairing::Matched => (5, 19, 5, 19, 9),
+            Pairing::Cross => (3, 11, 2, 13, 4),
+        };
+        if wide {
+            let mut gd = column(&mut g, n_gd, -0.2, 1.9);
+            gd[4] = f64::NAN;
+            (
+                column(&mut g, n_vd, -0.1, 1.5),
+                gd,
+                column(&mut g, n_va, -0.1, 1.5),
+                column(&mut g, n_ga, 0.0, 1.7),
+                column(&mut g, n_z, -50.0, 1500.0),
+            )
+        } else {
+            (
+                column(&mut g, n_vd, 0.1, 0.8),
+                column(&mut g, n_gd, 0.26, 0.79),
+                column(&mut g, n_va, 0.1, 0.8),
+                column(&mut g, n_ga, 0.26, 0.79),
+                column(&mut g, n_z, 50.0, 1000.0),
+            )
+        }
+    }
+
+    /// Evaluates a grid in two depth ranges (a split as threads would make
+    /// it) and calls `f(index, &block, lane)` for every cycle; checks that
+    /// each cycle comes exactly once.
+    fn each_cycle(ecm: &Ecm, grid: &CycleGrid<'_>, mut f: impl FnMut(usize, &CycleLanes, usize)) {
+        let n_z = grid.depths.depth_m().len();
+        let mut seen = vec![false; grid.len()];
+        for r in [0..n_z / 2, n_z / 2..n_z] {
+            ecm.evaluate_cycle_grid(grid, r, |first, b| {
+                assert!((1..=LANES).contains(&b.len));
+                for i in 0..b.len {
+                    assert!(!seen[first + i], "cycle {} twice", first + i);
+                    seen[first + i] = true;
+                    f(first + i, b, i);
+                }
+            });
+        }
+        assert!(seen.iter().all(|&s| s), "a cycle is missing");
+    }
+
+    /// Every cycle of a grid equals `Ecm::evaluate` bit for bit; returns
+    /// (cycles, feasible ones).
+    fn check(ecm: &Ecm, seed: u64, wide: bool, pairing: Pairing) -> (usize, usize) {
+        let (vd, gd, va, ga, z) = axes(seed, wide, pairing);
+        let (da, aa) = (
+            ecm.angle_terms(Phase::Descent, &gd),
+            ecm.angle_terms(Phase::Ascent, &ga),
+        );
+        let depths = ecm.depth_terms(&z);
+        let grid = CycleGrid {
+            depths: &depths,
+            descent_speed_mps: &vd,
+            descent_angles: &da,
+            ascent_speed_mps: &va,
+            ascent_angles: &aa,
+            pairing,
+            current_down_mps: if wide { 0.02 } else { -0.004 },
+            t_add_s: 600.0,
+            t_com_s: 300.0,
+        };
+        let mut feasible = 0;
+        each_cycle(ecm, &grid, |k, b, i| {
+            let (s, c) = grid.point(k);
+            feasible += usize::from(assert_lane(ecm, &s, &c, b, i, k));
+        });
+        (grid.len(), feasible)
+    }
+
+    #[test]
+    fn cycle_grids_equal_the_scalar_model_bit_for_bit() {
+        for (m, ecm) in models().iter().enumerate() {
+            for pairing in [Pairing::Matched, Pairing::Cross] {
+                let (n, ok) = check(ecm, 11 + m as u64, false, pairing);
+                // Both sides of the feasibility boundary are exercised.
+                assert!(
+                    ok > n / 20 && ok < n - n / 20,
+                    "model {m} {pairing:?}: {ok} of {n} feasible"
+                );
+                let (n, ok) = check(ecm, 200 + m as u64, true, pairing);
+                assert!(
+                    ok < n / 2,
+                    "model {m} {pairing:?}: {ok} of {n} feasible in the wide box"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_grid_order_is_the_documented_one() {
+        let ecm = &models()[0];
+        let (vd, gd, va, ga, z) = axes(5, false, Pairing::Cross);
+        let (da, aa) = (
+            ecm.angle_terms(Phase::Descent, &gd),
+            ecm.angle_terms(Phase::Ascent, &ga),
+        );
+        let depths = ecm.depth_terms(&z);
+        let mut grid = CycleGrid {
+            depths: &depths,
+            descent_speed_mps: &vd,
+            descent_angles: &da,
+            ascent_speed_mps: &va,
+            ascent_angles: &aa,
+            pairing: Pairing::Cross,
+            current_down_mps: 0.0,
+            t_add_s: 0.0,
+            t_com_s: 0.0,
+        };
+        // Hand-decoded: depth 2, descent speed 1, angle 7, ascent speed 1, angle 12.
+        let k = (((2 * 3 + 1) * 11 + 7) * 2 + 1) * 13 + 12;
+        let (s, _) = grid.point(k);
+        assert_eq!(grid.len(), 4 * 3 * 11 * 2 * 13);
+        assert_eq!(
+            (s.depth_m, s.descent.speed_mps, s.descent.gamma_rad),
+            (z[2], vd[1], gd[7])
+        );
+        assert_eq!((s.ascent.speed_mps, s.ascent.gamma_rad), (va[1], ga[12]));
+        grid.pairing = Pairing::Matched;
+        grid.ascent_speed_mps = &vd;
+        let aa = ecm.angle_terms(Phase::Ascent, &gd);
+        grid.ascent_angles = &aa;
+        let (s, _) = grid.point((3 * 3 + 2) * 11 + 10);
+        assert_eq!(grid.len(), 4 * 3 * 11);
+        assert_eq!((s.depth_m, s.descent.speed_mps), (z[3], vd[2]));
+        assert_eq!((s.ascent.speed_mps, s.ascent.gamma_rad), (vd[2], gd[10]));
+    }
+
+    #[test]
+    fn phase_grids_equal_phase_terms_bit_for_bit() {
+        for (m, ecm) in models().iter().enumerate() {
+            let mut g = Lcg(42 + m as u64);
+            let v = column(&mut g, 6, -0.1, 1.2);
+            let mut gam = column(&mut g, 21, 0.0, 1.8);
+            gam[20] = f64::NAN;
+            // The surface, a mid depth, past the table and the rating, above the surface.
+            let z = [1.0, 350.0, 1400.0, -5.0];
+            let depths = ecm.depth_terms(&z);
+            let mut feasible = 0;
+            for phase in [Phase::Descent, Phase::Ascent] {
+                let angles = ecm.angle_terms(phase, &gam);
+                for w in [0.0, 0.004, -0.02] {
+                    let mut seen = 0;
+                    ecm.evaluate_phase_grid(&angles, &v, &depths, w, |at, p| {
+                        for i in 0..at.len {
+                            seen += 1;
+                            let set = PhaseSetting {
+                                speed_mps: v[at.speed],
+                                gamma_rad: gam[at.first_gamma + i],
+                            };
+                            let k = (at.depth * v.len() + at.speed) * gam.len() + at.first_gamma + i;
+                            let ok = assert_phase_lane(ecm, phase, &set, z[at.depth], w, p, i, k);
+                            feasible += usize::from(ok);
+                        }
+                    });
+                    assert_eq!(seen, z.len() * v.len() * gam.len());
+                }
+            }
+            assert!(feasible > 10, "model {m}: {feasible}");
+        }
+    }
+
+    #[test]
+    fn a_lane_one_ulp_off_fails_the_check() {
+        // The bit-for-bit check is only worth something if it can fail:
+        // nudge one output of one cycle by one ulp (or flip one limit bit)
+        // and the check must reject it.
+        let ecm = &models()[1];
+        let (vd, gd, va, ga, z) = axes(3, false, Pairing::Matched);
+        let (da, aa) = (
+            ecm.angle_terms(Phase::Descent, &gd),
+            ecm.angle_terms(Phase::Ascent, &ga),
+        );
+        let depths = ecm.depth_terms(&z);
+        let grid = CycleGrid {
+            depths: &depths,
+            descent_speed_mps: &vd,
+            descent_angles: &da,
+            ascent_speed_mps: &va,
+            ascent_angles: &aa,
+            pairing: Pairing::Matched,
+            current_down_mps: 0.0,
+            t_add_s: 600.0,
+            t_com_s: 300.0,
+        };
+        // A feasible cycle, so every output is a number.
+        let mut found = None;
+        each_cycle(ecm, &grid, |k, b, i| {
+            if found.is_none() && b.feasible(i) {
+                found = Some((k, *b, i));
+            }
+        });
+        let (k, block, i) = found.expect("a feasible cycle");
+        let (s, c) = grid.point(k);
+        assert!(assert_lane(ecm, &s, &c, &block, i, k));
+        fn up(x: &mut f64) {
+            *x = f64::from_bits(x.to_bits() + 1);
+        }
+        let mutations: [fn(&mut CycleLanes, usize); 6] = [
+            |b, i| up(&mut b.descent.oil_m3[i]),
+            |b, i| up(&mut b.ascent.r_p1_m[i]),
+            |b, i| up(&mut b.descent.sensors_j[i]),
+            |b, i| up(&mut b.ascent.alpha_rad[i]),
+            |b, i| up(&mut b.total_j[i]),
+            |b, i| b.ascent.violations[i] ^= 1 << Limit::Ballast as u32,
+        ];
+        for (n, m) in mutations.iter().enumerate() {
+            let mut b = block;
+            m(&mut b, i);
+            let caught = catch_unwind(AssertUnwindSafe(|| assert_lane(ecm, &s, &c, &b, i, k)));
+            assert!(caught.is_err(), "mutation {n} passed the check");
+        }
+    }
+
+    #[test]
+    fn the_portable_path_equals_the_dispatched_one() {
+        let ecm = &models()[3];
+        let (vd, gd, va, ga, z) = axes(9, true, Pairing::Cross);
+        let (da, aa) = (
+            ecm.angle_terms(Phase::Descent, &gd),
+            ecm.angle_terms(Phase::Ascent, &ga),
+        );
+        let depths = ecm.depth_terms(&z);
+        for pairing in [Pairing::Cross, Pairing::Matched] {
+            let (va, aa) = match pairing {
+                Pairing::Cross => (&va, &aa),
+                Pairing::Matched => (&vd, &ecm.angle_terms(Phase::Ascent, &gd)),
+            };
+            let grid = CycleGrid {
+                depths: &depths,
+                descent_speed_mps: &vd,
+                descent_angles: &da,
+                ascent_speed_mps: va,
+                ascent_angles: aa,
+                pairing,
+                current_down_mps: 0.0,
+                t_add_s: 60.0,
+                t_com_s: 30.0,
+            };
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            ecm.evaluate_cycle_grid(&grid, 0..z.len(), |k, l| {
+                a.extend((0..l.len).map(|i| (k + i, l.total_j[i].to_bits())))
+            });
+            ecm.cycle_grid_run(&grid, 0..z.len(), &mut |k, l: &CycleLanes| {
+                b.extend((0..l.len).map(|i| (k + i, l.total_j[i].to_bits())))
+            });
+            assert_eq!(a.len(), grid.len());
+            assert_eq!(a, b);
+        }
+    }
+}
