@@ -1,7 +1,10 @@
 //! Speed of the energy model: one cycle, and 1e6 cycles with rayon.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use glider_plan::model::{Column, CycleColumns, CycleConditions, CycleSetting, Ecm, Vehicle};
+use glider_plan::model::{
+    Column, CycleColumns, CycleConditions, CycleGrid, CycleLanes, CycleSetting, Ecm, Pairing, Phase,
+    Vehicle,
+};
 use rayon::prelude::*;
 use std::hint::black_box;
 
@@ -108,6 +111,76 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
+
+    // Tensor grids through `Ecm::evaluate_cycle_grid`, the angle and depth
+    // terms computed once per angle and per depth (inside the timing).
+    // Matched: 100 depths x 100 speeds x 100 |gamma|, the same ranges as
+    // above, each ascent flying its descent's speed and angle. Cross: 10
+    // depths x 10 x 10 descent options x 10 x 100 ascent options, each
+    // phase solved once per option and depth.
+    let lin = |lo: f64, hi: f64, n: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect()
+    };
+    let speeds = lin(0.2, 0.7, 100);
+    let gammas = lin(16f64.to_radians(), 45f64.to_radians(), 100);
+    let depths = lin(50.0, 1000.0, 100);
+    let cross_speeds = lin(0.2, 0.7, 10);
+    let cross_gammas = lin(16f64.to_radians(), 45f64.to_radians(), 10);
+    let cross_depths = lin(50.0, 1000.0, 10);
+    for (name, pairing) in [
+        ("ecm/grid_1e6", Pairing::Matched),
+        ("ecm/grid_cross_1e6", Pairing::Cross),
+    ] {
+        let (vd, gd, va, ga, z) = match pairing {
+            Pairing::Matched => (&speeds, &gammas, &speeds, &gammas, &depths),
+            Pairing::Cross => (&cross_speeds, &cross_gammas, &cross_speeds, &gammas, &cross_depths),
+        };
+        let mut g = c.benchmark_group(name);
+        g.sample_size(10);
+        g.throughput(Throughput::Elements(1_000_000));
+        for (threads, pool) in &pools {
+            g.bench_function(format!("{threads}_threads"), |b| {
+                b.iter(|| {
+                    let depths = ecm.depth_terms(z);
+                    let (da, aa) = (
+                        ecm.angle_terms(Phase::Descent, gd),
+                        ecm.angle_terms(Phase::Ascent, ga),
+                    );
+                    let grid = CycleGrid {
+                        depths: &depths,
+                        descent_speed_mps: vd,
+                        descent_angles: &da,
+                        ascent_speed_mps: va,
+                        ascent_angles: &aa,
+                        pairing,
+                        current_down_mps: cond.current_down_mps,
+                        t_add_s: cond.t_add_s,
+                        t_com_s: cond.t_com_s,
+                    };
+                    assert_eq!(grid.len(), 1_000_000);
+                    pool.install(|| {
+                        (0..z.len())
+                            .into_par_iter()
+                            .map(|k| {
+                                let mut sum = 0.0;
+                                ecm.evaluate_cycle_grid(&grid, k..k + 1, |_, l: &CycleLanes| {
+                                    for e in &l.total_j[..l.len] {
+                                        if !e.is_nan() {
+                                            sum += e;
+                                        }
+                                    }
+                                });
+                                sum
+                            })
+                            .sum::<f64>()
+                    })
+                })
+            });
+        }
+        g.finish();
+    }
 }
 
 criterion_group!(benches, bench);
