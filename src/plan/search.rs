@@ -9,8 +9,8 @@ use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
 use rayon::prelude::*;
 
 use crate::model::{
-    Column, CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase,
-    PhaseColumns, PhaseSetting,
+    AngleTerms, CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase,
+    PhaseSetting,
 };
 
 use super::leg::{Leg, LegFlight, LegInfeasibility, describe_position, fly_leg, leg_cycles};
@@ -442,28 +442,21 @@ pub(crate) struct OptionTerms {
     pub sensors_j: f64,
 }
 
-/// The terms of `phase` for every option of `speed_mps` x `gamma_rad`
-/// (columns of the same length), at depth `z`: `Ecm::phase_terms` through
-/// the block evaluator (bit for bit the same numbers, several options at
-/// once).
+/// The terms of the phase of `angles` for every option of `speeds` x the
+/// angles (speed-major), at depth `z` under the vertical current `w`:
+/// `Ecm::phase_terms` through the grid evaluator (bit for bit the same
+/// numbers, the angle terms shared by every speed and depth).
 fn option_terms(
     ecm: &Ecm,
-    speed_mps: &[f64],
-    gamma_rad: &[f64],
-    phase: Phase,
+    speeds: &[f64],
+    angles: &AngleTerms<'_>,
     z: f64,
     w: f64,
 ) -> Vec<OptionTerms> {
-    let mut out = Vec::with_capacity(speed_mps.len());
-    let q = PhaseColumns {
-        phase,
-        speed_mps: Column::Values(speed_mps),
-        gamma_rad: Column::Values(gamma_rad),
-        depth_m: z,
-        current_down_mps: w,
-    };
-    ecm.evaluate_phase_lanes(&q, 0..speed_mps.len(), |_, len, p| {
-        for i in 0..len {
+    let mut out = Vec::with_capacity(speeds.len() * angles.gamma_rad().len());
+    let depth = ecm.depth_terms(&[z]);
+    ecm.evaluate_phase_grid(angles, speeds, &depth, w, |at, p| {
+        for i in 0..at.len {
             out.push(OptionTerms {
                 feasible: p.violations[i] == 0,
                 time_s: p.time_s[i],
@@ -477,39 +470,45 @@ fn option_terms(
 }
 
 /// The option grid of a search with what does not depend on the depth:
-/// the settings as columns for the block evaluator, each option's
-/// horizontal speed and its ascent terms at 1 m (they scale with depth,
-/// time and sampling being linear in it, so one table serves every depth
-/// level).
-pub(crate) struct OptionGrid {
+/// the speed levels and the descent's angle terms for the grid evaluator,
+/// each option's horizontal speed and its ascent terms at 1 m (they scale
+/// with depth, time and sampling being linear in it, so one table serves
+/// every depth level).
+pub(crate) struct OptionGrid<'m> {
     /// The phase settings (speed-major).
     pub settings: Vec<PhaseSetting>,
-    /// Their speeds V_r, m/s.
-    pub speed_mps: Vec<f64>,
-    /// Their |gamma|, rad.
-    pub gamma_rad: Vec<f64>,
-    /// V_r cos(|gamma|) of each, m/s.
+    /// The speed levels V_r, m/s.
+    pub speeds_mps: Vec<f64>,
+    /// The descent's terms at the |gamma| levels.
+    pub descent: AngleTerms<'m>,
+    /// V_r cos(|gamma|) of each option, m/s.
     pub u_mps: Vec<f64>,
-    /// Ascent terms at 1 m of each.
+    /// Ascent terms at 1 m of each option.
     pub ascent_1m: Vec<OptionTerms>,
 }
 
-impl OptionGrid {
+impl<'m> OptionGrid<'m> {
     /// The grid of `b` and `st` under the vertical current `current_down_mps`.
-    pub fn new(ecm: &Ecm, b: &SearchBounds, st: &SearchSettings, current_down_mps: f64) -> Self {
+    pub fn new(
+        ecm: &'m Ecm,
+        b: &SearchBounds,
+        st: &SearchSettings,
+        current_down_mps: f64,
+    ) -> Self {
         let settings = option_grid(b, st);
-        let speed_mps: Vec<f64> = settings.iter().map(|s| s.speed_mps).collect();
-        let gamma_rad: Vec<f64> = settings.iter().map(|s| s.gamma_rad).collect();
+        let speeds_mps = levels(b.speed_mps, st.grid_speed);
+        let gammas = levels(b.gamma_rad, st.grid_gamma);
         let w = current_down_mps;
+        let ascent = ecm.angle_terms(Phase::Ascent, &gammas);
         Self {
             u_mps: settings
                 .iter()
                 .map(|s| s.speed_mps * s.gamma_rad.cos())
                 .collect(),
-            ascent_1m: option_terms(ecm, &speed_mps, &gamma_rad, Phase::Ascent, 1.0, w),
+            ascent_1m: option_terms(ecm, &speeds_mps, &ascent, 1.0, w),
+            descent: ecm.angle_terms(Phase::Descent, &gammas),
             settings,
-            speed_mps,
-            gamma_rad,
+            speeds_mps,
         }
     }
 }
@@ -517,14 +516,13 @@ impl OptionGrid {
 /// The phase options at depth `z`, or `None` where the pump cannot work.
 pub(crate) fn depth_options(
     ecm: &Ecm,
-    grid: &OptionGrid,
+    grid: &OptionGrid<'_>,
     z: f64,
     current_down_mps: f64,
 ) -> Option<DepthOptions> {
     let oil_cost = ecm.oil_cost_j_per_m3(z)?;
     let options = &grid.settings;
-    let (v, g) = (&grid.speed_mps, &grid.gamma_rad);
-    let descent = option_terms(ecm, v, g, Phase::Descent, z, current_down_mps);
+    let descent = option_terms(ecm, &grid.speeds_mps, &grid.descent, z, current_down_mps);
     let mut fastest_u: f64 = 0.0;
     let mut phases: [Vec<Option<PhaseOption>>; 2] = [Vec::new(), Vec::new()];
     for (k, table) in phases.iter_mut().enumerate() {
