@@ -2,8 +2,8 @@
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use glider_plan::model::{
-    Column, CycleColumns, CycleConditions, CycleGrid, CycleLanes, CycleSetting, Ecm, Pairing, Phase,
-    Vehicle,
+    Column, CycleColumns, CycleConditions, CycleGrid, CycleLanes, CycleSetting, Ecm, Pairing,
+    Phase, Vehicle,
 };
 use rayon::prelude::*;
 use std::hint::black_box;
@@ -135,7 +135,13 @@ fn bench(c: &mut Criterion) {
     ] {
         let (vd, gd, va, ga, z) = match pairing {
             Pairing::Matched => (&speeds, &gammas, &speeds, &gammas, &depths),
-            Pairing::Cross => (&cross_speeds, &cross_gammas, &cross_speeds, &gammas, &cross_depths),
+            Pairing::Cross => (
+                &cross_speeds,
+                &cross_gammas,
+                &cross_speeds,
+                &gammas,
+                &cross_depths,
+            ),
         };
         let mut g = c.benchmark_group(name);
         g.sample_size(10);

@@ -829,7 +829,14 @@ impl Ecm {
     }
 
     /// Lane `i` of a phase's lanes from the scalar model's glide.
-    pub(super) fn put_phase(&self, o: &mut PhaseLanes, i: usize, p: &PhaseGlide, set: &PhaseSetting, z: f64) {
+    pub(super) fn put_phase(
+        &self,
+        o: &mut PhaseLanes,
+        i: usize,
+        p: &PhaseGlide,
+        set: &PhaseSetting,
+        z: f64,
+    ) {
         let nan = f64::NAN;
         let e = self.phase_energy(p, set, z);
         o.speed_mps[i] = p.speed_mps;
@@ -1020,12 +1027,22 @@ pub(crate) mod tests {
         same(p.speed_mps[i], Some(g.speed_mps), "speed", k);
         same(p.gamma_rad[i], Some(g.gamma_rad), "gamma", k);
         same(p.vertical_speed_mps[i], Some(g.vertical_speed_mps), "w", k);
-        same(p.horizontal_speed_mps[i], Some(g.horizontal_speed_mps), "u", k);
+        same(
+            p.horizontal_speed_mps[i],
+            Some(g.horizontal_speed_mps),
+            "u",
+            k,
+        );
         let st = g.steady;
         same(p.alpha_rad[i], st.map(|s| s.alpha_rad), "alpha", k);
         same(p.pitch_rad[i], st.map(|s| s.pitch_rad), "pitch", k);
         same(p.ballast_kg[i], st.map(|s| s.ballast_kg), "m_b", k);
-        same(p.density_kg_per_m3[i], st.map(|s| s.density_kg_per_m3), "rho", k);
+        same(
+            p.density_kg_per_m3[i],
+            st.map(|s| s.density_kg_per_m3),
+            "rho",
+            k,
+        );
         same(p.r_p1_m[i], st.map(|s| s.r_p1_m), "r_p1", k);
         same(p.time_s[i], t.time_s, "time", k);
         same(p.oil_m3[i], t.oil_m3, "oil", k);

@@ -296,7 +296,8 @@ impl Ecm {
         self.check_terms(grid.descent_angles, grid.depths);
         self.check_terms(grid.ascent_angles, grid.depths);
         assert!(
-            grid.descent_angles.phase == Phase::Descent && grid.ascent_angles.phase == Phase::Ascent,
+            grid.descent_angles.phase == Phase::Descent
+                && grid.ascent_angles.phase == Phase::Ascent,
             "the descent and ascent angle terms are for the other phase"
         );
         if grid.pairing == Pairing::Matched {
@@ -684,7 +685,8 @@ mod tests {
                                 speed_mps: v[at.speed],
                                 gamma_rad: gam[at.first_gamma + i],
                             };
-                            let k = (at.depth * v.len() + at.speed) * gam.len() + at.first_gamma + i;
+                            let k =
+                                (at.depth * v.len() + at.speed) * gam.len() + at.first_gamma + i;
                             let ok = assert_phase_lane(ecm, phase, &set, z[at.depth], w, p, i, k);
                             feasible += usize::from(ok);
                         }

@@ -17,10 +17,10 @@ pub use energy::{
     CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
     PhaseSetting, PhaseTerms,
 };
-pub use grid::{AngleTerms, CycleGrid, DepthTerms, Pairing, PhaseBlockAt};
 pub use glide::{
     GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,
 };
+pub use grid::{AngleTerms, CycleGrid, DepthTerms, Pairing, PhaseBlockAt};
 pub use margins::{Margins, MarginsKept};
 pub use ocean::{DensityModel, DensityPolynomial, DensityTable};
 pub use vehicle::Vehicle;

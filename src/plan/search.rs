@@ -489,12 +489,7 @@ pub(crate) struct OptionGrid<'m> {
 
 impl<'m> OptionGrid<'m> {
     /// The grid of `b` and `st` under the vertical current `current_down_mps`.
-    pub fn new(
-        ecm: &'m Ecm,
-        b: &SearchBounds,
-        st: &SearchSettings,
-        current_down_mps: f64,
-    ) -> Self {
+    pub fn new(ecm: &'m Ecm, b: &SearchBounds, st: &SearchSettings, current_down_mps: f64) -> Self {
         let settings = option_grid(b, st);
         let speeds_mps = levels(b.speed_mps, st.grid_speed);
         let gammas = levels(b.gamma_rad, st.grid_gamma);
