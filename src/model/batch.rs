@@ -108,74 +108,6 @@ impl CycleColumns<'_> {
 
 pub(super) type Lanes = [f64; LANES];
 
-/// The terms of one phase that depend on |gamma| alone, for a block of
-/// angles: the first half of `GlideModel::phase`, up to the products that
-/// need the speed or the depth. Built once per angle on a grid.
-#[derive(Debug, Clone, Copy, Default)]
-pub(super) struct AngleLanes {
-    /// Signed gamma, rad.
-    pub(super) gamma: Lanes,
-    pub(super) sin_g: Lanes,
-    pub(super) cos_g: Lanes,
-    /// Whether Eq. 63 has a root (a steady glide exists at this angle).
-    pub(super) has_alpha: [bool; LANES],
-    /// Attack angle, rad (meaningless where `has_alpha` is false).
-    pub(super) alpha: Lanes,
-    pub(super) sin_a: Lanes,
-    pub(super) cos_a: Lanes,
-    /// sin and cos of the pitch theta = alpha + gamma.
-    pub(super) sin_t: Lanes,
-    pub(super) cos_t: Lanes,
-    /// Eq. 66's angle factor -sin(g) (K_D0 + K_D a^2) + cos(g) (K_L0 + K_L a), kg/m.
-    pub(super) lift_drag: Lanes,
-    /// Eq. 72's hydrodynamic moment factor K_M0 + K_M a, kg.
-    pub(super) moment: Lanes,
-    /// m_s g (r_s1 cos(theta) + r_s3 sin(theta)), N m.
-    pub(super) stationary: Lanes,
-    /// r_p sin(theta), m.
-    pub(super) eccentric: Lanes,
-    /// Pitch motor power P_p(|gamma|), W.
-    pub(super) pitch_power_w: Lanes,
-}
-
-/// What a cycle's shared checks take from its dive depth alone.
-#[derive(Debug, Clone, Copy, Default)]
-pub(super) struct CycleDepth {
-    /// Depth, rating and pump-flow bits of [`Limit`].
-    pub(super) violations: u32,
-    /// Whether the pump's flow line is positive there.
-    pub(super) pump_ok: bool,
-    /// P_pump(z) / q_pump(z) + P_v / q_v, J/m^3 (meaningless without `pump_ok`).
-    pub(super) oil_cost_j_per_m3: f64,
-}
-
-/// [`CycleDepth`] for each lane of a block.
-#[derive(Debug, Clone, Copy, Default)]
-pub(super) struct CycleDepthLanes {
-    pub(super) violations: [u32; LANES],
-    pub(super) pump_ok: [bool; LANES],
-    pub(super) oil_cost_j_per_m3: Lanes,
-}
-
-impl CycleDepthLanes {
-    #[inline(always)]
-    pub(super) fn set(&mut self, i: usize, d: CycleDepth) {
-        self.violations[i] = d.violations;
-        self.pump_ok[i] = d.pump_ok;
-        self.oil_cost_j_per_m3[i] = d.oil_cost_j_per_m3;
-    }
-
-    /// The same depth in every lane.
-    #[inline(always)]
-    pub(super) fn splat(d: CycleDepth) -> Self {
-        Self {
-            violations: [d.violations; LANES],
-            pump_ok: [d.pump_ok; LANES],
-            oil_cost_j_per_m3: [d.oil_cost_j_per_m3; LANES],
-        }
-    }
-}
-
 /// One phase of a block of cycles; NaN where the scalar model has `None`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PhaseLanes {
@@ -329,7 +261,7 @@ fn bit(limit: Limit) -> u32 {
 /// compiler keeps the lane loop free of branches (a branch would stop it
 /// from vectorising, and the division it guards is needed anyway).
 #[inline(always)]
-fn pick(c: bool, a: f64, b: f64) -> f64 {
+pub(super) fn pick(c: bool, a: f64, b: f64) -> f64 {
     let m = u64::from(c).wrapping_neg();
     f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
@@ -337,7 +269,7 @@ fn pick(c: bool, a: f64, b: f64) -> f64 {
 /// `sin_cos` of glide.rs for |x| <= pi/2, both branches computed and one
 /// kept per lane (no branch on the data).
 #[inline(always)]
-fn sin_cos_lanes(x: &Lanes) -> (Lanes, Lanes) {
+pub(super) fn sin_cos_lanes(x: &Lanes) -> (Lanes, Lanes) {
     let (mut s, mut c) = ([0.0; LANES], [0.0; LANES]);
     // Attack angles, and most glide angles, are within pi/4: one kernel
     // pair then serves the whole block.
@@ -508,8 +440,8 @@ impl Ecm {
         (rho, ok)
     }
 
-    /// One phase of a block, as `GlideModel::phase` and `Ecm::phase_energy`:
-    /// the angle terms, the ballast depth's buoyant mass, then the rest.
+    /// One phase of a block, as `GlideModel::phase` and `Ecm::phase_energy`.
+    /// Short loops of plain arithmetic, each one a few vector instructions.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn phase_lanes(
@@ -524,24 +456,8 @@ impl Ecm {
         rho_ok: &[bool; LANES],
         o: &mut PhaseLanes,
     ) {
-        let a = self.angle_lanes(descent, g_abs);
-        let buoyant = self.buoyant_lanes(rho, z_ballast);
-        self.phase_rest(descent, &a, v, z, w_c, rho, rho_ok, &buoyant, o);
-    }
-
-    /// The buoyant mass rho (V_hull - k_vh z) of each lane, kg (Eq. 67's
-    /// depth term, as `buoyant_mass_kg`).
-    #[inline(always)]
-    pub(super) fn buoyant_lanes(&self, rho: &Lanes, z_ballast: &Lanes) -> Lanes {
         let gm = &self.glide;
-        std::array::from_fn(|i| rho[i] * (gm.hull_volume_m3 - gm.k_vh * z_ballast[i]))
-    }
-
-    /// The terms of a block of one phase that depend on |gamma| alone (the
-    /// first half of `GlideModel::phase`).
-    #[inline(always)]
-    pub(super) fn angle_lanes(&self, descent: bool, g_abs: &Lanes) -> AngleLanes {
-        let gm = &self.glide;
+        let nan = f64::NAN;
         let mut gamma = [0.0; LANES];
         for i in 0..LANES {
             gamma[i] = pick(descent, -g_abs[i], g_abs[i]);
@@ -549,91 +465,50 @@ impl Ecm {
         let (sin_g, cos_g) = sin_cos_lanes(&gamma);
         let mut alpha = [0.0; LANES];
         let mut has_alpha = [false; LANES];
-        for i in 0..LANES {
-            // Eq. 63 as in `GlideModel::attack_angle_from`.
-            let cot = cos_g[i] / sin_g[i];
-            let bb = gm.k_d0 * cot + gm.k_l0;
-            let disc = 1.0 - gm.disc_factor * cot * bb;
-            has_alpha[i] = (sin_g[i] != 0.0) & (cos_g[i] > 0.0) & (disc >= 0.0);
-            alpha[i] = -2.0 * bb / (gm.k_l * (1.0 + disc.sqrt()));
-        }
-        let (sin_a, cos_a) = sin_cos_lanes(&alpha);
-        let mut a = AngleLanes {
-            gamma,
-            sin_g,
-            cos_g,
-            has_alpha,
-            alpha,
-            sin_a,
-            cos_a,
-            ..AngleLanes::default()
-        };
-        for i in 0..LANES {
-            let (al, sg, cg) = (alpha[i], sin_g[i], cos_g[i]);
-            a.lift_drag[i] = -sg * (gm.k_d0 + gm.k_d * al * al) + cg * (gm.k_l0 + gm.k_l * al);
-            a.sin_t[i] = sin_a[i] * cg + cos_a[i] * sg;
-            a.cos_t[i] = cos_a[i] * cg - sin_a[i] * sg;
-            a.moment[i] = gm.k_m0 + gm.k_m * al;
-            a.stationary[i] = gm.m_s * gm.g * (gm.r_s1 * a.cos_t[i] + gm.r_s3 * a.sin_t[i]);
-            a.eccentric[i] = gm.r_p * a.sin_t[i];
-            a.pitch_power_w[i] = self.pitch_motor_power_w(g_abs[i].abs());
-        }
-        a
-    }
-
-    /// The rest of one phase of a block from its angle terms `a`: what
-    /// depends on the speed and the depth (the ballast depth's density
-    /// `rho` and buoyant mass `buoyant`). Short loops of plain arithmetic,
-    /// each one a few vector instructions.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    pub(super) fn phase_rest(
-        &self,
-        descent: bool,
-        a: &AngleLanes,
-        v: &Lanes,
-        z: &Lanes,
-        w_c: &Lanes,
-        rho: &Lanes,
-        rho_ok: &[bool; LANES],
-        buoyant: &Lanes,
-        o: &mut PhaseLanes,
-    ) {
-        let gm = &self.glide;
-        let nan = f64::NAN;
-        let (sin_g, cos_g, alpha) = (&a.sin_g, &a.cos_g, &a.alpha);
         let mut steady = [false; LANES];
-        let mut m_b = [0.0; LANES];
-        let mut r_p1 = [0.0; LANES];
         for i in 0..LANES {
             o.speed_mps[i] = v[i];
-            o.gamma_rad[i] = a.gamma[i];
+            o.gamma_rad[i] = gamma[i];
             o.vertical_speed_mps[i] = if descent {
                 -v[i] * sin_g[i] + w_c[i]
             } else {
                 v[i] * sin_g[i] - w_c[i]
             };
             o.horizontal_speed_mps[i] = v[i] * cos_g[i];
-            steady[i] = a.has_alpha[i] & rho_ok[i];
+            // Eq. 63 as in `GlideModel::attack_angle_from`.
+            let cot = cos_g[i] / sin_g[i];
+            let bb = gm.k_d0 * cot + gm.k_l0;
+            let disc = 1.0 - gm.disc_factor * cot * bb;
+            has_alpha[i] = (sin_g[i] != 0.0) & (cos_g[i] > 0.0) & (disc >= 0.0);
+            alpha[i] = -2.0 * bb / (gm.k_l * (1.0 + disc.sqrt()));
+            steady[i] = has_alpha[i] & rho_ok[i];
+        }
+        let (sin_a, cos_a) = sin_cos_lanes(&alpha);
+        let mut m_b = [0.0; LANES];
+        let mut r_p1 = [0.0; LANES];
+        for i in 0..LANES {
+            let (a, sg, cg) = (alpha[i], sin_g[i], cos_g[i]);
             let v2 = v[i] * v[i];
-            // Eq. 66's product in the scalar model's order: the angle
-            // factor times v^2, then 1/g.
-            let dm = a.lift_drag[i] * v2 * gm.inv_g;
-            m_b[i] = dm + buoyant[i] - gm.hull_mass;
-            let cos_t = a.cos_t[i];
-            let t_dl2 = v2 * a.moment[i];
-            let (u_r, w_r) = (v[i] * a.cos_a[i], v[i] * a.sin_a[i]);
+            let dm =
+                (-sg * (gm.k_d0 + gm.k_d * a * a) + cg * (gm.k_l0 + gm.k_l * a)) * v2 * gm.inv_g;
+            m_b[i] = dm + rho[i] * (gm.hull_volume_m3 - gm.k_vh * z_ballast[i]) - gm.hull_mass;
+            let sin_t = sin_a[i] * cg + cos_a[i] * sg;
+            let cos_t = cos_a[i] * cg - sin_a[i] * sg;
+            let t_dl2 = v2 * (gm.k_m0 + gm.k_m * a);
+            let (u_r, w_r) = (v[i] * cos_a[i], v[i] * sin_a[i]);
             // Eq. 72, as in `GlideModel::phase`.
-            r_p1[i] = ((t_dl2 - a.stationary[i] - m_b[i] * gm.g * gm.r_b1 * cos_t
+            r_p1[i] = ((t_dl2
+                - gm.m_s * gm.g * (gm.r_s1 * cos_t + gm.r_s3 * sin_t)
+                - m_b[i] * gm.g * gm.r_b1 * cos_t
                 + gm.lambda33_minus_11 * u_r * w_r)
                 * gm.inv_mp_g
-                - a.eccentric[i])
+                - gm.r_p * sin_t)
                 / cos_t;
         }
         for i in 0..LANES {
             let st = steady[i];
             o.alpha_rad[i] = pick(st, alpha[i], nan);
-            o.pitch_rad[i] = pick(st, alpha[i] + a.gamma[i], nan);
+            o.pitch_rad[i] = pick(st, alpha[i] + gamma[i], nan);
             o.ballast_kg[i] = pick(st, m_b[i], nan);
             o.density_kg_per_m3[i] = pick(st, rho[i], nan);
             o.r_p1_m[i] = pick(st, r_p1[i], nan);
@@ -648,8 +523,9 @@ impl Ecm {
             t[i] = z[i] / w;
             o.time_s[i] = pick(timed, t[i], nan);
             both[i] = steady[i] & timed;
-            let pitch_j =
-                self.two_over_vp * (r_p1[i] - self.r_p1_neutral).abs() * a.pitch_power_w[i];
+            let pitch_j = self.two_over_vp
+                * (r_p1[i] - self.r_p1_neutral).abs()
+                * self.pitch_motor_power_w(g_abs[i].abs());
             o.pitch_j[i] = pick(both[i], pitch_j, nan);
         }
         let mut e = [0.0; LANES];
@@ -666,69 +542,42 @@ impl Ecm {
             o.sensors_j[i] = pick(both[i], e[i], nan);
         }
         for i in 0..LANES {
-            let (st, has_alpha) = (steady[i], a.has_alpha[i]);
+            let (st, a) = (steady[i], alpha[i]);
             let rp_min = r_p1[i] < gm.r_p1_min;
             let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
             o.violations[i] = flag(!(v[i] > 0.0), Limit::Speed)
-                | flag(!has_alpha, Limit::SteadyGlide)
-                | flag(has_alpha & !rho_ok[i], Limit::DensityDepth)
+                | flag(!has_alpha[i], Limit::SteadyGlide)
+                | flag(has_alpha[i] & !rho_ok[i], Limit::DensityDepth)
                 | flag(!(o.vertical_speed_mps[i] > 0.0), Limit::VerticalSpeed)
                 | flag(st & (m_b[i].abs() > gm.ballast_max), Limit::Ballast)
                 | flag(st & rp_min, Limit::RP1Min)
                 | flag(st & !rp_min & (r_p1[i] > gm.r_p1_max), Limit::RP1Max)
-                | flag(st & (alpha[i].abs() > gm.max_attack_rad), Limit::Attack);
+                | flag(st & (a.abs() > gm.max_attack_rad), Limit::Attack);
         }
     }
 
     /// The cycle's shared checks and sums, as `Ecm::finish`.
     #[inline(always)]
     fn finish_lanes(&self, b: &Block, out: &mut CycleLanes) {
-        let mut depth = CycleDepthLanes::default();
-        for i in 0..LANES {
-            depth.set(i, self.cycle_depth_terms(b.z[i]));
-        }
-        self.finish_rest(&b.z, &depth, &b.t_add, &b.t_com, out);
-    }
-
-    /// What the cycle's shared checks take from the dive depth `z` alone.
-    #[inline(always)]
-    pub(super) fn cycle_depth_terms(&self, z: f64) -> CycleDepth {
-        let positive = z > 0.0;
-        let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
-        let q = self.pump_flow_m3_per_s(z);
-        let pump_ok = q > 0.0;
-        CycleDepth {
-            violations: flag(!positive, Limit::Depth)
-                | flag(positive & (z > self.dive_depth_limit_m), Limit::DepthRating)
-                | flag(!pump_ok, Limit::PumpFlow),
-            pump_ok,
-            oil_cost_j_per_m3: self.pump_power_w(z) / q + self.valve_cost_j_per_m3,
-        }
-    }
-
-    /// The cycle's sums and its oil-volume checks, from the depth terms.
-    #[inline(always)]
-    pub(super) fn finish_rest(
-        &self,
-        z: &Lanes,
-        depth: &CycleDepthLanes,
-        t_add: &Lanes,
-        t_com: &Lanes,
-        out: &mut CycleLanes,
-    ) {
         let nan = f64::NAN;
         for i in 0..LANES {
-            out.depth_m[i] = z[i];
+            let z = b.z[i];
+            out.depth_m[i] = z;
+            let positive = z > 0.0;
             let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
-            let pump_ok = depth.pump_ok[i];
+            let depth_bits = flag(!positive, Limit::Depth)
+                | flag(positive & (z > self.dive_depth_limit_m), Limit::DepthRating);
+            let q = self.pump_flow_m3_per_s(z);
+            let pump_ok = q > 0.0;
+            let oil_cost = self.pump_power_w(z) / q + self.valve_cost_j_per_m3;
             let (d, a) = (&mut out.descent, &mut out.ascent);
-            d.violations[i] |= depth.violations[i];
+            d.violations[i] |= depth_bits | flag(!pump_ok, Limit::PumpFlow);
             // NaN (no oil) compares false: no oil-volume violation, as `None`.
             d.violations[i] |= flag(d.oil_m3[i] > self.oil_max_m3, Limit::OilVolume);
             a.violations[i] |= flag(a.oil_m3[i] > self.oil_max_m3, Limit::OilVolume);
             let nav = d.time_s[i] + a.time_s[i];
             out.navigation_s[i] = nav;
-            out.cycle_s[i] = nav + t_add[i];
+            out.cycle_s[i] = nav + b.t_add[i];
             let oil = d.oil_m3[i] + a.oil_m3[i];
             out.oil_volume_m3[i] = oil;
             let have = pump_ok
@@ -736,11 +585,11 @@ impl Ecm {
                 & !nav.is_nan()
                 & !d.pitch_j[i].is_nan()
                 & !a.pitch_j[i].is_nan();
-            let buoyancy = oil * depth.oil_cost_j_per_m3[i];
+            let buoyancy = oil * oil_cost;
             let pitch = d.pitch_j[i] + a.pitch_j[i];
-            let control = (nav + t_add[i]) * self.control_w;
+            let control = (nav + b.t_add[i]) * self.control_w;
             let sensors = d.sensors_j[i] + a.sensors_j[i];
-            let comms = t_com[i] * self.comms_w;
+            let comms = b.t_com[i] * self.comms_w;
             let total = buoyancy + pitch + control + sensors + comms;
             out.buoyancy_j[i] = pick(have, buoyancy, nan);
             out.pitch_j[i] = pick(have, pitch, nan);

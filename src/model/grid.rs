@@ -17,9 +17,9 @@
 use std::f64::consts::FRAC_PI_2;
 use std::ops::Range;
 
-use super::batch::{AngleLanes, CycleDepth, CycleDepthLanes, CycleLanes, LANES, Lanes, PhaseLanes};
+use super::batch::{CycleLanes, LANES, Lanes, PhaseLanes, pick, sin_cos_lanes};
 use super::energy::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
-use super::glide::Phase;
+use super::glide::{Limit, Phase};
 
 /// The |gamma|-only terms of one phase for a list of angles, built by
 /// [`Ecm::angle_terms`] and usable with that model only.
@@ -486,6 +486,286 @@ impl Ecm {
     }
 }
 
+/// The terms of one phase that depend on |gamma| alone, for a block of
+/// angles: the first half of `GlideModel::phase`, up to the products that
+/// need the speed or the depth. Built once per angle on a grid.
+#[derive(Debug, Clone, Copy, Default)]
+struct AngleLanes {
+    /// Signed gamma, rad.
+    gamma: Lanes,
+    sin_g: Lanes,
+    cos_g: Lanes,
+    /// Whether Eq. 63 has a root (a steady glide exists at this angle).
+    has_alpha: [bool; LANES],
+    /// Attack angle, rad (meaningless where `has_alpha` is false).
+    alpha: Lanes,
+    sin_a: Lanes,
+    cos_a: Lanes,
+    /// sin and cos of the pitch theta = alpha + gamma.
+    sin_t: Lanes,
+    cos_t: Lanes,
+    /// Eq. 66's angle factor -sin(g) (K_D0 + K_D a^2) + cos(g) (K_L0 + K_L a), kg/m.
+    lift_drag: Lanes,
+    /// Eq. 72's hydrodynamic moment factor K_M0 + K_M a, kg.
+    moment: Lanes,
+    /// m_s g (r_s1 cos(theta) + r_s3 sin(theta)), N m.
+    stationary: Lanes,
+    /// r_p sin(theta), m.
+    eccentric: Lanes,
+    /// Pitch motor power P_p(|gamma|), W.
+    pitch_power_w: Lanes,
+}
+
+/// What a cycle's shared checks take from its dive depth alone.
+#[derive(Debug, Clone, Copy, Default)]
+struct CycleDepth {
+    /// Depth, rating and pump-flow bits of [`Limit`].
+    violations: u32,
+    /// Whether the pump's flow line is positive there.
+    pump_ok: bool,
+    /// P_pump(z) / q_pump(z) + P_v / q_v, J/m^3 (meaningless without `pump_ok`).
+    oil_cost_j_per_m3: f64,
+}
+
+/// [`CycleDepth`] for each lane of a block.
+#[derive(Debug, Clone, Copy, Default)]
+struct CycleDepthLanes {
+    violations: [u32; LANES],
+    pump_ok: [bool; LANES],
+    oil_cost_j_per_m3: Lanes,
+}
+
+impl CycleDepthLanes {
+    /// The same depth in every lane.
+    #[inline(always)]
+    fn splat(d: CycleDepth) -> Self {
+        Self {
+            violations: [d.violations; LANES],
+            pump_ok: [d.pump_ok; LANES],
+            oil_cost_j_per_m3: [d.oil_cost_j_per_m3; LANES],
+        }
+    }
+}
+
+/// The grid's kernels: the arithmetic of the block evaluator's
+/// `phase_lanes` and `finish_lanes`, split where a grid shares terms. The
+/// block evaluator keeps its own fused loops (for distinct points, storing
+/// the angle terms between loops measured 13% slower); both are tested bit
+/// for bit against the scalar model.
+impl Ecm {
+    /// The buoyant mass rho (V_hull - k_vh z) of each lane, kg (Eq. 67's
+    /// depth term, as `buoyant_mass_kg`).
+    #[inline(always)]
+    fn buoyant_lanes(&self, rho: &Lanes, z_ballast: &Lanes) -> Lanes {
+        let gm = &self.glide;
+        std::array::from_fn(|i| rho[i] * (gm.hull_volume_m3 - gm.k_vh * z_ballast[i]))
+    }
+
+    /// The terms of a block of one phase that depend on |gamma| alone (the
+    /// first half of `GlideModel::phase`).
+    #[inline(always)]
+    fn angle_lanes(&self, descent: bool, g_abs: &Lanes) -> AngleLanes {
+        let gm = &self.glide;
+        let mut gamma = [0.0; LANES];
+        for i in 0..LANES {
+            gamma[i] = pick(descent, -g_abs[i], g_abs[i]);
+        }
+        let (sin_g, cos_g) = sin_cos_lanes(&gamma);
+        let mut alpha = [0.0; LANES];
+        let mut has_alpha = [false; LANES];
+        for i in 0..LANES {
+            // Eq. 63 as in `GlideModel::attack_angle_from`.
+            let cot = cos_g[i] / sin_g[i];
+            let bb = gm.k_d0 * cot + gm.k_l0;
+            let disc = 1.0 - gm.disc_factor * cot * bb;
+            has_alpha[i] = (sin_g[i] != 0.0) & (cos_g[i] > 0.0) & (disc >= 0.0);
+            alpha[i] = -2.0 * bb / (gm.k_l * (1.0 + disc.sqrt()));
+        }
+        let (sin_a, cos_a) = sin_cos_lanes(&alpha);
+        let mut a = AngleLanes {
+            gamma,
+            sin_g,
+            cos_g,
+            has_alpha,
+            alpha,
+            sin_a,
+            cos_a,
+            ..AngleLanes::default()
+        };
+        for i in 0..LANES {
+            let (al, sg, cg) = (alpha[i], sin_g[i], cos_g[i]);
+            a.lift_drag[i] = -sg * (gm.k_d0 + gm.k_d * al * al) + cg * (gm.k_l0 + gm.k_l * al);
+            a.sin_t[i] = sin_a[i] * cg + cos_a[i] * sg;
+            a.cos_t[i] = cos_a[i] * cg - sin_a[i] * sg;
+            a.moment[i] = gm.k_m0 + gm.k_m * al;
+            a.stationary[i] = gm.m_s * gm.g * (gm.r_s1 * a.cos_t[i] + gm.r_s3 * a.sin_t[i]);
+            a.eccentric[i] = gm.r_p * a.sin_t[i];
+            a.pitch_power_w[i] = self.pitch_motor_power_w(g_abs[i].abs());
+        }
+        a
+    }
+
+    /// The rest of one phase of a block from its angle terms `a`: what
+    /// depends on the speed and the depth (the ballast depth's density
+    /// `rho` and buoyant mass `buoyant`). Short loops of plain arithmetic,
+    /// each one a few vector instructions.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn phase_rest(
+        &self,
+        descent: bool,
+        a: &AngleLanes,
+        v: &Lanes,
+        z: &Lanes,
+        w_c: &Lanes,
+        rho: &Lanes,
+        rho_ok: &[bool; LANES],
+        buoyant: &Lanes,
+        o: &mut PhaseLanes,
+    ) {
+        let gm = &self.glide;
+        let nan = f64::NAN;
+        let (sin_g, cos_g, alpha) = (&a.sin_g, &a.cos_g, &a.alpha);
+        let mut steady = [false; LANES];
+        let mut m_b = [0.0; LANES];
+        let mut r_p1 = [0.0; LANES];
+        for i in 0..LANES {
+            o.speed_mps[i] = v[i];
+            o.gamma_rad[i] = a.gamma[i];
+            o.vertical_speed_mps[i] = if descent {
+                -v[i] * sin_g[i] + w_c[i]
+            } else {
+                v[i] * sin_g[i] - w_c[i]
+            };
+            o.horizontal_speed_mps[i] = v[i] * cos_g[i];
+            steady[i] = a.has_alpha[i] & rho_ok[i];
+            let v2 = v[i] * v[i];
+            // Eq. 66's product in the scalar model's order: the angle
+            // factor times v^2, then 1/g.
+            let dm = a.lift_drag[i] * v2 * gm.inv_g;
+            m_b[i] = dm + buoyant[i] - gm.hull_mass;
+            let cos_t = a.cos_t[i];
+            let t_dl2 = v2 * a.moment[i];
+            let (u_r, w_r) = (v[i] * a.cos_a[i], v[i] * a.sin_a[i]);
+            // Eq. 72, as in `GlideModel::phase`.
+            r_p1[i] = ((t_dl2 - a.stationary[i] - m_b[i] * gm.g * gm.r_b1 * cos_t
+                + gm.lambda33_minus_11 * u_r * w_r)
+                * gm.inv_mp_g
+                - a.eccentric[i])
+                / cos_t;
+        }
+        for i in 0..LANES {
+            let st = steady[i];
+            o.alpha_rad[i] = pick(st, alpha[i], nan);
+            o.pitch_rad[i] = pick(st, alpha[i] + a.gamma[i], nan);
+            o.ballast_kg[i] = pick(st, m_b[i], nan);
+            o.density_kg_per_m3[i] = pick(st, rho[i], nan);
+            o.r_p1_m[i] = pick(st, r_p1[i], nan);
+            o.oil_m3[i] = pick(st, (m_b[i] / rho[i]).abs(), nan);
+        }
+        // `Ecm::phase_energy`.
+        let mut t = [0.0; LANES];
+        let mut both = [false; LANES];
+        for i in 0..LANES {
+            let w = o.vertical_speed_mps[i];
+            let timed = (z[i] > 0.0) & (w > 0.0);
+            t[i] = z[i] / w;
+            o.time_s[i] = pick(timed, t[i], nan);
+            both[i] = steady[i] & timed;
+            let pitch_j =
+                self.two_over_vp * (r_p1[i] - self.r_p1_neutral).abs() * a.pitch_power_w[i];
+            o.pitch_j[i] = pick(both[i], pitch_j, nan);
+        }
+        let mut e = [0.0; LANES];
+        for i in 0..LANES {
+            e[i] = self.continuous_sensors_w * t[i];
+        }
+        for s in &self.sampled_sensors {
+            for i in 0..LANES {
+                let denom = s.dz_m + s.dt_s * o.vertical_speed_mps[i];
+                e[i] += s.power_w * z[i] * s.dt_s / denom;
+            }
+        }
+        for i in 0..LANES {
+            o.sensors_j[i] = pick(both[i], e[i], nan);
+        }
+        for i in 0..LANES {
+            let (st, has_alpha) = (steady[i], a.has_alpha[i]);
+            let rp_min = r_p1[i] < gm.r_p1_min;
+            let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
+            o.violations[i] = flag(!(v[i] > 0.0), Limit::Speed)
+                | flag(!has_alpha, Limit::SteadyGlide)
+                | flag(has_alpha & !rho_ok[i], Limit::DensityDepth)
+                | flag(!(o.vertical_speed_mps[i] > 0.0), Limit::VerticalSpeed)
+                | flag(st & (m_b[i].abs() > gm.ballast_max), Limit::Ballast)
+                | flag(st & rp_min, Limit::RP1Min)
+                | flag(st & !rp_min & (r_p1[i] > gm.r_p1_max), Limit::RP1Max)
+                | flag(st & (alpha[i].abs() > gm.max_attack_rad), Limit::Attack);
+        }
+    }
+
+    /// What the cycle's shared checks take from the dive depth `z` alone.
+    #[inline(always)]
+    fn cycle_depth_terms(&self, z: f64) -> CycleDepth {
+        let positive = z > 0.0;
+        let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
+        let q = self.pump_flow_m3_per_s(z);
+        let pump_ok = q > 0.0;
+        CycleDepth {
+            violations: flag(!positive, Limit::Depth)
+                | flag(positive & (z > self.dive_depth_limit_m), Limit::DepthRating)
+                | flag(!pump_ok, Limit::PumpFlow),
+            pump_ok,
+            oil_cost_j_per_m3: self.pump_power_w(z) / q + self.valve_cost_j_per_m3,
+        }
+    }
+
+    /// The cycle's sums and its oil-volume checks, from the depth terms.
+    #[inline(always)]
+    fn finish_rest(
+        &self,
+        z: &Lanes,
+        depth: &CycleDepthLanes,
+        t_add: &Lanes,
+        t_com: &Lanes,
+        out: &mut CycleLanes,
+    ) {
+        let nan = f64::NAN;
+        for i in 0..LANES {
+            out.depth_m[i] = z[i];
+            let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
+            let pump_ok = depth.pump_ok[i];
+            let (d, a) = (&mut out.descent, &mut out.ascent);
+            d.violations[i] |= depth.violations[i];
+            // NaN (no oil) compares false: no oil-volume violation, as `None`.
+            d.violations[i] |= flag(d.oil_m3[i] > self.oil_max_m3, Limit::OilVolume);
+            a.violations[i] |= flag(a.oil_m3[i] > self.oil_max_m3, Limit::OilVolume);
+            let nav = d.time_s[i] + a.time_s[i];
+            out.navigation_s[i] = nav;
+            out.cycle_s[i] = nav + t_add[i];
+            let oil = d.oil_m3[i] + a.oil_m3[i];
+            out.oil_volume_m3[i] = oil;
+            let have = pump_ok
+                & !oil.is_nan()
+                & !nav.is_nan()
+                & !d.pitch_j[i].is_nan()
+                & !a.pitch_j[i].is_nan();
+            let buoyancy = oil * depth.oil_cost_j_per_m3[i];
+            let pitch = d.pitch_j[i] + a.pitch_j[i];
+            let control = (nav + t_add[i]) * self.control_w;
+            let sensors = d.sensors_j[i] + a.sensors_j[i];
+            let comms = t_com[i] * self.comms_w;
+            let total = buoyancy + pitch + control + sensors + comms;
+            out.buoyancy_j[i] = pick(have, buoyancy, nan);
+            out.pitch_j[i] = pick(have, pitch, nan);
+            out.control_j[i] = pick(have, control, nan);
+            out.sensors_j[i] = pick(have, sensors, nan);
+            out.comms_j[i] = pick(have, comms, nan);
+            out.total_j[i] = pick(have, total, nan);
+        }
+    }
+}
+
 /// Lane `i` of a phase's block in every lane.
 #[inline(always)]
 fn lane(p: &PhaseLanes, i: usize) -> PhaseLanes {
@@ -511,7 +791,6 @@ fn lane(p: &PhaseLanes, i: usize) -> PhaseLanes {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Limit;
     use crate::model::batch::tests::{Lcg, assert_lane, assert_phase_lane, models};
     use std::panic::{AssertUnwindSafe, catch_unwind};
 
