@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::ModelError;
-use super::glide::{GlideModel, Limit, Phase, PhaseGlide};
+use super::glide::{AnyBroken, GlideModel, Limit, LimitSink, Phase, PhaseGlide, SteadyGlide};
 use super::margins::{Margins, MarginsKept};
 use super::ocean::DensityModel;
 use super::vehicle::Vehicle;
@@ -373,13 +373,28 @@ impl Ecm {
         setting: &PhaseSetting,
         depth_m: f64,
     ) -> PhaseEnergy {
-        let w = glide.vertical_speed_mps;
+        self.phase_energy_of(
+            glide.steady.as_ref(),
+            glide.vertical_speed_mps,
+            setting,
+            depth_m,
+        )
+    }
+
+    /// [`Ecm::phase_energy`] from the parts of the glide it reads: the
+    /// steady solution and the vertical speed `w`, m/s.
+    #[inline(always)]
+    fn phase_energy_of(
+        &self,
+        steady: Option<&SteadyGlide>,
+        w: f64,
+        setting: &PhaseSetting,
+        depth_m: f64,
+    ) -> PhaseEnergy {
         let time_s = (depth_m > 0.0 && w > 0.0).then(|| depth_m / w);
-        let oil_m3 = glide
-            .steady
-            .map(|s| (s.ballast_kg / s.density_kg_per_m3).abs());
+        let oil_m3 = steady.map(|s| (s.ballast_kg / s.density_kg_per_m3).abs());
         let (mut pitch_j, mut sensors_j) = (None, None);
-        if let (Some(s), Some(t)) = (glide.steady, time_s) {
+        if let (Some(s), Some(t)) = (steady, time_s) {
             pitch_j = Some(
                 self.two_over_vp
                     * (s.r_p1_m - self.r_p1_neutral).abs()
@@ -432,33 +447,43 @@ impl Ecm {
         depth_m: f64,
         cond: &CycleConditions,
     ) {
+        let oil_cost = self.oil_cost_j_per_m3(depth_m);
+        self.cycle_checks(
+            descent,
+            ascent,
+            depth_m,
+            oil_cost,
+            &mut r.descent.violations,
+            &mut r.ascent.violations,
+        );
+        (r.times, r.oil_volume_m3, r.energy) = self.cycle_sums(descent, ascent, oil_cost, cond);
+    }
+
+    /// The cycle's own checks: depth, rating and pump flow (told with the
+    /// descent's limits), and each phase's oil volume. `oil_cost` is
+    /// [`Ecm::oil_cost_j_per_m3`] at `depth_m`.
+    #[inline(always)]
+    fn cycle_checks<S: LimitSink>(
+        &self,
+        descent: &PhaseEnergy,
+        ascent: &PhaseEnergy,
+        depth_m: f64,
+        oil_cost: Option<f64>,
+        descent_limits: &mut S,
+        ascent_limits: &mut S,
+    ) {
         let z = depth_m;
         if !(z > 0.0) {
-            r.descent.violations.push(Limit::Depth, z, 0.0);
+            descent_limits.push(Limit::Depth, z, 0.0);
         } else if z > self.dive_depth_limit_m {
-            r.descent
-                .violations
-                .push(Limit::DepthRating, z, self.dive_depth_limit_m);
+            descent_limits.push(Limit::DepthRating, z, self.dive_depth_limit_m);
         }
-        let oil_cost = self.oil_cost_j_per_m3(z);
         if oil_cost.is_none() {
-            r.descent
-                .violations
-                .push(Limit::PumpFlow, self.pump_flow_m3_per_s(z), 0.0);
+            descent_limits.push(Limit::PumpFlow, self.pump_flow_m3_per_s(z), 0.0);
         }
-        let nav = match (descent.time_s, ascent.time_s) {
-            (Some(a), Some(b)) => Some(a + b),
-            _ => None,
-        };
-        r.times = CycleTimes {
-            descent: descent.time_s,
-            ascent: ascent.time_s,
-            navigation: nav,
-            cycle: nav.map(|t| t + cond.t_add_s),
-        };
         for (v, oil) in [
-            (&mut r.descent.violations, descent.oil_m3),
-            (&mut r.ascent.violations, ascent.oil_m3),
+            (descent_limits, descent.oil_m3),
+            (ascent_limits, ascent.oil_m3),
         ] {
             if let Some(o) = oil
                 && o > self.oil_max_m3
@@ -466,12 +491,33 @@ impl Ecm {
                 v.push(Limit::OilVolume, o, self.oil_max_m3);
             }
         }
+    }
+
+    /// A cycle's times, oil volume (m^3) and energy from its phases' terms
+    /// (Eqs. 68-80).
+    #[inline(always)]
+    fn cycle_sums(
+        &self,
+        descent: &PhaseEnergy,
+        ascent: &PhaseEnergy,
+        oil_cost: Option<f64>,
+        cond: &CycleConditions,
+    ) -> (CycleTimes, Option<f64>, Option<EnergyBreakdown>) {
+        let nav = match (descent.time_s, ascent.time_s) {
+            (Some(a), Some(b)) => Some(a + b),
+            _ => None,
+        };
+        let times = CycleTimes {
+            descent: descent.time_s,
+            ascent: ascent.time_s,
+            navigation: nav,
+            cycle: nav.map(|t| t + cond.t_add_s),
+        };
         let oil = match (descent.oil_m3, ascent.oil_m3) {
             (Some(a), Some(b)) => Some(a + b),
             _ => None,
         };
-        r.oil_volume_m3 = oil;
-        r.energy = match (oil, oil_cost, nav, descent.pitch_j, ascent.pitch_j) {
+        let energy = match (oil, oil_cost, nav, descent.pitch_j, ascent.pitch_j) {
             (Some(v_oil), Some(c), Some(t), Some(p1), Some(p2)) => {
                 let buoyancy = v_oil * c;
                 let pitch = p1 + p2;
@@ -489,6 +535,53 @@ impl Ecm {
             }
             _ => None,
         };
+        (times, oil, energy)
+    }
+
+    /// What a cost function needs of one cycle, `None` unless the cycle is
+    /// within every limit: [`Ecm::evaluate`]'s numbers bit for bit, at
+    /// about half its work (no record of the limits, nothing stored that a
+    /// cost does not read).
+    #[inline]
+    pub fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+        let z = setting.depth_m;
+        let w = cond.current_down_mps;
+        let (mut d_broken, mut a_broken) = (AnyBroken(false), AnyBroken(false));
+        let (ds, as_) = (&setting.descent, &setting.ascent);
+        let g = &self.glide;
+        let d = g.phase_with(
+            Phase::Descent,
+            ds.speed_mps,
+            ds.gamma_rad,
+            z,
+            w,
+            &mut d_broken,
+        );
+        let a = g.phase_with(
+            Phase::Ascent,
+            as_.speed_mps,
+            as_.gamma_rad,
+            0.0,
+            w,
+            &mut a_broken,
+        );
+        if d_broken.0 || a_broken.0 {
+            return None;
+        }
+        let de = self.phase_energy_of(d.steady.as_ref(), d.vertical_speed_mps, ds, z);
+        let ae = self.phase_energy_of(a.steady.as_ref(), a.vertical_speed_mps, as_, z);
+        let oil_cost = self.oil_cost_j_per_m3(z);
+        self.cycle_checks(&de, &ae, z, oil_cost, &mut d_broken, &mut a_broken);
+        if d_broken.0 || a_broken.0 {
+            return None;
+        }
+        let (times, _, energy) = self.cycle_sums(&de, &ae, oil_cost, cond);
+        Some(CycleCost {
+            total_j: energy?.total,
+            descent_s: times.descent?,
+            ascent_s: times.ascent?,
+            horizontal_speed_mps: [d.horizontal_speed_mps, a.horizontal_speed_mps],
+        })
     }
 
     /// Evaluates one cycle: every phase quantity, the limits broken, the
@@ -550,12 +643,52 @@ pub struct PhaseTerms {
     pub sensors_j: Option<f64>,
 }
 
+/// The parts of a feasible cycle a cost function reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycleCost {
+    /// Energy of the cycle, J.
+    pub total_j: f64,
+    /// Descent time, s.
+    pub descent_s: f64,
+    /// Ascent time, s.
+    pub ascent_s: f64,
+    /// Horizontal speed through the water of the descent and the ascent, m/s.
+    pub horizontal_speed_mps: [f64; 2],
+}
+
+impl CycleCost {
+    /// From a full result: `None` unless it is within every limit (with
+    /// its energy and times).
+    pub fn of(r: &CycleResult) -> Option<Self> {
+        if !r.feasible() {
+            return None;
+        }
+        Some(Self {
+            total_j: r.energy?.total,
+            descent_s: r.times.descent?,
+            ascent_s: r.times.ascent?,
+            horizontal_speed_mps: [
+                r.descent.horizontal_speed_mps,
+                r.ascent.horizontal_speed_mps,
+            ],
+        })
+    }
+}
+
 /// A model of one work cycle: the paper's steady-state ECM ([`Ecm`]) or a
 /// refinement of it. Planners, sweeps and batch runs are generic over this,
 /// so `--model` can swap the physics without touching them.
 pub trait CycleModel: Send + Sync {
     /// Evaluates one cycle.
     fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult;
+    /// What a cost function needs of one cycle: `Some` exactly when
+    /// [`CycleModel::evaluate_cycle`] finds it within every limit, with its
+    /// numbers. A model may give it more cheaply than the full record,
+    /// but must give the same numbers.
+    #[inline]
+    fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+        CycleCost::of(&self.evaluate_cycle(setting, cond))
+    }
     /// The underlying steady-state model (vehicle, limits, density).
     fn ecm(&self) -> &Ecm;
 }
@@ -564,6 +697,10 @@ impl CycleModel for Ecm {
     #[inline]
     fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult {
         self.evaluate(setting, cond)
+    }
+    #[inline]
+    fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+        Ecm::cycle_cost(self, setting, cond)
     }
     fn ecm(&self) -> &Ecm {
         self

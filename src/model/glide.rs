@@ -209,6 +209,44 @@ impl Violations {
     }
 }
 
+/// Where a computation reports the limits it finds broken.
+pub(crate) trait LimitSink {
+    /// One broken limit: its value and bound, in the units of [`Violation`].
+    fn push(&mut self, limit: Limit, value: f64, bound: f64);
+}
+
+impl LimitSink for Violations {
+    #[inline(always)]
+    fn push(&mut self, limit: Limit, value: f64, bound: f64) {
+        Violations::push(self, limit, value, bound);
+    }
+}
+
+/// Only whether any limit is broken: the values are never computed once
+/// the compiler sees they are not read.
+#[derive(Debug, Default, Clone, Copy)]
+pub(crate) struct AnyBroken(pub bool);
+
+impl LimitSink for AnyBroken {
+    #[inline(always)]
+    fn push(&mut self, _limit: Limit, _value: f64, _bound: f64) {
+        self.0 = true;
+    }
+}
+
+/// A solved phase without its list of violations.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GlideCore {
+    /// Signed glide angle, rad.
+    pub gamma_rad: f64,
+    /// Vertical speed toward the phase's end, m/s.
+    pub vertical_speed_mps: f64,
+    /// Horizontal speed through the water, m/s.
+    pub horizontal_speed_mps: f64,
+    /// The steady solution, if any.
+    pub steady: Option<SteadyGlide>,
+}
+
 impl Serialize for Violations {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         self.as_slice().serialize(s)
@@ -509,6 +547,39 @@ impl GlideModel {
         ballast_depth_m: f64,
         current_down_mps: f64,
     ) -> PhaseGlide {
+        let mut violations = Violations::default();
+        let g = self.phase_with(
+            phase,
+            speed_mps,
+            gamma_abs_rad,
+            ballast_depth_m,
+            current_down_mps,
+            &mut violations,
+        );
+        PhaseGlide {
+            phase,
+            speed_mps,
+            gamma_rad: g.gamma_rad,
+            vertical_speed_mps: g.vertical_speed_mps,
+            horizontal_speed_mps: g.horizontal_speed_mps,
+            steady: g.steady,
+            violations,
+        }
+    }
+
+    /// [`GlideModel::phase`] with the limits it breaks told to `limits`:
+    /// the one implementation behind the full record and a cost
+    /// function's check that only asks whether any limit is broken.
+    #[inline(always)]
+    pub(crate) fn phase_with<S: LimitSink>(
+        &self,
+        phase: Phase,
+        speed_mps: f64,
+        gamma_abs_rad: f64,
+        ballast_depth_m: f64,
+        current_down_mps: f64,
+        violations: &mut S,
+    ) -> GlideCore {
         let gamma = match phase {
             Phase::Descent => -gamma_abs_rad,
             Phase::Ascent => gamma_abs_rad,
@@ -518,7 +589,6 @@ impl GlideModel {
             Phase::Descent => -speed_mps * sin_g + current_down_mps,
             Phase::Ascent => speed_mps * sin_g - current_down_mps,
         };
-        let mut violations = Violations::default();
         if !(speed_mps > 0.0) {
             violations.push(Limit::Speed, speed_mps, 0.0);
         }
@@ -584,14 +654,11 @@ impl GlideModel {
         if !(vertical > 0.0) {
             violations.push(Limit::VerticalSpeed, vertical, 0.0);
         }
-        PhaseGlide {
-            phase,
-            speed_mps,
+        GlideCore {
             gamma_rad: gamma,
             vertical_speed_mps: vertical,
             horizontal_speed_mps: speed_mps * cos_g,
             steady,
-            violations,
         }
     }
 }

@@ -13,8 +13,8 @@ pub mod vehicle;
 
 pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseColumns, PhaseLanes};
 pub use energy::{
-    CycleConditions, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm, EnergyBreakdown,
-    PhaseSetting, PhaseTerms,
+    CycleConditions, CycleCost, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm,
+    EnergyBreakdown, PhaseSetting, PhaseTerms,
 };
 pub use glide::{
     GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,
@@ -149,6 +149,13 @@ impl CycleModel for AnyCycleModel {
         match self {
             AnyCycleModel::Paper(m) => m.evaluate(setting, cond),
             AnyCycleModel::DepthResolved(m) => m.evaluate_cycle(setting, cond),
+        }
+    }
+    #[inline]
+    fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+        match self {
+            AnyCycleModel::Paper(m) => m.cycle_cost(setting, cond),
+            AnyCycleModel::DepthResolved(m) => m.cycle_cost(setting, cond),
         }
     }
     fn ecm(&self) -> &Ecm {

@@ -535,21 +535,20 @@ fn ground_speeds(u: [f64; 2], ca: f64, cc: f64) -> Result<[f64; 2], LegInfeasibi
 
 /// The fractional cycles a feasible cycle needs to cover the leg: the leg
 /// cost without the headings and speeds a plan reports, for the search's
-/// inner loop. `cycle` must be feasible with times; `t_add_s` is the
-/// surface time per cycle (it moves the clock along the leg).
+/// inner loop. `horizontal_speed_mps` is the descent's and the ascent's
+/// speed through the water in the horizontal, m/s, with their times;
+/// `t_add_s` is the surface time per cycle (it moves the clock along the
+/// leg).
 #[inline]
 pub fn leg_cycles(
     leg: &Leg,
-    cycle: &CycleResult,
+    horizontal_speed_mps: [f64; 2],
     depth_m: f64,
     t_descent_s: f64,
     t_ascent_s: f64,
     t_add_s: f64,
 ) -> Result<f64, LegInfeasibility> {
-    let u = [
-        cycle.descent.horizontal_speed_mps,
-        cycle.ascent.horizontal_speed_mps,
-    ];
+    let u = horizontal_speed_mps;
     let per_cycle_s = t_descent_s + t_ascent_s + t_add_s;
     let mut cycles = 0.0;
     for seg in &leg.segments {

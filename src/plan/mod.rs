@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod leg;
 pub mod route;
 pub mod search;
+pub mod simplex;
 
 use rayon::prelude::*;
 

@@ -1,11 +1,9 @@
 //! The per-leg search: a coarse grid over the phases (using the separable
 //! structure of the cycle energy) finds the feasible region and starting
-//! points; argmin's Nelder-Mead refines from the best few on the exact leg
-//! cost. Deterministic: no randomness, fixed order everywhere.
+//! points; Nelder-Mead ([`super::simplex`], argmin's steps) refines from
+//! the best few on the exact leg cost. Deterministic: no randomness, fixed order everywhere.
 
-use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
-use argmin::solver::neldermead::NelderMead;
-use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
+use argmin::core::{CostFunction, Error as ArgminError};
 use rayon::prelude::*;
 
 use crate::model::{
@@ -14,6 +12,7 @@ use crate::model::{
 };
 
 use super::leg::{Leg, LegFlight, LegInfeasibility, describe_position, fly_leg, leg_cycles};
+pub use super::simplex::SimplexPoint;
 
 /// The box the search stays in.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,72 +121,6 @@ impl<M: CycleModel + ?Sized> Clone for LegProblem<'_, M> {
             symmetric: self.symmetric,
             time_weight_w: self.time_weight_w,
         }
-    }
-}
-
-/// Normalised search coordinates (3 symmetric, 5 otherwise) held on the
-/// stack: argmin's Nelder-Mead builds a new point at every step, and a
-/// `Vec` would be a heap allocation each time. The arithmetic is
-/// element-wise, exactly as argmin's `Vec<f64>` implementation does it, so
-/// the search takes the same steps either way.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SimplexPoint {
-    x: [f64; 5],
-    n: usize,
-}
-
-impl SimplexPoint {
-    /// A point of the given coordinates (at most 5).
-    pub fn new(x: &[f64]) -> Self {
-        let mut p = Self {
-            x: [0.0; 5],
-            n: x.len().min(5),
-        };
-        p.x[..p.n].copy_from_slice(&x[..p.n]);
-        p
-    }
-
-    #[inline]
-    fn zip(&self, o: &Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        let mut r = *self;
-        for k in 0..self.n {
-            r.x[k] = f(self.x[k], o.x[k]);
-        }
-        r
-    }
-}
-
-impl std::ops::Deref for SimplexPoint {
-    type Target = [f64];
-    fn deref(&self) -> &[f64] {
-        &self.x[..self.n]
-    }
-}
-
-impl std::ops::DerefMut for SimplexPoint {
-    fn deref_mut(&mut self) -> &mut [f64] {
-        &mut self.x[..self.n]
-    }
-}
-
-impl ArgminAdd<SimplexPoint, SimplexPoint> for SimplexPoint {
-    #[inline]
-    fn add(&self, o: &SimplexPoint) -> SimplexPoint {
-        self.zip(o, |a, b| a + b)
-    }
-}
-
-impl ArgminSub<SimplexPoint, SimplexPoint> for SimplexPoint {
-    #[inline]
-    fn sub(&self, o: &SimplexPoint) -> SimplexPoint {
-        self.zip(o, |a, b| a - b)
-    }
-}
-
-impl ArgminMul<f64, SimplexPoint> for SimplexPoint {
-    #[inline]
-    fn mul(&self, k: &f64) -> SimplexPoint {
-        self.zip(self, |a, _| a * k)
     }
 }
 
@@ -301,16 +234,17 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
             return Ok(PENALTY * (10.0 + out));
         }
         let s = self.setting(x);
-        let r = self.model.evaluate_cycle(&s, &self.cond);
-        let (Some(e), Some(t1), Some(t2), true) =
-            (r.energy, r.times.descent, r.times.ascent, r.feasible())
-        else {
-            return Ok(self.penalty(&r, None));
+        // The lean cycle cost for the search's usual case; the full record
+        // only where a penalty has to say how far off the setting is.
+        let Some(c) = self.model.cycle_cost(&s, &self.cond) else {
+            return Ok(self.penalty(&self.model.evaluate_cycle(&s, &self.cond), None));
         };
+        let (t1, t2) = (c.descent_s, c.ascent_s);
+        let u = c.horizontal_speed_mps;
         Ok(
-            match leg_cycles(self.leg, &r, s.depth_m, t1, t2, self.cond.t_add_s) {
-                Ok(n) => n * (e.total + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
-                Err(err) => self.penalty(&r, Some(&err)),
+            match leg_cycles(self.leg, u, s.depth_m, t1, t2, self.cond.t_add_s) {
+                Ok(n) => n * (c.total_j + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
+                Err(err) => self.penalty(&self.model.evaluate_cycle(&s, &self.cond), Some(&err)),
             },
         )
     }
@@ -616,10 +550,15 @@ pub(crate) fn best_option_pair(
         return best;
     }
     let collect = |t: &[Option<PhaseOption>]| -> (Vec<usize>, Vec<Opt>) {
-        t.iter()
-            .enumerate()
-            .filter_map(|(id, p)| opt(p).map(|x| (id, x)))
-            .unzip()
+        // Sized up front: a filtered unzip would grow both one at a time.
+        let (mut ids, mut opts) = (Vec::with_capacity(t.len()), Vec::with_capacity(t.len()));
+        for (id, p) in t.iter().enumerate() {
+            if let Some(x) = opt(p) {
+                ids.push(id);
+                opts.push(x);
+            }
+        }
+        (ids, opts)
     };
     let (di, d) = collect(&o.phases[0]);
     let (ai, a) = collect(&o.phases[1]);
@@ -767,13 +706,8 @@ fn nelder_mead<M: CycleModel + ?Sized>(
         };
         simplex.push(x);
     }
-    let solver = NelderMead::new(simplex).with_sd_tolerance(tol).ok()?;
-    let res = Executor::new(p.clone(), solver)
-        .configure(|s| s.max_iters(iters))
-        .run()
-        .ok()?;
-    let st = res.state();
-    Some((st.get_best_param()?.to_vec(), st.get_iter()))
+    let (best, iters) = super::simplex::minimize(p, &simplex, tol, iters)?;
+    Some((best.to_vec(), iters))
 }
 
 /// Optimises one leg: the grid, then Nelder-Mead from the best few grid

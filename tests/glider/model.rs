@@ -335,3 +335,84 @@ fn figure_9_energy_is_u_shaped_in_the_north_current() {
         assert!(es[imin..].windows(2).all(|w| w[1] >= w[0]));
     }
 }
+
+/// The search's lean cycle cost is the full evaluation's numbers, bit for
+/// bit, and `Some` exactly where the cycle is within every limit: on four
+/// models (bare, margins, a density table, the Seaglider), inside the
+/// usual box and far outside it.
+#[test]
+fn cycle_cost_is_evaluate_bit_for_bit() {
+    let petrel = Vehicle::petrel_ii();
+    let seaglider = Vehicle::builtin("seaglider").unwrap();
+    let table = DensityModel::Table(DensityTable {
+        depth_m: vec![0.0, 100.0, 400.0, 1200.0],
+        density_kg_per_m3: vec![1021.0, 1024.5, 1027.0, 1031.0],
+    });
+    let models = [
+        Ecm::new(&petrel).unwrap(),
+        Ecm::with_margins(&petrel, None, Margins::default()).unwrap(),
+        Ecm::with_density(&petrel, Some(table)).unwrap(),
+        Ecm::with_margins(&seaglider, None, Margins::default()).unwrap(),
+    ];
+    let mut seed = 12345u64;
+    let mut uniform = |lo: f64, hi: f64| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for (m, ecm) in models.iter().enumerate() {
+        for wide in [false, true] {
+            let (mut feasible, n) = (0, 3000);
+            for k in 0..n {
+                let (v, g, z, w) = if wide {
+                    ((-0.1, 1.5), (-0.2, 1.9), (-50.0, 1500.0), (-0.3, 0.3))
+                } else {
+                    ((0.1, 0.8), (0.26, 0.79), (50.0, 1000.0), (-0.01, 0.01))
+                };
+                let s = CycleSetting {
+                    descent: PhaseSetting {
+                        speed_mps: uniform(v.0, v.1),
+                        gamma_rad: uniform(g.0, g.1),
+                    },
+                    ascent: PhaseSetting {
+                        speed_mps: uniform(v.0, v.1),
+                        gamma_rad: uniform(g.0, g.1),
+                    },
+                    depth_m: uniform(z.0, z.1),
+                };
+                let c = CycleConditions {
+                    current_down_mps: uniform(w.0, w.1),
+                    t_add_s: 600.0,
+                    t_com_s: 300.0,
+                };
+                let full = ecm.evaluate(&s, &c);
+                let lean = ecm.cycle_cost(&s, &c);
+                assert_eq!(lean.is_some(), full.feasible(), "model {m} point {k}");
+                let bits = |c: &CycleCost| {
+                    [c.total_j, c.descent_s, c.ascent_s]
+                        .into_iter()
+                        .chain(c.horizontal_speed_mps)
+                        .map(f64::to_bits)
+                        .collect::<Vec<u64>>()
+                };
+                assert_eq!(
+                    lean.as_ref().map(bits),
+                    CycleCost::of(&full).as_ref().map(bits),
+                    "model {m} point {k}"
+                );
+                feasible += usize::from(lean.is_some());
+            }
+            // Both sides of the limits are exercised in the usual box; the
+            // wide one is nearly all outside them.
+            if wide {
+                assert!(feasible < n / 10, "model {m}: {feasible} of {n}");
+            } else {
+                assert!(
+                    feasible > n / 50 && feasible < n - n / 50,
+                    "model {m}: {feasible} of {n}"
+                );
+            }
+        }
+    }
+}
