@@ -76,6 +76,23 @@ pub struct Leg {
     pub shallowest: Option<(f64, Position)>,
     /// Why no setting can fly this leg whatever it is (it crosses land).
     pub blocked: Option<String>,
+    /// The bearing the constructor saw with its sine and cosine: `split`
+    /// runs in the search's inner loop, and `bearing_rad` may be changed.
+    track_trig: [f64; 3],
+}
+
+/// `sin_cos` out of line: inline, the compiler computes it ahead of the
+/// check that makes it unneeded.
+#[cold]
+#[inline(never)]
+fn sin_cos_cold(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+
+/// `[bearing, sin, cos]` for [`Leg::split`].
+fn track_trig(bearing_rad: f64) -> [f64; 3] {
+    let (s, c) = bearing_rad.sin_cos();
+    [bearing_rad, s, c]
 }
 
 /// "LAT, LON" (or "x_m, y_m") of a position, for messages.
@@ -137,6 +154,7 @@ impl Leg {
             depart_s: 0.0,
             shallowest: None,
             blocked: None,
+            track_trig: track_trig(bearing_rad),
         })
     }
 
@@ -162,6 +180,7 @@ impl Leg {
             depart_s: 0.0,
             shallowest: None,
             blocked: None,
+            track_trig: track_trig(bearing_rad),
             segments: vec![Segment {
                 length_m,
                 midpoint: interpolate(&start, &end, 0.5),
@@ -221,6 +240,7 @@ impl Leg {
             depart_s: 0.0,
             shallowest: None,
             blocked: None,
+            track_trig: track_trig(0.0),
             segments: vec![Segment {
                 length_m,
                 midpoint: Position::Local {
@@ -327,7 +347,12 @@ impl Leg {
     /// components of a current, m/s.
     #[inline]
     pub fn split(&self, c: Current) -> (f64, f64) {
-        let (s, co) = self.bearing_rad.sin_cos();
+        let [b, s, co] = self.track_trig;
+        let (s, co) = if b == self.bearing_rad {
+            (s, co)
+        } else {
+            sin_cos_cold(self.bearing_rad)
+        };
         (
             c.north_mps * co + c.east_mps * s,
             -c.north_mps * s + c.east_mps * co,
