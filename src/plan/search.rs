@@ -192,27 +192,30 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
     }
 
     /// A penalty that grows with how far a setting is from feasible, so the
-    /// simplex is pushed back toward the feasible region.
-    /// `crab` is the leg's own reason when the cycle itself is feasible.
-    fn penalty(&self, r: &CycleResult, crab: Option<&LegInfeasibility>) -> f64 {
+    /// simplex is pushed back toward the feasible region: from the limits
+    /// the cycle `r` breaks, or, when the cycle itself is feasible, from
+    /// the leg's own reason `crab`. `r` is built only when it is read.
+    fn penalty(&self, r: impl FnOnce() -> CycleResult, crab: Option<&LegInfeasibility>) -> f64 {
         let excess = match crab {
-            None | Some(LegInfeasibility::Cycle(..)) => r
-                .descent
-                .violations
-                .as_slice()
-                .iter()
-                .chain(r.ascent.violations.as_slice())
-                .map(|v| {
-                    let scale = match v.limit {
-                        Limit::Ballast => 0.1,
-                        Limit::RP1Min | Limit::RP1Max => 0.01,
-                        Limit::SteadyGlide | Limit::Attack => 1.0,
-                        Limit::DepthRating => 10.0,
-                        _ => 0.01,
-                    };
-                    ((v.value - v.bound).abs() / scale).min(1e6)
-                })
-                .sum::<f64>(),
+            None | Some(LegInfeasibility::Cycle(..)) => {
+                let r = r();
+                r.descent
+                    .violations
+                    .as_slice()
+                    .iter()
+                    .chain(r.ascent.violations.as_slice())
+                    .map(|v| {
+                        let scale = match v.limit {
+                            Limit::Ballast => 0.1,
+                            Limit::RP1Min | Limit::RP1Max => 0.01,
+                            Limit::SteadyGlide | Limit::Attack => 1.0,
+                            Limit::DepthRating => 10.0,
+                            _ => 0.01,
+                        };
+                        ((v.value - v.bound).abs() / scale).min(1e6)
+                    })
+                    .sum::<f64>()
+            }
             Some(LegInfeasibility::CrossCurrent {
                 cross_mps,
                 horizontal_mps,
@@ -237,14 +240,14 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
         // The lean cycle cost for the search's usual case; the full record
         // only where a penalty has to say how far off the setting is.
         let Some(c) = self.model.cycle_cost(&s, &self.cond) else {
-            return Ok(self.penalty(&self.model.evaluate_cycle(&s, &self.cond), None));
+            return Ok(self.penalty(|| self.model.evaluate_cycle(&s, &self.cond), None));
         };
         let (t1, t2) = (c.descent_s, c.ascent_s);
         let u = c.horizontal_speed_mps;
         Ok(
             match leg_cycles(self.leg, u, s.depth_m, t1, t2, self.cond.t_add_s) {
                 Ok(n) => n * (c.total_j + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
-                Err(err) => self.penalty(&self.model.evaluate_cycle(&s, &self.cond), Some(&err)),
+                Err(err) => self.penalty(|| self.model.evaluate_cycle(&s, &self.cond), Some(&err)),
             },
         )
     }
