@@ -148,9 +148,10 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     // first, as `optimize` puts them.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
     say("route: a fixed-depth least-time (GGS2-style) route for comparison");
-    let fixed = match fixed_depth_route(&problem, &loaded, &straight, &st) {
-        Ok((r, glider)) => Ok((plan_of(&model, &loaded, &r, &st)?, glider)),
-        Err(e) => Err(e),
+    let fixed_routed = fixed_depth_route(&problem, &loaded, &straight, &st);
+    let fixed = match &fixed_routed {
+        Ok((r, glider)) => Ok((plan_of(&model, &loaded, r, &st)?, *glider)),
+        Err(e) => Err(e.clone()),
     };
     let text = plan_text(&plan, &straight_plan, &fixed, &routed, &loaded, a)?;
     if let Some(id) = out_plan {
@@ -165,7 +166,8 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         outs.put(id, (g + "\n").as_bytes())?;
     }
     if let (Some(id), Some(p)) = (out_plot, &a.plot) {
-        outs.put(id, &plot(&loaded, &routed, p)?)?;
+        let fixed = fixed_routed.as_ref().ok();
+        outs.put(id, &plot(&loaded, &routed, fixed, p)?)?;
     }
     outs.commit()?;
     if a.json {
@@ -444,18 +446,23 @@ fn fixed_summary(plan: &Plan, fixed: &Result<(Plan, FixedDepthGlider), String>) 
 fn plot(
     loaded: &LoadedMission,
     routed: &RoutedMission,
+    fixed: Option<&(RoutedMission, FixedDepthGlider)>,
     path: &std::path::Path,
 ) -> Result<Vec<u8>, CliError> {
     let m = &loaded.mission;
-    let mut straight: Vec<Position> = m.legs.iter().map(|l| l.start).collect();
-    straight.extend(m.legs.last().map(|l| l.end));
-    let mut route: Vec<Position> = routed.mission.legs.iter().map(|l| l.start).collect();
-    route.extend(routed.mission.legs.last().map(|l| l.end));
+    let track = |legs: &[crate::plan::Leg]| -> Vec<Position> {
+        let mut pts: Vec<Position> = legs.iter().map(|l| l.start).collect();
+        pts.extend(legs.last().map(|l| l.end));
+        pts
+    };
+    let straight = track(&m.legs);
+    let route = track(&routed.mission.legs);
+    let fixed_track = fixed.map_or_else(Vec::new, |(r, _)| track(&r.mission.legs));
     let (mut lo, mut hi) = (
         (f64::INFINITY, f64::INFINITY),
         (f64::NEG_INFINITY, f64::NEG_INFINITY),
     );
-    for p in straight.iter().chain(&route) {
+    for p in straight.iter().chain(&route).chain(&fixed_track) {
         let (a, b) = p.coords();
         lo = (lo.0.min(a), lo.1.min(b));
         hi = (hi.0.max(a), hi.1.max(b));
@@ -473,7 +480,7 @@ fn plot(
     // Pad each side by a tenth, and the narrow axis up to half the wide one.
     let pad = |w: f64, u: f64| (0.1 * w).max(0.5 * (side - w)).max(0.0) / u;
     let (p0, p1) = (pad(w0, unit.0), pad(w1, unit.1));
-    let (lo, hi) = ((lo.0 - p0, lo.1 - p1), (hi.0 + p0, hi.1 + p1));
+    let (mut lo, mut hi) = ((lo.0 - p0, lo.1 - p1), (hi.0 + p0, hi.1 + p1));
     let depth = m.bounds.depth_m.1;
     let t = m.start_s.unwrap_or(0.0);
     let make = |a: f64, b: f64| match straight[0] {
@@ -489,10 +496,16 @@ fn plot(
         altitude_m: loaded.altitude_m,
     };
     let least_m = m.bounds.depth_m.0 + loaded.altitude_m;
+    // A field read from files covers the route search's lattice: the map
+    // shows all of it, so land and shoals the search went around are
+    // drawn whole, not cut at the tracks' box.
+    let extent = RouteField::extent(&ocean);
+    if let Some(((a0, a1), (b0, b1))) = extent {
+        (lo, hi) = ((a0.min(lo.0), b0.min(lo.1)), (a1.max(hi.0), b1.max(hi.1)));
+    }
     // Cells: square in metres, 100 along the longer side.
     let cell_m = ((hi.0 - lo.0) * unit.0).max((hi.1 - lo.1) * unit.1) / 100.0;
     let cell = (cell_m / unit.0, cell_m / unit.1);
-    let extent = RouteField::extent(&ocean);
     let inside = |a: f64, b: f64| {
         extent.is_none_or(|((a0, a1), (b0, b1))| a >= a0 && a <= a1 && b >= b0 && b <= b1)
     };
@@ -538,6 +551,13 @@ fn plot(
         title: format!("{}: route and straight legs", m.name),
         straight: &straight,
         route: &route,
+        fixed_depth: &fixed_track,
+        fixed_depth_label: fixed.map_or_else(String::new, |(_, g)| {
+            format!(
+                "fixed-depth least-time route (GGS2-style, {:.0} m)",
+                g.depth_m
+            )
+        }),
         arrows: &arrows,
         arrow_label: format!("depth-averaged current to {depth:.0} m or the floor, at the start"),
         walls: Walls {

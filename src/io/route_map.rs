@@ -1,6 +1,6 @@
 //! The route map of `glider-plan route --plot`: land and water too
-//! shallow to dive, the depth-averaged current as arrows, the straight legs
-//! and the route, in kilometres from the start with equal scales on both
+//! shallow to dive, the depth-averaged current as arrows, the straight legs,
+//! the fixed-depth least-time route they are compared with and the route, in kilometres from the start with equal scales on both
 //! axes (true aspect).
 
 use super::plot::{Figure, Panel, Series, SeriesStyle};
@@ -16,6 +16,11 @@ pub struct RouteMap<'a> {
     pub straight: &'a [Position],
     /// The route's waypoints.
     pub route: &'a [Position],
+    /// A comparison route's waypoints (the fixed-depth least-time one);
+    /// empty for none.
+    pub fixed_depth: &'a [Position],
+    /// Its legend entry.
+    pub fixed_depth_label: String,
     /// Current arrows: where, and the depth-averaged current there.
     pub arrows: &'a [(Position, Current)],
     /// What the arrows are (for the legend), e.g. "DAC to 1000 m".
@@ -94,8 +99,13 @@ pub fn route_figure(m: &RouteMap<'_>) -> Figure {
         .unwrap_or(Position::Local { x_m: 0.0, y_m: 0.0 });
     let line =
         |pts: &[Position]| -> Vec<(f64, f64)> { pts.iter().map(|p| km(&origin, p)).collect() };
-    let (straight, route) = (line(m.straight), line(m.route));
-    let all: Vec<(f64, f64)> = straight.iter().chain(&route).copied().collect();
+    let (straight, route, fixed) = (line(m.straight), line(m.route), line(m.fixed_depth));
+    let all: Vec<(f64, f64)> = straight
+        .iter()
+        .chain(&route)
+        .chain(&fixed)
+        .copied()
+        .collect();
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -185,6 +195,16 @@ pub fn route_figure(m: &RouteMap<'_>) -> Figure {
             style: SeriesStyle::Line,
             color: 6,
         },
+    ]);
+    if !fixed.is_empty() {
+        series.push(Series {
+            label: m.fixed_depth_label.clone(),
+            points: fixed,
+            style: SeriesStyle::Line,
+            color: 2,
+        });
+    }
+    series.extend([
         Series {
             label: "route".into(),
             points: route,

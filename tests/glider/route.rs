@@ -968,6 +968,11 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
         .count();
     assert!(land > 50, "{land} land cells");
     assert!(svg.contains(">\nland\n</text>"), "no legend entry");
+    // The GGS2-style route it is compared with is drawn too.
+    assert!(
+        svg.contains("fixed-depth least-time route (GGS2-style, 1000 m)"),
+        "no fixed-depth route on the map"
+    );
     // A field with no land draws none.
     let grid = crate::common::repo().join("missions/counter-current-grid.json");
     let o = run_route(
