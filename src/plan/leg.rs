@@ -76,6 +76,23 @@ pub struct Leg {
     pub shallowest: Option<(f64, Position)>,
     /// Why no setting can fly this leg whatever it is (it crosses land).
     pub blocked: Option<String>,
+    /// The bearing the constructor saw with its sine and cosine: `split`
+    /// runs in the search's inner loop, and `bearing_rad` may be changed.
+    track_trig: [f64; 3],
+}
+
+/// `sin_cos` out of line: inline, the compiler computes it ahead of the
+/// check that makes it unneeded.
+#[cold]
+#[inline(never)]
+fn sin_cos_cold(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+
+/// `[bearing, sin, cos]` for [`Leg::split`].
+fn track_trig(bearing_rad: f64) -> [f64; 3] {
+    let (s, c) = bearing_rad.sin_cos();
+    [bearing_rad, s, c]
 }
 
 /// "LAT, LON" (or "x_m, y_m") of a position, for messages.
@@ -137,6 +154,7 @@ impl Leg {
             depart_s: 0.0,
             shallowest: None,
             blocked: None,
+            track_trig: track_trig(bearing_rad),
         })
     }
 
@@ -162,6 +180,7 @@ impl Leg {
             depart_s: 0.0,
             shallowest: None,
             blocked: None,
+            track_trig: track_trig(bearing_rad),
             segments: vec![Segment {
                 length_m,
                 midpoint: interpolate(&start, &end, 0.5),
@@ -221,6 +240,7 @@ impl Leg {
             depart_s: 0.0,
             shallowest: None,
             blocked: None,
+            track_trig: track_trig(0.0),
             segments: vec![Segment {
                 length_m,
                 midpoint: Position::Local {
@@ -327,7 +347,12 @@ impl Leg {
     /// components of a current, m/s.
     #[inline]
     pub fn split(&self, c: Current) -> (f64, f64) {
-        let (s, co) = self.bearing_rad.sin_cos();
+        let [b, s, co] = self.track_trig;
+        let (s, co) = if b == self.bearing_rad {
+            (s, co)
+        } else {
+            sin_cos_cold(self.bearing_rad)
+        };
         (
             c.north_mps * co + c.east_mps * s,
             -c.north_mps * s + c.east_mps * co,
@@ -535,21 +560,20 @@ fn ground_speeds(u: [f64; 2], ca: f64, cc: f64) -> Result<[f64; 2], LegInfeasibi
 
 /// The fractional cycles a feasible cycle needs to cover the leg: the leg
 /// cost without the headings and speeds a plan reports, for the search's
-/// inner loop. `cycle` must be feasible with times; `t_add_s` is the
-/// surface time per cycle (it moves the clock along the leg).
+/// inner loop. `horizontal_speed_mps` is the descent's and the ascent's
+/// speed through the water in the horizontal, m/s, with their times;
+/// `t_add_s` is the surface time per cycle (it moves the clock along the
+/// leg).
 #[inline]
 pub fn leg_cycles(
     leg: &Leg,
-    cycle: &CycleResult,
+    horizontal_speed_mps: [f64; 2],
     depth_m: f64,
     t_descent_s: f64,
     t_ascent_s: f64,
     t_add_s: f64,
 ) -> Result<f64, LegInfeasibility> {
-    let u = [
-        cycle.descent.horizontal_speed_mps,
-        cycle.ascent.horizontal_speed_mps,
-    ];
+    let u = horizontal_speed_mps;
     let per_cycle_s = t_descent_s + t_ascent_s + t_add_s;
     let mut cycles = 0.0;
     for seg in &leg.segments {
