@@ -13,6 +13,38 @@
 //! evaluator's kernel on shared terms: same operations, same order, no
 //! fused multiply-add); `None` is NaN. Angles beyond 90 degrees, and NaN,
 //! go through the scalar model as in [`Ecm::evaluate_lanes`].
+//!
+//! ```
+//! use glider_plan::model::{CycleGrid, Ecm, Pairing, Phase, Vehicle};
+//! let ecm = Ecm::new(&Vehicle::petrel_ii()).unwrap();
+//! let speeds = [0.3, 0.4, 0.5];
+//! let gammas: Vec<f64> = [20.0f64, 25.0, 30.0].iter().map(|g| g.to_radians()).collect();
+//! let depths = ecm.depth_terms(&[200.0, 500.0]);
+//! let (descent, ascent) = (
+//!     ecm.angle_terms(Phase::Descent, &gammas),
+//!     ecm.angle_terms(Phase::Ascent, &gammas),
+//! );
+//! let grid = CycleGrid {
+//!     depths: &depths,
+//!     descent_speed_mps: &speeds,
+//!     descent_angles: &descent,
+//!     ascent_speed_mps: &speeds,
+//!     ascent_angles: &ascent,
+//!     pairing: Pairing::Matched,
+//!     current_down_mps: 0.0,
+//!     t_add_s: 600.0,
+//!     t_com_s: 300.0,
+//! };
+//! let mut total_j = vec![0.0; grid.len()];
+//! ecm.evaluate_cycle_grid(&grid, 0..2, |first, block| {
+//!     total_j[first..first + block.len].copy_from_slice(&block.total_j[..block.len]);
+//! });
+//! // Cycle 13: depth 1 (500 m), speed 1 (0.4 m/s), angle 1 (25 degrees).
+//! let (setting, cond) = grid.point(13);
+//! assert_eq!((setting.depth_m, setting.descent.speed_mps), (500.0, 0.4));
+//! assert_eq!(setting.ascent.gamma_rad, 25f64.to_radians());
+//! assert_eq!(total_j[13], ecm.evaluate(&setting, &cond).energy.unwrap().total);
+//! ```
 
 use std::f64::consts::FRAC_PI_2;
 use std::ops::Range;
