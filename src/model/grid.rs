@@ -10,7 +10,7 @@
 //! angles at one depth and speed, so the angle terms load as vectors and
 //! the speed and depth terms are the same in every lane. Every number is
 //! bit for bit [`Ecm::evaluate`] and [`Ecm::phase_terms`] (the block
-//! evaluator's kernel on shared terms: same operations, same order, no
+//! evaluator's arithmetic on shared terms: same operations, same order, no
 //! fused multiply-add); `None` is NaN. Angles beyond 90 degrees, and NaN,
 //! go through the scalar model as in [`Ecm::evaluate_lanes`].
 //!
