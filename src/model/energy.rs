@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::ModelError;
-use super::glide::{AnyBroken, GlideModel, Limit, LimitSink, Phase, PhaseGlide, SteadyGlide};
+use super::glide::{GlideModel, Limit, LimitSink, Phase, PhaseGlide, SteadyGlide, Violations};
 use super::margins::{Margins, MarginsKept};
 use super::ocean::DensityModel;
 use super::vehicle::Vehicle;
@@ -538,48 +538,42 @@ impl Ecm {
         (times, oil, energy)
     }
 
-    /// What a cost function needs of one cycle, `None` unless the cycle is
-    /// within every limit: [`Ecm::evaluate`]'s numbers bit for bit, at
-    /// about half its work (no record of the limits, nothing stored that a
-    /// cost does not read).
+    /// What a cost function needs of one cycle, or the limits it breaks:
+    /// [`Ecm::evaluate`]'s numbers and lists bit for bit, with none of the
+    /// record a cost does not read (the steady solutions, the energy by
+    /// unit), and no energy at all for a cycle that breaks a limit.
     #[inline]
-    pub fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+    pub fn cycle_cost(
+        &self,
+        setting: &CycleSetting,
+        cond: &CycleConditions,
+    ) -> Result<CycleCost, BrokenLimits> {
         let z = setting.depth_m;
         let w = cond.current_down_mps;
-        let (mut d_broken, mut a_broken) = (AnyBroken(false), AnyBroken(false));
+        let mut broken = BrokenLimits {
+            descent: Violations::default(),
+            ascent: Violations::default(),
+        };
         let (ds, as_) = (&setting.descent, &setting.ascent);
+        let (dv, av) = (&mut broken.descent, &mut broken.ascent);
         let g = &self.glide;
-        let d = g.phase_with(
-            Phase::Descent,
-            ds.speed_mps,
-            ds.gamma_rad,
-            z,
-            w,
-            &mut d_broken,
-        );
-        let a = g.phase_with(
-            Phase::Ascent,
-            as_.speed_mps,
-            as_.gamma_rad,
-            0.0,
-            w,
-            &mut a_broken,
-        );
-        if d_broken.0 || a_broken.0 {
-            return None;
-        }
+        let d = g.phase_with(Phase::Descent, ds.speed_mps, ds.gamma_rad, z, w, dv);
+        let a = g.phase_with(Phase::Ascent, as_.speed_mps, as_.gamma_rad, 0.0, w, av);
         let de = self.phase_energy_of(d.steady.as_ref(), d.vertical_speed_mps, ds, z);
         let ae = self.phase_energy_of(a.steady.as_ref(), a.vertical_speed_mps, as_, z);
         let oil_cost = self.oil_cost_j_per_m3(z);
-        self.cycle_checks(&de, &ae, z, oil_cost, &mut d_broken, &mut a_broken);
-        if d_broken.0 || a_broken.0 {
-            return None;
+        self.cycle_checks(&de, &ae, z, oil_cost, dv, av);
+        if !(dv.is_empty() && av.is_empty()) {
+            return Err(broken);
         }
         let (times, _, energy) = self.cycle_sums(&de, &ae, oil_cost, cond);
-        Some(CycleCost {
-            total_j: energy?.total,
-            descent_s: times.descent?,
-            ascent_s: times.ascent?,
+        let (Some(e), Some(t1), Some(t2)) = (energy, times.descent, times.ascent) else {
+            return Err(broken);
+        };
+        Ok(CycleCost {
+            total_j: e.total,
+            descent_s: t1,
+            ascent_s: t2,
             horizontal_speed_mps: [d.horizontal_speed_mps, a.horizontal_speed_mps],
         })
     }
@@ -657,16 +651,23 @@ pub struct CycleCost {
 }
 
 impl CycleCost {
-    /// From a full result: `None` unless it is within every limit (with
-    /// its energy and times).
-    pub fn of(r: &CycleResult) -> Option<Self> {
+    /// From a full result: the limits it breaks unless it is within every
+    /// limit with its energy and times.
+    pub fn of(r: &CycleResult) -> Result<Self, BrokenLimits> {
+        let broken = || BrokenLimits {
+            descent: r.descent.violations,
+            ascent: r.ascent.violations,
+        };
         if !r.feasible() {
-            return None;
+            return Err(broken());
         }
-        Some(Self {
-            total_j: r.energy?.total,
-            descent_s: r.times.descent?,
-            ascent_s: r.times.ascent?,
+        let (Some(e), Some(t1), Some(t2)) = (r.energy, r.times.descent, r.times.ascent) else {
+            return Err(broken());
+        };
+        Ok(Self {
+            total_j: e.total,
+            descent_s: t1,
+            ascent_s: t2,
             horizontal_speed_mps: [
                 r.descent.horizontal_speed_mps,
                 r.ascent.horizontal_speed_mps,
@@ -675,18 +676,32 @@ impl CycleCost {
     }
 }
 
+/// The limits a cycle breaks, as [`CycleResult`] lists them: each phase's,
+/// the cycle's own checks (depth, rating, pump flow) with the descent's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BrokenLimits {
+    /// The descent's (and the cycle's) violations.
+    pub descent: Violations,
+    /// The ascent's violations.
+    pub ascent: Violations,
+}
+
 /// A model of one work cycle: the paper's steady-state ECM ([`Ecm`]) or a
 /// refinement of it. Planners, sweeps and batch runs are generic over this,
 /// so `--model` can swap the physics without touching them.
 pub trait CycleModel: Send + Sync {
     /// Evaluates one cycle.
     fn evaluate_cycle(&self, setting: &CycleSetting, cond: &CycleConditions) -> CycleResult;
-    /// What a cost function needs of one cycle: `Some` exactly when
-    /// [`CycleModel::evaluate_cycle`] finds it within every limit, with its
-    /// numbers. A model may give it more cheaply than the full record,
-    /// but must give the same numbers.
+    /// What a cost function needs of one cycle: its numbers exactly when
+    /// [`CycleModel::evaluate_cycle`] finds it within every limit, else
+    /// the limits it breaks. A model may give it more cheaply than the
+    /// full record, but must give the same numbers.
     #[inline]
-    fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+    fn cycle_cost(
+        &self,
+        setting: &CycleSetting,
+        cond: &CycleConditions,
+    ) -> Result<CycleCost, BrokenLimits> {
         CycleCost::of(&self.evaluate_cycle(setting, cond))
     }
     /// The underlying steady-state model (vehicle, limits, density).
@@ -699,7 +714,11 @@ impl CycleModel for Ecm {
         self.evaluate(setting, cond)
     }
     #[inline]
-    fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+    fn cycle_cost(
+        &self,
+        setting: &CycleSetting,
+        cond: &CycleConditions,
+    ) -> Result<CycleCost, BrokenLimits> {
         Ecm::cycle_cost(self, setting, cond)
     }
     fn ecm(&self) -> &Ecm {

@@ -222,18 +222,6 @@ impl LimitSink for Violations {
     }
 }
 
-/// Only whether any limit is broken: the values are never computed once
-/// the compiler sees they are not read.
-#[derive(Debug, Default, Clone, Copy)]
-pub(crate) struct AnyBroken(pub bool);
-
-impl LimitSink for AnyBroken {
-    #[inline(always)]
-    fn push(&mut self, _limit: Limit, _value: f64, _bound: f64) {
-        self.0 = true;
-    }
-}
-
 /// A solved phase without its list of violations.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct GlideCore {

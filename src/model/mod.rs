@@ -14,8 +14,8 @@ pub mod vehicle;
 
 pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseColumns, PhaseLanes};
 pub use energy::{
-    CycleConditions, CycleCost, CycleModel, CycleResult, CycleSetting, CycleTimes, Ecm,
-    EnergyBreakdown, PhaseSetting, PhaseTerms,
+    BrokenLimits, CycleConditions, CycleCost, CycleModel, CycleResult, CycleSetting, CycleTimes,
+    Ecm, EnergyBreakdown, PhaseSetting, PhaseTerms,
 };
 pub use glide::{
     GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,
@@ -154,7 +154,11 @@ impl CycleModel for AnyCycleModel {
         }
     }
     #[inline]
-    fn cycle_cost(&self, setting: &CycleSetting, cond: &CycleConditions) -> Option<CycleCost> {
+    fn cycle_cost(
+        &self,
+        setting: &CycleSetting,
+        cond: &CycleConditions,
+    ) -> Result<CycleCost, BrokenLimits> {
         match self {
             AnyCycleModel::Paper(m) => m.cycle_cost(setting, cond),
             AnyCycleModel::DepthResolved(m) => m.cycle_cost(setting, cond),

@@ -7,7 +7,7 @@ use argmin::core::{CostFunction, Error as ArgminError};
 use rayon::prelude::*;
 
 use crate::model::{
-    AngleTerms, CycleConditions, CycleModel, CycleResult, CycleSetting, Ecm, Limit, Phase,
+    AngleTerms, BrokenLimits, CycleConditions, CycleModel, CycleSetting, Ecm, Limit, Phase,
     PhaseSetting,
 };
 
@@ -193,35 +193,47 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
 
     /// A penalty that grows with how far a setting is from feasible, so the
     /// simplex is pushed back toward the feasible region: from the limits
-    /// the cycle `r` breaks, or, when the cycle itself is feasible, from
-    /// the leg's own reason `crab`. `r` is built only when it is read.
-    fn penalty(&self, r: impl FnOnce() -> CycleResult, crab: Option<&LegInfeasibility>) -> f64 {
-        let excess = match crab {
-            None | Some(LegInfeasibility::Cycle(..)) => {
-                let r = r();
-                r.descent
-                    .violations
-                    .as_slice()
-                    .iter()
-                    .chain(r.ascent.violations.as_slice())
-                    .map(|v| {
-                        let scale = match v.limit {
-                            Limit::Ballast => 0.1,
-                            Limit::RP1Min | Limit::RP1Max => 0.01,
-                            Limit::SteadyGlide | Limit::Attack => 1.0,
-                            Limit::DepthRating => 10.0,
-                            _ => 0.01,
-                        };
-                        ((v.value - v.bound).abs() / scale).min(1e6)
-                    })
-                    .sum::<f64>()
+    /// the cycle breaks, or, when the cycle itself is feasible, from the
+    /// leg's own reason `crab`.
+    fn penalty(&self, broken: Option<&BrokenLimits>, crab: Option<&LegInfeasibility>) -> f64 {
+        let excess = match (broken, crab) {
+            (Some(b), _) => b
+                .descent
+                .as_slice()
+                .iter()
+                .chain(b.ascent.as_slice())
+                .map(|v| {
+                    let scale = match v.limit {
+                        Limit::Ballast => 0.1,
+                        Limit::RP1Min | Limit::RP1Max => 0.01,
+                        Limit::SteadyGlide | Limit::Attack => 1.0,
+                        Limit::DepthRating => 10.0,
+                        _ => 0.01,
+                    };
+                    ((v.value - v.bound).abs() / scale).min(1e6)
+                })
+                .sum::<f64>(),
+            (
+                None,
+                Some(LegInfeasibility::CrossCurrent {
+                    cross_mps,
+                    horizontal_mps,
+                    ..
+                }),
+            ) => (cross_mps - horizontal_mps) / 0.01,
+            (None, Some(LegInfeasibility::HeadCurrent { ground_mps, .. })) => -ground_mps / 0.01,
+            // A leg's reason that is the cycle's own carries its limits.
+            (None, Some(LegInfeasibility::Cycle(v))) => {
+                let (d, a) = &**v;
+                return self.penalty(
+                    Some(&BrokenLimits {
+                        descent: *d,
+                        ascent: *a,
+                    }),
+                    None,
+                );
             }
-            Some(LegInfeasibility::CrossCurrent {
-                cross_mps,
-                horizontal_mps,
-                ..
-            }) => (cross_mps - horizontal_mps) / 0.01,
-            Some(LegInfeasibility::HeadCurrent { ground_mps, .. }) => -ground_mps / 0.01,
+            (None, None) => 0.0,
         };
         PENALTY * (1.0 + excess.clamp(0.0, 1e9))
     }
@@ -237,17 +249,17 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
             return Ok(PENALTY * (10.0 + out));
         }
         let s = self.setting(x);
-        // The lean cycle cost for the search's usual case; the full record
-        // only where a penalty has to say how far off the setting is.
-        let Some(c) = self.model.cycle_cost(&s, &self.cond) else {
-            return Ok(self.penalty(|| self.model.evaluate_cycle(&s, &self.cond), None));
+        // The cycle cost without the full record; its limits when broken.
+        let c = match self.model.cycle_cost(&s, &self.cond) {
+            Ok(c) => c,
+            Err(broken) => return Ok(self.penalty(Some(&broken), None)),
         };
         let (t1, t2) = (c.descent_s, c.ascent_s);
         let u = c.horizontal_speed_mps;
         Ok(
             match leg_cycles(self.leg, u, s.depth_m, t1, t2, self.cond.t_add_s) {
                 Ok(n) => n * (c.total_j + self.time_weight_w * (t1 + t2 + self.cond.t_add_s)),
-                Err(err) => self.penalty(|| self.model.evaluate_cycle(&s, &self.cond), Some(&err)),
+                Err(err) => self.penalty(None, Some(&err)),
             },
         )
     }
@@ -463,23 +475,28 @@ pub(crate) fn depth_options(
         } else {
             (&grid.ascent_1m[..], z)
         };
-        table.reserve(options.len());
-        for ((s, t), &u) in options.iter().zip(terms).zip(&grid.u_mps) {
-            let known = !(t.time_s.is_nan()
-                || t.oil_m3.is_nan()
-                || t.pitch_j.is_nan()
-                || t.sensors_j.is_nan());
-            let entry = (t.feasible && known).then(|| {
-                fastest_u = fastest_u.max(u);
-                PhaseOption {
-                    setting: *s,
-                    base_j: oil_cost * t.oil_m3 + t.pitch_j + t.sensors_j * scale,
-                    time_s: t.time_s * scale,
-                    u_mps: u,
-                }
-            });
-            table.push(entry);
-        }
+        // Zipped slices have a known length: one allocation, no check per entry.
+        table.extend(
+            options
+                .iter()
+                .zip(terms)
+                .zip(&grid.u_mps)
+                .map(|((s, t), &u)| {
+                    let known = !(t.time_s.is_nan()
+                        || t.oil_m3.is_nan()
+                        || t.pitch_j.is_nan()
+                        || t.sensors_j.is_nan());
+                    (t.feasible && known).then(|| {
+                        fastest_u = fastest_u.max(u);
+                        PhaseOption {
+                            setting: *s,
+                            base_j: oil_cost * t.oil_m3 + t.pitch_j + t.sensors_j * scale,
+                            time_s: t.time_s * scale,
+                            u_mps: u,
+                        }
+                    })
+                }),
+        );
     }
     Some(DepthOptions {
         phases,

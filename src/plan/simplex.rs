@@ -217,11 +217,14 @@ impl StackNelderMead {
     fn sort(&mut self) {
         let v = &mut self.vertices[..self.n];
         for i in 1..v.len() {
+            // Past every vertex before it that costs no more (ties keep
+            // their order), found first, then moved there in one rotation.
+            let c = v[i].1;
             let mut j = i;
-            while j > 0 && v[j].1 < v[j - 1].1 {
-                v.swap(j, j - 1);
+            while j > 0 && c < v[j - 1].1 {
                 j -= 1;
             }
+            v[j..=i].rotate_right(1);
         }
     }
 

@@ -337,7 +337,8 @@ fn figure_9_energy_is_u_shaped_in_the_north_current() {
 }
 
 /// The search's lean cycle cost is the full evaluation's numbers, bit for
-/// bit, and `Some` exactly where the cycle is within every limit: on four
+/// bit, where the cycle is within every limit, and its lists of broken
+/// limits where it is not: on four
 /// models (bare, margins, a density table, the Seaglider), inside the
 /// usual box and far outside it.
 #[test]
@@ -388,20 +389,34 @@ fn cycle_cost_is_evaluate_bit_for_bit() {
                 };
                 let full = ecm.evaluate(&s, &c);
                 let lean = ecm.cycle_cost(&s, &c);
-                assert_eq!(lean.is_some(), full.feasible(), "model {m} point {k}");
-                let bits = |c: &CycleCost| {
-                    [c.total_j, c.descent_s, c.ascent_s]
-                        .into_iter()
-                        .chain(c.horizontal_speed_mps)
-                        .map(f64::to_bits)
-                        .collect::<Vec<u64>>()
-                };
-                assert_eq!(
-                    lean.as_ref().map(bits),
-                    CycleCost::of(&full).as_ref().map(bits),
-                    "model {m} point {k}"
-                );
-                feasible += usize::from(lean.is_some());
+                assert_eq!(lean.is_ok(), full.feasible(), "model {m} point {k}");
+                match (&lean, CycleCost::of(&full)) {
+                    (Ok(lean), Ok(full)) => {
+                        let bits = |c: &CycleCost| {
+                            [c.total_j, c.descent_s, c.ascent_s]
+                                .into_iter()
+                                .chain(c.horizontal_speed_mps)
+                                .map(f64::to_bits)
+                                .collect::<Vec<u64>>()
+                        };
+                        assert_eq!(bits(lean), bits(&full), "model {m} point {k}");
+                    }
+                    // The same limits, values and bounds, in the same order.
+                    (Err(lean), Err(full)) => {
+                        for (a, b) in [(&lean.descent, &full.descent), (&lean.ascent, &full.ascent)]
+                        {
+                            let key = |v: &Violations| {
+                                v.as_slice()
+                                    .iter()
+                                    .map(|x| (x.limit, x.value.to_bits(), x.bound.to_bits()))
+                                    .collect::<Vec<_>>()
+                            };
+                            assert_eq!(key(a), key(b), "model {m} point {k}");
+                        }
+                    }
+                    _ => panic!("model {m} point {k}: one side feasible"),
+                }
+                feasible += usize::from(lean.is_ok());
             }
             // Both sides of the limits are exercised in the usual box; the
             // wide one is nearly all outside them.
