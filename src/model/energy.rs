@@ -543,6 +543,9 @@ impl Ecm {
     /// record a cost does not read (the steady solutions, the energy by
     /// unit), and no energy at all for a cycle that breaks a limit.
     #[inline]
+    // Large Err by value on purpose: a search meets it at every infeasible
+    // point, where a Box would allocate.
+    #[allow(clippy::result_large_err)]
     pub fn cycle_cost(
         &self,
         setting: &CycleSetting,
@@ -653,6 +656,7 @@ pub struct CycleCost {
 impl CycleCost {
     /// From a full result: the limits it breaks unless it is within every
     /// limit with its energy and times.
+    #[allow(clippy::result_large_err)]
     pub fn of(r: &CycleResult) -> Result<Self, BrokenLimits> {
         let broken = || BrokenLimits {
             descent: r.descent.violations,
@@ -697,6 +701,9 @@ pub trait CycleModel: Send + Sync {
     /// the limits it breaks. A model may give it more cheaply than the
     /// full record, but must give the same numbers.
     #[inline]
+    // Large Err by value on purpose: a search meets it at every infeasible
+    // point, where a Box would allocate.
+    #[allow(clippy::result_large_err)]
     fn cycle_cost(
         &self,
         setting: &CycleSetting,
