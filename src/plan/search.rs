@@ -1,7 +1,8 @@
 //! The per-leg search: a coarse grid over the phases (using the separable
 //! structure of the cycle energy) finds the feasible region and starting
 //! points; Nelder-Mead ([`super::simplex`], argmin's steps) refines from
-//! the best few on the exact leg cost. Deterministic: no randomness, fixed order everywhere.
+//! the best few on the exact leg cost. Deterministic: no randomness, fixed
+//! order everywhere.
 
 use argmin::core::{CostFunction, Error as ArgminError};
 use rayon::prelude::*;
