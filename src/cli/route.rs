@@ -480,6 +480,7 @@ fn plot(
     // Pad each side by a tenth, and the narrow axis up to half the wide one.
     let pad = |w: f64, u: f64| (0.1 * w).max(0.5 * (side - w)).max(0.0) / u;
     let (p0, p1) = (pad(w0, unit.0), pad(w1, unit.1));
+    let track = (lo, hi);
     let (mut lo, mut hi) = ((lo.0 - p0, lo.1 - p1), (hi.0 + p0, hi.1 + p1));
     let depth = m.bounds.depth_m.1;
     let t = m.start_s.unwrap_or(0.0);
@@ -496,12 +497,18 @@ fn plot(
         altitude_m: loaded.altitude_m,
     };
     let least_m = m.bounds.depth_m.0 + loaded.altitude_m;
-    // A field read from files covers the route search's lattice: the map
-    // shows all of it, so land and shoals the search went around are
-    // drawn whole, not cut at the tracks' box.
+    // The map shows the field as far as the route search's lattice
+    // reaches (its default margin beyond the tracks), so land and shoals
+    // the search went around are drawn whole, not cut at the tracks' box;
+    // a field larger than that (a basin-wide grid) is not drawn whole.
     let extent = RouteField::extent(&ocean);
     if let Some(((a0, a1), (b0, b1))) = extent {
-        (lo, hi) = ((a0.min(lo.0), b0.min(lo.1)), (a1.max(hi.0), b1.max(hi.1)));
+        let reach = MARGIN_FRACTION * w0.max(w1);
+        let (r0, r1) = (reach / unit.0, reach / unit.1);
+        let (t_lo, t_hi) = track;
+        let (c0, c1) = (a0.max(t_lo.0 - r0), a1.min(t_hi.0 + r0));
+        let (d0, d1) = (b0.max(t_lo.1 - r1), b1.min(t_hi.1 + r1));
+        (lo, hi) = ((c0.min(lo.0), d0.min(lo.1)), (c1.max(hi.0), d1.max(hi.1)));
     }
     // Cells: square in metres, 100 along the longer side.
     let cell_m = ((hi.0 - lo.0) * unit.0).max((hi.1 - lo.1) * unit.1) / 100.0;
