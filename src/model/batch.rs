@@ -225,6 +225,22 @@ impl Default for CycleLanes {
     }
 }
 
+/// A block's solved glide, as [`Ecm::phase_tail`] reads it.
+pub(super) struct SolvedLanes<'a> {
+    /// Signed glide angle, rad.
+    pub gamma: &'a Lanes,
+    /// Attack angle, rad (meaningless where there is none).
+    pub alpha: &'a Lanes,
+    /// Whether an attack angle exists.
+    pub has_alpha: &'a [bool; LANES],
+    /// Whether the glide is steady (an attack angle and a density).
+    pub steady: &'a [bool; LANES],
+    /// Ballast m_b, kg.
+    pub m_b: &'a Lanes,
+    /// Moving-mass position r_p1, m.
+    pub r_p1: &'a Lanes,
+}
+
 /// The inputs of one block.
 #[derive(Clone, Copy)]
 struct Block {
@@ -457,7 +473,6 @@ impl Ecm {
         o: &mut PhaseLanes,
     ) {
         let gm = &self.glide;
-        let nan = f64::NAN;
         let mut gamma = [0.0; LANES];
         for i in 0..LANES {
             gamma[i] = pick(descent, -g_abs[i], g_abs[i]);
@@ -505,6 +520,41 @@ impl Ecm {
                 - gm.r_p * sin_t)
                 / cos_t;
         }
+        let solved = SolvedLanes {
+            gamma: &gamma,
+            alpha: &alpha,
+            has_alpha: &has_alpha,
+            steady: &steady,
+            m_b: &m_b,
+            r_p1: &r_p1,
+        };
+        let pitch_power_w = |i: usize| self.pitch_motor_power_w(g_abs[i].abs());
+        self.phase_tail(v, z, rho, rho_ok, &solved, pitch_power_w, o);
+    }
+
+    /// The end of one phase of a block, shared by the block and the grid
+    /// evaluators: the steady outputs, `Ecm::phase_energy` (time, pitch and
+    /// sensor energy) and the phase's limits, from the glide `g` solved at
+    /// speeds `v` for a dive to `z` with the ballast density `rho`;
+    /// `pitch_power_w(i)` is lane `i`'s pitch motor power, W (a closure:
+    /// the block evaluator computes it in place, which keeps its loop as
+    /// fast as before, the grid reads it from its angle terms).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(super) fn phase_tail(
+        &self,
+        v: &Lanes,
+        z: &Lanes,
+        rho: &Lanes,
+        rho_ok: &[bool; LANES],
+        g: &SolvedLanes<'_>,
+        pitch_power_w: impl Fn(usize) -> f64,
+        o: &mut PhaseLanes,
+    ) {
+        let gm = &self.glide;
+        let nan = f64::NAN;
+        let (gamma, alpha, has_alpha) = (g.gamma, g.alpha, g.has_alpha);
+        let (steady, m_b, r_p1) = (g.steady, g.m_b, g.r_p1);
         for i in 0..LANES {
             let st = steady[i];
             o.alpha_rad[i] = pick(st, alpha[i], nan);
@@ -523,9 +573,7 @@ impl Ecm {
             t[i] = z[i] / w;
             o.time_s[i] = pick(timed, t[i], nan);
             both[i] = steady[i] & timed;
-            let pitch_j = self.two_over_vp
-                * (r_p1[i] - self.r_p1_neutral).abs()
-                * self.pitch_motor_power_w(g_abs[i].abs());
+            let pitch_j = self.two_over_vp * (r_p1[i] - self.r_p1_neutral).abs() * pitch_power_w(i);
             o.pitch_j[i] = pick(both[i], pitch_j, nan);
         }
         let mut e = [0.0; LANES];

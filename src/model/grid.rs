@@ -49,7 +49,7 @@
 use std::f64::consts::FRAC_PI_2;
 use std::ops::Range;
 
-use super::batch::{CycleLanes, LANES, Lanes, PhaseLanes, pick, sin_cos_lanes};
+use super::batch::{CycleLanes, LANES, Lanes, PhaseLanes, SolvedLanes, pick, sin_cos_lanes};
 use super::energy::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
 use super::glide::{Limit, Phase};
 
@@ -656,7 +656,6 @@ impl Ecm {
         o: &mut PhaseLanes,
     ) {
         let gm = &self.glide;
-        let nan = f64::NAN;
         let (sin_g, cos_g, alpha) = (&a.sin_g, &a.cos_g, &a.alpha);
         let mut steady = [false; LANES];
         let mut m_b = [0.0; LANES];
@@ -686,54 +685,15 @@ impl Ecm {
                 - a.eccentric[i])
                 / cos_t;
         }
-        for i in 0..LANES {
-            let st = steady[i];
-            o.alpha_rad[i] = pick(st, alpha[i], nan);
-            o.pitch_rad[i] = pick(st, alpha[i] + a.gamma[i], nan);
-            o.ballast_kg[i] = pick(st, m_b[i], nan);
-            o.density_kg_per_m3[i] = pick(st, rho[i], nan);
-            o.r_p1_m[i] = pick(st, r_p1[i], nan);
-            o.oil_m3[i] = pick(st, (m_b[i] / rho[i]).abs(), nan);
-        }
-        // `Ecm::phase_energy`.
-        let mut t = [0.0; LANES];
-        let mut both = [false; LANES];
-        for i in 0..LANES {
-            let w = o.vertical_speed_mps[i];
-            let timed = (z[i] > 0.0) & (w > 0.0);
-            t[i] = z[i] / w;
-            o.time_s[i] = pick(timed, t[i], nan);
-            both[i] = steady[i] & timed;
-            let pitch_j =
-                self.two_over_vp * (r_p1[i] - self.r_p1_neutral).abs() * a.pitch_power_w[i];
-            o.pitch_j[i] = pick(both[i], pitch_j, nan);
-        }
-        let mut e = [0.0; LANES];
-        for i in 0..LANES {
-            e[i] = self.continuous_sensors_w * t[i];
-        }
-        for s in &self.sampled_sensors {
-            for i in 0..LANES {
-                let denom = s.dz_m + s.dt_s * o.vertical_speed_mps[i];
-                e[i] += s.power_w * z[i] * s.dt_s / denom;
-            }
-        }
-        for i in 0..LANES {
-            o.sensors_j[i] = pick(both[i], e[i], nan);
-        }
-        for i in 0..LANES {
-            let (st, has_alpha) = (steady[i], a.has_alpha[i]);
-            let rp_min = r_p1[i] < gm.r_p1_min;
-            let flag = |c: bool, l: Limit| u32::from(c) << l as u32;
-            o.violations[i] = flag(!(v[i] > 0.0), Limit::Speed)
-                | flag(!has_alpha, Limit::SteadyGlide)
-                | flag(has_alpha & !rho_ok[i], Limit::DensityDepth)
-                | flag(!(o.vertical_speed_mps[i] > 0.0), Limit::VerticalSpeed)
-                | flag(st & (m_b[i].abs() > gm.ballast_max), Limit::Ballast)
-                | flag(st & rp_min, Limit::RP1Min)
-                | flag(st & !rp_min & (r_p1[i] > gm.r_p1_max), Limit::RP1Max)
-                | flag(st & (alpha[i].abs() > gm.max_attack_rad), Limit::Attack);
-        }
+        let solved = SolvedLanes {
+            gamma: &a.gamma,
+            alpha,
+            has_alpha: &a.has_alpha,
+            steady: &steady,
+            m_b: &m_b,
+            r_p1: &r_p1,
+        };
+        self.phase_tail(v, z, rho, rho_ok, &solved, |i| a.pitch_power_w[i], o);
     }
 
     /// What the cycle's shared checks take from the dive depth `z` alone.
