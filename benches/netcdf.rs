@@ -6,8 +6,9 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glider_plan::io::mission::load_mission;
+use glider_plan::app::load_mission;
 use glider_plan::model::Ecm;
+use glider_plan::plan::WaterUse;
 use glider_plan::plan::{SearchSettings, plan_mission};
 use netcdf3::{DataSet, FileWriter, Version};
 
@@ -129,9 +130,9 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function(
         "read route box (CMEMS-like 1/12 deg, 50 levels, 10 steps)",
-        |b| b.iter(|| load_mission(&mission).unwrap()),
+        |b| b.iter(|| load_mission(&mission, WaterUse::Track).unwrap()),
     );
-    let loaded = load_mission(&mission).unwrap();
+    let loaded = load_mission(&mission, WaterUse::Track).unwrap();
     let src = &loaded.current_source;
     eprintln!(
         "box read: {} cells x {} levels x {} steps, {} values",

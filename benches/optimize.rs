@@ -81,6 +81,11 @@ fn big_mission() -> Mission {
         objective: Objective::Energy,
         baseline: CycleSetting::symmetric(0.35, 25.0, 1000.0),
         start_s: None,
+        ocean: Default::default(),
+        leg_caps_m: Default::default(),
+        route: Default::default(),
+        origin: Default::default(),
+        waypoint_names: Default::default(),
     }
 }
 

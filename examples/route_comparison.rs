@@ -8,11 +8,12 @@
 //!
 //! Run: `cargo run --example route_comparison [synthetic|netcdf]`
 
-use glider_plan::io::mission::{ReadArea, load_mission_reading};
+use glider_plan::app::load_mission;
 use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
 use glider_plan::plan::route::synthetic::{self, Synthetic};
 use glider_plan::plan::route::*;
 use glider_plan::plan::{Mission, Objective, Plan, PlanStatus, Position, SearchBounds};
+use glider_plan::plan::{RouteMode, WaterUse};
 
 const LENGTH_M: f64 = 60_000.0;
 /// GGS2-style planning: dives to 1000 m at 0.3 m/s through the water.
@@ -42,6 +43,11 @@ fn mission(s: &Synthetic) -> Mission {
         objective: Objective::Energy,
         baseline: CycleSetting::symmetric(0.35, 25.0, 1000.0),
         start_s: None,
+        ocean: Default::default(),
+        leg_caps_m: Default::default(),
+        route: Default::default(),
+        origin: Default::default(),
+        waypoint_names: Default::default(),
     }
 }
 
@@ -154,23 +160,10 @@ fn pct_of(a: &Plan, b: &Plan, objective: RouteObjective) -> String {
 /// leg cost of its objective (least energy, or least time).
 fn netcdf_table() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/netcdf-route.json");
-    let area = ReadArea::Route {
-        margin_fraction: MARGIN_FRACTION,
-    };
-    let loaded = load_mission_reading(&path, area).expect("the mission loads");
+    let loaded = load_mission(&path, WaterUse::Route).expect("the mission loads");
     let ecm = Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins).unwrap();
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
     let m = &loaded.mission;
-    let p = RouteProblem {
-        model: &ecm,
-        field: &ocean,
-        mission: m,
-        leg_caps_m: Some(&loaded.leg_caps_m),
-    };
+    let p = RouteProblem::of_mission(&ecm, m);
     let depth_m = m.bounds.depth_m.1;
     let (a, b) = (m.legs[0].start, m.legs[m.legs.len() - 1].end);
     let glider = FixedDepthGlider {
@@ -179,7 +172,7 @@ fn netcdf_table() {
         speed_mps: GGS2_SPEED_MPS,
     };
     let g_wp = fixed_depth_time_route(
-        &ocean,
+        &*m.ocean,
         a,
         b,
         &glider,
@@ -194,14 +187,14 @@ fn netcdf_table() {
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for objective in [RouteObjective::Energy, RouteObjective::Time] {
         let st = RouteSettings {
-            altitude_m: loaded.altitude_m,
+            altitude_m: loaded.mission.ocean.altitude_m,
             objective,
             ..RouteSettings::default()
         };
         let straight = plan_routed(&ecm, &fly_straight(&p, &st).unwrap());
         let caps = vec![depth_m; g_wp.len() - 1];
         let g = plan_routed(&ecm, &fly_waypoints(&p, &g_wp, &caps, &st).unwrap());
-        let r = route_mission(&p, loaded.route_free, &st).unwrap();
+        let r = route_mission(&p, loaded.mission.route == RouteMode::Free, &st).unwrap();
         let route = plan_routed(&ecm, &r);
         let s = &r.pairs[0].stats;
         let (name, unit, k) = match objective {

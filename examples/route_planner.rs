@@ -6,11 +6,10 @@
 
 use std::path::PathBuf;
 
-use glider_plan::io::mission::{ReadArea, load_mission_reading};
+use glider_plan::app::load_mission;
 use glider_plan::model::Ecm;
-use glider_plan::plan::route::{
-    MARGIN_FRACTION, Ocean, RouteProblem, RouteSettings, plan_routed, route_mission,
-};
+use glider_plan::plan::WaterUse;
+use glider_plan::plan::route::{RouteProblem, RouteSettings, plan_routed, route_mission};
 use glider_plan::plan::{SearchSettings, plan_mission};
 
 fn main() {
@@ -20,10 +19,7 @@ fn main() {
             .unwrap_or_else(|| "missions/counter-current-grid.json".into()),
     );
     // A NetCDF field is read over the lattice's area, not only the track.
-    let area = ReadArea::Route {
-        margin_fraction: MARGIN_FRACTION,
-    };
-    let loaded = match load_mission_reading(&path, area) {
+    let loaded = match load_mission(&path, WaterUse::Route) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");
@@ -32,21 +28,10 @@ fn main() {
     };
     let ecm = Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins)
         .expect("validated vehicle");
-    // The field with its sea floor: land and shallow water are walls.
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
-    let problem = RouteProblem {
-        model: &ecm,
-        field: &ocean,
-        mission: &loaded.mission,
-        leg_caps_m: Some(&loaded.leg_caps_m),
-    };
+    let problem = RouteProblem::of_mission(&ecm, &loaded.mission);
     // Start to goal only, as `"route": "free"` asks.
     let st = RouteSettings {
-        altitude_m: loaded.altitude_m,
+        altitude_m: loaded.mission.ocean.altitude_m,
         ..RouteSettings::default()
     };
     let routed = match route_mission(&problem, true, &st) {

@@ -20,6 +20,7 @@
 // `!(x > 0.0)` is deliberate throughout: it also catches NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod app;
 pub mod cli;
 pub mod current;
 pub mod io;

@@ -7,9 +7,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{CliError, print_stdout};
+use crate::app::{LoadedMission, load_mission};
 use crate::current::{LocalCurrent, Probe, Water};
 use crate::io::current_map::{DacMap, MapCell, dac_map_bytes};
-use crate::io::mission::{LoadedMission, load_mission};
 use crate::io::netcdf::{format_rfc3339, parse_rfc3339};
 use crate::io::plot::check_figure_path;
 use crate::io::write::Outputs;
@@ -49,7 +49,7 @@ struct Node {
 /// The nodes the map and CSV show: the grid's own nodes, or a 25 x 25
 /// lattice over the route's box for fields that are not gridded.
 fn lattice(m: &LoadedMission) -> (Vec<f64>, Vec<f64>) {
-    if let Some(g) = m.field.grid() {
+    if let Some(g) = m.mission.ocean.field.grid() {
         return (g.axis0.clone(), g.axis1.clone());
     }
     let pts: Vec<(f64, f64)> = m
@@ -71,8 +71,13 @@ fn lattice(m: &LoadedMission) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn sample(m: &LoadedMission, a0: f64, a1: f64, depth_m: f64, time_s: f64) -> Node {
-    let floor = m.floor.as_ref().and_then(|f| f.water_at(a0, a1));
-    let local: Option<LocalCurrent> = match m.field.probe(a0, a1) {
+    let floor = m
+        .mission
+        .ocean
+        .floor
+        .as_ref()
+        .and_then(|f| f.water_at(a0, a1));
+    let local: Option<LocalCurrent> = match m.mission.ocean.field.probe(a0, a1) {
         Probe::Water(l) => Some(l),
         Probe::Coast(l) if matches!(floor, Some(Water::Depth(_))) => Some(l),
         Probe::Outside => {
@@ -94,7 +99,9 @@ fn sample(m: &LoadedMission, a0: f64, a1: f64, depth_m: f64, time_s: f64) -> Nod
         _ => (false, None),
     };
     let dac_mps = local.filter(|_| !land).map(|l| {
-        let cap = water_m.map_or(depth_m, |w| depth_m.min(w - m.altitude_m).max(0.0));
+        let cap = water_m.map_or(depth_m, |w| {
+            depth_m.min(w - m.mission.ocean.altitude_m).max(0.0)
+        });
         let c = l.dac_at(cap, time_s);
         (c.east_mps, c.north_mps)
     });
@@ -112,7 +119,7 @@ fn moment(a: &CurrentsArgs, m: &LoadedMission) -> Result<(f64, bool), CliError> 
         Some(t) => Some(parse_rfc3339(t).map_err(|e| CliError::BadInput(format!("--time: {e}")))?),
         None => m.mission.start_s,
     };
-    let range = m.field.time_range_s();
+    let range = m.mission.ocean.field.time_range_s();
     if let (Some(t), Some((t0, t1))) = (t, range)
         && t < t0
     {
@@ -196,7 +203,7 @@ fn route_points(m: &LoadedMission, x0: f64, geographic: bool) -> Vec<(f64, f64)>
 
 /// Runs `currents`.
 pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
-    let m = load_mission(&a.mission)?;
+    let m = load_mission(&a.mission, crate::plan::WaterUse::Track)?;
     let depth_m = a.depth.unwrap_or(m.mission.bounds.depth_m.1);
     if !(depth_m.is_finite() && depth_m > 0.0 && depth_m <= 12_000.0) {
         return Err(CliError::BadInput(format!(
@@ -241,8 +248,8 @@ pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
             )
         };
         let route = route_points(&m, xs[0], geographic);
-        let mut waypoints = vec![(route[0].0, route[0].1, m.waypoint_names[0].clone())];
-        for (k, name) in m.waypoint_names.iter().enumerate().skip(1) {
+        let mut waypoints = vec![(route[0].0, route[0].1, m.mission.waypoint_names[0].clone())];
+        for (k, name) in m.mission.waypoint_names.iter().enumerate().skip(1) {
             let p = route[33 * k - 1];
             waypoints.push((p.0, p.1, name.clone()));
         }
@@ -270,7 +277,7 @@ pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
     if a.output.is_none() && a.plot.is_none() {
         print_stdout(&csv)?;
     }
-    if let Some((_, t1)) = m.field.time_range_s()
+    if let Some((_, t1)) = m.mission.ocean.field.time_range_s()
         && time_s > t1
     {
         eprintln!(

@@ -134,6 +134,20 @@ impl From<crate::io::IoError> for CliError {
     }
 }
 
+impl From<crate::app::AppError> for CliError {
+    fn from(e: crate::app::AppError) -> Self {
+        use crate::app::AppError;
+        match e {
+            AppError::Io(io) => io.into(),
+            AppError::Infeasible { .. } | AppError::NoRoute(_) => {
+                CliError::Infeasible(e.to_string())
+            }
+            e if e.is_output() => CliError::Output(e.to_string()),
+            e => CliError::BadInput(e.to_string()),
+        }
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {

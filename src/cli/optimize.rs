@@ -6,15 +6,12 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::{CliError, ModelKind, print_stdout};
-use crate::io::map::PlanMap;
-use crate::io::mission::{LoadedMission, load_mission};
-use crate::io::plan_out::{plan_json, plan_table};
-use crate::io::plot::{check_figure_path, encode};
-use crate::io::report_html::{ReportInput, plan_report};
-use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
+use crate::app::optimize::{PlanFile, PlanFiles, mission_model, plan_document, plan_files};
+use crate::app::{LoadedMission, load_mission, status_result};
+use crate::io::plan_out::plan_table;
+use crate::io::plot::check_figure_path;
 use crate::io::write::{OutputId, Outputs};
-use crate::model::{AnyCycleModel, CycleModelKind};
-use crate::plan::{Plan, PlanStatus, SearchSettings, plan_mission};
+use crate::plan::WaterUse;
 
 /// Flags of `optimize`.
 #[derive(Debug, Clone, Args)]
@@ -64,7 +61,7 @@ fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliErro
         .legs
         .first()
         .is_some_and(|l| matches!(l.start, crate::plan::Position::Local { .. }));
-    if local && loaded.origin.is_none() {
+    if local && loaded.mission.origin.is_none() {
         for (flag, p) in [("--geojson", &a.geojson), ("--kml", &a.kml)] {
             if p.is_some() {
                 return Err(CliError::BadInput(format!(
@@ -78,42 +75,9 @@ fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliErro
     Ok(())
 }
 
-/// The cycle model of kind `kind` for a loaded mission (its vehicle,
-/// density and margins); `file` names the mission in the error.
-pub fn mission_model(
-    loaded: &LoadedMission,
-    kind: CycleModelKind,
-    file: &str,
-) -> Result<AnyCycleModel, CliError> {
-    AnyCycleModel::with_margins(
-        kind,
-        &loaded.vehicle,
-        loaded.density.clone(),
-        loaded.margins,
-    )
-    .map_err(|e| CliError::BadInput(format!("{file}: vehicle: {e}")))
-}
-
-/// Plans a loaded mission: the plan and the JSON document `--output`
-/// writes (the same for the Python bindings' `plan`). `progress` is called
-/// once per finished leg.
-pub fn plan_document(
-    loaded: &LoadedMission,
-    model: &AnyCycleModel,
-    progress: &(dyn Fn() + Sync),
-) -> Result<(Plan, serde_json::Value), CliError> {
-    let mut plan = plan_mission(model, &loaded.mission, &SearchSettings::default(), progress)
-        .map_err(|e| CliError::Output(format!("allocation failed: {e}")))?;
-    // The loader's warnings (assumed units, a start past the forecast) first.
-    plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
-    let mut json = plan_json(&plan, &loaded.vehicle.name, model.kind().name());
-    json["current_source"] = loaded.current_source.clone();
-    Ok((plan, json))
-}
-
 /// Runs `optimize`.
 pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
-    let loaded = load_mission(&a.mission)?;
+    let loaded = load_mission(&a.mission, WaterUse::Track)?;
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
@@ -158,7 +122,24 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     }
     let text =
         serde_json::to_string_pretty(&json).map_err(|e| CliError::Output(e.to_string()))? + "\n";
-    for (flag, bytes) in build_outputs(a, &loaded, &plan, &json, &text)? {
+    let want = PlanFiles {
+        geojson: a.geojson.is_some(),
+        kml: a.kml.is_some(),
+        plot: a.plot.clone(),
+        report: a.report.clone(),
+        mission_file: display_name(&a.mission),
+    };
+    let mut files = vec![("--output", text.as_bytes().to_vec())];
+    for (kind, bytes) in plan_files(&want, &loaded, &plan, &json)? {
+        let flag = match kind {
+            PlanFile::Geojson => "--geojson",
+            PlanFile::Kml => "--kml",
+            PlanFile::Plot => "--plot",
+            PlanFile::Report => "--report",
+        };
+        files.push((flag, bytes));
+    }
+    for (flag, bytes) in files {
         if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
             outs.put(*id, &bytes)?;
         }
@@ -169,56 +150,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     } else {
         print_stdout(&plan_table(&plan, &loaded.vehicle.name))?;
     }
-    match plan.status {
-        PlanStatus::Optimal => Ok(()),
-        _ => Err(CliError::Infeasible(format!(
-            "plan status {}: {}",
-            plan.status.name(),
-            plan.reason.unwrap_or_default()
-        ))),
-    }
-}
-
-/// The bytes of every requested output file, by its flag, in flag order.
-fn build_outputs(
-    a: &OptimizeArgs,
-    loaded: &LoadedMission,
-    plan: &Plan,
-    json: &serde_json::Value,
-    text: &str,
-) -> Result<Vec<(&'static str, Vec<u8>)>, CliError> {
-    let names = &loaded.waypoint_names;
-    let mut files = Vec::new();
-    if a.output.is_some() {
-        files.push(("--output", text.as_bytes().to_vec()));
-    }
-    if a.geojson.is_some() || a.kml.is_some() {
-        let route = RouteGeo::new(plan, names, loaded.origin)
-            .map_err(|e| CliError::BadInput(format!("{}: {e}", a.mission.display())))?;
-        if a.geojson.is_some() {
-            let g = serde_json::to_string_pretty(&route_geojson(&route))
-                .map_err(|e| CliError::Output(e.to_string()))?;
-            files.push(("--geojson", (g + "\n").into_bytes()));
-        }
-        if a.kml.is_some() {
-            files.push(("--kml", route_kml(&route).into_bytes()));
-        }
-    }
-    let map = PlanMap::new(plan, names, &loaded.field);
-    if let Some(p) = &a.plot {
-        files.push(("--plot", encode(&map, p)?));
-    }
-    if let Some(p) = &a.report {
-        let html = plan_report(&ReportInput {
-            plan,
-            plan_json: json,
-            map: &map,
-            mission_file: &display_name(&a.mission),
-        })
-        .map_err(|e| CliError::Output(format!("{}: {e}", p.display())))?;
-        files.push(("--report", html.into_bytes()));
-    }
-    Ok(files)
+    Ok(status_result(plan.status, plan.reason.as_deref())?)
 }
 
 fn display_name(p: &Path) -> String {

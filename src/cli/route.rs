@@ -9,8 +9,8 @@ use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 
 use super::{CliError, ModelKind, check_range, print_stdout};
-use crate::current::Current;
-use crate::io::mission::{LoadedMission, ReadArea, load_mission_reading};
+use crate::app::{LoadedMission, load_mission};
+use crate::current::{Current, Ocean};
 use crate::io::plan_out::{plan_json, plan_table};
 use crate::io::plot::{check_figure_path, draw_bytes};
 use crate::io::route_map::{RouteMap, Walls, route_figure};
@@ -18,11 +18,13 @@ use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::io::write::Outputs;
 use crate::model::AnyCycleModel;
 use crate::plan::route::{
-    FixedDepthGlider, MARGIN_FRACTION, Ocean, RouteError, RouteField, RouteObjective, RouteProblem,
+    FixedDepthGlider, MARGIN_FRACTION, RouteError, RouteField, RouteObjective, RouteProblem,
     RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
     route_mission,
 };
-use crate::plan::{Objective, Plan, PlanStatus, Position, SearchSettings, plan_mission};
+use crate::plan::{
+    Objective, Plan, PlanStatus, Position, RouteMode, SearchSettings, WaterUse, plan_mission,
+};
 
 /// `--objective`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -75,10 +77,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     }
     // A NetCDF field is read over the lattice's area, not only the track,
     // so the route can go round what lies on the track.
-    let area = ReadArea::Route {
-        margin_fraction: MARGIN_FRACTION,
-    };
-    let loaded = load_mission_reading(&a.mission, area)?;
+    let loaded = load_mission(&a.mission, WaterUse::Route)?;
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
@@ -99,11 +98,6 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         loaded.margins,
     )
     .map_err(|e| CliError::BadInput(format!("{}: vehicle: {e}", a.mission.display())))?;
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
     let resolution_m = a
         .resolution_km
         .map(|k| check_range("--resolution-km", k, 0.01, 1000.0).map(|k| k * 1e3))
@@ -118,29 +112,26 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         resolution_m,
         headings: a.headings,
         // The lattice's walls keep the clearance the legs keep.
-        altitude_m: loaded.altitude_m,
+        altitude_m: loaded.mission.ocean.altitude_m,
         objective: match a.objective {
             ObjectiveArg::Energy => RouteObjective::Energy,
             ObjectiveArg::Time => RouteObjective::Time,
         },
         ..RouteSettings::default()
     };
-    let problem = RouteProblem {
-        model: &model,
-        field: &ocean,
-        mission: &loaded.mission,
-        leg_caps_m: Some(&loaded.leg_caps_m),
-    };
+    let problem = RouteProblem::of_mission(&model, &loaded.mission);
     let say = |m: &str| {
         if !a.quiet {
             eprintln!("{m}");
         }
     };
     say("route: searching the lattice");
-    let routed = route_mission(&problem, loaded.route_free, &st).map_err(|e| match e {
-        RouteError::Lattice(m) => CliError::BadInput(format!("{}: {m}", a.mission.display())),
-        e @ RouteError::NoRoute { .. } => CliError::Infeasible(e.to_string()),
-    })?;
+    let routed = route_mission(&problem, loaded.mission.route == RouteMode::Free, &st).map_err(
+        |e| match e {
+            RouteError::Lattice(m) => CliError::BadInput(format!("{}: {m}", a.mission.display())),
+            e @ RouteError::NoRoute { .. } => CliError::Infeasible(e.to_string()),
+        },
+    )?;
     say("route: flying the straight legs for comparison");
     let straight = fly_straight(&problem, &st).map_err(|e| CliError::BadInput(e.to_string()))?;
     let (mut plan, straight_plan) = plans(&model, &loaded, &routed, &straight, &st)?;
@@ -159,7 +150,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     }
     if let Some(id) = out_geo {
         let names = vec![String::new(); plan.legs.len() + 1];
-        let route = RouteGeo::new(&plan, &names, loaded.origin)
+        let route = RouteGeo::new(&plan, &names, loaded.mission.origin)
             .map_err(|e| CliError::BadInput(format!("{}: {e}", a.mission.display())))?;
         let g = serde_json::to_string_pretty(&route_geojson(&route))
             .map_err(|e| CliError::Output(e.to_string()))?;
@@ -238,7 +229,7 @@ fn plan_of_mission(model: &AnyCycleModel, m: &crate::plan::Mission) -> Result<Pl
 /// straight legs do); its waypoints then flown by the same leg cost as the
 /// straight legs. `Err` says why there is none.
 fn fixed_depth_route(
-    problem: &RouteProblem<'_, AnyCycleModel, Ocean<'_>>,
+    problem: &RouteProblem<'_, AnyCycleModel, Ocean>,
     loaded: &LoadedMission,
     straight: &RoutedMission,
     st: &RouteSettings,
@@ -254,15 +245,25 @@ fn fixed_depth_route(
         return Err("the mission has no legs".into());
     };
     let t0 = m.start_s.unwrap_or(0.0);
-    let pairs: Vec<(Position, Position, f64, f64)> = if loaded.route_free {
-        let cap = loaded.leg_caps_m.iter().copied().fold(0.0, f64::max);
+    let pairs: Vec<(Position, Position, f64, f64)> = if loaded.mission.route == RouteMode::Free {
+        let cap = loaded
+            .mission
+            .leg_caps_m
+            .iter()
+            .copied()
+            .fold(0.0, f64::max);
         vec![(first.start, last.end, cap, t0)]
     } else {
         m.legs
             .iter()
             .enumerate()
             .map(|(k, l)| {
-                let cap = loaded.leg_caps_m.get(k).copied().unwrap_or(l.depth_cap_m);
+                let cap = loaded
+                    .mission
+                    .leg_caps_m
+                    .get(k)
+                    .copied()
+                    .unwrap_or(l.depth_cap_m);
                 (
                     l.start,
                     l.end,
@@ -315,7 +316,7 @@ fn plan_text(
         .zip(&routed.waypoint_of)
         .map(|(p, of)| {
             let name = of
-                .and_then(|k| loaded.waypoint_names.get(k))
+                .and_then(|k| loaded.mission.waypoint_names.get(k))
                 .filter(|n| !n.is_empty());
             let mut v = match p {
                 Position::LatLon { lat_deg, lon_deg } => json!({"lat": lat_deg, "lon": lon_deg}),
@@ -350,7 +351,7 @@ fn plan_text(
         .collect();
     json["route"] = json!({
         "objective": match a.objective { ObjectiveArg::Energy => "energy", ObjectiveArg::Time => "time" },
-        "free": loaded.route_free,
+        "free": loaded.mission.route == RouteMode::Free,
         "headings": a.headings,
         "waypoints": waypoints,
         "straight": {
@@ -491,17 +492,13 @@ fn plot(
         },
         Position::Local { .. } => Position::Local { x_m: a, y_m: b },
     };
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
-    let least_m = m.bounds.depth_m.0 + loaded.altitude_m;
+    let ocean = &*loaded.mission.ocean;
+    let least_m = m.bounds.depth_m.0 + loaded.mission.ocean.altitude_m;
     // The map shows the field as far as the route search's lattice
     // reaches (its default margin beyond the tracks), so land and shoals
     // the search went around are drawn whole, not cut at the tracks' box;
     // a field larger than that (a basin-wide grid) is not drawn whole.
-    let extent = RouteField::extent(&ocean);
+    let extent = RouteField::extent(ocean);
     if let Some(((a0, a1), (b0, b1))) = extent {
         let reach = MARGIN_FRACTION * w0.max(w1);
         let (r0, r1) = (reach / unit.0, reach / unit.1);
@@ -549,7 +546,7 @@ fn plot(
             if let Some(l) = ocean.local(&p)
                 && water >= least_m
             {
-                let dive = depth.min(water - loaded.altitude_m);
+                let dive = depth.min(water - loaded.mission.ocean.altitude_m);
                 arrows.push((p, l.dac_at(dive, t)));
             }
         }

@@ -8,9 +8,9 @@ use clap::{Args, ValueEnum};
 
 use super::args::CycleArgs;
 use super::{CliError, check_range, print_stdout};
+use crate::app::load_mission;
 use crate::current::LocalCurrent;
 use crate::io::load_vehicle;
-use crate::io::mission::load_mission;
 use crate::io::plot::{check_figure_path, draw_bytes};
 use crate::io::simulation::{SimulationReport, figure, write_csv_to};
 use crate::io::write::Outputs;
@@ -216,7 +216,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
                     "--mission gives the vehicle, currents and surface times: drop --vehicle, --current-*, --t-add and --t-com".into(),
                 ));
             }
-            let m = load_mission(path)?;
+            let m = load_mission(path, crate::plan::WaterUse::Track)?;
             for w in &m.warnings {
                 eprintln!("warning: {}: {w}", path.display());
             }

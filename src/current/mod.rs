@@ -10,12 +10,15 @@
 //! `times_s` (seconds since 1970-01-01T00:00:00 UTC, no leap seconds) and is
 //! linear in time between them, holding the first and last step outside.
 //! Fields without a time axis answer the same at every moment. The sea
-//! floor ([`SeaFloor`]) says how deep the water is and where the land is.
+//! floor ([`SeaFloor`]) says how deep the water is and where the land is;
+//! an [`Ocean`] holds a mission's field and floor as one value.
 
 mod floor;
+mod ocean;
 mod series;
 
 pub use floor::{SeaFloor, Water};
+pub use ocean::Ocean;
 pub use series::FieldSeries;
 
 /// Errors building a current field.

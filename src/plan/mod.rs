@@ -11,17 +11,21 @@
 pub mod allocate;
 pub mod geometry;
 pub mod leg;
+pub mod mission;
 pub mod route;
 pub mod search;
 pub mod simplex;
 
 use rayon::prelude::*;
 
-use crate::model::{CycleConditions, CycleModel, CycleSetting, EnergyBreakdown, Margins};
+use crate::model::{CycleModel, EnergyBreakdown, Margins};
 
 pub use allocate::{Budget, TIME_PRICES_W, TradeoffCurve};
 pub use geometry::Position;
 pub use leg::{Leg, LegFlight, LegInfeasibility, WaypointTag, fly_leg};
+pub use mission::{
+    MIN_LEG_LENGTH_M, Mission, MissionError, MissionInput, RouteMode, WaterArea, WaterUse, Waypoint,
+};
 pub use search::{LegProblem, SearchBounds, SearchSettings, optimize_leg};
 
 /// What a mission asks for.
@@ -33,29 +37,6 @@ pub enum Objective {
     EnergyWithDeadline(f64),
     /// Least time with at most this much energy, J.
     TimeWithBattery(f64),
-}
-
-/// A mission ready to plan: legs built, limits set.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Mission {
-    /// Name.
-    pub name: String,
-    /// The legs, in order.
-    pub legs: Vec<Leg>,
-    /// Surface times and vertical current per cycle.
-    pub cond: CycleConditions,
-    /// The search box (each leg's depth capped further by its own cap).
-    pub bounds: SearchBounds,
-    /// One speed and |gamma| for both phases.
-    pub symmetric: bool,
-    /// What to minimise.
-    pub objective: Objective,
-    /// The naive plan to compare with: one fixed setting for every leg
-    /// (its depth capped per leg).
-    pub baseline: CycleSetting,
-    /// When the mission starts, s since 1970-01-01T00:00:00 UTC; `None`
-    /// when it gives no clock time (times then count from 0).
-    pub start_s: Option<f64>,
 }
 
 /// How the plan came out.

@@ -99,7 +99,7 @@ fn coordinates_and_lengths_that_would_exhaust_memory_are_refused() {
 
 #[test]
 fn a_leg_in_a_uniform_or_profile_current_is_one_segment() {
-    use glider_plan::io::mission::parse_mission;
+    use glider_plan::app::parse_mission;
     for current in [
         r#"{"uniform": {"north_mps": 0.1, "east_mps": 0}}"#,
         r#"{"profile": {"depth_m": [0, 500], "north_mps": [0.1, 0], "east_mps": [0, 0.1]}}"#,
@@ -113,7 +113,13 @@ fn a_leg_in_a_uniform_or_profile_current_is_one_segment() {
                 r#"{"uniform": {"north_mps": -0.1, "east_mps": 0.05}}"#,
                 current,
             );
-        let m = parse_mission(&text, "m.json", Path::new(".")).unwrap();
+        let m = parse_mission(
+            &text,
+            "m.json",
+            Path::new("."),
+            glider_plan::plan::WaterUse::Track,
+        )
+        .unwrap();
         let leg = &m.mission.legs[0];
         assert_eq!(leg.length_m, 1.8e7);
         assert_eq!(leg.segments.len(), 1, "{current}");

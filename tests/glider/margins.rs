@@ -3,8 +3,9 @@
 //! limit removes the Seaglider's high-attack plans, and the model refuses
 //! depths past its density fit and the rating.
 
-use glider_plan::io::mission::{LoadedMission, load_mission};
+use glider_plan::app::{LoadedMission, load_mission};
 use glider_plan::model::*;
+use glider_plan::plan::WaterUse;
 use glider_plan::plan::{Plan, SearchSettings, plan_mission};
 
 use crate::common::*;
@@ -27,7 +28,7 @@ fn kept(p: &Plan) -> Vec<MarginsKept> {
 
 #[test]
 fn a_tighter_ballast_margin_never_lowers_energy_and_is_kept() {
-    let m = load_mission(&repo().join("missions/scs-transect.json")).unwrap();
+    let m = load_mission(&repo().join("missions/scs-transect.json"), WaterUse::Track).unwrap();
     let mut last = 0.0;
     let mut tightest_at_zero = f64::INFINITY;
     for f in [0.0, 0.05, 0.1, 0.2, 0.3] {
@@ -71,7 +72,7 @@ fn no_plan_of_the_example_missions_violates_a_margin() {
         if path.extension().is_none_or(|x| x != "json") {
             continue;
         }
-        let m = load_mission(&path).unwrap();
+        let m = load_mission(&path, WaterUse::Track).unwrap();
         let p = plan_with(&m, &m.vehicle, m.margins);
         assert_eq!(p.margins, m.margins);
         for lp in &p.legs {
@@ -134,7 +135,11 @@ fn the_shipped_stall_limits_are_derived_from_lift_and_drag() {
 
 #[test]
 fn the_stall_limit_removes_the_seaglider_high_attack_plans() {
-    let mut m = load_mission(&repo().join("missions/norwegian-sea-seaglider.json")).unwrap();
+    let mut m = load_mission(
+        &repo().join("missions/norwegian-sea-seaglider.json"),
+        WaterUse::Track,
+    )
+    .unwrap();
     let limit = m.vehicle.limits.max_attack_deg.unwrap();
     let mut stall_free = m.vehicle.clone();
     stall_free.limits.max_attack_deg = None;

@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use glider_plan::app::load_mission;
 use glider_plan::current::{CurrentField, Probe, Water};
-use glider_plan::io::mission::load_mission;
 use glider_plan::io::netcdf::parse_rfc3339;
 use glider_plan::model::Ecm;
+use glider_plan::plan::WaterUse;
 use glider_plan::plan::{Plan, PlanStatus, SearchSettings, plan_mission};
 use netcdf3::{DataSet, FileWriter, Version};
 use serde_json::{Value, json};
@@ -167,7 +168,7 @@ fn quick() -> SearchSettings {
 }
 
 fn plan_file(path: &Path) -> Plan {
-    let m = load_mission(path).unwrap_or_else(|e| panic!("{e}"));
+    let m = load_mission(path, WaterUse::Track).unwrap_or_else(|e| panic!("{e}"));
     let ecm = Ecm::with_density(&m.vehicle, m.density.clone()).unwrap();
     plan_mission(&ecm, &m.mission, &quick(), &|| {}).unwrap()
 }
@@ -207,15 +208,18 @@ fn netcdf4_fixtures_read_as_netcdf4_python_reads_them() {
             "2025-12-31T00:00:00Z",
         ),
     ] {
-        let m = load_mission(&fixture_mission(dir.path(), file, &route, start))
-            .unwrap_or_else(|e| panic!("{e}"));
+        let m = load_mission(
+            &fixture_mission(dir.path(), file, &route, start),
+            WaterUse::Track,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         let t0 = parse_rfc3339(start).unwrap();
         let step_s = if file.starts_with("cmems") {
             86400.0
         } else {
             10800.0
         };
-        let CurrentField::Series(s) = &m.field else {
+        let CurrentField::Series(s) = &m.mission.ocean.field else {
             panic!("{file}: a series")
         };
         assert_eq!(s.times_s()[0], t0, "{file}: CF time units");
@@ -223,7 +227,10 @@ fn netcdf4_fixtures_read_as_netcdf4_python_reads_them() {
             let (lat, lon) = (n["lat"].as_f64().unwrap(), n["lon"].as_f64().unwrap());
             let z = n["depth_m"].as_f64().unwrap();
             let t = t0 + step_s * n["time_index"].as_f64().unwrap();
-            match (n["east_mps"].as_f64(), m.field.probe(lat, lon)) {
+            match (
+                n["east_mps"].as_f64(),
+                m.mission.ocean.field.probe(lat, lon),
+            ) {
                 (Some(e), Probe::Water(l)) => {
                     let c = l.at(z, t);
                     assert!((c.east_mps - e).abs() < 1e-12, "{file} {n}: {}", c.east_mps);
@@ -236,7 +243,14 @@ fn netcdf4_fixtures_read_as_netcdf4_python_reads_them() {
                 }
                 // A fill value below the surface: the sea floor is above it.
                 (None, Probe::Water(_)) => {
-                    let floor = m.floor.as_ref().unwrap().water_at(lat, lon).unwrap();
+                    let floor = m
+                        .mission
+                        .ocean
+                        .floor
+                        .as_ref()
+                        .unwrap()
+                        .water_at(lat, lon)
+                        .unwrap();
                     let Water::Depth(d) = floor else {
                         panic!("{file} {n}: water")
                     };
@@ -261,8 +275,8 @@ fn cmems_fixture_floor_is_the_deepest_valid_level() {
         &[(60.25, 4.0), (60.25, 5.0)],
         "2025-12-23T06:00:00Z",
     );
-    let m = load_mission(&p).unwrap();
-    let f = m.floor.as_ref().unwrap();
+    let m = load_mission(&p, WaterUse::Track).unwrap();
+    let f = m.mission.ocean.floor.as_ref().unwrap();
     assert_eq!(f.water_at(60.25, 5.0), Some(Water::Depth(200.32f32 as f64)));
     assert_eq!(f.water_at(60.25, 4.0), Some(Water::Depth(f64::INFINITY)));
     // The leg reaches 200.32 m water: its cap is 20 m above.
@@ -290,8 +304,8 @@ fn depth_averages_of_a_known_profile_are_exact() {
     );
     nc.write(&dir.path().join("p.nc"));
     let m = mission_json("p.nc", &[(40.5, 10.5), (41.5, 11.5)], None);
-    let loaded = load_mission(&write_mission(dir.path(), "m.json", &m)).unwrap();
-    let f = &loaded.field;
+    let loaded = load_mission(&write_mission(dir.path(), "m.json", &m), WaterUse::Track).unwrap();
+    let f = &loaded.mission.ocean.field;
     let dac = |z| f.dac_at(41.0, 11.0, z, 0.0).unwrap();
     // (0.3 z - 0.0005 z^2) / z.
     assert!((dac(150.0).east_mps - 0.225).abs() < 1e-15);
@@ -300,7 +314,7 @@ fn depth_averages_of_a_known_profile_are_exact() {
     // Below the last level the value holds: 0..400 is 40, plus -0.1 x 100 -> 0.06.
     assert!((dac(500.0).east_mps - 0.06).abs() < 1e-15);
     // The fill column: floor at 200 m there; the leg's cap 20 m above it.
-    let floor = loaded.floor.as_ref().unwrap();
+    let floor = loaded.mission.ocean.floor.as_ref().unwrap();
     assert_eq!(floor.water_at(40.5, 10.5), Some(Water::Depth(200.0)));
     assert_eq!(
         floor.water_at(41.0, 11.0),
@@ -340,7 +354,7 @@ fn land_makes_a_leg_infeasible_and_shallow_water_caps_the_depth() {
         None,
     );
     let path = write_mission(dir.path(), "m.json", &m);
-    let loaded = load_mission(&path).unwrap();
+    let loaded = load_mission(&path, WaterUse::Track).unwrap();
     let legs = &loaded.mission.legs;
     assert!(legs[0].blocked.is_none());
     let why = legs[1].blocked.as_deref().unwrap();
@@ -442,13 +456,23 @@ fn a_route_across_the_antimeridian_plans() {
     .write(&dir.path().join("g180.nc"));
     let route = [(0.0, 179.5), (0.0, -179.5)];
     let p = write_mission(dir.path(), "a.json", &mission_json("g360.nc", &route, None));
-    let loaded = load_mission(&p).unwrap();
+    let loaded = load_mission(&p, WaterUse::Track).unwrap();
     let leg = &loaded.mission.legs[0];
     assert!((leg.length_m - 111_194.9).abs() < 1.0, "{}", leg.length_m);
     // At the seam the current is 0.1 - 0.05 = 0.05 m/s east.
-    let c = loaded.field.dac_at(0.0, 180.0, 300.0, 0.0).unwrap();
+    let c = loaded
+        .mission
+        .ocean
+        .field
+        .dac_at(0.0, 180.0, 300.0, 0.0)
+        .unwrap();
     assert!((c.east_mps - 0.05).abs() < 1e-12, "{}", c.east_mps);
-    let c = loaded.field.dac_at(0.0, -180.0, 300.0, 0.0).unwrap();
+    let c = loaded
+        .mission
+        .ocean
+        .field
+        .dac_at(0.0, -180.0, 300.0, 0.0)
+        .unwrap();
     assert!((c.east_mps - 0.05).abs() < 1e-12, "{}", c.east_mps);
     let a = plan_file(&p);
     assert_eq!(a.status, PlanStatus::Optimal);
@@ -484,10 +508,12 @@ fn time_interpolation_is_linear_and_held_past_the_end() {
         &[(0.5, 0.5), (1.5, 0.5)],
         Some("2026-01-01T00:00:00Z"),
     );
-    let loaded = load_mission(&write_mission(dir.path(), "m.json", &m)).unwrap();
+    let loaded = load_mission(&write_mission(dir.path(), "m.json", &m), WaterUse::Track).unwrap();
     let t0 = parse_rfc3339("2026-01-01T00:00:00Z").unwrap();
     let n = |h: f64| {
         loaded
+            .mission
+            .ocean
             .field
             .dac_at(1.0, 1.0, 200.0, t0 + 3600.0 * h)
             .unwrap()
@@ -765,7 +791,8 @@ fn deadline_allocation_in_a_changing_current_is_near_the_brute_force_optimum() {
     let km = 1000.0 / 111_194.93;
     let route = [(0.3, 0.5), (0.3 + 25.0 * km, 0.5), (0.3 + 50.0 * km, 0.5)];
     let m = mission_json("turn.nc", &route, Some("2026-01-01T00:00:00Z"));
-    let mut loaded = load_mission(&write_mission(dir.path(), "m.json", &m)).unwrap();
+    let mut loaded =
+        load_mission(&write_mission(dir.path(), "m.json", &m), WaterUse::Track).unwrap();
     let ecm = Ecm::with_density(&loaded.vehicle, loaded.density.clone()).unwrap();
     let st = quick();
     let least = plan_mission(&ecm, &loaded.mission, &st, &|| {}).unwrap();
@@ -874,7 +901,7 @@ fn currents_writes_the_csv_and_a_map_of_the_forecast() {
         lines.next().unwrap(),
         "lat,lon,time,dac_east_mps,dac_north_mps,dac_speed_mps,water_depth_m"
     );
-    let m = load_mission(&mission).unwrap();
+    let m = load_mission(&mission, WaterUse::Track).unwrap();
     let t = parse_rfc3339("2025-12-24T12:00:00Z").unwrap();
     let (mut land, mut water) = (0, 0);
     for l in lines {
@@ -888,14 +915,14 @@ fn currents_writes_the_csv_and_a_map_of_the_forecast() {
         }
         water += 1;
         // The dive is capped 20 m above a known floor.
-        let cap = match m.floor.as_ref().unwrap().water_at(lat, lon) {
+        let cap = match m.mission.ocean.floor.as_ref().unwrap().water_at(lat, lon) {
             Some(Water::Depth(w)) if w.is_finite() => {
                 assert!((f[6].parse::<f64>().unwrap() - w).abs() < 0.05, "{l}");
                 (w - 20.0).min(300.0)
             }
             _ => 300.0,
         };
-        let c = m.field.dac_at(lat, lon, cap, t).unwrap();
+        let c = m.mission.ocean.field.dac_at(lat, lon, cap, t).unwrap();
         let e: f64 = f[3].parse().unwrap();
         let n: f64 = f[4].parse().unwrap();
         assert!(

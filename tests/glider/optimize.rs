@@ -461,6 +461,11 @@ fn small_mission(objective: Objective) -> Mission {
         objective,
         baseline: CycleSetting::symmetric(0.35, 25.0, 1000.0),
         start_s: None,
+        ocean: Default::default(),
+        leg_caps_m: Default::default(),
+        route: Default::default(),
+        origin: Default::default(),
+        waypoint_names: Default::default(),
     }
 }
 

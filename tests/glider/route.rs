@@ -1,8 +1,8 @@
 //! Route search: exactness against exhaustive search, the leg cost
 //! re-flown, smoothing, determinism and the physics of synthetic fields.
 
-use glider_plan::io::mission::ReadArea;
 use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
+use glider_plan::plan::WaterUse;
 use glider_plan::plan::route::synthetic::{self, Synthetic};
 use glider_plan::plan::route::*;
 use glider_plan::plan::{
@@ -45,6 +45,11 @@ fn mission(s: &Synthetic, max_depth_m: f64) -> Mission {
         objective: Objective::Energy,
         baseline: CycleSetting::symmetric(0.35, 25.0, max_depth_m),
         start_s: None,
+        ocean: Default::default(),
+        leg_caps_m: Default::default(),
+        route: Default::default(),
+        origin: Default::default(),
+        waypoint_names: Default::default(),
     }
 }
 
@@ -624,13 +629,13 @@ const EDDY_LAT0: f64 = 35.93;
 const EDDY_NORTH_MPS: f64 = 0.03;
 const FIELD_T0_S: f64 = 1_766_448_000.0;
 
-fn netcdf_mission(area: ReadArea) -> glider_plan::io::mission::LoadedMission {
+fn netcdf_mission(area: WaterUse) -> glider_plan::app::LoadedMission {
     let path = crate::common::repo().join("missions/netcdf-route.json");
-    glider_plan::io::mission::load_mission_reading(&path, area).unwrap()
+    glider_plan::app::load_mission(&path, area).unwrap()
 }
 
 /// The NetCDF mission with its waypoints moved to `waypoints` (lat, lon).
-fn netcdf_mission_between(waypoints: &[(f64, f64)]) -> glider_plan::io::mission::LoadedMission {
+fn netcdf_mission_between(waypoints: &[(f64, f64)]) -> glider_plan::app::LoadedMission {
     let dir = crate::common::repo().join("missions");
     let text = std::fs::read_to_string(dir.join("netcdf-route.json")).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -638,19 +643,11 @@ fn netcdf_mission_between(waypoints: &[(f64, f64)]) -> glider_plan::io::mission:
         .iter()
         .map(|&(lat, lon)| serde_json::json!({"lat": lat, "lon": lon}))
         .collect();
-    glider_plan::io::mission::parse_mission_reading(
-        &v.to_string(),
-        "moved.json",
-        &dir,
-        route_area(),
-    )
-    .unwrap()
+    glider_plan::app::parse_mission(&v.to_string(), "moved.json", &dir, route_area()).unwrap()
 }
 
-fn route_area() -> ReadArea {
-    ReadArea::Route {
-        margin_fraction: MARGIN_FRACTION,
-    }
+fn route_area() -> WaterUse {
+    WaterUse::Route
 }
 
 /// The tests' light settings at a 5 km lattice, the margin the CLI's.
@@ -672,22 +669,13 @@ struct Compared {
 }
 
 fn compare(
-    loaded: &glider_plan::io::mission::LoadedMission,
+    loaded: &glider_plan::app::LoadedMission,
     ecm: &Ecm,
     objective: RouteObjective,
 ) -> Compared {
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
+    let ocean = &*loaded.mission.ocean;
     let m = &loaded.mission;
-    let p = RouteProblem {
-        model: ecm,
-        field: &ocean,
-        mission: m,
-        leg_caps_m: Some(&loaded.leg_caps_m),
-    };
+    let p = RouteProblem::of_mission(ecm, m);
     let st = netcdf_settings(objective);
     let (a, b) = (m.legs[0].start, m.legs[0].end);
     let glider = FixedDepthGlider {
@@ -695,7 +683,7 @@ fn compare(
         depth_m: m.bounds.depth_m.1,
         speed_mps: 0.3,
     };
-    let wp = fixed_depth_time_route(&ocean, a, b, &glider, m.start_s.unwrap(), &st).unwrap();
+    let wp = fixed_depth_time_route(ocean, a, b, &glider, m.start_s.unwrap(), &st).unwrap();
     let caps = vec![m.bounds.depth_m.1; wp.len() - 1];
     Compared {
         straight: fly_straight(&p, &st).unwrap(),
@@ -706,16 +694,8 @@ fn compare(
 
 /// Each leg rebuilt from the field at its departure time and flown by
 /// `fly_leg` at the plan's setting: the total energy, J.
-fn reflown_energy_j(
-    loaded: &glider_plan::io::mission::LoadedMission,
-    ecm: &Ecm,
-    r: &RoutedMission,
-) -> f64 {
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
+fn reflown_energy_j(loaded: &glider_plan::app::LoadedMission, ecm: &Ecm, r: &RoutedMission) -> f64 {
+    let ocean = &*loaded.mission.ocean;
     r.mission
         .legs
         .iter()
@@ -790,23 +770,19 @@ fn netcdf_route_beats_the_straight_leg_and_the_ggs2_style_route() {
 /// also over water deep enough to dive, and its dives capped above the
 /// shallowest water it crosses.
 fn assert_over_water(
-    loaded: &glider_plan::io::mission::LoadedMission,
+    loaded: &glider_plan::app::LoadedMission,
     name: &str,
     r: &RoutedMission,
     floor_known: bool,
 ) {
-    let ocean = Ocean {
-        field: &loaded.field,
-        floor: loaded.floor.as_ref(),
-        altitude_m: loaded.altitude_m,
-    };
-    let least_m = loaded.mission.bounds.depth_m.0 + loaded.altitude_m;
+    let ocean = &*loaded.mission.ocean;
+    let least_m = loaded.mission.bounds.depth_m.0 + loaded.mission.ocean.altitude_m;
     {
         for l in &r.mission.legs {
             if floor_known {
                 let (shallowest, _) = l.shallowest.unwrap();
                 assert!(
-                    l.depth_cap_m <= shallowest - loaded.altitude_m + 1e-9,
+                    l.depth_cap_m <= shallowest - loaded.mission.ocean.altitude_m + 1e-9,
                     "{name}: {l:?}"
                 );
             }
@@ -869,7 +845,7 @@ fn netcdf_routes_stay_over_water_deep_enough_and_off_the_land() {
 #[test]
 fn netcdf_route_reads_the_lattice_area_and_is_identical_for_any_thread_count() {
     let st = netcdf_settings(RouteObjective::Energy);
-    let run = |area: ReadArea, threads: usize| {
+    let run = |area: WaterUse, threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -878,17 +854,7 @@ fn netcdf_route_reads_the_lattice_area_and_is_identical_for_any_thread_count() {
             let loaded = netcdf_mission(area);
             let ecm =
                 Ecm::with_margins(&loaded.vehicle, loaded.density.clone(), loaded.margins).unwrap();
-            let ocean = Ocean {
-                field: &loaded.field,
-                floor: loaded.floor.as_ref(),
-                altitude_m: loaded.altitude_m,
-            };
-            let p = RouteProblem {
-                model: &ecm,
-                field: &ocean,
-                mission: &loaded.mission,
-                leg_caps_m: Some(&loaded.leg_caps_m),
-            };
+            let p = RouteProblem::of_mission(&ecm, &loaded.mission);
             route_mission(&p, false, &st).unwrap()
         })
     };
@@ -899,7 +865,7 @@ fn netcdf_route_reads_the_lattice_area_and_is_identical_for_any_thread_count() {
     // it. Read over the track's box alone, it is clipped to a few rows.
     let s = &two.pairs[0].stats;
     assert_eq!(s.rows, 2 * 8 + 1, "{s:?}");
-    let track = run(ReadArea::Track, 2);
+    let track = run(WaterUse::Track, 2);
     assert!(track.pairs[0].stats.rows < 8, "{:?}", track.pairs[0].stats);
 }
 

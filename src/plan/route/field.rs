@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::RouteError;
 use super::lattice::{Extent, Lattice};
-use crate::current::{Current, CurrentField, LocalCurrent, Probe, SeaFloor, Water};
+use crate::current::{Current, CurrentField, LocalCurrent, Ocean, Probe, SeaFloor, Water};
 use crate::plan::Leg;
 use crate::plan::geometry::Position;
 
@@ -56,10 +56,13 @@ pub trait RouteField: Sync {
     }
 }
 
-/// A mission's ocean: its current field and, if known, its sea floor (land
-/// and water depth), with the clearance dives keep above the floor.
+/// A borrowed view of an ocean: a current field and, if known, its sea
+/// floor, with the clearance dives keep above the floor. A mission's own
+/// water is a [`current::Ocean`](crate::current::Ocean) (which routes as
+/// this view); the view lets a field and a floor held apart (synthetic
+/// fields, a bare [`CurrentField`]) route without copying them.
 #[derive(Debug, Clone, Copy)]
-pub struct Ocean<'a> {
+pub struct OceanView<'a> {
     /// The current field.
     pub field: &'a CurrentField,
     /// The sea floor.
@@ -68,7 +71,39 @@ pub struct Ocean<'a> {
     pub altitude_m: f64,
 }
 
-impl RouteField for Ocean<'_> {
+impl<'a> From<&'a Ocean> for OceanView<'a> {
+    fn from(o: &'a Ocean) -> Self {
+        OceanView {
+            field: &o.field,
+            floor: o.floor.as_ref(),
+            altitude_m: o.altitude_m,
+        }
+    }
+}
+
+/// A mission's ocean routes as its view.
+impl RouteField for Ocean {
+    fn local(&self, pos: &Position) -> Option<LocalCurrent> {
+        OceanView::from(self).local(pos)
+    }
+    fn water_depth_m(&self, pos: &Position) -> Option<f64> {
+        OceanView::from(self).water_depth_m(pos)
+    }
+    fn time_steps_s(&self) -> Vec<f64> {
+        OceanView::from(self).time_steps_s()
+    }
+    fn spacing(&self) -> Option<(f64, f64)> {
+        OceanView::from(self).spacing()
+    }
+    fn extent(&self) -> Option<Extent> {
+        OceanView::from(self).extent()
+    }
+    fn leg(&self, index: usize, from: Position, to: Position, cap: f64, t: f64) -> Option<Leg> {
+        OceanView::from(self).leg(index, from, to, cap, t)
+    }
+}
+
+impl RouteField for OceanView<'_> {
     fn local(&self, pos: &Position) -> Option<LocalCurrent> {
         let (a0, a1) = pos.coords();
         match self.field.probe(a0, a1) {
@@ -135,7 +170,7 @@ impl RouteField for Ocean<'_> {
     }
 }
 
-impl Ocean<'_> {
+impl OceanView<'_> {
     fn water(&self, pos: &Position) -> Option<Water> {
         let (a0, a1) = pos.coords();
         self.floor.and_then(|f| f.water_at(a0, a1))
@@ -162,11 +197,11 @@ impl RouteField for CurrentField {
 }
 
 trait AsOcean {
-    fn ocean(&self) -> Ocean<'_>;
+    fn ocean(&self) -> OceanView<'_>;
 }
 impl AsOcean for CurrentField {
-    fn ocean(&self) -> Ocean<'_> {
-        Ocean {
+    fn ocean(&self) -> OceanView<'_> {
+        OceanView {
             field: self,
             floor: None,
             altitude_m: 20.0,

@@ -33,13 +33,14 @@ pub use cost::{
     CostTable, EdgeCost, EdgeQuery, EdgeValue, FixedDepthTimeCost, LegCost, RouteObjective,
     TableCost,
 };
-pub use field::{NodeCurrents, Ocean, RouteField};
+pub use field::{NodeCurrents, OceanView, RouteField};
 pub use lattice::{Lattice, RouteGraph};
 pub use search::{LatticePath, search};
 pub use smooth::{Smoothed, smooth};
 
 use rayon::prelude::*;
 
+use crate::current::Ocean;
 use crate::model::{CycleModel, CycleSetting};
 use crate::plan::geometry::{Position, length_and_bearing};
 use crate::plan::search::depth_levels;
@@ -180,6 +181,19 @@ pub struct RouteProblem<'a, M: CycleModel + ?Sized, F: RouteField + ?Sized> {
     /// Each leg's depth cap before the water lowered it (the mission
     /// file's bounds and `max_depth_m`); `None`: the legs' own caps.
     pub leg_caps_m: Option<&'a [f64]>,
+}
+
+impl<'a, M: CycleModel + ?Sized> RouteProblem<'a, M, Ocean> {
+    /// The route problem of `mission` in its own ocean, each leg capped as
+    /// the mission file capped it (before the water lowered it).
+    pub fn of_mission(model: &'a M, mission: &'a Mission) -> Self {
+        RouteProblem {
+            model,
+            field: &mission.ocean,
+            mission,
+            leg_caps_m: Some(&mission.leg_caps_m),
+        }
+    }
 }
 
 /// The default node spacing for a field and a distance, m.

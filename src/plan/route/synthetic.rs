@@ -6,7 +6,7 @@
 //! 2 km grid ([`SPACING_M`]) reaching 40 km past the route, as a mission's
 //! JSON grid would hold it.
 
-use super::field::Ocean;
+use super::field::OceanView;
 use crate::current::{CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame, SeaFloor};
 
 /// The current at (x_m, y_m) as a profile: (depths, north, east), m and m/s.
@@ -26,8 +26,8 @@ pub struct Synthetic {
 
 impl Synthetic {
     /// The ocean the router and the legs see (20 m clearance).
-    pub fn ocean(&self) -> Ocean<'_> {
-        Ocean {
+    pub fn ocean(&self) -> OceanView<'_> {
+        OceanView {
             field: &self.field,
             floor: self.floor.as_ref(),
             altitude_m: 20.0,

@@ -1,0 +1,78 @@
+//! Loading a mission: the file parsed and checked into a spec (`io`), the
+//! area its water must cover computed by the planner (`plan`), the water
+//! read over it (`io`), the legs built in it (`plan`).
+
+use std::path::{Path, PathBuf};
+
+use crate::io::IoError;
+use crate::io::mission::{MissionSpec, parse_mission_spec, read_mission_spec};
+use crate::model::{DensityModel, Margins, Vehicle};
+use crate::plan::{Mission, WaterArea, WaterUse};
+
+/// A mission read from a file: the plan input, its water inside, and the
+/// vehicle it flies.
+#[derive(Debug, Clone)]
+pub struct LoadedMission {
+    /// Ready to plan: legs, caps, route mode, origin and the ocean.
+    pub mission: Mission,
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The density override, if the mission gives one.
+    pub density: Option<DensityModel>,
+    /// The margins the plan keeps (build the model with
+    /// [`AnyCycleModel::with_margins`](crate::model::AnyCycleModel::with_margins)).
+    pub margins: Margins,
+    /// What the current (and bathymetry) were read from, for plan.json.
+    pub current_source: serde_json::Value,
+    /// Values that are legal but look like a slip (knots for m/s, radians
+    /// for degrees), each with the field and a "did you mean"; then what
+    /// the current reader says (assumed units, a start past the forecast).
+    pub warnings: Vec<String>,
+    /// The other files the mission read (its vehicle and grid files), so
+    /// that no output overwrites them.
+    pub files: Vec<PathBuf>,
+}
+
+/// Reads a mission file (`-`: standard input) with its water read for `use_`.
+pub fn load_mission(path: &Path, use_: WaterUse) -> Result<LoadedMission, IoError> {
+    build(read_mission_spec(path)?, use_)
+}
+
+/// [`load_mission`] from text; `file` names it in errors, `base` resolves
+/// its relative paths.
+pub fn parse_mission(
+    text: &str,
+    file: &str,
+    base: &Path,
+    use_: WaterUse,
+) -> Result<LoadedMission, IoError> {
+    build(parse_mission_spec(text, file, base)?, use_)
+}
+
+/// The mission of a checked spec: its water over the area `use_` needs,
+/// then its legs.
+pub fn build(spec: MissionSpec, use_: WaterUse) -> Result<LoadedMission, IoError> {
+    let area = WaterArea::of(&spec.positions(), use_, spec.route);
+    let water = spec.read_water(&area)?;
+    let mission = Mission::build(spec.mission_input(water.ocean)).map_err(|e| spec.explain(e))?;
+    spec.check_built(&mission)?;
+    let MissionSpec {
+        vehicle,
+        density,
+        margins,
+        mut warnings,
+        mut files,
+        ..
+    } = spec;
+    warnings.extend(water.warnings);
+    files.extend(water.files);
+    Ok(LoadedMission {
+        mission,
+        vehicle,
+        density,
+        margins,
+        current_source: water.source,
+        warnings,
+        files,
+    })
+}

@@ -1,0 +1,126 @@
+//! `optimize`: the least-energy plan of a loaded mission (or least energy
+//! within a deadline, or least time on a battery), its plan.json document
+//! and the files that show it (GeoJSON, KML, map, report).
+
+use std::path::PathBuf;
+
+use super::{AppError, LoadedMission};
+use crate::io::map::PlanMap;
+use crate::io::plan_out::plan_json;
+use crate::io::plot::encode;
+use crate::io::report_html::{ReportInput, plan_report};
+use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
+use crate::model::{AnyCycleModel, CycleModelKind};
+use crate::plan::{Plan, SearchSettings, plan_mission};
+
+/// The cycle model of kind `kind` for a loaded mission (its vehicle,
+/// density and margins); `file` names the mission in the error.
+pub fn mission_model(
+    loaded: &LoadedMission,
+    kind: CycleModelKind,
+    file: &str,
+) -> Result<AnyCycleModel, AppError> {
+    AnyCycleModel::with_margins(
+        kind,
+        &loaded.vehicle,
+        loaded.density.clone(),
+        loaded.margins,
+    )
+    .map_err(|source| AppError::Vehicle {
+        file: file.to_string(),
+        source,
+    })
+}
+
+/// Plans a loaded mission: the plan and the JSON document `--output`
+/// writes (the same for the Python bindings' `plan`). `progress` is called
+/// once per finished leg.
+pub fn plan_document(
+    loaded: &LoadedMission,
+    model: &AnyCycleModel,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(Plan, serde_json::Value), AppError> {
+    let mut plan = plan_mission(model, &loaded.mission, &SearchSettings::default(), progress)
+        .map_err(|e| AppError::Allocation(e.to_string()))?;
+    // The loader's warnings (assumed units, a start past the forecast) first.
+    plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
+    let mut json = plan_json(&plan, &loaded.vehicle.name, model.kind().name());
+    json["current_source"] = loaded.current_source.clone();
+    Ok((plan, json))
+}
+
+/// Which files to make of a plan, beside plan.json itself.
+#[derive(Debug, Clone, Default)]
+pub struct PlanFiles {
+    /// The route as GeoJSON.
+    pub geojson: bool,
+    /// The route as KML.
+    pub kml: bool,
+    /// The map, drawn as this file's extension says (.svg or .png).
+    pub plot: Option<PathBuf>,
+    /// The HTML report, to this file.
+    pub report: Option<PathBuf>,
+    /// The mission's name in the report and in errors.
+    pub mission_file: String,
+}
+
+/// What [`plan_files`] made, in the order it was asked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanFile {
+    /// The route as GeoJSON.
+    Geojson,
+    /// The route as KML.
+    Kml,
+    /// The map.
+    Plot,
+    /// The HTML report.
+    Report,
+}
+
+/// The bytes of every file `want` asks for, of `plan` and its document `json`.
+pub fn plan_files(
+    want: &PlanFiles,
+    loaded: &LoadedMission,
+    plan: &Plan,
+    json: &serde_json::Value,
+) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
+    let names = &loaded.mission.waypoint_names;
+    let mut files = Vec::new();
+    if want.geojson || want.kml {
+        let route =
+            RouteGeo::new(plan, names, loaded.mission.origin).map_err(|e| AppError::Mission {
+                file: want.mission_file.clone(),
+                message: e.to_string(),
+            })?;
+        if want.geojson {
+            let g = serde_json::to_string_pretty(&route_geojson(&route)).map_err(|e| {
+                AppError::Output {
+                    file: "GeoJSON".into(),
+                    message: e.to_string(),
+                }
+            })?;
+            files.push((PlanFile::Geojson, (g + "\n").into_bytes()));
+        }
+        if want.kml {
+            files.push((PlanFile::Kml, route_kml(&route).into_bytes()));
+        }
+    }
+    let map = PlanMap::new(plan, names, &loaded.mission.ocean.field);
+    if let Some(p) = &want.plot {
+        files.push((PlanFile::Plot, encode(&map, p)?));
+    }
+    if let Some(p) = &want.report {
+        let html = plan_report(&ReportInput {
+            plan,
+            plan_json: json,
+            map: &map,
+            mission_file: &want.mission_file,
+        })
+        .map_err(|e| AppError::Output {
+            file: p.display().to_string(),
+            message: e.to_string(),
+        })?;
+        files.push((PlanFile::Report, html.into_bytes()));
+    }
+    Ok(files)
+}

@@ -1,0 +1,185 @@
+//! A mission's water read as its spec says, over the area the planner
+//! asks for: the current (still, uniform, a profile, a JSON grid or CF
+//! NetCDF forecasts) and the sea floor (the forecast's own, or a
+//! bathymetry file's).
+
+use std::path::{Path, PathBuf};
+
+use super::spec::MissionSpec;
+use super::{BathymetrySpec, CurrentSpec, NetcdfSpec, load_grid};
+use crate::current::{Current, CurrentField, DepthProfile, Frame, Ocean, SeaFloor};
+use crate::io::{IoError, netcdf};
+use crate::plan::WaterArea;
+
+/// A mission's water and where it came from.
+#[derive(Debug, Clone)]
+pub struct MissionWater {
+    /// The field, the floor and the clearance.
+    pub ocean: Ocean,
+    /// What the current (and bathymetry) were read from, for plan.json.
+    pub source: serde_json::Value,
+    /// What the readers say (assumed units, a start past the forecast).
+    pub warnings: Vec<String>,
+    /// The files read (a JSON grid), so that no output overwrites them.
+    pub files: Vec<PathBuf>,
+}
+
+impl MissionSpec {
+    /// Reads the mission's current and sea floor over `area` (NetCDF files
+    /// read only there, and only over the mission's time window).
+    pub fn read_water(&self, area: &WaterArea) -> Result<MissionWater, IoError> {
+        let mut water = self.read_current(area)?;
+        if let Some(BathymetrySpec::Netcdf { path, variable }) = &self.bathymetry {
+            let cx = self.cx();
+            if !self.latlon() {
+                return Err(cx.bad(
+                    "bathymetry.netcdf",
+                    "a bathymetry grid needs lat/lon waypoints".into(),
+                ));
+            }
+            let req = netcdf::BathymetryRequest {
+                path: &self.base.join(path),
+                variable: variable.as_deref(),
+                route: &area.track,
+                around: &area.around,
+            };
+            let (f, src) = netcdf::read_bathymetry(&req)
+                .map_err(|e| cx.bad("bathymetry.netcdf.path", e.to_string()))?;
+            water.source["bathymetry"] = src;
+            water.ocean.floor = Some(f);
+        }
+        Ok(water)
+    }
+
+    /// The current field, with the NetCDF file's own sea floor.
+    fn read_current(&self, area: &WaterArea) -> Result<MissionWater, IoError> {
+        let cx = self.cx();
+        let mut water = MissionWater {
+            ocean: Ocean {
+                field: CurrentField::Uniform(Current::default()),
+                floor: None,
+                altitude_m: self.altitude_m,
+            },
+            source: serde_json::json!({ "kind": current_kind(&self.current) }),
+            warnings: Vec::new(),
+            files: Vec::new(),
+        };
+        water.ocean.field = match &self.current {
+            None => CurrentField::Uniform(Current::default()),
+            Some(CurrentSpec::Uniform {
+                north_mps,
+                east_mps,
+            }) => {
+                if !(north_mps.is_finite() && east_mps.is_finite()) {
+                    return Err(cx.bad(
+                        "current.uniform",
+                        "components must be finite numbers".into(),
+                    ));
+                }
+                CurrentField::Uniform(Current {
+                    north_mps: *north_mps,
+                    east_mps: *east_mps,
+                })
+            }
+            Some(CurrentSpec::Profile {
+                depth_m,
+                north_mps,
+                east_mps,
+            }) => CurrentField::Profile(
+                DepthProfile::new(
+                    depth_m.clone(),
+                    north_mps.clone(),
+                    east_mps.clone(),
+                    "current.profile",
+                )
+                .map_err(|e| {
+                    let crate::current::CurrentError::Invalid { path, message } = e;
+                    cx.bad(&path, message)
+                })?,
+            ),
+            Some(CurrentSpec::Grid { file: gf }) => {
+                let gp = self.base.join(gf);
+                if !gp.exists() {
+                    return Err(cx.bad(
+                        "current.grid.file",
+                        format!("no such file {}", gp.display()),
+                    ));
+                }
+                let g = load_grid(&gp)?;
+                water.files.push(gp.clone());
+                if (g.frame == Frame::LatLon) != self.latlon() {
+                    return Err(cx.bad(
+                        "current.grid.file",
+                        format!(
+                            "{} uses other axes than the waypoints (lat/lon vs x_m/y_m)",
+                            gp.display()
+                        ),
+                    ));
+                }
+                CurrentField::Grid(g)
+            }
+            Some(CurrentSpec::Netcdf(spec)) => {
+                if !self.latlon() {
+                    return Err(cx.bad(
+                        "current.netcdf",
+                        "a NetCDF current needs lat/lon waypoints".into(),
+                    ));
+                }
+                let window = self.start_s.map(|t| (t, t + area.horizon_s));
+                let r = read_netcdf_current(spec, &self.base, area, window, self.max_depth_m)
+                    .map_err(|(p, e)| cx.bad(p, e))?;
+                water.ocean.floor = Some::<SeaFloor>(r.floor);
+                water.source = r.source;
+                water.warnings.extend(r.warnings);
+                r.field
+            }
+        };
+        Ok(water)
+    }
+}
+
+/// The name of a current's form, for plan.json's `current_source`.
+fn current_kind(c: &Option<CurrentSpec>) -> &'static str {
+    match c {
+        None => "still",
+        Some(CurrentSpec::Uniform { .. }) => "uniform",
+        Some(CurrentSpec::Profile { .. }) => "profile",
+        Some(CurrentSpec::Grid { .. }) => "grid",
+        Some(CurrentSpec::Netcdf(_)) => "netcdf",
+    }
+}
+
+/// Reads a NetCDF current over `area`; `Err` is (mission field path, message).
+fn read_netcdf_current(
+    spec: &NetcdfSpec,
+    base: &Path,
+    area: &WaterArea,
+    window_s: Option<(f64, f64)>,
+    max_depth_m: f64,
+) -> Result<netcdf::FieldRead, (&'static str, String)> {
+    let paths: Vec<PathBuf> = match (&spec.path, &spec.paths) {
+        (Some(p), None) => vec![base.join(p)],
+        (None, Some(ps)) if !ps.is_empty() => ps.iter().map(|p| base.join(p)).collect(),
+        _ => {
+            return Err((
+                "current.netcdf",
+                "give either path (one file) or paths (a non-empty list of files)".into(),
+            ));
+        }
+    };
+    let req = netcdf::FieldRequest {
+        paths: &paths,
+        u: spec.u.as_deref(),
+        v: spec.v.as_deref(),
+        route: &area.track,
+        around: &area.around,
+        window_s,
+        max_depth_m,
+    };
+    let key = if spec.path.is_some() {
+        "current.netcdf.path"
+    } else {
+        "current.netcdf.paths"
+    };
+    netcdf::read_field(&req).map_err(|e| (key, e.to_string()))
+}
