@@ -8,6 +8,7 @@ mod cli_simulate;
 mod common;
 mod dynamics;
 mod export;
+mod golden;
 mod hardening;
 mod logs;
 mod logs_hostile;

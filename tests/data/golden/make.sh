@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Golden outputs for the bit-for-bit test (tests/glider/golden.rs): every
+# example mission's plan (optimize and route), its GeoJSON and KML, a sweep
+# and the command-file exports, made with the binary given as $1 (default:
+# target/debug/glider-plan) into the folder $2 (default: this folder's out/).
+# Run from the repository root. Made on 2026-12-18 with fe8f7f4's binary,
+# the code before issue 19's restructuring.
+set -euo pipefail
+bin=$(realpath "${1:-target/debug/glider-plan}")
+out=$(realpath -m "${2:-tests/data/golden/out}")
+mkdir -p "$out"
+for m in missions/*.json; do
+  n=$(basename "$m" .json)
+  "$bin" optimize "$m" -q -o "$out/$n.optimize.json" --geojson "$out/$n.optimize.geojson" \
+    --kml "$out/$n.optimize.kml" > "$out/$n.optimize.txt" || echo "exit $?" >> "$out/$n.optimize.txt"
+done
+"$bin" optimize missions/scs-transect.json -q --model depth-resolved -o "$out/scs-transect.depth-resolved.json" > /dev/null
+for n in netcdf-route counter-current-grid; do
+  "$bin" route "missions/$n.json" -q -o "$out/$n.route.json" --geojson "$out/$n.route.geojson" \
+    > "$out/$n.route.txt" || echo "exit $?" >> "$out/$n.route.txt"
+done
+"$bin" sweep --depth 200:1000:400 --gamma 15:45:10 --speed 0.2:0.6:0.1 -o "$out/sweep.csv"
+for f in seaglider slocum; do
+  rm -rf "$out/export-$f"
+  "$bin" export "$out/norwegian-sea-seaglider.optimize.json" --format "$f" --output "$out/export-$f" > /dev/null
+done
