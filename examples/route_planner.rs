@@ -1,6 +1,7 @@
-//! Embedding the route planner: route a mission's start to its goal
-//! through its current field with `plan::route`, and compare the energy
-//! with the straight legs, both flown by the same leg cost.
+//! Embedding the route planner: route a mission through its current field
+//! with `plan::route`, and compare the energy with the straight legs, both
+//! flown by the same leg cost, as `glider-plan route` does (the same route,
+//! straight legs and saving for a least-energy mission).
 //!
 //! Run: `cargo run --release --example route_planner -- missions/counter-current-grid.json`
 
@@ -9,9 +10,9 @@ use std::path::PathBuf;
 use glider_plan::io::mission::{ReadArea, load_mission_reading};
 use glider_plan::model::Ecm;
 use glider_plan::plan::route::{
-    MARGIN_FRACTION, Ocean, RouteProblem, RouteSettings, plan_routed, route_mission,
+    MARGIN_FRACTION, Ocean, RouteProblem, RouteSettings, fly_straight, plan_routed, route_mission,
 };
-use glider_plan::plan::{SearchSettings, plan_mission};
+use glider_plan::plan::{Mission, Objective, SearchSettings, plan_mission};
 
 fn main() {
     let path = PathBuf::from(
@@ -44,21 +45,30 @@ fn main() {
         mission: &loaded.mission,
         leg_caps_m: Some(&loaded.leg_caps_m),
     };
-    // Start to goal only, as `"route": "free"` asks.
+    // Waypoint to waypoint, or start to goal only where the mission says
+    // `"route": "free"`, as `glider-plan route` routes it.
     let st = RouteSettings {
         altitude_m: loaded.altitude_m,
         ..RouteSettings::default()
     };
-    let routed = match route_mission(&problem, true, &st) {
+    let routed = match route_mission(&problem, loaded.route_free, &st) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             std::process::exit(3);
         }
     };
-    let st = SearchSettings::default();
-    let plan = plan_routed(&ecm, &routed);
-    let straight = plan_mission(&ecm, &loaded.mission, &st, &|| {}).expect("allocation");
+    // Least energy: both flown at the leg cost's settings. A deadline or a
+    // battery: both allocated by the planner, on the routed legs and on the
+    // mission's own (what the command does too).
+    let (plan, straight) = if matches!(loaded.mission.objective, Objective::Energy) {
+        let straight = fly_straight(&problem, &st).expect("the straight legs fly");
+        (plan_routed(&ecm, &routed), plan_routed(&ecm, &straight))
+    } else {
+        let ss = SearchSettings::default();
+        let plan = |m: &Mission| plan_mission(&ecm, m, &ss, &|| {}).expect("allocation");
+        (plan(&routed.mission), plan(&loaded.mission))
+    };
     for pair in &routed.pairs {
         let s = &pair.stats;
         println!(

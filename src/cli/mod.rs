@@ -32,72 +32,189 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Energy, times and settings of one work cycle (descent + ascent).
-    #[command(after_help = EXIT_EVALUATE)]
+    #[command(after_help = exit_help(EXIT_EVALUATE))]
     Evaluate(evaluate::EvaluateArgs),
     /// Plan a mission: the least-energy settings for every leg.
-    #[command(after_help = EXIT_OPTIMIZE)]
+    #[command(after_help = exit_help(EXIT_OPTIMIZE))]
     Optimize(optimize::OptimizeArgs),
     /// Route a mission through the currents: the least-energy (or least-time)
     /// path, not only the straight legs, as a plan with the saving stated.
+    #[command(after_help = exit_help(EXIT_ROUTE))]
     Route(route::RouteArgs),
     /// Glider command files from a plan: Seaglider targets and cmdfiles, or
     /// Slocum goto_l and yo mission files.
-    #[command(after_help = EXIT_EXPORT)]
+    #[command(after_help = exit_help(EXIT_EXPORT))]
     Export(export::ExportArgs),
     /// Print the JSON Schema of an input file.
-    #[command(after_help = EXIT_SIMPLE)]
+    #[command(after_help = exit_help(EXIT_SIMPLE))]
     Schema(schema::SchemaArgs),
     /// Fly work cycles with the 6-DOF model under open-loop control.
-    #[command(after_help = EXIT_SIMULATE)]
+    #[command(after_help = exit_help(EXIT_SIMULATE))]
     Simulate(simulate::SimulateArgs),
     /// Depth-averaged current of each dive in real logs (Eqs. 81-87).
-    #[command(after_help = EXIT_LOGS)]
+    #[command(after_help = exit_help(EXIT_LOGS))]
     Dac(dac::DacArgs),
     /// Modelled against measured energy of real dives, with and without DAC.
-    #[command(after_help = EXIT_LOGS)]
+    #[command(after_help = exit_help(EXIT_LOGS))]
     Validate(validate::ValidateArgs),
     /// Fit a vehicle's energy coefficients to real dives (writes a vehicle file).
-    #[command(after_help = EXIT_CALIBRATE)]
+    #[command(after_help = exit_help(EXIT_CALIBRATE))]
     Calibrate(calibrate::CalibrateArgs),
     /// Make a vehicle file from a glider's own constants.
+    #[command(
+        after_help = exit_help(EXIT_VEHICLE),
+        mut_subcommand("from-seaglider", |c| c.after_help(exit_help(EXIT_VEHICLE)))
+    )]
     Vehicle(vehicle::VehicleArgs),
     /// The model over a grid of settings, to CSV or JSON lines (rows follow
     /// the axes in the order given, the last fastest); --plot draws the
     /// paper's Figure 8 (or 9 with --ground-speed).
-    #[command(after_help = EXIT_SIMPLE)]
+    #[command(after_help = exit_help(EXIT_SIMPLE))]
     Sweep(Box<sweep::SweepArgs>),
     /// JSON lines of cases in, one `evaluate --json` object per case out.
-    #[command(after_help = EXIT_BATCH)]
+    #[command(after_help = exit_help(EXIT_BATCH))]
     Batch(batch::BatchArgs),
     /// The depth-averaged current over a mission's box at one moment: CSV
     /// and a map (the first look at a forecast).
+    #[command(after_help = exit_help(EXIT_SIMPLE))]
     Currents(currents::CurrentsArgs),
     /// Print a shell completion script (e.g. `glider-plan completions bash >
     /// ~/.local/share/bash-completion/completions/glider-plan`).
+    #[command(after_help = exit_help(EXIT_SIMPLE))]
     Completions(shell::CompletionsArgs),
     /// Print the manual page (`glider-plan man | man -l -`), or write every
     /// page into a folder with --output.
+    #[command(after_help = exit_help(EXIT_SIMPLE))]
     Man(shell::ManArgs),
 }
 
-// What each command's exit code means, for its --help.
-const EXIT_EVALUATE: &str = "Exit codes: 0 evaluated (a setting that breaks a limit is still 0; \
-its violations are listed), 2 bad input, 1 an output could not be written.";
-const EXIT_OPTIMIZE: &str = "Exit codes: 0 planned, 2 bad input (nothing written), 3 planned \
-but infeasible, deadline missed or battery short (the plan is written, with its status and \
-reason), 1 an output could not be written.";
-const EXIT_EXPORT: &str = "Exit codes: 0 files written and read back, 2 bad input (an \
-unreadable plan, or one the format cannot carry: infeasible legs, x/y waypoints; nothing \
-written), 1 an output could not be written.";
-const EXIT_SIMULATE: &str = "Exit codes: 0 flown, 2 bad input, 3 the setting has no steady \
-glide or the flight stalls or diverges, 1 an output could not be written.";
-const EXIT_LOGS: &str = "Exit codes: 0 done, 2 bad input (flags, or logs that cannot be read), 1 an output could \
-not be written.";
-const EXIT_CALIBRATE: &str = "Exit codes: 0 fitted and written, 2 bad input, 3 the fit did \
-not solve (nothing written), 1 an output could not be written.";
-const EXIT_BATCH: &str = "Exit codes: 0 done (a bad case line becomes an error object with its \
-line number), 2 bad input (flags or an unreadable file), 1 an output could not be written.";
-const EXIT_SIMPLE: &str = "Exit codes: 0 done, 2 bad input, 1 an output could not be written.";
+/// How a run can end, as a command's `--help` lists it; [`Outcome::code`]
+/// takes the number from [`CliError::exit_code`], so the help cannot say
+/// another code than the process exits with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// The command did its work: exit code 0.
+    Done,
+    /// [`CliError::BadInput`].
+    BadInput,
+    /// [`CliError::Infeasible`].
+    Infeasible,
+    /// [`CliError::Output`].
+    Output,
+}
+
+impl Outcome {
+    /// The process exit code of this outcome.
+    pub fn code(self) -> i32 {
+        match self {
+            Outcome::Done => 0,
+            Outcome::BadInput => CliError::BadInput(String::new()).exit_code(),
+            Outcome::Infeasible => CliError::Infeasible(String::new()).exit_code(),
+            Outcome::Output => CliError::Output(String::new()).exit_code(),
+        }
+    }
+}
+
+/// What an output failure is called in every exit-code line.
+pub const OUTPUT_FAILED: &str = "an output could not be written";
+
+// What each command's outcomes mean, for its --help (see `exit_help`).
+use Outcome::{BadInput, Done, Infeasible, Output};
+const EXIT_EVALUATE: &[(Outcome, &str)] = &[
+    (
+        Done,
+        "evaluated (a setting that breaks a limit is still 0; its violations are listed)",
+    ),
+    (BadInput, "bad input"),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_OPTIMIZE: &[(Outcome, &str)] = &[
+    (Done, "planned"),
+    (BadInput, "bad input (nothing written)"),
+    (
+        Infeasible,
+        "planned but infeasible, deadline missed or battery short (the plan is written, \
+         with its status and reason)",
+    ),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_ROUTE: &[(Outcome, &str)] = &[
+    (Done, "routed"),
+    (BadInput, "bad input (nothing written)"),
+    (
+        Infeasible,
+        "no route through the field, or the routed plan infeasible, late or short \
+         (a plan found is written, with its status and reason)",
+    ),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_EXPORT: &[(Outcome, &str)] = &[
+    (Done, "files written and read back"),
+    (
+        BadInput,
+        "bad input (an unreadable plan, or one the format cannot carry: infeasible legs, \
+         x/y waypoints; nothing written)",
+    ),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_SIMULATE: &[(Outcome, &str)] = &[
+    (Done, "flown"),
+    (BadInput, "bad input"),
+    (
+        Infeasible,
+        "the setting has no steady glide or the flight stalls or diverges",
+    ),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_LOGS: &[(Outcome, &str)] = &[
+    (Done, "done"),
+    (BadInput, "bad input (flags, or logs that cannot be read)"),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_CALIBRATE: &[(Outcome, &str)] = &[
+    (Done, "fitted and written"),
+    (BadInput, "bad input"),
+    (Infeasible, "the fit did not solve (nothing written)"),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_BATCH: &[(Outcome, &str)] = &[
+    (
+        Done,
+        "done (a bad case line becomes an error object with its line number)",
+    ),
+    (BadInput, "bad input (flags or an unreadable file)"),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_VEHICLE: &[(Outcome, &str)] = &[
+    (Done, "vehicle file written"),
+    (BadInput, "bad input (unreadable constants or log; nothing written)"),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_SIMPLE: &[(Outcome, &str)] = &[
+    (Done, "done"),
+    (BadInput, "bad input"),
+    (Output, OUTPUT_FAILED),
+];
+
+/// The `Exit codes: ...` line of a command's `--help`, from its outcomes:
+/// the meanings of one code joined with "or", codes in ascending order.
+pub fn exit_help(outcomes: &[(Outcome, &str)]) -> String {
+    let mut codes: Vec<i32> = outcomes.iter().map(|(o, _)| o.code()).collect();
+    codes.sort_unstable();
+    codes.dedup();
+    let parts: Vec<String> = codes
+        .iter()
+        .map(|&c| {
+            let meanings: Vec<&str> = outcomes
+                .iter()
+                .filter(|(o, _)| o.code() == c)
+                .map(|(_, m)| *m)
+                .collect();
+            format!("{c} {}", meanings.join(" or "))
+        })
+        .collect();
+    format!("Exit codes: {}.", parts.join(", "))
+}
 
 /// What a subcommand can fail with, mapped to exit codes by `main`.
 #[derive(Debug, thiserror::Error)]

@@ -334,11 +334,12 @@ fn readable(r: &SimulationReport) -> String {
         r.integrator,
         r.steps
     );
-    for (i, c) in r.cycles.iter().enumerate() {
+    for c in &r.cycles {
         let (d, u) = (&c.descent_end, &c.ascent_end);
         let _ = writeln!(
             o,
-            "  cycle {i}: descent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s; ascent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s",
+            "  cycle {}: descent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s; ascent end V_r {:.4} m/s gamma {:+.2} deg pitch {:+.2} deg at {:.1} s",
+            c.cycle,
             d.speed_mps,
             d.gamma_deg,
             d.pitch_deg,

@@ -80,7 +80,8 @@ pub fn write_csv_to(
             f,
             "{:.3},{},{},{:.3},{:.3},{:.3},{:.4},{:.4},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.4},{:.4},{:.6},{:.6},{:.2},{:.2},{:.2},{:.2},{:.2},{:.2}",
             s.time_s,
-            s.cycle,
+            // Cycles count from 1 here as legs do everywhere (the model counts from 0).
+            s.cycle + 1,
             s.mode.name(),
             x[0],
             x[1],
@@ -156,6 +157,8 @@ pub struct Displacement {
 /// One simulated cycle as written out.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimCycleReport {
+    /// The cycle's number, from 1 (as the CSV's `cycle` column and the text).
+    pub cycle: usize,
     /// End of the descent.
     pub descent_end: PhaseEndReport,
     /// End of the ascent.
@@ -199,7 +202,9 @@ impl SimulationReport {
         let cycles: Vec<SimCycleReport> = sim
             .cycles
             .iter()
-            .map(|c| SimCycleReport {
+            .enumerate()
+            .map(|(i, c)| SimCycleReport {
+                cycle: i + 1,
                 descent_end: (&c.descent_end).into(),
                 ascent_end: (&c.ascent_end).into(),
                 time_s: c.times,

@@ -54,6 +54,9 @@ fn simulate_writes_csv_json_and_plot() {
     assert_eq!(rows.len(), (nav / 10.0).floor() as usize + 1);
     assert!(rows.iter().all(|r| r.len() == header.len()));
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // Cycles count from 1, as legs do: the CSV column and the JSON agree.
+    assert!(rows.iter().all(|r| r[col("cycle")] == "1"));
+    assert_eq!(c["cycle"], 1);
     let modes: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[col("mode")]).collect();
     assert_eq!(modes.len(), 3, "{modes:?}");
     let max_depth = rows
@@ -207,4 +210,47 @@ fn simulate_flies_in_a_missions_current() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("legs 1 to 5"), "{}", stderr(&o));
+}
+
+#[test]
+fn simulate_numbers_cycles_from_one_in_text_csv_and_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("run.csv");
+    let base = [
+        "simulate",
+        "--speed",
+        "0.4",
+        "--gamma",
+        "25",
+        "--depth",
+        "100",
+        "--cycles",
+        "2",
+        "--sample-interval",
+        "30",
+    ];
+    let o = run(&base);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("  cycle 1: ") && text.contains("  cycle 2: "), "{text}");
+    assert!(!text.contains("  cycle 0: "), "{text}");
+    let mut a = base.to_vec();
+    a.extend(["--output", csv.to_str().unwrap(), "--json"]);
+    let o = run(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let numbers: Vec<u64> = v["cycles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["cycle"].as_u64().unwrap())
+        .collect();
+    assert_eq!(numbers, [1, 2]);
+    let body = std::fs::read_to_string(&csv).unwrap();
+    let cycles: std::collections::BTreeSet<&str> = body
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(cycles.into_iter().collect::<Vec<_>>(), ["1", "2"]);
 }

@@ -7,6 +7,8 @@ mod cli_evaluate;
 mod cli_simulate;
 mod common;
 mod dynamics;
+mod docs;
+mod exit_codes;
 mod export;
 mod hardening;
 mod logs;
