@@ -187,7 +187,10 @@ const EXIT_BATCH: &[(Outcome, &str)] = &[
 ];
 const EXIT_VEHICLE: &[(Outcome, &str)] = &[
     (Done, "vehicle file written"),
-    (BadInput, "bad input (unreadable constants or log; nothing written)"),
+    (
+        BadInput,
+        "bad input (unreadable constants or log; nothing written)",
+    ),
     (Output, OUTPUT_FAILED),
 ];
 const EXIT_SIMPLE: &[(Outcome, &str)] = &[

@@ -232,7 +232,10 @@ fn simulate_numbers_cycles_from_one_in_text_csv_and_json() {
     let o = run(&base);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    assert!(text.contains("  cycle 1: ") && text.contains("  cycle 2: "), "{text}");
+    assert!(
+        text.contains("  cycle 1: ") && text.contains("  cycle 2: "),
+        "{text}"
+    );
     assert!(!text.contains("  cycle 0: "), "{text}");
     let mut a = base.to_vec();
     a.extend(["--output", csv.to_str().unwrap(), "--json"]);

@@ -136,9 +136,10 @@ fn invocations(text: &str, place: &str, run: bool) -> Vec<DocCommand> {
         if args.is_empty() {
             continue; // `glider-plan ` in prose names the program
         }
-        let synopsis = args.iter().any(|a| {
-            a.contains('[') || a.contains("...") || a.contains('…') || a.contains('|')
-        }) || args.iter().any(|a| placeholder(a));
+        let synopsis = args
+            .iter()
+            .any(|a| a.contains('[') || a.contains("...") || a.contains('…') || a.contains('|'))
+            || args.iter().any(|a| placeholder(a));
         out.push(DocCommand {
             place: place.to_string(),
             args,
@@ -154,7 +155,11 @@ fn invocations(text: &str, place: &str, run: bool) -> Vec<DocCommand> {
 /// and table rows.
 fn commands_of(path: &Path) -> Vec<DocCommand> {
     let text = std::fs::read_to_string(path).unwrap();
-    let name = path.strip_prefix(repo()).unwrap_or(path).display().to_string();
+    let name = path
+        .strip_prefix(repo())
+        .unwrap_or(path)
+        .display()
+        .to_string();
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::new();
     let mut i = 0;

@@ -97,7 +97,10 @@ fn every_subcommand_help_states_the_exit_codes_the_process_uses() {
             .map(|(c, _)| *c)
             .collect();
         assert_eq!(out, [output], "{args:?}: {codes:?}");
-        assert!(codes.keys().all(|c| [0, 2, 3].contains(c)), "{args:?}: {codes:?}");
+        assert!(
+            codes.keys().all(|c| [0, 2, 3].contains(c)),
+            "{args:?}: {codes:?}"
+        );
     }
 }
 
@@ -108,7 +111,10 @@ fn the_exit_code_line_is_parsed_as_written() {
     )
     .unwrap();
     assert_eq!(codes.len(), 3);
-    assert_eq!(codes[&2], "bad input (a, b) or an output could not be written");
+    assert_eq!(
+        codes[&2],
+        "bad input (a, b) or an output could not be written"
+    );
     assert_eq!(codes[&3], "late");
     assert!(exit_codes("no line here").is_none());
 }
