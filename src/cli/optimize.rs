@@ -8,12 +8,13 @@ use clap::Args;
 use super::{CliError, ModelKind, print_stdout};
 use crate::io::map::PlanMap;
 use crate::io::mission::{LoadedMission, load_mission};
-use crate::io::plan_out::{plan_json, plan_table};
+use crate::io::plan_out::{current_source_doc, plan_doc, plan_table};
 use crate::io::plot::{check_figure_path, encode};
 use crate::io::report_html::{ReportInput, plan_report};
 use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
 use crate::io::write::{OutputId, Outputs};
 use crate::model::{AnyCycleModel, CycleModelKind};
+use crate::plan::doc::PlanDoc;
 use crate::plan::{Plan, PlanStatus, SearchSettings, plan_mission};
 
 /// Flags of `optimize`.
@@ -101,14 +102,17 @@ pub fn plan_document(
     loaded: &LoadedMission,
     model: &AnyCycleModel,
     progress: &(dyn Fn() + Sync),
-) -> Result<(Plan, serde_json::Value), CliError> {
+) -> Result<(Plan, PlanDoc), CliError> {
     let mut plan = plan_mission(model, &loaded.mission, &SearchSettings::default(), progress)
         .map_err(|e| CliError::Output(format!("allocation failed: {e}")))?;
     // The loader's warnings (assumed units, a start past the forecast) first.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
-    let mut json = plan_json(&plan, &loaded.vehicle.name, model.kind().name());
-    json["current_source"] = loaded.current_source.clone();
-    Ok((plan, json))
+    let mut doc = plan_doc(&plan, &loaded.vehicle.name, model.kind().name());
+    doc.current_source = Some(
+        current_source_doc(&loaded.current_source)
+            .map_err(|e| CliError::Output(format!("current_source: {e}")))?,
+    );
+    Ok((plan, doc))
 }
 
 /// Runs `optimize`.
@@ -152,12 +156,12 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
             b.inc(1);
         }
     };
-    let (plan, json) = plan_document(&loaded, &model, &tick)?;
+    let (plan, doc) = plan_document(&loaded, &model, &tick)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let text =
-        serde_json::to_string_pretty(&json).map_err(|e| CliError::Output(e.to_string()))? + "\n";
+    let text = doc.to_text().map_err(|e| CliError::Output(e.to_string()))?;
+    let json = serde_json::to_value(&doc).map_err(|e| CliError::Output(e.to_string()))?;
     for (flag, bytes) in build_outputs(a, &loaded, &plan, &json, &text)? {
         if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
             outs.put(*id, &bytes)?;

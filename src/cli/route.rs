@@ -6,12 +6,11 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use serde_json::{Value, json};
 
 use super::{CliError, ModelKind, check_range, print_stdout};
 use crate::current::Current;
 use crate::io::mission::{LoadedMission, ReadArea, load_mission_reading};
-use crate::io::plan_out::{plan_json, plan_table};
+use crate::io::plan_out::{current_source_doc, plan_doc, plan_table};
 use crate::io::plot::{check_figure_path, draw_bytes};
 use crate::io::route_map::{RouteMap, Walls, route_figure};
 use crate::io::route_out::{RouteGeo, route_geojson};
@@ -21,6 +20,10 @@ use crate::plan::route::{
     FixedDepthGlider, MARGIN_FRACTION, Ocean, RouteError, RouteField, RouteObjective, RouteProblem,
     RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
     route_mission,
+};
+use crate::plan::doc::{
+    FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, RouteDoc, RouteWaypointDoc,
+    SearchDoc, StraightDoc,
 };
 use crate::plan::{Objective, Plan, PlanStatus, Position, SearchSettings, plan_mission};
 
@@ -302,11 +305,14 @@ fn plan_text(
     loaded: &LoadedMission,
     a: &RouteArgs,
 ) -> Result<String, CliError> {
-    let mut json = plan_json(plan, &loaded.vehicle.name, a.model.name());
+    let mut doc = plan_doc(plan, &loaded.vehicle.name, a.model.name());
     // Which forecast the route was searched in: the files, the box and
     // the time steps read, as `optimize` states it.
-    json["current_source"] = loaded.current_source.clone();
-    let waypoints: Vec<Value> = routed
+    doc.current_source = Some(
+        current_source_doc(&loaded.current_source)
+            .map_err(|e| CliError::Output(format!("current_source: {e}")))?,
+    );
+    let waypoints: Vec<RouteWaypointDoc> = routed
         .mission
         .legs
         .iter()
@@ -317,68 +323,80 @@ fn plan_text(
             let name = of
                 .and_then(|k| loaded.waypoint_names.get(k))
                 .filter(|n| !n.is_empty());
-            let mut v = match p {
-                Position::LatLon { lat_deg, lon_deg } => json!({"lat": lat_deg, "lon": lon_deg}),
-                Position::Local { x_m, y_m } => json!({"x_m": x_m, "y_m": y_m}),
+            let (lat, lon, x_m, y_m) = match p {
+                Position::LatLon { lat_deg, lon_deg } => (Some(lat_deg), Some(lon_deg), None, None),
+                Position::Local { x_m, y_m } => (None, None, Some(x_m), Some(y_m)),
             };
-            v["name"] = json!(name);
-            v["mission_waypoint"] = json!(of);
-            v
+            RouteWaypointDoc {
+                lat,
+                lon,
+                mission_waypoint: *of,
+                name: name.cloned(),
+                x_m,
+                y_m,
+            }
         })
         .collect();
-    let searches: Vec<Value> = routed
+    let searches: Vec<SearchDoc> = routed
         .pairs
         .iter()
         .map(|r| {
             let s = &r.stats;
-            json!({
-                "lattice_rows": s.rows,
-                "lattice_cols": s.cols,
-                "spacing_m": [s.spacing_m.0, s.spacing_m.1],
-                "walls": s.walls,
-                "nodes_expanded": s.expanded,
-                "edges_costed": s.edges_costed,
-                "lattice_edges": s.lattice_edges,
-                "legs": r.route.waypoints.len() - 1,
-                "table_cost": s.table_cost,
-                "lattice_cost": s.lattice_cost,
-                "route_cost": s.route_cost,
-                "heuristic_per_m": s.lower_bound_per_m,
-                "smoothed": s.smoothed,
-            })
+            SearchDoc {
+                edges_costed: s.edges_costed,
+                heuristic_per_m: s.lower_bound_per_m,
+                lattice_cols: s.cols,
+                lattice_cost: s.lattice_cost,
+                lattice_edges: s.lattice_edges,
+                lattice_rows: s.rows,
+                legs: r.route.waypoints.len() - 1,
+                nodes_expanded: s.expanded,
+                route_cost: s.route_cost,
+                smoothed: s.smoothed,
+                spacing_m: [s.spacing_m.0, s.spacing_m.1],
+                table_cost: s.table_cost,
+                walls: s.walls,
+            }
         })
         .collect();
-    json["route"] = json!({
-        "objective": match a.objective { ObjectiveArg::Energy => "energy", ObjectiveArg::Time => "time" },
-        "free": loaded.route_free,
-        "headings": a.headings,
-        "waypoints": waypoints,
-        "straight": {
-            "status": straight.status.name(),
-            "energy_j": straight.energy_j,
-            "time_s": straight.time_s,
-            "distance_m": straight.distance_m,
-        },
-        "energy_saving_percent": saving(straight.energy_j, plan.energy_j),
-        "time_saving_percent": saving(straight.time_s, plan.time_s),
-        "fixed_depth": match fixed {
-            Ok((f, g)) => json!({
-                "planner": "least time at one dive depth and one speed (GGS2-style), flown by the same leg cost",
-                "depth_m": g.depth_m,
-                "speed_mps": g.speed_mps,
-                "status": f.status.name(),
-                "legs": f.legs.len(),
-                "energy_j": f.energy_j,
-                "time_s": f.time_s,
-                "distance_m": f.distance_m,
-                "energy_saving_percent": saving(f.energy_j, plan.energy_j),
-                "time_saving_percent": saving(f.time_s, plan.time_s),
+    doc.route = Some(RouteDoc {
+        energy_saving_percent: saving(straight.energy_j, plan.energy_j),
+        fixed_depth: match fixed {
+            Ok((f, g)) => FixedDepthDoc::Flown(FixedDepthFlown {
+                depth_m: g.depth_m,
+                distance_m: f.distance_m,
+                energy_j: f.energy_j,
+                energy_saving_percent: saving(f.energy_j, plan.energy_j),
+                legs: f.legs.len(),
+                planner: "least time at one dive depth and one speed (GGS2-style), flown by the same leg cost".into(),
+                speed_mps: g.speed_mps,
+                status: f.status.into(),
+                time_s: f.time_s,
+                time_saving_percent: saving(f.time_s, plan.time_s),
             }),
-            Err(why) => json!({"status": "none", "reason": why}),
+            Err(why) => FixedDepthDoc::None(FixedDepthNone {
+                reason: why.clone(),
+                status: NoneStatus::None,
+            }),
         },
-        "searches": searches,
+        free: loaded.route_free,
+        headings: a.headings,
+        objective: match a.objective {
+            ObjectiveArg::Energy => ObjectiveDoc::Energy,
+            ObjectiveArg::Time => ObjectiveDoc::Time,
+        },
+        searches,
+        straight: StraightDoc {
+            distance_m: straight.distance_m,
+            energy_j: straight.energy_j,
+            status: straight.status.into(),
+            time_s: straight.time_s,
+        },
+        time_saving_percent: saving(straight.time_s, plan.time_s),
+        waypoints,
     });
-    Ok(serde_json::to_string_pretty(&json).map_err(|e| CliError::Output(e.to_string()))? + "\n")
+    doc.to_text()
+        .map_err(|e| CliError::Output(e.to_string()))
 }
 
 /// The lines under the plan table: the straight legs and the saving.

@@ -1,4 +1,5 @@
-//! `glider-plan schema mission`: JSON Schemas of the input files.
+//! `glider-plan schema mission`: JSON Schemas of the input files and of
+//! plan.json.
 
 use clap::{Args, ValueEnum};
 
@@ -11,6 +12,8 @@ pub enum SchemaKind {
     Mission,
     /// The vehicle file.
     Vehicle,
+    /// The plan file `optimize --output` and `route --output` write.
+    Plan,
 }
 
 /// Flags of `schema`.
@@ -28,6 +31,8 @@ pub fn run(a: &SchemaArgs) -> Result<(), CliError> {
             serde_json::to_string_pretty(&schemars::schema_for!(crate::model::Vehicle))
                 .map_err(|e| CliError::Output(e.to_string()))?
         }
+        SchemaKind::Plan => crate::plan::doc::PlanDoc::schema_text()
+            .map_err(|e| CliError::Output(e.to_string()))?,
     };
     print_stdout(&(s + "\n"))?;
     Ok(())

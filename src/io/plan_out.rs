@@ -3,103 +3,99 @@
 
 use std::fmt::Write as _;
 
-use serde_json::{Value, json};
+use serde::Deserialize as _;
+use serde_json::Value;
 
 use super::netcdf::format_rfc3339;
 use crate::model::{EnergyBreakdown, Margins, MarginsKept, PhaseGlide};
-use crate::plan::{LegFlight, LegPart, LegPlan, Plan, Position, WaypointTag};
+use crate::plan::doc::{
+    BaselineDoc, CurrentSource, EnergyBreakdownDoc, FlightDoc, LegDoc, MarginsDoc, MarginsKeptDoc, PhaseDoc,
+    PlanDoc, Shortfall, TotalDoc, WaypointDoc,
+};
+use crate::plan::{LegFlight, LegPart, LegPlan, Plan, PlanStatus, Position, WaypointTag};
 
-fn kept_json(k: &Option<MarginsKept>) -> Value {
-    k.as_ref().map_or(Value::Null, |k| {
-        json!({
-            "ballast_kg": k.ballast_kg,
-            "ballast_fraction": k.ballast_fraction,
-            "r_p1_m": k.r_p1_m,
-            "attack_deg": k.attack_deg,
-            "depth_rating_m": k.depth_rating_m,
-            "depth_rating_fraction": k.depth_rating_fraction,
-        })
-    })
+fn kept_doc(k: &MarginsKept) -> MarginsKeptDoc {
+    MarginsKeptDoc {
+        attack_deg: k.attack_deg,
+        ballast_fraction: k.ballast_fraction,
+        ballast_kg: k.ballast_kg,
+        depth_rating_fraction: k.depth_rating_fraction,
+        depth_rating_m: k.depth_rating_m,
+        r_p1_m: k.r_p1_m,
+    }
 }
 
 /// The margins a plan asked for, as written in plan.json.
-pub fn margins_json(m: &Margins) -> Value {
-    json!({
-        "ballast_fraction": m.ballast_fraction,
-        "r_p1_m": m.r_p1_m,
-        "depth_rating_fraction": m.depth_rating_fraction,
-        "altitude_m": m.altitude_m,
-    })
+pub fn margins_doc(m: &Margins) -> MarginsDoc {
+    MarginsDoc {
+        altitude_m: m.altitude_m,
+        ballast_fraction: m.ballast_fraction,
+        depth_rating_fraction: m.depth_rating_fraction,
+        r_p1_m: m.r_p1_m,
+    }
 }
 
-fn phase_json(
+fn phase_doc(
     p: &PhaseGlide,
     heading_rad: f64,
     ground_mps: f64,
     kept: &Option<MarginsKept>,
-) -> Value {
+) -> PhaseDoc {
     let s = p.steady.as_ref();
-    json!({
-        "margins_kept": kept_json(kept),
-        "speed_mps": p.speed_mps,
-        "gamma_deg": p.gamma_rad.to_degrees(),
-        "pitch_deg": s.map(|s| s.pitch_rad.to_degrees()),
-        "attack_deg": s.map(|s| s.alpha_rad.to_degrees()),
-        "ballast_kg": s.map(|s| s.ballast_kg),
-        "oil_ml": s.map(|s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
-        "r_p1_m": s.map(|s| s.r_p1_m),
-        "heading_deg": heading_rad.to_degrees(),
-        "vertical_speed_mps": p.vertical_speed_mps,
-        "ground_speed_mps": ground_mps,
-    })
+    PhaseDoc {
+        attack_deg: s.map(|s| s.alpha_rad.to_degrees()),
+        ballast_kg: s.map(|s| s.ballast_kg),
+        gamma_deg: p.gamma_rad.to_degrees(),
+        ground_speed_mps: ground_mps,
+        heading_deg: heading_rad.to_degrees(),
+        margins_kept: kept.as_ref().map(kept_doc),
+        oil_ml: s.map(|s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
+        pitch_deg: s.map(|s| s.pitch_rad.to_degrees()),
+        r_p1_m: s.map(|s| s.r_p1_m),
+        speed_mps: p.speed_mps,
+        vertical_speed_mps: p.vertical_speed_mps,
+    }
 }
 
-fn breakdown_json(e: &EnergyBreakdown) -> Value {
-    json!({
-        "buoyancy": e.buoyancy,
-        "pitch": e.pitch,
-        "control": e.control,
-        "sensors": e.sensors,
-        "comms": e.comms,
-        "total": e.total,
-    })
+fn breakdown_doc(e: &EnergyBreakdown) -> EnergyBreakdownDoc {
+    EnergyBreakdownDoc {
+        buoyancy: e.buoyancy,
+        comms: e.comms,
+        control: e.control,
+        pitch: e.pitch,
+        sensors: e.sensors,
+        total: e.total,
+    }
 }
 
-fn flight_fields(f: &LegFlight, fraction: f64) -> serde_json::Map<String, Value> {
+/// A flight scaled to `fraction` of its leg (no `fraction`/`length_m`).
+fn flight_doc(f: &LegFlight, fraction: f64) -> FlightDoc {
     let c = &f.cycle;
-    let mut m = serde_json::Map::new();
-    m.insert("depth_m".into(), json!(f.setting.depth_m));
-    m.insert(
-        "descent".into(),
-        phase_json(
-            &c.descent,
-            f.heading_rad[0],
-            f.phase_ground_speed_mps[0],
-            &f.margins_kept[0],
-        ),
-    );
-    m.insert(
-        "ascent".into(),
-        phase_json(
+    FlightDoc {
+        ascent: phase_doc(
             &c.ascent,
             f.heading_rad[1],
             f.phase_ground_speed_mps[1],
             &f.margins_kept[1],
         ),
-    );
-    m.insert("cycle_time_s".into(), json!(c.times.cycle));
-    m.insert("cycle_energy_j".into(), json!(f.cycle_energy_j.total));
-    m.insert("cycles".into(), json!(f.cycles * fraction));
-    m.insert("time_s".into(), json!(f.time_s * fraction));
-    m.insert("energy_j".into(), json!(f.energy_j.total * fraction));
-    m.insert(
-        "energy_breakdown_j".into(),
-        breakdown_json(&f.energy_j.scaled(fraction)),
-    );
-    m.insert("ground_speed_mps".into(), json!(f.ground_speed_mps));
-    m
+        cycle_energy_j: f.cycle_energy_j.total,
+        cycle_time_s: c.times.cycle,
+        cycles: f.cycles * fraction,
+        depth_m: f.setting.depth_m,
+        descent: phase_doc(
+            &c.descent,
+            f.heading_rad[0],
+            f.phase_ground_speed_mps[0],
+            &f.margins_kept[0],
+        ),
+        energy_breakdown_j: breakdown_doc(&f.energy_j.scaled(fraction)),
+        energy_j: f.energy_j.total * fraction,
+        fraction: None,
+        ground_speed_mps: f.ground_speed_mps,
+        length_m: None,
+        time_s: f.time_s * fraction,
+    }
 }
-
 /// The numbers of [`flight_json`] by JSON path, for column-wise outputs
 /// (the Python bindings' `leg_cost`).
 pub const FLIGHT_NUMBERS: [&str; 16] = [
@@ -149,7 +145,8 @@ pub fn flight_numbers(f: &LegFlight) -> [Option<f64>; 16] {
 /// `descent`, `ascent`, `cycle_time_s`, `cycle_energy_j`, `cycles`,
 /// `time_s`, `energy_j`, `energy_breakdown_j`, `ground_speed_mps`).
 pub fn flight_json(f: &LegFlight) -> Value {
-    Value::Object(flight_fields(f, 1.0))
+    // A FlightDoc is numbers, strings and maps only: it always converts.
+    serde_json::to_value(flight_doc(f, 1.0)).unwrap_or(Value::Null)
 }
 
 /// The part covering most of a leg (the first on a tie): the leg's setting
@@ -162,118 +159,130 @@ pub fn main_part(parts: &[LegPart]) -> &LegPart {
     )
 }
 
-fn waypoint_json(p: &Position, tag: &WaypointTag) -> Value {
-    let mut v = match *p {
-        Position::LatLon { lat_deg, lon_deg } => json!({"lat": lat_deg, "lon": lon_deg}),
-        Position::Local { x_m, y_m } => json!({"x_m": x_m, "y_m": y_m}),
+fn waypoint_doc(p: &Position, tag: &WaypointTag) -> WaypointDoc {
+    let (lat, lon, x_m, y_m) = match *p {
+        Position::LatLon { lat_deg, lon_deg } => (Some(lat_deg), Some(lon_deg), None, None),
+        Position::Local { x_m, y_m } => (None, None, Some(x_m), Some(y_m)),
     };
-    v["name"] = json!(tag.name);
-    v["radius_m"] = json!(tag.radius_m);
-    v
+    WaypointDoc {
+        lat,
+        lon,
+        name: tag.name.clone(),
+        radius_m: tag.radius_m,
+        x_m,
+        y_m,
+    }
 }
 
-/// Whole dives, their energy and time, as JSON fields (null when the leg
-/// cannot be flown).
-fn dives_fields(lp: &LegPlan, m: &mut serde_json::Map<String, Value>) {
+/// One leg of plan.json: the main part's setting and the totals over the
+/// parts where it can be flown, why not where it cannot.
+fn leg_doc(plan: &Plan, lp: &LegPlan) -> LegDoc {
+    let leg = &lp.leg;
     let et = lp.dives_energy_time();
-    m.insert("dives".into(), json!(lp.dives()));
-    m.insert("dives_energy_j".into(), json!(et.map(|x| x.0)));
-    m.insert("dives_time_s".into(), json!(et.map(|x| x.1)));
+    let (depart_time, arrive_time) = leg_times(plan, lp);
+    let mut d = LegDoc {
+        arrive_time: Some(arrive_time),
+        ascent: None,
+        baseline_energy_j: lp.baseline.as_ref().ok().map(|f| f.energy_j.total),
+        cycle_energy_j: None,
+        cycle_time_s: None,
+        cycles: None,
+        depart_time: Some(depart_time),
+        depth_cap_m: leg.depth_cap_m,
+        depth_m: None,
+        descent: None,
+        dives: lp.dives(),
+        dives_energy_j: et.map(|x| x.0),
+        dives_time_s: et.map(|x| x.1),
+        energy_breakdown_j: None,
+        energy_j: None,
+        feasible: lp.parts.is_ok(),
+        from: waypoint_doc(&leg.start, &leg.from),
+        ground_speed_mps: None,
+        leg: leg.number(),
+        length_m: leg.length_m,
+        parts: None,
+        reason: lp.parts.as_ref().err().cloned(),
+        split: None,
+        time_s: None,
+        to: waypoint_doc(&leg.end, &leg.to),
+        track_deg: leg.bearing_rad.to_degrees(),
+    };
+    if let Ok(parts) = &lp.parts {
+        let main = flight_doc(&main_part(parts).flight, 1.0);
+        d.ascent = Some(main.ascent);
+        d.cycle_energy_j = Some(main.cycle_energy_j);
+        d.cycle_time_s = Some(main.cycle_time_s);
+        d.depth_m = Some(main.depth_m);
+        d.descent = Some(main.descent);
+        d.ground_speed_mps = Some(main.ground_speed_mps);
+        // Totals over the parts, not the main part's.
+        d.cycles = Some(lp.cycles());
+        d.time_s = Some(lp.time_s());
+        let e = lp.energy_j();
+        d.energy_j = Some(e.total);
+        d.energy_breakdown_j = Some(breakdown_doc(&e));
+        d.split = Some(parts.len() > 1);
+        d.parts = Some(
+            parts
+                .iter()
+                .map(|p| FlightDoc {
+                    fraction: Some(p.fraction),
+                    length_m: Some(p.fraction * leg.length_m),
+                    ..flight_doc(&p.flight, p.fraction)
+                })
+                .collect(),
+        );
+    }
+    d
 }
 
-/// The plan as JSON (the `--output` file).
-pub fn plan_json(plan: &Plan, vehicle: &str, model: &str) -> Value {
-    let legs: Vec<Value> = plan
-        .legs
-        .iter()
-        .map(|lp| {
-            let leg = &lp.leg;
-            let mut m = serde_json::Map::new();
-            m.insert("leg".into(), json!(leg.number()));
-            m.insert("from".into(), waypoint_json(&leg.start, &leg.from));
-            m.insert("to".into(), waypoint_json(&leg.end, &leg.to));
-            m.insert("length_m".into(), json!(leg.length_m));
-            m.insert("track_deg".into(), json!(leg.bearing_rad.to_degrees()));
-            m.insert("depth_cap_m".into(), json!(leg.depth_cap_m));
-            let (dep, arr) = leg_times(plan, lp);
-            m.insert("depart_time".into(), dep);
-            m.insert("arrive_time".into(), arr);
-            match &lp.parts {
-                Ok(parts) => {
-                    m.insert("feasible".into(), json!(true));
-                    m.insert("reason".into(), Value::Null);
-                    let main = main_part(parts);
-                    for (k, v) in flight_fields(&main.flight, 1.0) {
-                        m.insert(k, v);
-                    }
-                    // Totals over the parts override the main part's.
-                    m.insert("cycles".into(), json!(lp.cycles()));
-                    dives_fields(lp, &mut m);
-                    m.insert("time_s".into(), json!(lp.time_s()));
-                    let e = lp.energy_j();
-                    m.insert("energy_j".into(), json!(e.total));
-                    m.insert("energy_breakdown_j".into(), breakdown_json(&e));
-                    m.insert("split".into(), json!(parts.len() > 1));
-                    let pj: Vec<Value> = parts
-                        .iter()
-                        .map(|p| {
-                            let mut f = flight_fields(&p.flight, p.fraction);
-                            f.insert("fraction".into(), json!(p.fraction));
-                            f.insert("length_m".into(), json!(p.fraction * leg.length_m));
-                            Value::Object(f)
-                        })
-                        .collect();
-                    m.insert("parts".into(), Value::Array(pj));
-                }
-                Err(why) => {
-                    m.insert("feasible".into(), json!(false));
-                    m.insert("reason".into(), json!(why));
-                    dives_fields(lp, &mut m);
-                }
-            }
-            m.insert(
-                "baseline_energy_j".into(),
-                json!(lp.baseline.as_ref().ok().map(|f| f.energy_j.total)),
-            );
-            Value::Object(m)
-        })
-        .collect();
-    json!({
-        "name": plan.name,
-        "vehicle": vehicle,
-        "model": model,
-        "status": plan.status.name(),
-        "reason": plan.reason,
-        "shortfall": plan.shortfall.map(|s| match plan.status {
-            crate::plan::PlanStatus::DeadlineMissed => json!({"time_s": s}),
-            _ => json!({"energy_j": s}),
+/// The plan as plan.json holds it (the `--output` file), without the
+/// `current_source` and `route` that `optimize` and `route` add.
+pub fn plan_doc(plan: &Plan, vehicle: &str, model: &str) -> PlanDoc {
+    PlanDoc {
+        baseline: BaselineDoc {
+            energy_j: plan.baseline_energy_j,
+            saving_percent: plan.saving_percent(),
+            time_s: plan.baseline_time_s,
+        },
+        current_source: None,
+        legs: plan.legs.iter().map(|lp| leg_doc(plan, lp)).collect(),
+        margins: margins_doc(&plan.margins),
+        model: model.to_string(),
+        name: plan.name.clone(),
+        reason: plan.reason.clone(),
+        route: None,
+        shortfall: plan.shortfall.map(|s| match plan.status {
+            PlanStatus::DeadlineMissed => Shortfall::Time { time_s: s },
+            _ => Shortfall::Energy { energy_j: s },
         }),
-        "margins": margins_json(&plan.margins),
-        "legs": legs,
-        "total": {
-            "energy_j": plan.energy_j,
-            "time_s": plan.time_s,
-            "distance_m": plan.distance_m,
+        start_time: Some(plan.start_s.map(format_rfc3339)),
+        status: plan.status.into(),
+        total: TotalDoc {
+            distance_m: plan.distance_m,
+            energy_j: plan.energy_j,
+            time_s: plan.time_s,
         },
-        "baseline": {
-            "energy_j": plan.baseline_energy_j,
-            "time_s": plan.baseline_time_s,
-            "saving_percent": plan.saving_percent(),
-        },
-        "start_time": plan.start_s.map(format_rfc3339),
-        "warnings": plan.warnings,
-    })
+        vehicle: vehicle.to_string(),
+        warnings: Some(plan.warnings.clone()),
+    }
+}
+
+/// The loader's statement of what the current was read from, typed.
+pub fn current_source_doc(v: &Value) -> Result<CurrentSource, serde_json::Error> {
+    CurrentSource::deserialize(v)
 }
 
 /// A leg's departure and arrival as RFC 3339 UTC, or nulls when the
 /// mission gives no start_time.
-fn leg_times(plan: &Plan, lp: &LegPlan) -> (Value, Value) {
+fn leg_times(plan: &Plan, lp: &LegPlan) -> (Option<String>, Option<String>) {
     match plan.start_s {
         Some(_) => (
-            json!(format_rfc3339(lp.depart_s)),
-            json!(format_rfc3339(lp.arrive_s)),
+            Some(format_rfc3339(lp.depart_s)),
+            Some(format_rfc3339(lp.arrive_s)),
         ),
-        None => (Value::Null, Value::Null),
+        None => (None, None),
     }
 }
 

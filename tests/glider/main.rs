@@ -17,6 +17,7 @@ mod margins;
 mod model;
 mod netcdf;
 mod optimize;
+mod plan_doc;
 mod plan_output;
 mod route;
 mod slocum_g2;

@@ -7,102 +7,120 @@
 pub mod seaglider;
 pub mod slocum;
 
-use serde::Deserialize;
-
 use super::{IoError, json};
+use crate::plan::doc::{PhaseDoc, PlanDoc, WaypointDoc};
 
-/// A waypoint as plan.json writes it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct PlanWaypoint {
-    /// Name.
-    #[serde(default)]
-    pub name: String,
-    /// Latitude, degrees north (absent for an x/y mission).
-    #[serde(default)]
-    pub lat: Option<f64>,
-    /// Longitude, degrees east.
-    #[serde(default)]
-    pub lon: Option<f64>,
-    /// Arrival radius the mission gives, m.
-    #[serde(default)]
-    pub radius_m: Option<f64>,
-}
-
-/// One phase of a leg's setting as plan.json writes it.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-pub struct PlanPhase {
-    /// Speed through the water V_r, m/s.
-    pub speed_mps: f64,
-    /// Glide angle, degrees, signed (descent negative).
-    pub gamma_deg: f64,
-    /// Pitch, degrees, nose up positive.
-    pub pitch_deg: Option<f64>,
-    /// Oil relative to neutral, mL (positive = buoyant).
-    pub oil_ml: Option<f64>,
-    /// Vertical speed toward the phase's end, m/s.
-    pub vertical_speed_mps: f64,
-}
-
-/// One leg of plan.json (its main part's setting).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct PlanLeg {
-    /// 1-based leg number.
-    pub leg: usize,
-    /// Start waypoint.
-    pub from: PlanWaypoint,
-    /// End waypoint.
-    pub to: PlanWaypoint,
-    /// Leg length, m.
-    pub length_m: f64,
-    /// Whether the leg can be flown.
-    pub feasible: bool,
-    /// Why not, when it cannot.
-    #[serde(default)]
-    pub reason: Option<String>,
-    /// Dive depth, m.
-    #[serde(default)]
-    pub depth_m: Option<f64>,
-    /// Descent setting.
-    #[serde(default)]
-    pub descent: Option<PlanPhase>,
-    /// Ascent setting.
-    #[serde(default)]
-    pub ascent: Option<PlanPhase>,
-    /// Fractional cycles over the leg.
-    #[serde(default)]
-    pub cycles: Option<f64>,
-    /// Whole dives over the leg.
-    #[serde(default)]
-    pub dives: Option<u64>,
-    /// Flown at two settings (the allocation's split leg).
-    #[serde(default)]
-    pub split: Option<bool>,
-}
-
-/// The part of plan.json the exporters read.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct PlanFile {
-    /// Mission name.
-    pub name: String,
-    /// Vehicle name.
-    #[serde(default)]
-    pub vehicle: String,
-    /// Plan status.
-    #[serde(default)]
-    pub status: String,
-    /// The legs.
-    pub legs: Vec<PlanLeg>,
-    /// Margins block (`altitude_m` is read for Slocum's altimeter turn).
-    #[serde(default)]
-    pub margins: Option<PlanMargins>,
-}
-
-/// The margins plan.json records.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-pub struct PlanMargins {
-    /// Height kept above the sea floor, m.
-    #[serde(default)]
-    pub altitude_m: f64,
+/// Why a command file does not read, or an export does not read back to
+/// its plan (the latter a bug, never the user's).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ExportError {
+    /// A Seaglider parameter is not in the text.
+    #[error("${name} is missing")]
+    MissingParameter {
+        /// The parameter, without `$`.
+        name: String,
+    },
+    /// A Seaglider parameter's value is not a number.
+    #[error("line {line}: ${name},{value} is not a number")]
+    NotANumber {
+        /// 1-based line.
+        line: usize,
+        /// The parameter, without `$`.
+        name: String,
+        /// Its text.
+        value: String,
+    },
+    /// A Seaglider parameter's value is not a whole number.
+    #[error("line {line}: ${name},{value} is not a whole number")]
+    NotWhole {
+        /// 1-based line.
+        line: usize,
+        /// The parameter, without `$`.
+        name: String,
+        /// Its text.
+        value: String,
+    },
+    /// A targets field is not `key=value`.
+    #[error("line {line}: `{field}` is not key=value")]
+    NotKeyValue {
+        /// 1-based line.
+        line: usize,
+        /// The field.
+        field: String,
+    },
+    /// A target lacks one of its fields.
+    #[error("line {line}: a target needs lat=, lon=, radius= and goto=")]
+    IncompleteTarget {
+        /// 1-based line.
+        line: usize,
+    },
+    /// The targets file reads back to another number of targets.
+    #[error("targets: read {read} targets back, wrote {wrote}")]
+    TargetCount {
+        /// Targets read back.
+        read: usize,
+        /// Targets written.
+        wrote: usize,
+    },
+    /// A target reads back to other values.
+    #[error("targets: target {name} reads back as {found}")]
+    TargetMismatch {
+        /// The target written.
+        name: String,
+        /// What was read back (debug form).
+        found: String,
+    },
+    /// A .ma argument line does not start with `b_arg:`.
+    #[error("line {line}: expected `b_arg:`")]
+    ExpectedArg {
+        /// 1-based line.
+        line: usize,
+    },
+    /// A .ma argument line lacks its name or value.
+    #[error("line {line}: expected `b_arg: name(unit) value`")]
+    ExpectedArgValue {
+        /// 1-based line.
+        line: usize,
+    },
+    /// A .ma argument's value is not a number.
+    #[error("line {line}: `{value}` is not a number")]
+    ArgNotANumber {
+        /// 1-based line.
+        line: usize,
+        /// Its text.
+        value: String,
+    },
+    /// A .ma waypoint line is not `lon lat` in DDDMM.MMMM.
+    #[error("line {line}: expected `lon lat` in DDDMM.MMMM")]
+    ExpectedLonLat {
+        /// 1-based line.
+        line: usize,
+    },
+    /// A .ma line outside any section.
+    #[error("line {line}: `{text}` is outside any section")]
+    OutsideSection {
+        /// 1-based line.
+        line: usize,
+        /// The line.
+        text: String,
+    },
+    /// More legs than Slocum's two-digit file numbers hold.
+    #[error("Slocum .ma files are numbered 00-99: a plan of more than 99 legs needs splitting")]
+    TooManyLegs,
+    /// A file written does not read back to what was written.
+    #[error("{file} does not read back as written")]
+    NotReadBack {
+        /// The file's name.
+        file: String,
+    },
+    /// A file written does not read at all.
+    #[error("{file}: {source}")]
+    InFile {
+        /// The file's name.
+        file: String,
+        /// Why.
+        source: Box<ExportError>,
+    },
 }
 
 /// A flyable leg: every value the exporters need, checked.
@@ -169,7 +187,7 @@ pub struct ExportFile {
 
 /// Reads plan.json text and checks that every leg can be exported.
 pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
-    let p: PlanFile = json::parse(text, file)?;
+    let p: PlanDoc = json::parse_explained(text, file)?;
     let bad = |path: &str, msg: String| IoError::invalid(file, text, path, msg);
     if p.legs.is_empty() {
         return Err(bad("legs", "the plan has no legs".into()));
@@ -187,7 +205,7 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
                 ),
             ));
         }
-        let pos = |w: &PlanWaypoint, end: &str| match (w.lat, w.lon) {
+        let pos = |w: &WaypointDoc, end: &str| match (w.lat, w.lon) {
             (Some(lat), Some(lon)) if lat.is_finite() && lon.is_finite() => {
                 Ok((w.name.clone(), lat, lon))
             }
@@ -196,7 +214,7 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
                 "glider command files need lat/lon waypoints (this plan uses x_m/y_m)".into(),
             )),
         };
-        let phase = |p: &Option<PlanPhase>, name: &str| -> Result<ExportPhase, IoError> {
+        let phase = |p: &Option<PhaseDoc>, name: &str| -> Result<ExportPhase, IoError> {
             let missing = || bad(&format!("{path}.{name}"), "missing or incomplete".into());
             let p = p.as_ref().ok_or_else(missing)?;
             let (Some(pitch), Some(oil)) = (p.pitch_deg, p.oil_ml) else {
@@ -245,7 +263,7 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
         name: p.name,
         vehicle: p.vehicle,
         legs,
-        altitude_m: p.margins.map_or(0.0, |m| m.altitude_m),
+        altitude_m: p.margins.altitude_m,
     })
 }
 

@@ -12,7 +12,7 @@
 //! the planned buoyancy and GLIDE_SLOPE = the planned |gamma| rounded up
 //! (a cap that does not bind); [`mapped_glide`] maps parameters back.
 
-use super::{ExportFile, ExportLeg, ExportPlan, ddmm_to_deg, deg_to_ddmm, route};
+use super::{ExportError, ExportFile, ExportLeg, ExportPlan, ddmm_to_deg, deg_to_ddmm, route};
 use crate::model::{Ecm, Phase};
 
 /// The cmdfile parameters of one leg's dives.
@@ -67,21 +67,25 @@ impl DiveParameters {
 
     /// The parameters from `$NAME,value` lines (a cmdfile or a dive's
     /// `.log`); `Err` names the first one missing or not a whole number.
-    pub fn from_lines(text: &str) -> Result<Self, String> {
+    pub fn from_lines(text: &str) -> Result<Self, ExportError> {
         let params = parse_parameters(text);
-        let get = |name: &str| -> Result<u32, String> {
-            let v = params
-                .iter()
-                .find(|(_, n, _)| n == name)
-                .ok_or_else(|| format!("${name} is missing"))?;
-            let x: f64 =
-                v.2.parse()
-                    .map_err(|_| format!("line {}: ${name},{} is not a number", v.0, v.2))?;
+        let get = |name: &str| -> Result<u32, ExportError> {
+            let v = params.iter().find(|(_, n, _)| n == name).ok_or_else(|| {
+                ExportError::MissingParameter {
+                    name: name.to_string(),
+                }
+            })?;
+            let x: f64 = v.2.parse().map_err(|_| ExportError::NotANumber {
+                line: v.0,
+                name: name.to_string(),
+                value: v.2.clone(),
+            })?;
             if !(x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 1e9) {
-                return Err(format!(
-                    "line {}: ${name},{} is not a whole number",
-                    v.0, v.2
-                ));
+                return Err(ExportError::NotWhole {
+                    line: v.0,
+                    name: name.to_string(),
+                    value: v.2.clone(),
+                });
             }
             Ok(x as u32)
         };
@@ -143,7 +147,7 @@ pub fn targets_text(plan: &ExportPlan) -> String {
 }
 
 /// Reads a targets file (`/` starts a comment line).
-pub fn parse_targets(text: &str) -> Result<Vec<Target>, String> {
+pub fn parse_targets(text: &str) -> Result<Vec<Target>, ExportError> {
     let mut out = Vec::new();
     for (i, l) in text.lines().enumerate() {
         let l = l.trim();
@@ -156,7 +160,10 @@ pub fn parse_targets(text: &str) -> Result<Vec<Target>, String> {
         for kv in it {
             let (k, v) = kv
                 .split_once('=')
-                .ok_or_else(|| format!("line {}: `{kv}` is not key=value", i + 1))?;
+                .ok_or_else(|| ExportError::NotKeyValue {
+                    line: i + 1,
+                    field: kv.to_string(),
+                })?;
             match k {
                 "lat" => lat = ddmm_to_deg(v),
                 "lon" => lon = ddmm_to_deg(v),
@@ -174,10 +181,7 @@ pub fn parse_targets(text: &str) -> Result<Vec<Target>, String> {
                 goto,
             }),
             _ => {
-                return Err(format!(
-                    "line {}: a target needs lat=, lon=, radius= and goto=",
-                    i + 1
-                ));
+                return Err(ExportError::IncompleteTarget { line: i + 1 });
             }
         }
     }
@@ -191,16 +195,15 @@ pub fn cmdfile_name(n: usize) -> String {
 
 /// Every file of a Seaglider export, each read back and checked against
 /// the plan; `Err` says what did not match (a bug, never the user's).
-pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, String> {
+pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, ExportError> {
     let targets = targets_text(plan);
     let back = parse_targets(&targets)?;
     let wps = route(plan);
     if back.len() != wps.len() {
-        return Err(format!(
-            "targets: read {} targets back, wrote {}",
-            back.len(),
-            wps.len()
-        ));
+        return Err(ExportError::TargetCount {
+            read: back.len(),
+            wrote: wps.len(),
+        });
     }
     for (i, (t, w)) in back.iter().zip(&wps).enumerate() {
         let next = &wps[(i + 1).min(wps.len() - 1)].0;
@@ -212,7 +215,10 @@ pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, String> {
             || (t.radius_m - w.3).abs() > 0.5
             || &t.goto != next
         {
-            return Err(format!("targets: target {} reads back as {t:?}", w.0));
+            return Err(ExportError::TargetMismatch {
+                name: w.0.clone(),
+                found: format!("{t:?}"),
+            });
         }
     }
     let mut out = vec![ExportFile {
@@ -224,7 +230,7 @@ pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, String> {
         let text = p.cmdfile();
         let name = cmdfile_name(leg.number);
         if DiveParameters::from_lines(&text)? != p || !text.trim_end().ends_with("$GO") {
-            return Err(format!("{name} does not read back as written"));
+            return Err(ExportError::NotReadBack { file: name });
         }
         out.push(ExportFile { name, text });
     }

@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{ExportFile, ExportLeg, ExportPlan, ddmm_to_deg, deg_to_ddmm, route};
+use super::{ExportError, ExportFile, ExportLeg, ExportPlan, ddmm_to_deg, deg_to_ddmm, route};
 
 /// Climb target depth, m: the yo turns there and the surface behaviour
 /// takes the glider up (the plan's cycle surfaces every dive).
@@ -135,7 +135,7 @@ pub struct MaFile {
 }
 
 /// Reads a .ma file (`#` starts a comment).
-pub fn parse_ma(text: &str) -> Result<MaFile, String> {
+pub fn parse_ma(text: &str) -> Result<MaFile, ExportError> {
     let mut f = MaFile::default();
     let mut section = "";
     for (i, raw) in text.lines().enumerate() {
@@ -143,7 +143,7 @@ pub fn parse_ma(text: &str) -> Result<MaFile, String> {
         if l.is_empty() {
             continue;
         }
-        let at = || format!("line {}", i + 1);
+        let line = i + 1;
         if let Some(b) = l.strip_prefix("behavior_name=") {
             f.behavior = b.trim().to_string();
         } else if l.starts_with("<start:") {
@@ -157,14 +157,15 @@ pub fn parse_ma(text: &str) -> Result<MaFile, String> {
         } else if section == "args" {
             let rest = l
                 .strip_prefix("b_arg:")
-                .ok_or_else(|| format!("{}: expected `b_arg:`", at()))?;
+                .ok_or(ExportError::ExpectedArg { line })?;
             let mut it = rest.split_whitespace();
             let (Some(k), Some(v)) = (it.next(), it.next()) else {
-                return Err(format!("{}: expected `b_arg: name(unit) value`", at()));
+                return Err(ExportError::ExpectedArgValue { line });
             };
-            let v: f64 = v
-                .parse()
-                .map_err(|_| format!("{}: `{v}` is not a number", at()))?;
+            let v: f64 = v.parse().map_err(|_| ExportError::ArgNotANumber {
+                line,
+                value: v.to_string(),
+            })?;
             f.args.insert(k.to_string(), v);
         } else if section == "waypoints" {
             let mut it = l.split_whitespace();
@@ -172,30 +173,37 @@ pub fn parse_ma(text: &str) -> Result<MaFile, String> {
                 it.next().and_then(ddmm_to_deg),
                 it.next().and_then(ddmm_to_deg),
             ) else {
-                return Err(format!("{}: expected `lon lat` in DDDMM.MMMM", at()));
+                return Err(ExportError::ExpectedLonLat { line });
             };
             f.waypoints.push((lat, lon));
         } else {
-            return Err(format!("{}: `{l}` is outside any section", at()));
+            return Err(ExportError::OutsideSection {
+                line,
+                text: l.to_string(),
+            });
         }
     }
     Ok(f)
 }
 
+fn in_file(file: String, e: ExportError) -> ExportError {
+    ExportError::InFile {
+        file,
+        source: Box::new(e),
+    }
+}
+
 /// Every file of a Slocum export, each read back and checked against the
 /// plan; `Err` says what did not match.
-pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, String> {
+pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, ExportError> {
     if plan.legs.iter().any(|l| l.number > 99) {
-        return Err(
-            "Slocum .ma files are numbered 00-99: a plan of more than 99 legs needs splitting"
-                .into(),
-        );
+        return Err(ExportError::TooManyLegs);
     }
     let wps = route(plan);
     let mut out = Vec::new();
     for (k, leg) in plan.legs.iter().enumerate() {
         let goto = goto_text(plan, k);
-        let g = parse_ma(&goto).map_err(|e| format!("{}: {e}", goto_name(leg.number)))?;
+        let g = parse_ma(&goto).map_err(|e| in_file(goto_name(leg.number), e))?;
         let tol = 0.6e-4 / 60.0 + 1e-12;
         let want = &wps[k + 1..];
         let ok = g.behavior == "goto_list"
@@ -206,13 +214,12 @@ pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, String> {
                 .zip(want)
                 .all(|(p, w)| (p.0 - w.1).abs() <= tol && (p.1 - w.2).abs() <= tol);
         if !ok {
-            return Err(format!(
-                "{} does not read back as written",
-                goto_name(leg.number)
-            ));
+            return Err(ExportError::NotReadBack {
+                file: goto_name(leg.number),
+            });
         }
         let yo = yo_text(plan, leg);
-        let y = parse_ma(&yo).map_err(|e| format!("{}: {e}", yo_name(leg.number)))?;
+        let y = parse_ma(&yo).map_err(|e| in_file(yo_name(leg.number), e))?;
         let [d, a] = leg.phases;
         let close = |k: &str, v: f64, tol: f64| y.args.get(k).is_some_and(|x| (x - v).abs() <= tol);
         let ok = y.behavior == "yo"
@@ -222,10 +229,9 @@ pub fn files(plan: &ExportPlan) -> Result<Vec<ExportFile>, String> {
             && close("d_pitch_value(X)", d.pitch_deg.to_radians(), 5e-5)
             && close("c_pitch_value(X)", a.pitch_deg.to_radians(), 5e-5);
         if !ok {
-            return Err(format!(
-                "{} does not read back as written",
-                yo_name(leg.number)
-            ));
+            return Err(ExportError::NotReadBack {
+                file: yo_name(leg.number),
+            });
         }
         out.push(ExportFile {
             name: goto_name(leg.number),
