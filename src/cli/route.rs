@@ -16,14 +16,14 @@ use crate::io::route_map::{RouteMap, Walls, route_figure};
 use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::io::write::Outputs;
 use crate::model::AnyCycleModel;
+use crate::plan::doc::{
+    FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, RouteDoc,
+    RouteWaypointDoc, SearchDoc, StraightDoc,
+};
 use crate::plan::route::{
     FixedDepthGlider, MARGIN_FRACTION, Ocean, RouteError, RouteField, RouteObjective, RouteProblem,
     RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
     route_mission,
-};
-use crate::plan::doc::{
-    FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, RouteDoc, RouteWaypointDoc,
-    SearchDoc, StraightDoc,
 };
 use crate::plan::{Objective, Plan, PlanStatus, Position, SearchSettings, plan_mission};
 
@@ -395,8 +395,7 @@ fn plan_text(
         time_saving_percent: saving(straight.time_s, plan.time_s),
         waypoints,
     });
-    doc.to_text()
-        .map_err(|e| CliError::Output(e.to_string()))
+    doc.to_text().map_err(|e| CliError::Output(e.to_string()))
 }
 
 /// The lines under the plan table: the straight legs and the saving.

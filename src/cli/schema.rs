@@ -31,8 +31,9 @@ pub fn run(a: &SchemaArgs) -> Result<(), CliError> {
             serde_json::to_string_pretty(&schemars::schema_for!(crate::model::Vehicle))
                 .map_err(|e| CliError::Output(e.to_string()))?
         }
-        SchemaKind::Plan => crate::plan::doc::PlanDoc::schema_text()
-            .map_err(|e| CliError::Output(e.to_string()))?,
+        SchemaKind::Plan => {
+            crate::plan::doc::PlanDoc::schema_text().map_err(|e| CliError::Output(e.to_string()))?
+        }
     };
     print_stdout(&(s + "\n"))?;
     Ok(())

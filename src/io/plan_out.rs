@@ -9,8 +9,8 @@ use serde_json::Value;
 use super::netcdf::format_rfc3339;
 use crate::model::{EnergyBreakdown, Margins, MarginsKept, PhaseGlide};
 use crate::plan::doc::{
-    BaselineDoc, CurrentSource, EnergyBreakdownDoc, FlightDoc, LegDoc, MarginsDoc, MarginsKeptDoc, PhaseDoc,
-    PlanDoc, Shortfall, TotalDoc, WaypointDoc,
+    BaselineDoc, CurrentSource, EnergyBreakdownDoc, FlightDoc, LegDoc, MarginsDoc, MarginsKeptDoc,
+    PhaseDoc, PlanDoc, Shortfall, TotalDoc, WaypointDoc,
 };
 use crate::plan::{LegFlight, LegPart, LegPlan, Plan, PlanStatus, Position, WaypointTag};
 

@@ -398,11 +398,7 @@ pub struct CurrentSource {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bathymetry: Option<BathymetrySource>,
     /// The box of the forecast read (NetCDF).
-    #[serde(
-        default,
-        rename = "box",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
     pub grid_box: Option<CurrentBox>,
     /// The forecast's files (NetCDF).
     #[serde(default, skip_serializing_if = "Option::is_none")]

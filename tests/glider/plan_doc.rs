@@ -80,7 +80,12 @@ fn misfits(root: &Value, s: &Value, v: &Value, path: &str, out: &mut Vec<String>
     }
     match v {
         Value::Object(o) => {
-            for r in s.get("required").and_then(Value::as_array).into_iter().flatten() {
+            for r in s
+                .get("required")
+                .and_then(Value::as_array)
+                .into_iter()
+                .flatten()
+            {
                 let r = r.as_str().unwrap();
                 if !o.contains_key(r) {
                     out.push(format!("{path}.{r}: required and missing"));
@@ -96,8 +101,12 @@ fn misfits(root: &Value, s: &Value, v: &Value, path: &str, out: &mut Vec<String>
         }
         Value::Array(items) => {
             let n = items.len() as u64;
-            if s.get("minItems").and_then(Value::as_u64).is_some_and(|m| n < m)
-                || s.get("maxItems").and_then(Value::as_u64).is_some_and(|m| n > m)
+            if s.get("minItems")
+                .and_then(Value::as_u64)
+                .is_some_and(|m| n < m)
+                || s.get("maxItems")
+                    .and_then(Value::as_u64)
+                    .is_some_and(|m| n > m)
             {
                 out.push(format!("{path}: {n} items"));
             }
@@ -150,10 +159,16 @@ fn check_plan(file: &Path, schema: &Value) -> PlanDoc {
     let mut gone = Vec::new();
     lost(&orig, &serde_json::to_value(&doc).unwrap(), "", &mut gone);
     assert!(gone.is_empty(), "{what}: the type does not keep {gone:?}");
-    assert!(doc.to_text().unwrap() == text, "{what}: not written back byte for byte");
+    assert!(
+        doc.to_text().unwrap() == text,
+        "{what}: not written back byte for byte"
+    );
     let mut bad = Vec::new();
     misfits(schema, schema, &orig, "", &mut bad);
-    assert!(bad.is_empty(), "{what}: does not fit `schema plan`: {bad:?}");
+    assert!(
+        bad.is_empty(),
+        "{what}: does not fit `schema plan`: {bad:?}"
+    );
     doc
 }
 
@@ -200,7 +215,13 @@ fn route_plans_and_the_export_fixture_read_write_back_and_fit_the_schema() {
     for n in ["counter-current-grid", "netcdf-route"] {
         let out = tmp.path().join(format!("{n}.json"));
         let m = repo().join("missions").join(format!("{n}.json"));
-        let o = run(&["route", m.to_str().unwrap(), "-q", "-o", out.to_str().unwrap()]);
+        let o = run(&[
+            "route",
+            m.to_str().unwrap(),
+            "-q",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
         assert_eq!(o.status.code(), Some(0), "{n}: {}", stderr(&o));
         let doc = check_plan(&out, &schema);
         let r = doc.route.as_ref().expect("route adds its section");
@@ -284,7 +305,10 @@ fn a_wrong_typed_field_is_refused_by_its_path() {
     // ... and the schema check.
     let mut bad = Vec::new();
     misfits(&schema, &schema, &v, "", &mut bad);
-    assert_eq!(bad, vec![".legs[2].depth_m: string where the schema has [\"number\",\"null\"]"]);
+    assert_eq!(
+        bad,
+        vec![".legs[2].depth_m: string where the schema has [\"number\",\"null\"]"]
+    );
     // An unknown key is what deny-unknown-fields would refuse: it does not
     // come back, and the schema does not list it.
     let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&fixture).unwrap()).unwrap();

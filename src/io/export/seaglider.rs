@@ -158,12 +158,10 @@ pub fn parse_targets(text: &str) -> Result<Vec<Target>, ExportError> {
         let name = it.next().unwrap_or_default().to_string();
         let (mut lat, mut lon, mut radius, mut goto) = (None, None, None, None);
         for kv in it {
-            let (k, v) = kv
-                .split_once('=')
-                .ok_or_else(|| ExportError::NotKeyValue {
-                    line: i + 1,
-                    field: kv.to_string(),
-                })?;
+            let (k, v) = kv.split_once('=').ok_or_else(|| ExportError::NotKeyValue {
+                line: i + 1,
+                field: kv.to_string(),
+            })?;
             match k {
                 "lat" => lat = ddmm_to_deg(v),
                 "lon" => lon = ddmm_to_deg(v),
