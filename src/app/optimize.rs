@@ -6,11 +6,12 @@ use std::path::PathBuf;
 
 use super::{AppError, LoadedMission};
 use crate::io::map::PlanMap;
-use crate::io::plan_out::plan_json;
+use crate::io::plan_out::{current_source_doc, plan_doc};
 use crate::io::plot::encode;
 use crate::io::report_html::{ReportInput, plan_report};
 use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
 use crate::model::{AnyCycleModel, CycleModelKind};
+use crate::plan::doc::PlanDoc;
 use crate::plan::{Plan, SearchSettings, plan_mission};
 
 /// The cycle model of kind `kind` for a loaded mission (its vehicle,
@@ -32,21 +33,26 @@ pub fn mission_model(
     })
 }
 
-/// Plans a loaded mission: the plan and the JSON document `--output`
+/// Plans a loaded mission: the plan and the plan.json document `--output`
 /// writes (the same for the Python bindings' `plan`). `progress` is called
 /// once per finished leg.
 pub fn plan_document(
     loaded: &LoadedMission,
     model: &AnyCycleModel,
     progress: &(dyn Fn() + Sync),
-) -> Result<(Plan, serde_json::Value), AppError> {
+) -> Result<(Plan, PlanDoc), AppError> {
     let mut plan = plan_mission(model, &loaded.mission, &SearchSettings::default(), progress)
         .map_err(|e| AppError::Allocation(e.to_string()))?;
     // The loader's warnings (assumed units, a start past the forecast) first.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
-    let mut json = plan_json(&plan, &loaded.vehicle.name, model.kind().name());
-    json["current_source"] = loaded.current_source.clone();
-    Ok((plan, json))
+    let mut doc = plan_doc(&plan, &loaded.vehicle.name, model.kind().name());
+    doc.current_source = Some(current_source_doc(&loaded.current_source).map_err(|e| {
+        AppError::Output {
+            file: "current_source".into(),
+            message: e.to_string(),
+        }
+    })?);
+    Ok((plan, doc))
 }
 
 /// Which files to make of a plan, beside plan.json itself.

@@ -116,12 +116,12 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
             b.inc(1);
         }
     };
-    let (plan, json) = plan_document(&loaded, &model, &tick)?;
+    let (plan, doc) = plan_document(&loaded, &model, &tick)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let text =
-        serde_json::to_string_pretty(&json).map_err(|e| CliError::Output(e.to_string()))? + "\n";
+    let text = doc.to_text().map_err(|e| CliError::Output(e.to_string()))?;
+    let json = serde_json::to_value(&doc).map_err(|e| CliError::Output(e.to_string()))?;
     let want = PlanFiles {
         geojson: a.geojson.is_some(),
         kml: a.kml.is_some(),
