@@ -1,6 +1,6 @@
 //! `glider_plan.evaluate`: the cycle model over NumPy arrays.
 
-use glider::io::report::{
+use glider::app::columns::{
     CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers, lanes_flag_column, lanes_number_column,
 };
 use glider::model::{AnyCycleModel, Column, CycleColumns, CycleModel, Limit};

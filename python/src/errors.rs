@@ -3,8 +3,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use glider::cli::CliError;
-use glider::io::IoError;
+use glider::app::{AppError, IoError};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -21,11 +20,13 @@ pub fn io_error(e: IoError) -> PyErr {
     }
 }
 
-/// Bad input is a `ValueError`; a failure past the input a `RuntimeError`.
-pub fn cli_error(e: CliError) -> PyErr {
+/// A file error as [`io_error`] says; other bad input a `ValueError`; a
+/// failure past the input a `RuntimeError`.
+pub fn app_error(e: AppError) -> PyErr {
     match e {
-        CliError::BadInput(m) | CliError::Infeasible(m) => PyValueError::new_err(m),
-        CliError::Output(m) => PyRuntimeError::new_err(m),
+        AppError::Io(io) => io_error(io),
+        e if e.is_output() => PyRuntimeError::new_err(e.to_string()),
+        e => PyValueError::new_err(e.to_string()),
     }
 }
 

@@ -3,8 +3,8 @@
 //! (uniform, or a profile against depth).
 
 use glider::current::{Current, CurrentError, DepthProfile, LocalCurrent};
-use glider::io::IoError;
-use glider::io::plan_out::{FLIGHT_NUMBERS, flight_json, flight_numbers};
+use glider::app::IoError;
+use glider::app::columns::{FLIGHT_NUMBERS, flight_json, flight_numbers};
 use glider::model::ranges;
 use glider::model::{CycleConditions, CycleModel, Margins, MarginsKept};
 use glider::plan::{
@@ -40,7 +40,7 @@ fn margins(
         Some(obj) => {
             let text = json::dumps(py, obj)?;
             let m: Margins =
-                glider::io::json::parse_explained(&text, "margins").map_err(|e| match e {
+                glider::app::read::parse_explained(&text, "margins").map_err(|e| match e {
                     IoError::Parse { path, message, .. } => bad(&path, &message),
                     other => value_error(other.to_string()),
                 })?;

@@ -2,12 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
-use glider::cli::optimize::{mission_model, plan_document};
-use glider::io::mission::{load_mission, parse_mission};
+use glider::app::optimize::{mission_model, plan_document};
+use glider::app::{load_mission, parse_mission};
+use glider::plan::WaterUse;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{cli_error, detached, io_error};
+use crate::errors::{app_error, detached, io_error};
 use crate::json;
 use crate::vehicle::model_kind;
 
@@ -42,18 +43,18 @@ pub fn plan<'py>(
         let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
         let file = "<mission dict>";
         (
-            parse_mission(&text, file, &base).map_err(io_error)?,
+            parse_mission(&text, file, &base, WaterUse::Track).map_err(io_error)?,
             file.to_string(),
         )
     } else {
         let path: PathBuf = mission.extract()?;
         (
-            load_mission(Path::new(&path)).map_err(io_error)?,
+            load_mission(Path::new(&path), WaterUse::Track).map_err(io_error)?,
             path.display().to_string(),
         )
     };
-    let m = mission_model(&loaded, kind, &file).map_err(cli_error)?;
+    let m = mission_model(&loaded, kind, &file).map_err(app_error)?;
     let (_, doc) =
-        detached(py, "plan", || plan_document(&loaded, &m, &|| {}))?.map_err(cli_error)?;
+        detached(py, "plan", || plan_document(&loaded, &m, &|| {}))?.map_err(app_error)?;
     json::to_python(py, &doc)
 }

@@ -119,7 +119,7 @@ impl Vehicle {
     /// ``FileNotFoundError`` for a missing file.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        glider::io::load_vehicle_file(&path)
+        glider::app::read::load_vehicle_file(&path)
             .map(Self::new)
             .map_err(io_error)
     }
@@ -131,7 +131,7 @@ impl Vehicle {
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
         let text = json::dumps(py, d)?;
-        glider::io::parse_vehicle(&text, "<dict>")
+        glider::app::read::parse_vehicle(&text, "<dict>")
             .map(Self::new)
             .map_err(io_error)
     }

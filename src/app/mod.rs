@@ -6,6 +6,27 @@
 mod error;
 pub mod mission;
 pub mod optimize;
+pub mod route;
 
 pub use error::{AppError, status_result};
 pub use mission::{LoadedMission, load_mission, parse_mission};
+
+pub use crate::io::IoError;
+
+/// The columns of a cycle's and of a leg flight's numbers and flags, named
+/// as the CLI's tables, CSV rows and plan.json name them (the Python
+/// bindings' arrays carry the same names).
+pub mod columns {
+    pub use crate::io::plan_out::{FLIGHT_NUMBERS, flight_json, flight_numbers};
+    pub use crate::io::report::{
+        CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers, lanes_flag_column,
+        lanes_number_column,
+    };
+}
+
+/// Vehicle files and JSON read as the CLI reads them: errors name the
+/// file, line and field.
+pub mod read {
+    pub use crate::io::json::parse_explained;
+    pub use crate::io::{load_vehicle_file, parse_vehicle};
+}

@@ -46,12 +46,13 @@ pub fn plan_document(
     // The loader's warnings (assumed units, a start past the forecast) first.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
     let mut doc = plan_doc(&plan, &loaded.vehicle.name, model.kind().name());
-    doc.current_source = Some(current_source_doc(&loaded.current_source).map_err(|e| {
-        AppError::Output {
-            file: "current_source".into(),
-            message: e.to_string(),
-        }
-    })?);
+    doc.current_source =
+        Some(
+            current_source_doc(&loaded.current_source).map_err(|e| AppError::Output {
+                file: "current_source".into(),
+                message: e.to_string(),
+            })?,
+        );
     Ok((plan, doc))
 }
 

@@ -19,6 +19,9 @@ for n in netcdf-route counter-current-grid; do
   "$bin" route "missions/$n.json" -q -o "$out/$n.route.json" --geojson "$out/$n.route.geojson" \
     > "$out/$n.route.txt" || echo "exit $?" >> "$out/$n.route.txt"
 done
+# The maps and the report, as SVG and HTML (bytes, not pixels).
+"$bin" optimize missions/scs-transect.json -q --plot "$out/scs-transect.map.svg" --report "$out/scs-transect.report.html" > /dev/null
+"$bin" route missions/netcdf-route.json -q --plot "$out/netcdf-route.route-map.svg" > /dev/null
 "$bin" sweep --depth 200:1000:400 --gamma 15:45:10 --speed 0.2:0.6:0.1 -o "$out/sweep.csv"
 for f in seaglider slocum; do
   rm -rf "$out/export-$f"

@@ -1,0 +1,575 @@
+//! `route`: the least-energy (or least-time) route of a loaded mission
+//! through its water, as a plan; with the straight legs flown for
+//! comparison, a fixed-depth least-time (GGS2-style) route flown by the
+//! same leg cost, the plan.json document with its `route` section, and
+//! the route map sampled from the same ocean.
+
+use std::path::Path;
+
+use super::optimize::mission_model;
+use super::{AppError, LoadedMission};
+use crate::current::{Current, Ocean};
+use crate::io::plan_out::{current_source_doc, plan_doc};
+use crate::io::plot::draw_bytes;
+use crate::io::route_map::{RouteMap, Walls, route_figure};
+use crate::io::route_out::{RouteGeo, route_geojson};
+use crate::model::{AnyCycleModel, CycleModelKind};
+use crate::plan::doc::{
+    FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, PlanDoc, RouteDoc,
+    RouteWaypointDoc, SearchDoc, StraightDoc,
+};
+use crate::plan::route::{
+    FixedDepthGlider, MARGIN_FRACTION, RouteError, RouteField, RouteObjective, RouteProblem,
+    RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
+    route_mission,
+};
+use crate::plan::{Objective, Plan, Position, RouteMode, SearchSettings, plan_mission};
+
+/// Lattice spacings `route` accepts, km.
+pub const RESOLUTION_KM: (f64, f64) = (0.01, 1000.0);
+
+/// What to route, beside the mission.
+#[derive(Debug, Clone)]
+pub struct RouteRequest {
+    /// The cycle model that costs the legs.
+    pub model: CycleModelKind,
+    /// Lattice spacing, km (`None`: the field's grid spacing).
+    pub resolution_km: Option<f64>,
+    /// Headings per lattice node: 16 or 32.
+    pub headings: usize,
+    /// What the route minimises.
+    pub objective: RouteObjective,
+    /// The mission's name in errors.
+    pub mission_file: String,
+}
+
+/// A routed mission and what it is compared with.
+#[derive(Debug, Clone)]
+pub struct Routed {
+    /// The route's plan (the loader's warnings first).
+    pub plan: Plan,
+    /// The straight legs' plan.
+    pub straight: Plan,
+    /// The route as the search and smoothing made it.
+    pub routed: RoutedMission,
+    /// The fixed-depth least-time (GGS2-style) route and the glider it
+    /// assumed, or why there is none.
+    pub fixed_route: Result<(RoutedMission, FixedDepthGlider), String>,
+    /// That route's plan, or why there is none.
+    pub fixed: Result<(Plan, FixedDepthGlider), String>,
+    /// plan.json: the route's plan with its `route` section.
+    pub doc: PlanDoc,
+}
+
+/// Routes a loaded mission (read with
+/// [`WaterUse::Route`](crate::plan::WaterUse::Route), so its water covers
+/// the lattice). `say` hears each step as it starts.
+pub fn route(
+    loaded: &LoadedMission,
+    req: &RouteRequest,
+    say: &dyn Fn(&str),
+) -> Result<Routed, AppError> {
+    let model = mission_model(loaded, req.model, &req.mission_file)?;
+    let st = settings(loaded, req)?;
+    let problem = RouteProblem::of_mission(&model, &loaded.mission);
+    say("route: searching the lattice");
+    let free = loaded.mission.route == RouteMode::Free;
+    let routed = route_mission(&problem, free, &st).map_err(|e| match e {
+        RouteError::Lattice(message) => AppError::Mission {
+            file: req.mission_file.clone(),
+            message,
+        },
+        e @ RouteError::NoRoute { .. } => AppError::NoRoute(e.to_string()),
+    })?;
+    say("route: flying the straight legs for comparison");
+    let straight = fly_straight(&problem, &st).map_err(|e| AppError::Mission {
+        file: req.mission_file.clone(),
+        message: e.to_string(),
+    })?;
+    let (mut plan, straight_plan) = plans(&model, loaded, &routed, &straight, &st)?;
+    // The loader's warnings (assumed units, a start past the forecast)
+    // first, as `optimize` puts them.
+    plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
+    say("route: a fixed-depth least-time (GGS2-style) route for comparison");
+    let fixed_route = fixed_depth_route(&problem, loaded, &straight, &st);
+    let fixed = match &fixed_route {
+        Ok((r, glider)) => Ok((plan_of(&model, loaded, r, &st)?, *glider)),
+        Err(e) => Err(e.clone()),
+    };
+    let doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, req, &model)?;
+    Ok(Routed {
+        plan,
+        straight: straight_plan,
+        routed,
+        fixed_route,
+        fixed,
+        doc,
+    })
+}
+
+/// The lattice settings of a request: its spacing and headings checked.
+fn settings(loaded: &LoadedMission, req: &RouteRequest) -> Result<RouteSettings, AppError> {
+    let resolution_m = match req.resolution_km {
+        None => None,
+        Some(k) if k.is_finite() && k >= RESOLUTION_KM.0 && k <= RESOLUTION_KM.1 => Some(k * 1e3),
+        Some(k) => {
+            return Err(AppError::Argument {
+                flag: "--resolution-km".into(),
+                message: format!(
+                    "{k}: must be a finite number in [{}, {}]",
+                    RESOLUTION_KM.0, RESOLUTION_KM.1
+                ),
+            });
+        }
+    };
+    if req.headings != 16 && req.headings != 32 {
+        return Err(AppError::Argument {
+            flag: "--headings".into(),
+            message: format!("{}: the lattice has 16 or 32 headings", req.headings),
+        });
+    }
+    Ok(RouteSettings {
+        resolution_m,
+        headings: req.headings,
+        // The lattice's walls keep the clearance the legs keep.
+        altitude_m: loaded.mission.ocean.altitude_m,
+        objective: req.objective,
+        ..RouteSettings::default()
+    })
+}
+
+/// The route's plan and the straight legs' plan: flown at the settings the
+/// leg cost chose, or (a deadline or battery with the energy objective)
+/// allocated by `plan_mission` on the routed legs and on the mission's own.
+fn plans(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    routed: &RoutedMission,
+    straight: &RoutedMission,
+    st: &RouteSettings,
+) -> Result<(Plan, Plan), AppError> {
+    let straight = if allocates(loaded, st) {
+        plan_of_mission(model, &loaded.mission)?
+    } else {
+        plan_routed(model, straight)
+    };
+    Ok((plan_of(model, loaded, routed, st)?, straight))
+}
+
+/// Whether plans are allocated by `plan_mission` (a deadline or a battery
+/// with the energy objective) rather than flown at the leg cost's settings.
+fn allocates(loaded: &LoadedMission, st: &RouteSettings) -> bool {
+    !matches!(loaded.mission.objective, Objective::Energy) && st.objective == RouteObjective::Energy
+}
+
+/// One routed mission's plan, as [`plans`] makes it.
+fn plan_of(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    r: &RoutedMission,
+    st: &RouteSettings,
+) -> Result<Plan, AppError> {
+    if allocates(loaded, st) {
+        return plan_of_mission(model, &r.mission);
+    }
+    Ok(plan_routed(model, r))
+}
+
+/// A mission's plan allocated by `plan_mission` (a deadline or a battery).
+fn plan_of_mission(model: &AnyCycleModel, m: &crate::plan::Mission) -> Result<Plan, AppError> {
+    plan_mission(model, m, &SearchSettings::default(), &|| {})
+        .map_err(|e| AppError::Allocation(e.to_string()))
+}
+
+/// The route a fixed-depth, least-time planner (GGS2-style) would give:
+/// A* on travel time over the depth-averaged current to the mission's
+/// baseline dive depth at the baseline's horizontal speed, on the lattice
+/// glider-plan's route uses, for each pair it routes (leaving when the
+/// straight legs do); its waypoints then flown by the same leg cost as the
+/// straight legs. `Err` says why there is none.
+fn fixed_depth_route(
+    problem: &RouteProblem<'_, AnyCycleModel, Ocean>,
+    loaded: &LoadedMission,
+    straight: &RoutedMission,
+    st: &RouteSettings,
+) -> Result<(RoutedMission, FixedDepthGlider), String> {
+    let m = &loaded.mission;
+    let b = &m.baseline;
+    let glider = FixedDepthGlider {
+        least_depth_m: m.bounds.depth_m.0,
+        depth_m: b.depth_m.min(m.bounds.depth_m.1),
+        speed_mps: b.descent.speed_mps * b.descent.gamma_rad.cos(),
+    };
+    let (Some(first), Some(last)) = (m.legs.first(), m.legs.last()) else {
+        return Err("the mission has no legs".into());
+    };
+    let t0 = m.start_s.unwrap_or(0.0);
+    let pairs: Vec<(Position, Position, f64, f64)> = if loaded.mission.route == RouteMode::Free {
+        let cap = loaded
+            .mission
+            .leg_caps_m
+            .iter()
+            .copied()
+            .fold(0.0, f64::max);
+        vec![(first.start, last.end, cap, t0)]
+    } else {
+        m.legs
+            .iter()
+            .enumerate()
+            .map(|(k, l)| {
+                let cap = loaded
+                    .mission
+                    .leg_caps_m
+                    .get(k)
+                    .copied()
+                    .unwrap_or(l.depth_cap_m);
+                (
+                    l.start,
+                    l.end,
+                    cap,
+                    straight.depart_s.get(k).copied().unwrap_or(t0),
+                )
+            })
+            .collect()
+    };
+    let mut waypoints = vec![first.start];
+    let mut caps = Vec::new();
+    for (from, to, cap, t) in pairs {
+        let path = fixed_depth_time_route(problem.field, from, to, &glider, t, st)
+            .map_err(|e| e.to_string())?;
+        // The lattice's end nodes stand for the exact waypoints.
+        let inner = &path[1..path.len().saturating_sub(1).max(1)];
+        waypoints.extend_from_slice(inner);
+        waypoints.push(to);
+        caps.extend(std::iter::repeat_n(cap, inner.len() + 1));
+    }
+    let flown = fly_waypoints(problem, &waypoints, &caps, st).map_err(|e| e.to_string())?;
+    Ok((flown, glider))
+}
+
+/// What `route` saves against `straight`, percent (`None` where either is unknown).
+pub fn saving(straight: Option<f64>, route: Option<f64>) -> Option<f64> {
+    let (s, r) = (straight?, route?);
+    (s > 0.0).then(|| 100.0 * (s - r) / s)
+}
+
+/// plan.json of a route: the route's plan with a `route` section (the
+/// straight legs and the saving, the GGS2-style route, the routed
+/// waypoints and what the search did).
+fn route_doc(
+    plan: &Plan,
+    straight: &Plan,
+    fixed: &Result<(Plan, FixedDepthGlider), String>,
+    routed: &RoutedMission,
+    loaded: &LoadedMission,
+    req: &RouteRequest,
+    model: &AnyCycleModel,
+) -> Result<PlanDoc, AppError> {
+    let mut doc = plan_doc(plan, &loaded.vehicle.name, model.kind().name());
+    // Which forecast the route was searched in: the files, the box and
+    // the time steps read, as `optimize` states it.
+    doc.current_source =
+        Some(
+            current_source_doc(&loaded.current_source).map_err(|e| AppError::Output {
+                file: "current_source".into(),
+                message: e.to_string(),
+            })?,
+        );
+    let waypoints: Vec<RouteWaypointDoc> = routed
+        .mission
+        .legs
+        .iter()
+        .map(|l| l.start)
+        .chain(routed.mission.legs.last().map(|l| l.end))
+        .zip(&routed.waypoint_of)
+        .map(|(p, of)| {
+            let name = of
+                .and_then(|k| loaded.mission.waypoint_names.get(k))
+                .filter(|n| !n.is_empty());
+            let (lat, lon, x_m, y_m) = match p {
+                Position::LatLon { lat_deg, lon_deg } => (Some(lat_deg), Some(lon_deg), None, None),
+                Position::Local { x_m, y_m } => (None, None, Some(x_m), Some(y_m)),
+            };
+            RouteWaypointDoc {
+                lat,
+                lon,
+                mission_waypoint: *of,
+                name: name.cloned(),
+                x_m,
+                y_m,
+            }
+        })
+        .collect();
+    let searches: Vec<SearchDoc> = routed
+        .pairs
+        .iter()
+        .map(|r| {
+            let s = &r.stats;
+            SearchDoc {
+                edges_costed: s.edges_costed,
+                heuristic_per_m: s.lower_bound_per_m,
+                lattice_cols: s.cols,
+                lattice_cost: s.lattice_cost,
+                lattice_edges: s.lattice_edges,
+                lattice_rows: s.rows,
+                legs: r.route.waypoints.len() - 1,
+                nodes_expanded: s.expanded,
+                route_cost: s.route_cost,
+                smoothed: s.smoothed,
+                spacing_m: [s.spacing_m.0, s.spacing_m.1],
+                table_cost: s.table_cost,
+                walls: s.walls,
+            }
+        })
+        .collect();
+    doc.route = Some(RouteDoc {
+        energy_saving_percent: saving(straight.energy_j, plan.energy_j),
+        fixed_depth: match fixed {
+            Ok((f, g)) => FixedDepthDoc::Flown(FixedDepthFlown {
+                depth_m: g.depth_m,
+                distance_m: f.distance_m,
+                energy_j: f.energy_j,
+                energy_saving_percent: saving(f.energy_j, plan.energy_j),
+                legs: f.legs.len(),
+                planner: "least time at one dive depth and one speed (GGS2-style), flown by the same leg cost".into(),
+                speed_mps: g.speed_mps,
+                status: f.status.into(),
+                time_s: f.time_s,
+                time_saving_percent: saving(f.time_s, plan.time_s),
+            }),
+            Err(why) => FixedDepthDoc::None(FixedDepthNone {
+                reason: why.clone(),
+                status: NoneStatus::None,
+            }),
+        },
+        free: loaded.mission.route == RouteMode::Free,
+        headings: req.headings,
+        objective: match req.objective {
+            RouteObjective::Energy => ObjectiveDoc::Energy,
+            RouteObjective::Time => ObjectiveDoc::Time,
+        },
+        searches,
+        straight: StraightDoc {
+            distance_m: straight.distance_m,
+            energy_j: straight.energy_j,
+            status: straight.status.into(),
+            time_s: straight.time_s,
+        },
+        time_saving_percent: saving(straight.time_s, plan.time_s),
+        waypoints,
+    });
+    Ok(doc)
+}
+
+/// The route as GeoJSON (waypoints unnamed: the route's own turning
+/// points have no names yet).
+pub fn route_geojson_bytes(
+    r: &Routed,
+    loaded: &LoadedMission,
+    file: &str,
+) -> Result<Vec<u8>, AppError> {
+    let names = vec![String::new(); r.plan.legs.len() + 1];
+    let route =
+        RouteGeo::new(&r.plan, &names, loaded.mission.origin).map_err(|e| AppError::Mission {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+    let g = serde_json::to_string_pretty(&route_geojson(&route)).map_err(|e| AppError::Output {
+        file: "GeoJSON".into(),
+        message: e.to_string(),
+    })?;
+    Ok((g + "\n").into_bytes())
+}
+
+/// The box a route map shows, in the field's frame, and its sampling.
+struct MapFrame {
+    /// Lower corner (first axis, second axis).
+    lo: (f64, f64),
+    /// Upper corner.
+    hi: (f64, f64),
+    /// Metres per frame unit on each axis.
+    unit: (f64, f64),
+    /// The side of a wall cell, m (100 along the longer side).
+    cell_m: f64,
+    /// Where the field has data.
+    extent: Option<((f64, f64), (f64, f64))>,
+    /// Whether the positions are lat/lon.
+    latlon: bool,
+}
+
+impl MapFrame {
+    /// The box round the tracks: each side padded by a tenth and the
+    /// narrow axis up to half the wide one, then widened as far as the
+    /// route search's lattice reaches (its default margin beyond the
+    /// tracks), so land and shoals the search went around are drawn whole;
+    /// a field larger than that (a basin-wide grid) is not drawn whole.
+    fn round(tracks: &[&[Position]], ocean: &Ocean) -> MapFrame {
+        let (mut lo, mut hi) = (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        );
+        for p in tracks.iter().flat_map(|t| t.iter()) {
+            let (a, b) = p.coords();
+            lo = (lo.0.min(a), lo.1.min(b));
+            hi = (hi.0.max(a), hi.1.max(b));
+        }
+        let first = tracks[0][0];
+        let unit = match first {
+            Position::LatLon { lat_deg, .. } => {
+                let m = crate::plan::route::lattice::metres_per_degree();
+                (m, m * lat_deg.to_radians().cos().max(0.05))
+            }
+            Position::Local { .. } => (1.0, 1.0),
+        };
+        let (w0, w1) = ((hi.0 - lo.0) * unit.0, (hi.1 - lo.1) * unit.1);
+        let side = 0.5 * w0.max(w1).max(1.0);
+        let pad = |w: f64, u: f64| (0.1 * w).max(0.5 * (side - w)).max(0.0) / u;
+        let (p0, p1) = (pad(w0, unit.0), pad(w1, unit.1));
+        let track = (lo, hi);
+        let (mut lo, mut hi) = ((lo.0 - p0, lo.1 - p1), (hi.0 + p0, hi.1 + p1));
+        let extent = RouteField::extent(ocean);
+        if let Some(((a0, a1), (b0, b1))) = extent {
+            let reach = MARGIN_FRACTION * w0.max(w1);
+            let (r0, r1) = (reach / unit.0, reach / unit.1);
+            let (t_lo, t_hi) = track;
+            let (c0, c1) = (a0.max(t_lo.0 - r0), a1.min(t_hi.0 + r0));
+            let (d0, d1) = (b0.max(t_lo.1 - r1), b1.min(t_hi.1 + r1));
+            (lo, hi) = ((c0.min(lo.0), d0.min(lo.1)), (c1.max(hi.0), d1.max(hi.1)));
+        }
+        let cell_m = ((hi.0 - lo.0) * unit.0).max((hi.1 - lo.1) * unit.1) / 100.0;
+        MapFrame {
+            lo,
+            hi,
+            unit,
+            cell_m,
+            extent,
+            latlon: matches!(first, Position::LatLon { .. }),
+        }
+    }
+
+    /// A wall cell's size in frame units.
+    fn cell(&self) -> (f64, f64) {
+        (self.cell_m / self.unit.0, self.cell_m / self.unit.1)
+    }
+
+    /// The position at frame coordinates (`a`, `b`).
+    fn at(&self, a: f64, b: f64) -> Position {
+        if self.latlon {
+            Position::LatLon {
+                lat_deg: a,
+                lon_deg: b,
+            }
+        } else {
+            Position::Local { x_m: a, y_m: b }
+        }
+    }
+
+    /// Land, and water shallower than `least_m`, at the centre of every
+    /// wall cell inside the field.
+    fn walls(&self, ocean: &Ocean, least_m: f64) -> (Vec<Position>, Vec<Position>) {
+        let (lo, hi, cell) = (self.lo, self.hi, self.cell());
+        let inside = |a: f64, b: f64| {
+            self.extent
+                .is_none_or(|((a0, a1), (b0, b1))| a >= a0 && a <= a1 && b >= b0 && b <= b1)
+        };
+        let (mut land, mut shallow) = (Vec::new(), Vec::new());
+        let n = |w: f64, c: f64| ((w / c).ceil() as usize).max(1);
+        for i in 0..n(hi.0 - lo.0, cell.0) {
+            for j in 0..n(hi.1 - lo.1, cell.1) {
+                let (a, b) = (
+                    lo.0 + (i as f64 + 0.5) * cell.0,
+                    lo.1 + (j as f64 + 0.5) * cell.1,
+                );
+                if !inside(a, b) {
+                    continue;
+                }
+                let p = self.at(a, b);
+                match (ocean.local(&p), ocean.water_depth_m(&p)) {
+                    (None, _) => land.push(p),
+                    (Some(_), Some(d)) if d < least_m => shallow.push(p),
+                    _ => {}
+                }
+            }
+        }
+        (land, shallow)
+    }
+
+    /// Arrows of the depth-averaged current to `depth_m` (or the
+    /// clearance above a shallower floor) at `time_s`: 25 along the longer
+    /// side, as far apart on the shorter, where a glider can dive.
+    fn arrows(
+        &self,
+        ocean: &Ocean,
+        least_m: f64,
+        depth_m: f64,
+        time_s: f64,
+    ) -> Vec<(Position, Current)> {
+        let (lo, hi, unit) = (self.lo, self.hi, self.unit);
+        let step_m = self.cell_m * 100.0 / 24.0;
+        let count = |w: f64, u: f64| ((w * u / step_m).round() as usize).max(1);
+        let (k0, k1) = (count(hi.0 - lo.0, unit.0), count(hi.1 - lo.1, unit.1));
+        let mut arrows = Vec::new();
+        for i in 0..=k0 {
+            for j in 0..=k1 {
+                let a = lo.0 + (hi.0 - lo.0) * i as f64 / k0 as f64;
+                let b = lo.1 + (hi.1 - lo.1) * j as f64 / k1 as f64;
+                let p = self.at(a, b);
+                let water = ocean.water_depth_m(&p).unwrap_or(f64::INFINITY);
+                if let Some(l) = ocean.local(&p)
+                    && water >= least_m
+                {
+                    let dive = depth_m.min(water - ocean.altitude_m);
+                    arrows.push((p, l.dac_at(dive, time_s)));
+                }
+            }
+        }
+        arrows
+    }
+}
+
+/// The waypoints of a track of legs: each start, then the last end.
+fn track(legs: &[crate::plan::Leg]) -> Vec<Position> {
+    let mut pts: Vec<Position> = legs.iter().map(|l| l.start).collect();
+    pts.extend(legs.last().map(|l| l.end));
+    pts
+}
+
+/// The route map, drawn as `path`'s extension says: the route, the
+/// straight legs and the GGS2-style route over land and water too shallow
+/// to dive on a 100-cell grid along the longer side of the routes' box,
+/// with arrows of the depth-averaged current (to the deepest allowed dive,
+/// or the clearance above the floor where the water is shallower; at the
+/// start).
+pub fn route_map(r: &Routed, loaded: &LoadedMission, path: &Path) -> Result<Vec<u8>, AppError> {
+    let m = &loaded.mission;
+    let ocean = &*m.ocean;
+    let straight = track(&m.legs);
+    let route = track(&r.routed.mission.legs);
+    let fixed = r.fixed_route.as_ref().ok();
+    let fixed_track = fixed.map_or_else(Vec::new, |(f, _)| track(&f.mission.legs));
+    let frame = MapFrame::round(&[&straight, &route, &fixed_track], ocean);
+    let depth = m.bounds.depth_m.1;
+    let least_m = m.bounds.depth_m.0 + ocean.altitude_m;
+    let (land, shallow) = frame.walls(ocean, least_m);
+    let arrows = frame.arrows(ocean, least_m, depth, m.start_s.unwrap_or(0.0));
+    let fig = route_figure(&RouteMap {
+        title: format!("{}: route and straight legs", m.name),
+        straight: &straight,
+        route: &route,
+        fixed_depth: &fixed_track,
+        fixed_depth_label: fixed.map_or_else(String::new, |(_, g)| {
+            format!(
+                "fixed-depth least-time route (GGS2-style, {:.0} m)",
+                g.depth_m
+            )
+        }),
+        arrows: &arrows,
+        arrow_label: format!("depth-averaged current to {depth:.0} m or the floor, at the start"),
+        walls: Walls {
+            land: &land,
+            shallow: &shallow,
+            cell: frame.cell(),
+        },
+    });
+    Ok(draw_bytes(&fig, path)?)
+}
