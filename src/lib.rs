@@ -48,8 +48,7 @@ pub mod sweep;
 pub use app::{AppError, LoadedMission};
 pub use current::{CurrentField, Ocean};
 pub use model::{
-    AnyCycleModel, CycleConditions, CycleModel, CycleModelKind, CycleSetting, Ecm, Margins,
-    Vehicle,
+    AnyCycleModel, CycleConditions, CycleModel, CycleModelKind, CycleSetting, Ecm, Margins, Vehicle,
 };
 pub use plan::doc::PlanDoc;
 pub use plan::route::{RouteProblem, RouteSettings, route_mission};

@@ -43,124 +43,187 @@ pub fn load_grid(path: &Path) -> Result<CurrentGrid, IoError> {
 /// Parses and validates the text of a current grid file (see
 /// [`load_grid`]); `file` names it in errors.
 pub fn parse_grid(text: &str, file: &str) -> Result<CurrentGrid, IoError> {
-    let file = file.to_string();
     let text = json::strip_bom(text);
-    let g: GridFile = json::parse_explained(text, &file)?;
-    let bad = |p: &str, msg: String| IoError::invalid(&file, text, p, msg);
+    let g: GridFile = json::parse_explained(text, file)?;
+    let cx = Cx { file, text };
     let (frame, a0, a1, n0, n1) = match (g.lat, g.lon, g.x_m, g.y_m) {
         (Some(a), Some(b), None, None) => (Frame::LatLon, a, b, "lat", "lon"),
         (None, None, Some(a), Some(b)) => (Frame::Local, a, b, "x_m", "y_m"),
         _ => {
-            return Err(bad(
-                "",
-                "a grid needs axes lat and lon, or x_m and y_m".into(),
-            ));
+            return Err(cx.bad("", "a grid needs axes lat and lon, or x_m and y_m".into()));
         }
     };
-    let depth_axis = g.depth_m.clone().unwrap_or_default();
-    let mut axes = vec![(n0, &a0), (n1, &a1)];
-    if g.depth_m.is_some() {
-        axes.push(("depth_m", &depth_axis));
+    check_axis(&cx, n0, &a0)?;
+    check_axis(&cx, n1, &a1)?;
+    if let Some(d) = &g.depth_m {
+        check_axis(&cx, "depth_m", d)?;
     }
-    for (name, ax) in axes {
-        let (lo, hi) = match name {
-            "lat" => (-90.0, 90.0),
-            "lon" => (-180.0, 360.0),
-            "depth_m" => (0.0, 12_000.0),
-            _ => (-MAX_LOCAL_M, MAX_LOCAL_M),
-        };
-        if ax.is_empty() {
-            return Err(bad(name, "axis is empty".into()));
-        }
-        if let Some(i) = ax
-            .iter()
-            .position(|v| !(v.is_finite() && *v >= lo && *v <= hi))
-        {
-            return Err(bad(
-                &format!("{name}[{i}]"),
-                format!("{} is outside [{lo}, {hi}]", ax[i]),
-            ));
-        }
-        if let Some(i) = ax.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(bad(
-                &format!("{name}[{}]", i + 1),
-                "axis must increase strictly".into(),
-            ));
-        }
-    }
+    let shape = Shape {
+        layered: g.depth_m.is_some(),
+        depths: g.depth_m.as_ref().map_or(1, Vec::len),
+        rows: (n0, a0.len()),
+        cols: (n1, a1.len()),
+    };
+    let north = read_component(&cx, "north_mps", &g.north_mps, &shape)?;
+    let east = read_component(&cx, "east_mps", &g.east_mps, &shape)?;
     let depths = g.depth_m.clone().unwrap_or_else(|| vec![0.0]);
-    let read = |name: &str, v: &serde_json::Value| -> Result<Vec<Vec<Vec<f64>>>, IoError> {
-        // Normalise to [k][i][j].
-        let layers: Vec<&serde_json::Value> = if g.depth_m.is_some() {
-            v.as_array()
-                .ok_or_else(|| bad(name, "must be an array over depth_m".into()))?
-                .iter()
-                .collect()
+    let (nodes, land) = grid_nodes(&cx, &north, &east, &depths, &a0, &a1, shape.layered)?;
+    Ok(CurrentGrid {
+        frame,
+        axis0: a0,
+        axis1: a1,
+        nodes,
+        land: if land.contains(&true) {
+            land
         } else {
-            vec![v]
+            Vec::new()
+        },
+    })
+}
+
+/// Errors of one grid text: names the file and finds each path's line.
+struct Cx<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Cx<'_> {
+    fn bad(&self, path: &str, message: String) -> IoError {
+        IoError::invalid(self.file, self.text, path, message)
+    }
+}
+
+/// A grid axis: not empty, within its physical range, strictly increasing.
+fn check_axis(cx: &Cx, name: &str, ax: &[f64]) -> Result<(), IoError> {
+    let (lo, hi) = match name {
+        "lat" => (-90.0, 90.0),
+        "lon" => (-180.0, 360.0),
+        "depth_m" => (0.0, 12_000.0),
+        _ => (-MAX_LOCAL_M, MAX_LOCAL_M),
+    };
+    if ax.is_empty() {
+        return Err(cx.bad(name, "axis is empty".into()));
+    }
+    if let Some(i) = ax
+        .iter()
+        .position(|v| !(v.is_finite() && *v >= lo && *v <= hi))
+    {
+        return Err(cx.bad(
+            &format!("{name}[{i}]"),
+            format!("{} is outside [{lo}, {hi}]", ax[i]),
+        ));
+    }
+    if let Some(i) = ax.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(cx.bad(
+            &format!("{name}[{}]", i + 1),
+            "axis must increase strictly".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The shape a component must have: `[k][i][j]` over depth (`layered`),
+/// else `[i][j]`; rows and columns as (axis name, length).
+struct Shape {
+    layered: bool,
+    depths: usize,
+    rows: (&'static str, usize),
+    cols: (&'static str, usize),
+}
+
+/// One component as `[k][i][j]`, m/s, NaN where the node has no water.
+fn read_component(
+    cx: &Cx,
+    name: &str,
+    v: &serde_json::Value,
+    shape: &Shape,
+) -> Result<Vec<Vec<Vec<f64>>>, IoError> {
+    let layers: Vec<&serde_json::Value> = if shape.layered {
+        v.as_array()
+            .ok_or_else(|| cx.bad(name, "must be an array over depth_m".into()))?
+            .iter()
+            .collect()
+    } else {
+        vec![v]
+    };
+    if layers.len() != shape.depths {
+        return Err(cx.bad(
+            name,
+            format!(
+                "has {} depth layers, depth_m has {}",
+                layers.len(),
+                shape.depths
+            ),
+        ));
+    }
+    let mut out = Vec::new();
+    for (k, layer) in layers.iter().enumerate() {
+        let pk = if shape.layered {
+            format!("{name}[{k}]")
+        } else {
+            name.to_string()
         };
-        if layers.len() != depths.len() {
-            return Err(bad(
-                name,
-                format!(
-                    "has {} depth layers, depth_m has {}",
-                    layers.len(),
-                    depths.len()
-                ),
-            ));
+        out.push(read_layer(cx, &pk, layer, shape)?);
+    }
+    Ok(out)
+}
+
+/// One depth layer `[i][j]` of a component; `pk` is its path.
+fn read_layer(
+    cx: &Cx,
+    pk: &str,
+    layer: &serde_json::Value,
+    shape: &Shape,
+) -> Result<Vec<Vec<f64>>, IoError> {
+    let ((n0, len0), (n1, len1)) = (shape.rows, shape.cols);
+    let rows = layer
+        .as_array()
+        .ok_or_else(|| cx.bad(pk, format!("must be an array over {n0}")))?;
+    if rows.len() != len0 {
+        return Err(cx.bad(pk, format!("has {} rows, {n0} has {len0}", rows.len())));
+    }
+    let mut lay = Vec::with_capacity(len0);
+    for (i, r) in rows.iter().enumerate() {
+        let pi = format!("{pk}[{i}]");
+        let cols = r
+            .as_array()
+            .ok_or_else(|| cx.bad(&pi, format!("must be an array over {n1}")))?;
+        if cols.len() != len1 {
+            return Err(cx.bad(&pi, format!("has {} values, {n1} has {len1}", cols.len())));
         }
-        let mut out = Vec::new();
-        for (k, layer) in layers.iter().enumerate() {
-            let pk = if g.depth_m.is_some() {
-                format!("{name}[{k}]")
-            } else {
-                name.to_string()
-            };
-            let rows = layer
-                .as_array()
-                .ok_or_else(|| bad(&pk, format!("must be an array over {n0}")))?;
-            if rows.len() != a0.len() {
-                return Err(bad(
-                    &pk,
-                    format!("has {} rows, {n0} has {}", rows.len(), a0.len()),
-                ));
-            }
-            let mut lay = Vec::new();
-            for (i, r) in rows.iter().enumerate() {
-                let pi = format!("{pk}[{i}]");
-                let cols = r
-                    .as_array()
-                    .ok_or_else(|| bad(&pi, format!("must be an array over {n1}")))?;
-                if cols.len() != a1.len() {
-                    return Err(bad(
-                        &pi,
-                        format!("has {} values, {n1} has {}", cols.len(), a1.len()),
+        let mut row = Vec::with_capacity(len1);
+        for (j, c) in cols.iter().enumerate() {
+            match c.as_f64() {
+                Some(x) if x.is_finite() && x.abs() <= MAX_CURRENT_MPS => row.push(x),
+                // No water at this node (land), checked per node below.
+                _ if c.is_null() => row.push(f64::NAN),
+                _ => {
+                    return Err(cx.bad(
+                        &format!("{pi}[{j}]"),
+                        format!(
+                            "must be a number of m/s within +-{MAX_CURRENT_MPS} (or null where there is no water), got {c}"
+                        ),
                     ));
                 }
-                let mut row = Vec::new();
-                for (j, c) in cols.iter().enumerate() {
-                    match c.as_f64() {
-                        Some(x) if x.is_finite() && x.abs() <= MAX_CURRENT_MPS => row.push(x),
-                        // No water at this node (land), checked per node below.
-                        _ if c.is_null() => row.push(f64::NAN),
-                        _ => {
-                            return Err(bad(
-                                &format!("{pi}[{j}]"),
-                                format!(
-                                    "must be a number of m/s within +-{MAX_CURRENT_MPS} (or null where there is no water), got {c}"
-                                ),
-                            ));
-                        }
-                    }
-                }
-                lay.push(row);
             }
-            out.push(lay);
         }
-        Ok(out)
-    };
-    let north = read("north_mps", &g.north_mps)?;
-    let east = read("east_mps", &g.east_mps)?;
+        lay.push(row);
+    }
+    Ok(lay)
+}
+
+/// The grid's profiles, and which nodes are land (null in every layer of
+/// both components; null in some only is refused).
+#[allow(clippy::too_many_arguments)]
+fn grid_nodes(
+    cx: &Cx,
+    north: &[Vec<Vec<f64>>],
+    east: &[Vec<Vec<f64>>],
+    depths: &[f64],
+    a0: &[f64],
+    a1: &[f64],
+    layered: bool,
+) -> Result<(Vec<DepthProfile>, Vec<bool>), IoError> {
     let mut nodes = Vec::with_capacity(a0.len() * a1.len());
     let mut land = Vec::with_capacity(a0.len() * a1.len());
     for i in 0..a0.len() {
@@ -169,12 +232,12 @@ pub fn parse_grid(text: &str, file: &str) -> Result<CurrentGrid, IoError> {
             let mut e: Vec<f64> = east.iter().map(|l| l[i][j]).collect();
             let dry = n.iter().chain(&e).filter(|v| v.is_nan()).count();
             if dry > 0 && dry < n.len() + e.len() {
-                let at = if g.depth_m.is_some() {
+                let at = if layered {
                     format!("north_mps[..][{i}][{j}]")
                 } else {
                     format!("north_mps[{i}][{j}]")
                 };
-                return Err(bad(
+                return Err(cx.bad(
                     &at,
                     format!(
                         "node ({}, {}) is null (no water) in some components or depths only: \
@@ -190,23 +253,13 @@ pub fn parse_grid(text: &str, file: &str) -> Result<CurrentGrid, IoError> {
                 e.fill(0.0);
             }
             nodes.push(
-                DepthProfile::new(depths.clone(), n, e, "grid").map_err(|err| {
+                DepthProfile::new(depths.to_vec(), n, e, "grid").map_err(|err| {
                     let crate::current::CurrentError::Invalid { path, message } = err;
                     let p = path.strip_prefix("grid.").unwrap_or(&path);
-                    bad(p, message)
+                    cx.bad(p, message)
                 })?,
             );
         }
     }
-    Ok(CurrentGrid {
-        frame,
-        axis0: a0,
-        axis1: a1,
-        nodes,
-        land: if land.contains(&true) {
-            land
-        } else {
-            Vec::new()
-        },
-    })
+    Ok((nodes, land))
 }
