@@ -315,6 +315,57 @@ fn route_label(lp: &LegPlan, width: usize) -> String {
     }
 }
 
+/// The lines under the plan table: totals, the baseline and the saving,
+/// the legs' clock times and the warnings.
+fn plan_totals(o: &mut String, plan: &Plan) {
+    let na = |v: Option<f64>, scale: f64, prec: usize| {
+        v.map_or("n/a".to_string(), |x| format!("{:.prec$}", x / scale))
+    };
+    let _ = writeln!(
+        *o,
+        "total: {:.2} km, {} h ({} days), {} kJ",
+        plan.distance_m / 1e3,
+        na(plan.time_s, 3600.0, 1),
+        na(plan.time_s, 86400.0, 2),
+        na(plan.energy_j, 1e3, 1),
+    );
+    let what = match plan.objective {
+        crate::plan::Objective::TimeWithBattery(_) => "time",
+        _ => "energy",
+    };
+    match (plan.baseline_energy_j, plan.baseline_time_s) {
+        (Some(b), Some(t)) => {
+            let saving = plan
+                .saving_percent()
+                .map_or(String::new(), |s| format!("; {what} saving {s:.1}%"));
+            let _ = writeln!(
+                *o,
+                "baseline (one fixed setting): {:.1} kJ, {:.1} h{saving}",
+                b / 1e3,
+                t / 3600.0
+            );
+        }
+        _ => {
+            let _ = writeln!(*o, "baseline (one fixed setting): cannot fly every leg");
+        }
+    }
+    if plan.start_s.is_some() {
+        let _ = writeln!(*o, "times (UTC):");
+        for lp in &plan.legs {
+            let _ = writeln!(
+                *o,
+                "  leg {:>3}  depart {}  arrive {}",
+                lp.leg.index + 1,
+                format_rfc3339(lp.depart_s),
+                format_rfc3339(lp.arrive_s)
+            );
+        }
+    }
+    for w in &plan.warnings {
+        let _ = writeln!(*o, "warning: {w}");
+    }
+}
+
 /// The readable plan table for stdout.
 pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
     let mut o = String::new();
@@ -420,52 +471,7 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
             }
         }
     }
-    let na = |v: Option<f64>, scale: f64, prec: usize| {
-        v.map_or("n/a".to_string(), |x| format!("{:.prec$}", x / scale))
-    };
-    let _ = writeln!(
-        o,
-        "total: {:.2} km, {} h ({} days), {} kJ",
-        plan.distance_m / 1e3,
-        na(plan.time_s, 3600.0, 1),
-        na(plan.time_s, 86400.0, 2),
-        na(plan.energy_j, 1e3, 1),
-    );
-    let what = match plan.objective {
-        crate::plan::Objective::TimeWithBattery(_) => "time",
-        _ => "energy",
-    };
-    match (plan.baseline_energy_j, plan.baseline_time_s) {
-        (Some(b), Some(t)) => {
-            let saving = plan
-                .saving_percent()
-                .map_or(String::new(), |s| format!("; {what} saving {s:.1}%"));
-            let _ = writeln!(
-                o,
-                "baseline (one fixed setting): {:.1} kJ, {:.1} h{saving}",
-                b / 1e3,
-                t / 3600.0
-            );
-        }
-        _ => {
-            let _ = writeln!(o, "baseline (one fixed setting): cannot fly every leg");
-        }
-    }
-    if plan.start_s.is_some() {
-        let _ = writeln!(o, "times (UTC):");
-        for lp in &plan.legs {
-            let _ = writeln!(
-                o,
-                "  leg {:>3}  depart {}  arrive {}",
-                lp.leg.index + 1,
-                format_rfc3339(lp.depart_s),
-                format_rfc3339(lp.arrive_s)
-            );
-        }
-    }
-    for w in &plan.warnings {
-        let _ = writeln!(o, "warning: {w}");
-    }
+    plan_totals(&mut o, plan);
     o
 }
 
