@@ -28,6 +28,14 @@ pub enum AppError {
         /// What is wrong, with the value.
         message: String,
     },
+    /// A command-line or call argument cannot be read.
+    #[error("{flag}: {message}")]
+    Unreadable {
+        /// The flag or argument (`--time`).
+        flag: String,
+        /// Why it cannot be read.
+        message: String,
+    },
     /// The mission asks for something its outputs cannot give (a route on
     /// the globe of x/y waypoints without an origin, a route with no
     /// lattice); `file` is the mission.

@@ -1,20 +1,16 @@
 //! `glider-plan currents MISSION`: the depth-averaged current a glider
 //! would see over the mission's box, as CSV and as a map.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
 
 use super::{CliError, print_stdout};
-use crate::app::{LoadedMission, load_mission};
-use crate::current::{LocalCurrent, Probe, Water};
-use crate::io::current_map::{DacMap, MapCell, dac_map_bytes};
-use crate::io::netcdf::{format_rfc3339, parse_rfc3339};
+use crate::app::currents::{CurrentsRequest, currents};
+use crate::app::load_mission;
+use crate::io::netcdf::format_rfc3339;
 use crate::io::plot::check_figure_path;
 use crate::io::write::Outputs;
-use crate::plan::Position;
-use crate::plan::geometry::interpolate;
 
 /// Flags of `currents`.
 #[derive(Debug, Clone, Args)]
@@ -38,178 +34,14 @@ pub struct CurrentsArgs {
     pub plot: Option<PathBuf>,
 }
 
-/// One node of the box: position in the frame, and what is there.
-struct Node {
-    a0: f64,
-    a1: f64,
-    cell: MapCell,
-    water_m: Option<f64>,
-}
-
-/// The nodes the map and CSV show: the grid's own nodes, or a 25 x 25
-/// lattice over the route's box for fields that are not gridded.
-fn lattice(m: &LoadedMission) -> (Vec<f64>, Vec<f64>) {
-    if let Some(g) = m.mission.ocean.field.grid() {
-        return (g.axis0.clone(), g.axis1.clone());
-    }
-    let pts: Vec<(f64, f64)> = m
-        .mission
-        .legs
-        .iter()
-        .flat_map(|l| [l.start.coords(), l.end.coords()])
-        .collect();
-    let r = |f: fn(&(f64, f64)) -> f64| {
-        let lo = pts.iter().map(f).fold(f64::INFINITY, f64::min);
-        let hi = pts.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
-        let pad = 0.1 * (hi - lo).max(1e-9);
-        (lo - pad, hi + pad)
-    };
-    let axis = |(lo, hi): (f64, f64)| -> Vec<f64> {
-        (0..25).map(|k| lo + (hi - lo) * k as f64 / 24.0).collect()
-    };
-    (axis(r(|p| p.0)), axis(r(|p| p.1)))
-}
-
-fn sample(m: &LoadedMission, a0: f64, a1: f64, depth_m: f64, time_s: f64) -> Node {
-    let floor = m
-        .mission
-        .ocean
-        .floor
-        .as_ref()
-        .and_then(|f| f.water_at(a0, a1));
-    let local: Option<LocalCurrent> = match m.mission.ocean.field.probe(a0, a1) {
-        Probe::Water(l) => Some(l),
-        Probe::Coast(l) if matches!(floor, Some(Water::Depth(_))) => Some(l),
-        Probe::Outside => {
-            return Node {
-                a0,
-                a1,
-                cell: MapCell {
-                    dac_mps: None,
-                    land: false,
-                },
-                water_m: None,
-            };
-        }
-        _ => None,
-    };
-    let (land, water_m) = match (local.is_none(), floor) {
-        (true, _) | (_, Some(Water::Land)) => (true, Some(0.0)),
-        (_, Some(Water::Depth(d))) => (false, d.is_finite().then_some(d)),
-        _ => (false, None),
-    };
-    let dac_mps = local.filter(|_| !land).map(|l| {
-        let cap = water_m.map_or(depth_m, |w| {
-            depth_m.min(w - m.mission.ocean.altitude_m).max(0.0)
-        });
-        let c = l.dac_at(cap, time_s);
-        (c.east_mps, c.north_mps)
-    });
-    Node {
-        a0,
-        a1,
-        cell: MapCell { dac_mps, land },
-        water_m,
-    }
-}
-
-/// The moment to show, s since 1970 UTC, and whether it is a clock time.
-fn moment(a: &CurrentsArgs, m: &LoadedMission) -> Result<(f64, bool), CliError> {
-    let t = match &a.time {
-        Some(t) => Some(parse_rfc3339(t).map_err(|e| CliError::BadInput(format!("--time: {e}")))?),
-        None => m.mission.start_s,
-    };
-    let range = m.mission.ocean.field.time_range_s();
-    if let (Some(t), Some((t0, t1))) = (t, range)
-        && t < t0
-    {
-        return Err(CliError::BadInput(format!(
-            "--time {} is before the current's first time {} (it covers {} to {})",
-            format_rfc3339(t),
-            format_rfc3339(t0),
-            format_rfc3339(t0),
-            format_rfc3339(t1)
-        )));
-    }
-    Ok(match (t, range) {
-        (Some(t), _) => (t, true),
-        (None, Some((t0, _))) => (t0, true),
-        (None, None) => (0.0, false),
-    })
-}
-
-/// A coordinate to 6 decimals (a micro-degree, 1 um), trailing zeros cut:
-/// the file's float32 axes print as written.
-fn coord(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.to_string() }
-}
-
-fn csv_text(nodes: &[Node], geographic: bool, time: &str) -> String {
-    let mut csv = String::from(if geographic {
-        "lat,lon,time,dac_east_mps,dac_north_mps,dac_speed_mps,water_depth_m\n"
-    } else {
-        "x_m,y_m,time,dac_east_mps,dac_north_mps,dac_speed_mps,water_depth_m\n"
-    });
-    for n in nodes
-        .iter()
-        .filter(|n| n.cell.land || n.cell.dac_mps.is_some())
-    {
-        let (e, nn, s) = match n.cell.dac_mps {
-            Some((e, nn)) => (
-                format!("{e:.5}"),
-                format!("{nn:.5}"),
-                format!("{:.5}", e.hypot(nn)),
-            ),
-            None => Default::default(),
-        };
-        let w = n.water_m.map(|w| format!("{w:.1}")).unwrap_or_default();
-        let _ = writeln!(
-            csv,
-            "{},{},{time},{e},{nn},{s},{w}",
-            coord(n.a0),
-            coord(n.a1)
-        );
-    }
-    csv
-}
-
-/// The route as map points (lon unrolled onto the map's x range; local km).
-fn route_points(m: &LoadedMission, x0: f64, geographic: bool) -> Vec<(f64, f64)> {
-    let to_xy = |p: &Position| {
-        let (a0, a1) = p.coords();
-        if geographic {
-            (x0 + (a1 - x0).rem_euclid(360.0), a0)
-        } else {
-            (a1 / 1e3, a0 / 1e3)
-        }
-    };
-    let mut out = Vec::new();
-    for l in &m.mission.legs {
-        for k in 0..=32 {
-            out.push(to_xy(&interpolate(&l.start, &l.end, f64::from(k) / 32.0)));
-        }
-    }
-    // A point exactly on the wrap can land a turn away: keep it continuous.
-    for k in 1..out.len() {
-        if geographic {
-            let d = out[k].0 - out[k - 1].0;
-            out[k].0 -= 360.0 * (d / 360.0).round();
-        }
-    }
-    out
-}
-
 /// Runs `currents`.
 pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
     let m = load_mission(&a.mission, crate::plan::WaterUse::Track)?;
-    let depth_m = a.depth.unwrap_or(m.mission.bounds.depth_m.1);
-    if !(depth_m.is_finite() && depth_m > 0.0 && depth_m <= 12_000.0) {
-        return Err(CliError::BadInput(format!(
-            "--depth {depth_m}: must be a depth in (0, 12000] m"
-        )));
-    }
+    let req = CurrentsRequest {
+        depth_m: a.depth,
+        time: a.time.clone(),
+    };
+    req.depth_for(&m)?;
     if let Some(p) = &a.plot {
         check_figure_path("--plot", p)?;
     }
@@ -221,68 +53,22 @@ pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
     }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
-    let (time_s, clock) = moment(a, &m)?;
-    let geographic = matches!(m.mission.legs[0].start, Position::LatLon { .. });
-    let (ax0, ax1) = lattice(&m);
-    let nodes: Vec<Node> = ax0
-        .iter()
-        .flat_map(|&a0| ax1.iter().map(move |&a1| (a0, a1)))
-        .map(|(a0, a1)| sample(&m, a0, a1, depth_m, time_s))
-        .collect();
-    let time = if clock {
-        format_rfc3339(time_s)
-    } else {
-        String::new()
-    };
-    let csv = csv_text(&nodes, geographic, &time);
+    let c = currents(&m, &req)?;
+    let csv = c.csv();
     if let Some(id) = out_csv {
         outs.put(id, csv.as_bytes())?;
     }
     if let (Some(id), Some(p)) = (out_plot, &a.plot) {
-        let (xs, ys): (Vec<f64>, Vec<f64>) = if geographic {
-            (ax1.clone(), ax0.clone())
-        } else {
-            (
-                ax1.iter().map(|v| v / 1e3).collect(),
-                ax0.iter().map(|v| v / 1e3).collect(),
-            )
-        };
-        let route = route_points(&m, xs[0], geographic);
-        let mut waypoints = vec![(route[0].0, route[0].1, m.mission.waypoint_names[0].clone())];
-        for (k, name) in m.mission.waypoint_names.iter().enumerate().skip(1) {
-            let p = route[33 * k - 1];
-            waypoints.push((p.0, p.1, name.clone()));
-        }
-        let at = if clock {
-            format!(" at {time}")
-        } else {
-            String::new()
-        };
-        let map = DacMap {
-            title: format!(
-                "{}: depth-averaged current 0-{depth_m:.0} m{at}",
-                m.mission.name
-            ),
-            geographic,
-            xs,
-            ys,
-            cells: nodes.iter().map(|n| n.cell).collect(),
-            route,
-            waypoints,
-            bar_label: format!("DAC speed 0-{depth_m:.0} m, m/s"),
-        };
-        outs.put(id, &dac_map_bytes(&map, p)?)?;
+        outs.put(id, &c.map(&m, p)?)?;
     }
     outs.commit()?;
     if a.output.is_none() && a.plot.is_none() {
         print_stdout(&csv)?;
     }
-    if let Some((_, t1)) = m.mission.ocean.field.time_range_s()
-        && time_s > t1
-    {
+    if let Some(t1) = c.past_last_time_s(&m) {
         eprintln!(
             "warning: {} is past the current's last time {}: the last step is shown",
-            format_rfc3339(time_s),
+            format_rfc3339(c.time_s),
             format_rfc3339(t1)
         );
     }
