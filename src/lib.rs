@@ -26,4 +26,5 @@ pub mod io;
 pub mod logs;
 pub mod model;
 pub mod plan;
+pub mod render;
 pub mod sweep;

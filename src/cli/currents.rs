@@ -8,10 +8,10 @@ use clap::Args;
 
 use super::{CliError, print_stdout};
 use crate::current::{LocalCurrent, Probe, Water};
-use crate::io::current_map::{DacMap, MapCell, dac_map_bytes};
+use crate::render::current_map::{DacMap, MapCell, dac_map_bytes};
 use crate::io::mission::{LoadedMission, load_mission};
 use crate::io::netcdf::{format_rfc3339, parse_rfc3339};
-use crate::io::plot::check_figure_path;
+use crate::render::plot::check_figure_path;
 use crate::io::write::Outputs;
 use crate::plan::Position;
 use crate::plan::geometry::interpolate;

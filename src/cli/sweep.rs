@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{ArgMatches, Args, FromArgMatches};
 
 use super::{CliError, ModelKind, progress_bar};
-use crate::io::figures::{PlotPoint, check_plottable, sweep_figure};
+use crate::render::figures::{PlotPoint, check_plottable, sweep_figure};
 use crate::io::mission::{knots_hint, radians_hint};
 use crate::io::rows::{RowFormat, write_sweep_header, write_sweep_row};
 use crate::io::write::Outputs;

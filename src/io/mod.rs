@@ -1,23 +1,19 @@
 //! The edge of the library: reading vehicle and mission files, writing
-//! outputs atomically. The model never sees a file.
+//! outputs atomically. The model never sees a file; io never draws (maps,
+//! plots and reports are [`crate::render`], which stands on io).
 
-pub mod current_map;
 pub mod export;
-pub mod figures;
 pub mod json;
 pub mod logs;
-pub mod map;
 pub mod mission;
 pub mod netcdf;
 pub mod plan_out;
-pub mod plot;
 pub mod report;
-pub mod report_html;
-pub mod route_map;
 pub mod route_out;
 pub mod rows;
 pub mod simulation;
 pub mod vehicle;
+pub mod waypoints;
 pub mod write;
 
 pub use vehicle::{load_vehicle, load_vehicle_file, parse_vehicle};

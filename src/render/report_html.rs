@@ -13,9 +13,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde_json::Value;
 
-use super::map::{PlanMap, waypoint_label, waypoints};
+use super::map::PlanMap;
+use crate::io::waypoints::{waypoint_label, waypoints};
 use super::plot::{Drawing, palette, to_svg};
-use super::route_out::xml_escape as esc;
+use crate::io::route_out::xml_escape as esc;
 use crate::plan::{Plan, Position};
 
 /// What the report is made of.

@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::IoError;
+use crate::io::IoError;
 use super::plot::{Drawing, encode, save};
 
 /// One node of the map.

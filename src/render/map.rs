@@ -17,6 +17,7 @@ use plotters::prelude::*;
 use super::plot::Drawing;
 use crate::current::{CurrentField, CurrentGrid};
 use crate::plan::geometry::{EARTH_RADIUS_M, interpolate};
+use crate::io::waypoints::{waypoint_label, waypoints};
 use crate::plan::{Plan, Position};
 
 /// Canvas width, pixels.
@@ -245,7 +246,7 @@ impl<'a> PlanMap<'a> {
                             pieces.push((samples(f0, f1), Some(e)));
                             f0 = f1;
                         }
-                        let depth_m = super::plan_out::main_part(parts).flight.setting.depth_m;
+                        let depth_m = crate::io::plan_out::main_part(parts).flight.setting.depth_m;
                         DrawnLeg { pieces, depth_m }
                     }
                     Err(_) => DrawnLeg {
@@ -255,23 +256,6 @@ impl<'a> PlanMap<'a> {
                 }
             })
             .collect()
-    }
-}
-
-/// The waypoints of a plan, in order.
-pub fn waypoints(plan: &Plan) -> Vec<Position> {
-    let mut w: Vec<Position> = plan.legs.iter().map(|l| l.leg.start).collect();
-    if let Some(l) = plan.legs.last() {
-        w.push(l.leg.end);
-    }
-    w
-}
-
-/// A waypoint's label: its name, or its number from 1.
-pub fn waypoint_label(names: &[String], i: usize) -> String {
-    match names.get(i) {
-        Some(n) if !n.trim().is_empty() => n.clone(),
-        _ => format!("{}", i + 1),
     }
 }
 
