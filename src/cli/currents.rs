@@ -8,13 +8,13 @@ use clap::Args;
 
 use super::{CliError, print_stdout};
 use crate::current::{LocalCurrent, Probe, Water};
-use crate::render::current_map::{DacMap, MapCell, dac_map_bytes};
 use crate::io::mission::{LoadedMission, load_mission};
 use crate::io::netcdf::{format_rfc3339, parse_rfc3339};
-use crate::render::plot::check_figure_path;
 use crate::io::write::Outputs;
 use crate::plan::Position;
 use crate::plan::geometry::interpolate;
+use crate::render::current_map::{DacMap, MapCell, dac_map_bytes};
+use crate::render::plot::check_figure_path;
 
 /// Flags of `currents`.
 #[derive(Debug, Clone, Args)]

@@ -8,10 +8,10 @@ use clap::Args;
 use super::dive_logs::{LogArgs, angle_line, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
-use crate::render::plot::{Figure, Panel, Series, SeriesStyle, check_figure_path, draw_bytes};
 use crate::io::write::Outputs;
 use crate::logs::dac::rms_difference_mps;
 use crate::logs::geo::displacement_m;
+use crate::render::plot::{Figure, Panel, Series, SeriesStyle, check_figure_path, draw_bytes};
 
 /// Flags of `dac`.
 #[derive(Debug, Clone, Args)]

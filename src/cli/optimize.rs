@@ -6,15 +6,15 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::{CliError, ModelKind, print_stdout};
-use crate::render::map::PlanMap;
 use crate::io::mission::{LoadedMission, load_mission};
 use crate::io::plan_out::{plan_json, plan_table};
-use crate::render::plot::{check_figure_path, encode};
-use crate::render::report_html::{ReportInput, plan_report};
 use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
 use crate::io::write::{OutputId, Outputs};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::{Plan, PlanStatus, SearchSettings, plan_mission};
+use crate::render::map::PlanMap;
+use crate::render::plot::{check_figure_path, encode};
+use crate::render::report_html::{ReportInput, plan_report};
 
 /// Flags of `optimize`.
 #[derive(Debug, Clone, Args)]

@@ -12,8 +12,6 @@ use super::{CliError, ModelKind, check_range, print_stdout};
 use crate::current::Current;
 use crate::io::mission::{LoadedMission, ReadArea, load_mission_reading};
 use crate::io::plan_out::{plan_json, plan_table};
-use crate::render::plot::{check_figure_path, draw_bytes};
-use crate::render::route_map::{RouteMap, Walls, route_figure};
 use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::io::write::Outputs;
 use crate::model::AnyCycleModel;
@@ -23,6 +21,8 @@ use crate::plan::route::{
     route_mission,
 };
 use crate::plan::{Objective, Plan, PlanStatus, Position, SearchSettings, plan_mission};
+use crate::render::plot::{check_figure_path, draw_bytes};
+use crate::render::route_map::{RouteMap, Walls, route_figure};
 
 /// `--objective`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -11,11 +11,11 @@ use super::{CliError, check_range, print_stdout};
 use crate::current::LocalCurrent;
 use crate::io::load_vehicle;
 use crate::io::mission::load_mission;
-use crate::render::plot::{check_figure_path, draw_bytes};
 use crate::io::simulation::{SimulationReport, write_csv_to};
-use crate::render::simulation::figure;
 use crate::io::write::Outputs;
 use crate::model::dynamics::{DepthCurrent, Integrator, SimError, SimulationConfig, Simulator};
+use crate::render::plot::{check_figure_path, draw_bytes};
+use crate::render::simulation::figure;
 
 /// `--integrator`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

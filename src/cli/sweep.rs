@@ -6,12 +6,13 @@ use std::path::PathBuf;
 use clap::{ArgMatches, Args, FromArgMatches};
 
 use super::{CliError, ModelKind, progress_bar};
-use crate::render::figures::{PlotPoint, check_plottable, sweep_figure};
 use crate::io::mission::{knots_hint, radians_hint};
 use crate::io::rows::{RowFormat, write_sweep_header, write_sweep_row};
 use crate::io::write::Outputs;
-use crate::io::{Output, load_vehicle, plot};
+use crate::io::{Output, load_vehicle};
 use crate::model::{AnyCycleModel, CycleModel};
+use crate::render::figures::{PlotPoint, check_plottable, sweep_figure};
+use crate::render::plot;
 use crate::sweep::{Axis, AxisKind, Grid, Shard, SpeedMode, SweepError, blocks_per_chunk, sweep};
 
 /// The flags of `sweep` (see [`SweepArgs`] for the axis order).

@@ -9,11 +9,11 @@ use clap::Args;
 use super::dive_logs::{LogArgs, angle_line, flown, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
-use crate::render::plot::{Figure, Panel, Series, SeriesStyle, check_figure_path, draw_bytes};
 use crate::io::write::Outputs;
 use crate::logs::calibrate::unknown_sensors;
 use crate::logs::validate_dives;
 use crate::model::Ecm;
+use crate::render::plot::{Figure, Panel, Series, SeriesStyle, check_figure_path, draw_bytes};
 
 /// Flags of `validate`.
 #[derive(Debug, Clone, Args)]

@@ -8,8 +8,8 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::map::{waypoint_label, waypoints};
 use super::plan_out::main_part;
+use super::waypoints::{waypoint_label, waypoints};
 use crate::plan::geometry::{interpolate, local_to_latlon};
 use crate::plan::{Leg, LegPlan, Plan, Position};
 

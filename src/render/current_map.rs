@@ -8,8 +8,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::io::IoError;
 use super::plot::{Drawing, encode, save};
+use crate::io::IoError;
 
 /// One node of the map.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -14,9 +14,9 @@ use plotters::prelude::*;
 use serde_json::Value;
 
 use super::map::PlanMap;
-use crate::io::waypoints::{waypoint_label, waypoints};
 use super::plot::{Drawing, palette, to_svg};
 use crate::io::route_out::xml_escape as esc;
+use crate::io::waypoints::{waypoint_label, waypoints};
 use crate::plan::{Plan, Position};
 
 /// What the report is made of.

@@ -9,6 +9,7 @@ mod common;
 mod dynamics;
 mod export;
 mod hardening;
+mod layout;
 mod logs;
 mod logs_hostile;
 mod logs_synthetic;
