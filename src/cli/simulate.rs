@@ -13,7 +13,9 @@ use crate::io::load_vehicle;
 use crate::io::mission::load_mission;
 use crate::io::simulation::{SimulationReport, write_csv_to};
 use crate::io::write::Outputs;
-use crate::model::dynamics::{DepthCurrent, Integrator, SimError, SimulationConfig, Simulator};
+use crate::model::dynamics::{
+    DepthCurrent, Integrator, SimError, Simulation, SimulationConfig, Simulator,
+};
 use crate::render::plot::{check_figure_path, draw_bytes};
 use crate::render::simulation::figure;
 
@@ -171,34 +173,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
             a.cycles
         )));
     }
-    let h = check_range("--step", a.step, 1e-3, 5.0)?;
-    let rtol = check_range("--rtol", a.rtol, 1e-12, 1e-2)?;
-    let max = check_range("--max-step", a.max_step, 1e-2, 600.0)?;
-    let (integrator, label) = match a.integrator {
-        IntegratorKind::Rk4 => (Integrator::Rk4 { step_s: h }, format!("rk4, step {h} s")),
-        IntegratorKind::Adaptive => (
-            Integrator::DormandPrince {
-                rtol,
-                atol: rtol * 1e-2,
-                max_step_s: max,
-            },
-            format!("dormand-prince, rtol {rtol}, max step {max} s"),
-        ),
-    };
+    let (integrator, label) = integrator(a)?;
     let interval = check_range("--sample-interval", a.sample_interval, 0.01, 3600.0)?;
-    for (flag, p) in [("--output", &a.output), ("--plot", &a.plot)] {
-        if let Some(p) = p
-            && p.file_name().is_none()
-        {
-            return Err(CliError::BadInput(format!(
-                "{flag} {}: not a file name",
-                p.display()
-            )));
-        }
-    }
-    if let Some(p) = &a.plot {
-        check_figure_path("--plot", p)?;
-    }
+    check_output_names(a)?;
     let mut outs = Outputs::new();
     if let Some(m) = &a.mission {
         outs.input(m);
@@ -275,30 +252,11 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         integrator,
         sample_interval_s: (a.output.is_some() || a.plot.is_some()).then_some(interval),
     };
-    let bar = (!a.quiet && a.cycles > 1 && std::io::stderr().is_terminal()).then(|| {
-        let b = indicatif::ProgressBar::new(a.cycles as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cycles {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
     let current: &dyn DepthCurrent = match &leg_current {
         Some(c) => c,
         None => &cfg.current_ned_mps,
     };
-    let result = sim.run_in(&cfg, current, &mut |n| {
-        if let Some(b) = &bar {
-            b.set_position(n as u64);
-        }
-    });
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
-    let out = result.map_err(|e| match e {
-        SimError::Infeasible(_) => CliError::Infeasible(e.to_string()),
-        SimError::Stalled { .. } | SimError::Diverged { .. } => CliError::Infeasible(e.to_string()),
-    })?;
+    let out = fly(a, &sim, &cfg, current)?;
     if let Some(id) = out_csv {
         let s = outs.stream(id);
         write_csv_to(&out, &cfg, s).map_err(|source| crate::io::IoError::Write {
@@ -323,6 +281,72 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         print_stdout(&readable(&report))?;
     }
     Ok(())
+}
+
+/// The integrator the flags ask for, checked, and its label for the report.
+fn integrator(a: &SimulateArgs) -> Result<(Integrator, String), CliError> {
+    let h = check_range("--step", a.step, 1e-3, 5.0)?;
+    let rtol = check_range("--rtol", a.rtol, 1e-12, 1e-2)?;
+    let max = check_range("--max-step", a.max_step, 1e-2, 600.0)?;
+    Ok(match a.integrator {
+        IntegratorKind::Rk4 => (Integrator::Rk4 { step_s: h }, format!("rk4, step {h} s")),
+        IntegratorKind::Adaptive => (
+            Integrator::DormandPrince {
+                rtol,
+                atol: rtol * 1e-2,
+                max_step_s: max,
+            },
+            format!("dormand-prince, rtol {rtol}, max step {max} s"),
+        ),
+    })
+}
+
+/// Refuses `--output` and `--plot` paths that name no file, and a plot
+/// that is not `.svg` or `.png`, before any work is done.
+fn check_output_names(a: &SimulateArgs) -> Result<(), CliError> {
+    for (flag, p) in [("--output", &a.output), ("--plot", &a.plot)] {
+        if let Some(p) = p
+            && p.file_name().is_none()
+        {
+            return Err(CliError::BadInput(format!(
+                "{flag} {}: not a file name",
+                p.display()
+            )));
+        }
+    }
+    if let Some(p) = &a.plot {
+        check_figure_path("--plot", p)?;
+    }
+    Ok(())
+}
+
+/// Flies the cycles, with a progress bar on a terminal unless `--quiet`.
+fn fly(
+    a: &SimulateArgs,
+    sim: &Simulator,
+    cfg: &SimulationConfig,
+    current: &dyn DepthCurrent,
+) -> Result<Simulation, CliError> {
+    let bar = (!a.quiet && a.cycles > 1 && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(a.cycles as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cycles {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let result = sim.run_in(cfg, current, &mut |n| {
+        if let Some(b) = &bar {
+            b.set_position(n as u64);
+        }
+    });
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    result.map_err(|e| match e {
+        SimError::Infeasible(_) => CliError::Infeasible(e.to_string()),
+        SimError::Stalled { .. } | SimError::Diverged { .. } => CliError::Infeasible(e.to_string()),
+    })
 }
 
 fn readable(r: &SimulationReport) -> String {

@@ -89,6 +89,63 @@ fn km(origin: &Position, p: &Position) -> (f64, f64) {
     }
 }
 
+/// The current arrows as strokes (a shaft and two head strokes each,
+/// NaN-separated) and their scale, km per m/s; `bbox` (x0, x1, y0, y1, km)
+/// grows to hold the arrows' bases. `span` is the box's larger side, km.
+fn arrow_strokes(
+    m: &RouteMap<'_>,
+    origin: &Position,
+    span: f64,
+    bbox: &mut (f64, f64, f64, f64),
+) -> (Vec<(f64, f64)>, f64) {
+    // Arrows: the strongest draws 0.9 of the spacing between arrows (the
+    // nearest two), so weak depth averages still show their direction.
+    let at: Vec<(f64, f64)> = m.arrows.iter().map(|(p, _)| km(origin, p)).collect();
+    let mut spacing = span / 20.0;
+    for (i, a) in at.iter().enumerate() {
+        for b in &at[i + 1..] {
+            let d = (a.0 - b.0).hypot(a.1 - b.1);
+            if d > 1e-9 * span {
+                spacing = spacing.min(d);
+            }
+        }
+    }
+    let vmax = m
+        .arrows
+        .iter()
+        .map(|(_, c)| c.east_mps.hypot(c.north_mps))
+        .fold(0.0, f64::max);
+    let scale = if vmax > 0.0 {
+        0.9 * spacing / vmax
+    } else {
+        0.0
+    };
+    let mut shafts = Vec::with_capacity(3 * m.arrows.len());
+    for (p, c) in m.arrows {
+        let (x, y) = km(origin, p);
+        if !(x.is_finite() && y.is_finite()) {
+            continue;
+        }
+        let (u, v) = (scale * c.east_mps, scale * c.north_mps);
+        let tip = (x + u, y + v);
+        shafts.extend([(x, y), tip, (f64::NAN, f64::NAN)]);
+        // Head: two strokes back from the tip, +-25 degrees off the shaft
+        // (the axes have equal km, so angles are true).
+        let (h, ang) = (0.35 * u.hypot(v), v.atan2(u));
+        for d in [2.7f64, -2.7] {
+            let a = ang + d;
+            shafts.extend([
+                tip,
+                (tip.0 + h * a.cos(), tip.1 + h * a.sin()),
+                (f64::NAN, f64::NAN),
+            ]);
+        }
+        let (x0, x1, y0, y1) = *bbox;
+        *bbox = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    (shafts, scale)
+}
+
 /// The map as a figure ([`super::plot::draw`] writes it to SVG or PNG).
 pub fn route_figure(m: &RouteMap<'_>) -> Figure {
     let origin = m
@@ -115,51 +172,10 @@ pub fn route_figure(m: &RouteMap<'_>) -> Figure {
     for &(x, y) in &all {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
-    // Arrows: the strongest draws 0.9 of the spacing between arrows (the
-    // nearest two), so weak depth averages still show their direction.
     let span = (x1 - x0).max(y1 - y0).max(1.0);
-    let at: Vec<(f64, f64)> = m.arrows.iter().map(|(p, _)| km(&origin, p)).collect();
-    let mut spacing = span / 20.0;
-    for (i, a) in at.iter().enumerate() {
-        for b in &at[i + 1..] {
-            let d = (a.0 - b.0).hypot(a.1 - b.1);
-            if d > 1e-9 * span {
-                spacing = spacing.min(d);
-            }
-        }
-    }
-    let vmax = m
-        .arrows
-        .iter()
-        .map(|(_, c)| c.east_mps.hypot(c.north_mps))
-        .fold(0.0, f64::max);
-    let scale = if vmax > 0.0 {
-        0.9 * spacing / vmax
-    } else {
-        0.0
-    };
-    let mut shafts = Vec::with_capacity(3 * m.arrows.len());
-    for (p, c) in m.arrows {
-        let (x, y) = km(&origin, p);
-        if !(x.is_finite() && y.is_finite()) {
-            continue;
-        }
-        let (u, v) = (scale * c.east_mps, scale * c.north_mps);
-        let tip = (x + u, y + v);
-        shafts.extend([(x, y), tip, (f64::NAN, f64::NAN)]);
-        // Head: two strokes back from the tip, +-25 degrees off the shaft
-        // (the axes have equal km, so angles are true).
-        let (h, ang) = (0.35 * u.hypot(v), v.atan2(u));
-        for d in [2.7f64, -2.7] {
-            let a = ang + d;
-            shafts.extend([
-                tip,
-                (tip.0 + h * a.cos(), tip.1 + h * a.sin()),
-                (f64::NAN, f64::NAN),
-            ]);
-        }
-        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-    }
+    let mut bbox = (x0, x1, y0, y1);
+    let (shafts, scale) = arrow_strokes(m, &origin, span, &mut bbox);
+    (x0, x1, y0, y1) = bbox;
     let waypoints: Vec<(f64, f64)> = route.clone();
     let mut series = Vec::new();
     for (cells, label, color) in [

@@ -88,12 +88,12 @@ fn read_devices(path: &Path) -> Result<BTreeMap<u32, Vec<DeviceUse>>, IoError> {
     Ok(out)
 }
 
-/// Reads a canonical samples + dives pair, and the devices file if given.
-pub fn read(samples: &Path, dives: &Path, devices: Option<&Path>) -> Result<DiveSet, IoError> {
-    let mut devs = match devices {
-        Some(p) => read_devices(p)?,
-        None => BTreeMap::new(),
-    };
+/// The samples file, and its records by dive with their line numbers
+/// (times checked to increase within each dive).
+#[allow(clippy::type_complexity)]
+fn read_samples(
+    samples: &Path,
+) -> Result<(CsvTable, BTreeMap<u32, Vec<(usize, Sample)>>), IoError> {
     let s = CsvTable::read(samples)?;
     let (cd, ct, cz, cp, ch) = (
         s.col("dive")?,
@@ -124,6 +124,16 @@ pub fn read(samples: &Path, dives: &Path, devices: Option<&Path>) -> Result<Dive
     for recs in by_dive.values() {
         check_increasing(&s.file, "time_s", recs.iter().map(|(l, x)| (*l, x.time_s)))?;
     }
+    Ok((s, by_dive))
+}
+
+/// Reads a canonical samples + dives pair, and the devices file if given.
+pub fn read(samples: &Path, dives: &Path, devices: Option<&Path>) -> Result<DiveSet, IoError> {
+    let mut devs = match devices {
+        Some(p) => read_devices(p)?,
+        None => BTreeMap::new(),
+    };
+    let (s, mut by_dive) = read_samples(samples)?;
 
     let t = CsvTable::read(dives)?;
     let c = |n: &str| t.col(n);

@@ -21,14 +21,11 @@ use crate::logs::{
 /// `vbd_cnts_per_cc`, the usual value for a Seaglider VBD.
 pub const DEFAULT_VBD_COUNTS_PER_CC: f64 = -4.076707;
 
-/// Reads the SG249-style eng, dives and (optional) gc files.
-pub fn read(
-    eng: &Path,
-    dives: &Path,
-    gc: Option<&Path>,
-    opts: &ReadOptions,
-) -> Result<DiveSet, IoError> {
-    let d = CsvTable::read(dives)?;
+/// One eng record: (line, time, depth, pitch, magnetic heading).
+type EngRec = (usize, f64, f64, f64, f64);
+
+/// The eng file, and its records by dive (times checked to increase).
+fn read_eng(eng: &Path) -> Result<(CsvTable, BTreeMap<u32, Vec<EngRec>>), IoError> {
     let e = CsvTable::read(eng)?;
     let (ed, et, ez, ep, eh) = (
         e.col("dive")?,
@@ -37,9 +34,7 @@ pub fn read(
         e.col("pitch")?,
         e.col("heading_mag")?,
     );
-    // (line, time, depth, pitch, magnetic heading) by dive.
-    type Rec = (usize, f64, f64, f64, f64);
-    let mut samples: BTreeMap<u32, Vec<Rec>> = BTreeMap::new();
+    let mut samples: BTreeMap<u32, Vec<EngRec>> = BTreeMap::new();
     for r in &e.rows {
         let id = e.num(r, ed)? as u32;
         samples.entry(id).or_default().push((
@@ -53,47 +48,85 @@ pub fn read(
     for recs in samples.values() {
         check_increasing(&e.file, "time", recs.iter().map(|x| (x.0, x.1)))?;
     }
+    Ok((e, samples))
+}
 
+/// The gc file's pump and pitch moves by dive.
+#[allow(clippy::type_complexity)]
+fn read_gc(gc: &Path) -> Result<BTreeMap<u32, (Vec<PumpMove>, Vec<PitchMove>)>, IoError> {
     let mut moves: BTreeMap<u32, (Vec<PumpMove>, Vec<PitchMove>)> = BTreeMap::new();
-    if let Some(g) = gc {
-        let g = CsvTable::read(g)?;
-        let c = |n: &str| g.col(n);
-        let (gd, gdepth, gst, gvs, gvi, gvv, gad, gad0, gps, gpi, gpv) = (
-            c("dive")?,
-            c("gc_depth")?,
-            c("gc_st_secs")?,
-            c("gc_vbd_secs")?,
-            c("gc_vbd_i")?,
-            c("gc_vbd_volts")?,
-            c("gc_vbd_ad")?,
-            c("gc_vbd_ad_start")?,
-            c("gc_pitch_secs")?,
-            c("gc_pitch_i")?,
-            c("gc_pitch_volts")?,
-        );
-        for r in &g.rows {
-            let id = g.num(r, gd)? as u32;
-            let m = moves.entry(id).or_default();
-            let secs = g.num(r, gvs)?.abs();
-            let vol_cc = (g.num(r, gad)? - g.num(r, gad0)?) / DEFAULT_VBD_COUNTS_PER_CC;
-            if secs > 0.0 && vol_cc != 0.0 {
-                m.0.push(PumpMove {
-                    depth_m: g.num(r, gdepth)?,
-                    duration_s: secs,
-                    volume_m3: vol_cc * 1e-6,
-                    power_w: g.num(r, gvi)? * g.num(r, gvv)?,
-                });
-            }
-            let ps = g.num(r, gps)?;
-            if ps > 0.0 {
-                m.1.push(PitchMove {
-                    time_s: g.num(r, gst)?,
-                    duration_s: ps,
-                    power_w: g.num(r, gpi)? * g.num(r, gpv)?,
-                });
+    let g = CsvTable::read(gc)?;
+    let c = |n: &str| g.col(n);
+    let (gd, gdepth, gst, gvs, gvi, gvv, gad, gad0, gps, gpi, gpv) = (
+        c("dive")?,
+        c("gc_depth")?,
+        c("gc_st_secs")?,
+        c("gc_vbd_secs")?,
+        c("gc_vbd_i")?,
+        c("gc_vbd_volts")?,
+        c("gc_vbd_ad")?,
+        c("gc_vbd_ad_start")?,
+        c("gc_pitch_secs")?,
+        c("gc_pitch_i")?,
+        c("gc_pitch_volts")?,
+    );
+    for r in &g.rows {
+        let id = g.num(r, gd)? as u32;
+        let m = moves.entry(id).or_default();
+        let secs = g.num(r, gvs)?.abs();
+        let vol_cc = (g.num(r, gad)? - g.num(r, gad0)?) / DEFAULT_VBD_COUNTS_PER_CC;
+        if secs > 0.0 && vol_cc != 0.0 {
+            m.0.push(PumpMove {
+                depth_m: g.num(r, gdepth)?,
+                duration_s: secs,
+                volume_m3: vol_cc * 1e-6,
+                power_w: g.num(r, gvi)? * g.num(r, gvv)?,
+            });
+        }
+        let ps = g.num(r, gps)?;
+        if ps > 0.0 {
+            m.1.push(PitchMove {
+                time_s: g.num(r, gst)?,
+                duration_s: ps,
+                power_w: g.num(r, gpi)? * g.num(r, gpv)?,
+            });
+        }
+    }
+    Ok(moves)
+}
+
+/// The per-device columns of the dives file: device_NAME_s with
+/// device_NAME_mA, sensor_NAME_s with sensor_NAME_mA, as (name, sensor,
+/// seconds column, mA column).
+fn device_columns(d: &CsvTable) -> Vec<(String, bool, usize, usize)> {
+    let mut dev_cols = Vec::new();
+    for (i, h) in d.header.iter().enumerate() {
+        for (prefix, sensor) in [("device_", false), ("sensor_", true)] {
+            if let Some(name) = h.strip_prefix(prefix).and_then(|n| n.strip_suffix("_s")) {
+                let ma = format!("{prefix}{name}_mA");
+                if let Some(j) = d.find(&ma) {
+                    dev_cols.push((name.to_string(), sensor, i, j));
+                }
             }
         }
     }
+    dev_cols
+}
+
+/// Reads the SG249-style eng, dives and (optional) gc files.
+pub fn read(
+    eng: &Path,
+    dives: &Path,
+    gc: Option<&Path>,
+    opts: &ReadOptions,
+) -> Result<DiveSet, IoError> {
+    let d = CsvTable::read(dives)?;
+    let (e, mut samples) = read_eng(eng)?;
+
+    let mut moves = match gc {
+        Some(g) => read_gc(g)?,
+        None => BTreeMap::new(),
+    };
 
     let c = |n: &str| d.col(n);
     let (kd, k2t, k2la, k2lo, ket, kela, kelo) = (
@@ -117,18 +150,7 @@ pub fn read(
         d.find("log_10V_AH_volts"),
         d.find("log_10V_AH_cum_Ah"),
     );
-    // Per-device columns: device_NAME_s with device_NAME_mA, sensor_NAME_s with sensor_NAME_mA.
-    let mut dev_cols = Vec::new();
-    for (i, h) in d.header.iter().enumerate() {
-        for (prefix, sensor) in [("device_", false), ("sensor_", true)] {
-            if let Some(name) = h.strip_prefix(prefix).and_then(|n| n.strip_suffix("_s")) {
-                let ma = format!("{prefix}{name}_mA");
-                if let Some(j) = d.find(&ma) {
-                    dev_cols.push((name.to_string(), sensor, i, j));
-                }
-            }
-        }
-    }
+    let dev_cols = device_columns(&d);
     let mut raw = Vec::new();
     for r in &d.rows {
         let id = d.num(r, kd)? as u32;
