@@ -9,8 +9,8 @@ use super::{CliError, check_range};
 use crate::io::logs::basestation::BasestationDac;
 use crate::io::logs::{ReadOptions, read_logs};
 use crate::logs::{
-    DacEstimate, Dive, DiveSet, FlownDive, GlideAngleSource, LogsError, Skipped, estimate_dac,
-    flown_dive,
+    DacEstimate, Dive, DiveSet, DiveSkip, FlownDive, GlideAngleSource, LogsError, Skipped,
+    estimate_dac, flown_dive,
 };
 use crate::model::{GlideModel, Vehicle};
 
@@ -131,7 +131,7 @@ impl LogArgs {
                 Err(reason) => skipped.push(Skipped {
                     dive: d.id,
                     source: d.source.clone(),
-                    reason,
+                    reason: reason.to_string(),
                 }),
             }
         }
@@ -149,7 +149,7 @@ impl LogArgs {
 }
 
 /// Each estimated dive as flown.
-pub fn flown(est: &[Estimated]) -> Vec<Result<FlownDive, String>> {
+pub fn flown(est: &[Estimated]) -> Vec<Result<FlownDive, DiveSkip>> {
     est.iter().map(|e| flown_dive(&e.dive, &e.dac)).collect()
 }
 

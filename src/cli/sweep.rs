@@ -251,7 +251,8 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     let range = shard.range(grid.len());
     if let Some(p) = &a.flags.plot {
         plot::check_figure_path("--plot", p)?;
-        check_plottable(&grid, range.end - range.start).map_err(CliError::BadInput)?;
+        check_plottable(&grid, range.end - range.start)
+            .map_err(|e| CliError::BadInput(e.to_string()))?;
     }
     let models = build_models(&grid, a.flags.model)?;
     let format = a.format();

@@ -760,7 +760,9 @@ pub fn parse_mission_reading(
     }
     let latlon = frame == Some(true);
     let start_s = match &m.start_time {
-        Some(t) => Some(super::netcdf::parse_rfc3339(t).map_err(|e| bad("start_time", e))?),
+        Some(t) => {
+            Some(super::netcdf::parse_rfc3339(t).map_err(|e| bad("start_time", e.to_string()))?)
+        }
         None => None,
     };
     let altitude_m = m.margins.altitude_m;

@@ -11,6 +11,7 @@
 //!   (no steady glide at that pitch, or moving up with the nose down, as at
 //!   apogee and at the surface) adds no horizontal motion.
 
+use super::DiveSkip;
 use super::geo::displacement_m;
 use super::{Current, Dive, LogsError};
 use crate::model::GlideModel;
@@ -220,26 +221,23 @@ const MIN_TAN_GAMMA: f64 = 0.0175;
 pub fn estimate_dac(
     dive: &Dive,
     source: &GlideAngleSource,
-) -> Result<Result<DacEstimate, String>, LogsError> {
+) -> Result<Result<DacEstimate, DiveSkip>, LogsError> {
     let used = source.choose(dive)?;
     if dive.samples.len() < 2 {
-        return Ok(Err(format!(
-            "{} record(s): at least 2 are needed",
-            dive.samples.len()
-        )));
+        return Ok(Err(DiveSkip::TooFewRecords {
+            records: dive.samples.len(),
+        }));
     }
     let deepest = dive.max_depth_m();
     if deepest < SURFACE_ONLY_DEPTH_M {
-        return Ok(Err(format!(
-            "surface only (deepest record {deepest:.2} m): no dive to take a DAC from"
-        )));
+        return Ok(Err(DiveSkip::SurfaceOnly { deepest_m: deepest }));
     }
     let t = dive.end_fix.time_s - dive.start_fix.time_s;
     if !(t > 0.0) {
-        return Ok(Err(format!(
-            "end fix at {} s is not after the start fix at {} s",
-            dive.end_fix.time_s, dive.start_fix.time_s
-        )));
+        return Ok(Err(DiveSkip::FixesOutOfOrder {
+            start_s: dive.start_fix.time_s,
+            end_s: dive.end_fix.time_s,
+        }));
     }
     let mut steps = Vec::with_capacity(dive.samples.len() - 1);
     let (mut x, mut y, mut gliding, mut total) = (0.0, 0.0, 0.0, 0.0);
@@ -279,10 +277,9 @@ pub fn estimate_dac(
         });
     }
     if gliding == 0.0 {
-        return Ok(Err(format!(
-            "no record is gliding (gliding angle from {})",
-            used.label()
-        )));
+        return Ok(Err(DiveSkip::NotGliding {
+            angle_source: used.label(),
+        }));
     }
     let (gn, ge) = displacement_m(&dive.start_fix, &dive.end_fix);
     Ok(Ok(DacEstimate {

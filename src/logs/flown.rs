@@ -4,7 +4,7 @@
 //! water, and the surface time around them.
 
 use super::dac::DacEstimate;
-use super::{Current, Dive};
+use super::{Current, Dive, DiveSkip};
 
 /// One phase of a flown cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,16 +134,15 @@ fn phase(est: &DacEstimate, times: &[f64], depth: &[f64], a: usize, b: usize) ->
 }
 
 /// The dive as flown; `Err(reason)` when it has no usable cycle.
-pub fn flown_dive(dive: &Dive, est: &DacEstimate) -> Result<FlownDive, String> {
+pub fn flown_dive(dive: &Dive, est: &DacEstimate) -> Result<FlownDive, DiveSkip> {
     let times: Vec<f64> = dive.samples.iter().map(|s| s.time_s).collect();
     let depth: Vec<f64> = dive.samples.iter().map(|s| s.depth_m).collect();
     let max = depth.iter().cloned().fold(f64::MIN, f64::max);
     let min = depth.iter().cloned().fold(f64::MAX, f64::min);
     if !(max - min > 2.0) {
-        return Err(format!(
-            "depth range {:.1} m: no dive to model",
-            (max - min).max(0.0)
-        ));
+        return Err(DiveSkip::NoDepthRange {
+            range_m: (max - min).max(0.0),
+        });
     }
     // A turn must undo a fifth of the dive's depth range (at least 3 m) to
     // count: wave and pump noise at a turning point is not a yo.
@@ -157,16 +156,16 @@ pub fn flown_dive(dive: &Dive, est: &DacEstimate) -> Result<FlownDive, String> {
         let ascent = phase(est, &times, &depth, bot, next);
         for (name, p) in [("descent", &descent), ("ascent", &ascent)] {
             if !p.gamma_abs_deg.is_finite() {
-                return Err(format!(
-                    "cycle {}: no gliding record in the {name}",
-                    cycles.len() + 1
-                ));
+                return Err(DiveSkip::NoGlidingRecord {
+                    cycle: cycles.len() + 1,
+                    phase: name,
+                });
             }
             if !(p.duration_s > 0.0 && p.depth_change_m > 0.0) {
-                return Err(format!(
-                    "cycle {}: the {name} covers no depth",
-                    cycles.len() + 1
-                ));
+                return Err(DiveSkip::NoDepthCovered {
+                    cycle: cycles.len() + 1,
+                    phase: name,
+                });
             }
         }
         cycles.push(FlownCycle {
@@ -178,7 +177,7 @@ pub fn flown_dive(dive: &Dive, est: &DacEstimate) -> Result<FlownDive, String> {
         k += 2;
     }
     if cycles.is_empty() {
-        return Err("no descent followed by an ascent".into());
+        return Err(DiveSkip::NoCycle);
     }
     let nav: f64 = cycles
         .iter()

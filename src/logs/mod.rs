@@ -243,3 +243,80 @@ pub enum LogsError {
     #[error("{0}")]
     NoData(String),
 }
+
+/// Why one dive is left out of a DAC estimate, a flown form, a validation
+/// or a calibration (the run goes on without it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DiveSkip {
+    /// Fewer than 2 records.
+    #[error("{records} record(s): at least 2 are needed")]
+    TooFewRecords {
+        /// Records the dive has.
+        records: usize,
+    },
+    /// The dive never leaves the surface.
+    #[error("surface only (deepest record {deepest_m:.2} m): no dive to take a DAC from")]
+    SurfaceOnly {
+        /// Deepest record, m.
+        deepest_m: f64,
+    },
+    /// The end fix is not after the start fix.
+    #[error("end fix at {end_s} s is not after the start fix at {start_s} s")]
+    FixesOutOfOrder {
+        /// Start fix time, s since 1970.
+        start_s: f64,
+        /// End fix time, s since 1970.
+        end_s: f64,
+    },
+    /// No record glides by the angle source used.
+    #[error("no record is gliding (gliding angle from {angle_source})")]
+    NotGliding {
+        /// Where the gliding angle came from (`log`, `vehicle`, ...).
+        angle_source: String,
+    },
+    /// The records span too little depth to be a dive.
+    #[error("depth range {range_m:.1} m: no dive to model")]
+    NoDepthRange {
+        /// Depth range of the records, m.
+        range_m: f64,
+    },
+    /// A phase of a cycle without a gliding record.
+    #[error("cycle {cycle}: no gliding record in the {phase}")]
+    NoGlidingRecord {
+        /// 1-based cycle.
+        cycle: usize,
+        /// `descent` or `ascent`.
+        phase: &'static str,
+    },
+    /// A phase of a cycle that covers no depth.
+    #[error("cycle {cycle}: the {phase} covers no depth")]
+    NoDepthCovered {
+        /// 1-based cycle.
+        cycle: usize,
+        /// `descent` or `ascent`.
+        phase: &'static str,
+    },
+    /// No descent followed by an ascent.
+    #[error("no descent followed by an ascent")]
+    NoCycle,
+    /// The model gives no energy for a flown cycle.
+    #[error("cycle {cycle}: the model gives no energy: {violations}")]
+    NoModelEnergy {
+        /// 1-based cycle.
+        cycle: usize,
+        /// The limits the cycle breaks, joined by `; `.
+        violations: String,
+    },
+    /// No counter reading to measure the energy from.
+    #[error("no measured energy (the battery counter needs the previous dive's reading)")]
+    NoCounterReading,
+    /// No measured energy.
+    #[error("no measured energy")]
+    NoMeasuredEnergy,
+    /// A measured energy that is not positive.
+    #[error("measured energy {measured_j:.1} J is not positive")]
+    MeasuredNotPositive {
+        /// The measured energy, J.
+        measured_j: f64,
+    },
+}

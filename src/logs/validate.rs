@@ -3,7 +3,7 @@
 //! speed, the surface time), once with V_r through the water (the DAC taken
 //! out) and once with the ground speed as V_r (the paper's "without DAC").
 
-use super::{DeviceRole, Dive, FlownDive};
+use super::{DeviceRole, Dive, DiveSkip, FlownDive};
 use crate::model::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
 
 /// Which speed the model is given as V_r.
@@ -16,7 +16,7 @@ pub enum SpeedMode {
 }
 
 /// Energy the model gives for a flown dive, J, or why it gives none.
-pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f64, String> {
+pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f64, DiveSkip> {
     let mut total = 0.0;
     for (i, c) in flown.cycles.iter().enumerate() {
         let speed = |p: &super::flown::FlownPhase| match mode {
@@ -46,11 +46,10 @@ pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f
                     .chain(r.ascent.violations.as_slice())
                     .map(|v| v.to_string())
                     .collect();
-                return Err(format!(
-                    "cycle {}: the model gives no energy: {}",
-                    i + 1,
-                    why.join("; ")
-                ));
+                return Err(DiveSkip::NoModelEnergy {
+                    cycle: i + 1,
+                    violations: why.join("; "),
+                });
             }
         }
     }
@@ -114,7 +113,7 @@ pub struct ValidationSummary {
     /// Dives compared.
     pub dives: Vec<DiveValidation>,
     /// Dives left out, with the reason.
-    pub skipped: Vec<(u32, String)>,
+    pub skipped: Vec<(u32, DiveSkip)>,
 }
 
 impl ValidationSummary {
@@ -129,12 +128,16 @@ impl ValidationSummary {
 }
 
 /// Validates one dive; `Err(reason)` when it cannot be compared.
-pub fn validate_dive(ecm: &Ecm, dive: &Dive, flown: &FlownDive) -> Result<DiveValidation, String> {
-    let measured = measured_energy_j(dive).ok_or_else(|| {
-        "no measured energy (the battery counter needs the previous dive's reading)".to_string()
-    })?;
+pub fn validate_dive(
+    ecm: &Ecm,
+    dive: &Dive,
+    flown: &FlownDive,
+) -> Result<DiveValidation, DiveSkip> {
+    let measured = measured_energy_j(dive).ok_or(DiveSkip::NoCounterReading)?;
     if !(measured > 0.0) {
-        return Err(format!("measured energy {measured:.1} J is not positive"));
+        return Err(DiveSkip::MeasuredNotPositive {
+            measured_j: measured,
+        });
     }
     let water = model_energy_j(ecm, flown, SpeedMode::Water)?;
     let ground = model_energy_j(ecm, flown, SpeedMode::Ground)?;
@@ -155,7 +158,7 @@ pub fn validate_dive(ecm: &Ecm, dive: &Dive, flown: &FlownDive) -> Result<DiveVa
 /// Validates dives paired with their flown forms (`Err` = why a dive cannot be flown).
 pub fn validate_dives(
     ecm: &Ecm,
-    dives: &[(&Dive, Result<FlownDive, String>)],
+    dives: &[(&Dive, Result<FlownDive, DiveSkip>)],
 ) -> ValidationSummary {
     let mut out = ValidationSummary::default();
     for (d, f) in dives {

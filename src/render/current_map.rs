@@ -8,6 +8,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::RenderError;
 use super::plot::{Drawing, encode, save};
 use crate::io::IoError;
 
@@ -149,7 +150,7 @@ impl Drawing for DacMap {
         let title_px = 9 * self.title.chars().count() as u32 + 40;
         ((w + 110 + 170).max(title_px), h + 40 + 70)
     }
-    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
         let (xr, yr, w, _) = layout(self);
         render(self, root, xr, yr, w)
     }
@@ -161,8 +162,8 @@ fn render<DB: DrawingBackend>(
     xr: (f64, f64),
     yr: (f64, f64),
     w: u32,
-) -> Result<(), String> {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+) -> Result<(), RenderError> {
+    let e = RenderError::draw::<DB::ErrorType>;
     root.fill(&WHITE).map_err(e)?;
     let (top, body) = root.split_vertically(40);
     top.titled(&m.title, ("sans-serif", 17).into_font())

@@ -4,6 +4,7 @@
 //! hollow, not dropped; points without any energy (no steady glide, or a
 //! phase that never ends) are named in the legend.
 
+use super::RenderError;
 use super::plot::{Figure, Panel, Series, SeriesStyle};
 use crate::model::Limit;
 use crate::sweep::{AxisKind, Grid, SpeedMode, SweepRow};
@@ -58,24 +59,24 @@ impl PlotPoint {
 /// Checks that `grid` can be drawn: only speed (or the north current),
 /// |gamma| and depth may take several values, and at most
 /// [`MAX_PLOT_POINTS`] points. The error names the offending flag.
-pub fn check_plottable(grid: &Grid, points: u64) -> Result<(), String> {
+pub fn check_plottable(grid: &Grid, points: u64) -> Result<(), RenderError> {
     for a in grid.axes() {
         let drawn = matches!(
             a.kind,
             AxisKind::Speed | AxisKind::CurrentNorth | AxisKind::Gamma | AxisKind::Depth
         );
         if !drawn && a.values.len() > 1 {
-            return Err(format!(
-                "--plot draws energy against {} with one line per |gamma| and one panel per depth: give {} one value",
-                x_name(grid.mode()),
-                a.kind.flag()
-            ));
+            return Err(RenderError::NotPlottable {
+                x_name: x_name(grid.mode()),
+                flag: a.kind.flag(),
+            });
         }
     }
     if points > MAX_PLOT_POINTS as u64 {
-        return Err(format!(
-            "--plot draws at most {MAX_PLOT_POINTS} points; this sweep has {points}"
-        ));
+        return Err(RenderError::TooManyPoints {
+            max: MAX_PLOT_POINTS,
+            points,
+        });
     }
     Ok(())
 }

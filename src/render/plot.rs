@@ -8,6 +8,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::RenderError;
 use crate::io::{IoError, write_atomic};
 
 /// How a series is drawn.
@@ -104,36 +105,34 @@ pub trait Drawing {
     /// The canvas size, pixels (width, height).
     fn size_px(&self) -> (u32, u32);
     /// Draws onto `root`, which has [`Drawing::size_px`].
-    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError>;
 }
 
 /// The drawing as an SVG document (text drawn with the "sans-serif" family).
-pub fn to_svg(d: &impl Drawing) -> Result<String, String> {
+pub fn to_svg(d: &impl Drawing) -> Result<String, RenderError> {
     register_fonts();
     let mut s = String::new();
     {
         let root = SVGBackend::with_string(&mut s, d.size_px()).into_drawing_area();
         d.render(&root)?;
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(RenderError::draw)?;
     }
     Ok(s)
 }
 
 /// The drawing as a PNG image (text in the embedded DejaVu Sans).
-pub fn to_png(d: &impl Drawing) -> Result<Vec<u8>, String> {
+pub fn to_png(d: &impl Drawing) -> Result<Vec<u8>, RenderError> {
     register_fonts();
     let size = d.size_px();
     let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
         d.render(&root)?;
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(RenderError::draw)?;
     }
-    let img = image::RgbImage::from_raw(size.0, size.1, buf)
-        .ok_or_else(|| "image buffer size".to_string())?;
+    let img = image::RgbImage::from_raw(size.0, size.1, buf).ok_or(RenderError::ImageBuffer)?;
     let mut png = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| e.to_string())?;
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
     Ok(png)
 }
 
@@ -158,9 +157,9 @@ fn figure_ext(path: &Path) -> String {
 /// The drawing encoded as `path`'s extension asks (`.svg` or `.png`).
 pub fn encode(d: &impl Drawing, path: &Path) -> Result<Vec<u8>, IoError> {
     check_figure_path("figure", path)?;
-    let fail = |m: String| IoError::Write {
+    let fail = |m: RenderError| IoError::Write {
         file: path.display().to_string(),
-        source: std::io::Error::other(m),
+        source: std::io::Error::other(m.to_string()),
     };
     if figure_ext(path) == "svg" {
         to_svg(d).map(String::into_bytes).map_err(fail)
@@ -204,7 +203,7 @@ impl Drawing for Figure {
         let (cols, rows, title_px, (pw, ph)) = self.grid();
         (pw * cols, ph * rows + title_px)
     }
-    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
         let (cols, rows, title_px, _) = self.grid();
         render(self, root, cols as usize, rows as usize, title_px)
     }
@@ -216,8 +215,8 @@ fn render<DB: DrawingBackend>(
     cols: usize,
     rows: usize,
     title_px: u32,
-) -> Result<(), String> {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+) -> Result<(), RenderError> {
+    let e = RenderError::draw::<DB::ErrorType>;
     root.fill(&WHITE).map_err(e)?;
     let body = if title_px > 0 {
         let (top, body) = root.split_vertically(title_px);

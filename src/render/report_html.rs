@@ -13,6 +13,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde_json::Value;
 
+use super::RenderError;
 use super::map::PlanMap;
 use super::plot::{Drawing, palette, to_svg};
 use crate::io::route_out::xml_escape as esc;
@@ -68,8 +69,8 @@ impl Drawing for EnergyChart {
         (1000, 420)
     }
 
-    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
+        let e = RenderError::draw::<DB::ErrorType>;
         root.fill(&WHITE).map_err(e)?;
         let n = self.legs.len().max(1);
         let top = self
@@ -197,7 +198,7 @@ footer { color: #777; font-size: 12px; margin-top: 32px; }
 ";
 
 /// The report as one HTML document.
-pub fn plan_report(r: &ReportInput) -> Result<String, String> {
+pub fn plan_report(r: &ReportInput) -> Result<String, RenderError> {
     let j = r.plan_json;
     let mut o = String::new();
     let title = format!(

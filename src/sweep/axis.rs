@@ -1,7 +1,7 @@
 //! Sweep axes: which quantity an axis varies, its valid range, and the
 //! parsing of `start:stop:step` ranges and `a,b,c` lists.
 
-use super::SweepError;
+use super::{CaseError, SweepError};
 
 /// Most values one axis may hold (checked from start, stop and step before
 /// any value is built: a step of 1e-12 cannot exhaust memory).
@@ -98,21 +98,28 @@ impl AxisKind {
     /// Checks one value against [`AxisKind::range`]; the error says why,
     /// for the caller to prefix with the flag or field.
     #[inline]
-    pub fn check(self, v: f64) -> Result<f64, String> {
+    pub fn check(self, v: f64) -> Result<f64, CaseError> {
         let (lo, hi) = self.range();
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)
         } else {
-            Err(format!("value {v} must be a finite number in [{lo}, {hi}]"))
+            Err(CaseError::OutOfRange { value: v, lo, hi })
         }
     }
 
     /// [`AxisKind::check`] with the error naming the field, as batch cases
     /// and the Python bindings report it (``field `speed_mps`: value ...``).
     #[inline]
-    pub fn check_field(self, v: f64) -> Result<f64, String> {
-        self.check(v)
-            .map_err(|m| format!("field `{}`: {m}", self.field()))
+    pub fn check_field(self, v: f64) -> Result<f64, CaseError> {
+        self.check(v).map_err(|_| {
+            let (lo, hi) = self.range();
+            CaseError::FieldOutOfRange {
+                field: self.field(),
+                value: v,
+                lo,
+                hi,
+            }
+        })
     }
 }
 
@@ -132,7 +139,8 @@ impl Axis {
         let flag = kind.flag();
         let values = parse_values(flag, text)?;
         for &v in &values {
-            kind.check(v).map_err(|m| SweepError::bad(flag, m))?;
+            kind.check(v)
+                .map_err(|m| SweepError::bad(flag, m.to_string()))?;
         }
         Ok(Self { kind, values })
     }

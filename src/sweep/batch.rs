@@ -11,9 +11,9 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::value::RawValue;
 
-use super::SweepError;
 use super::axis::AxisKind;
 use super::engine::run_ordered;
+use super::{CaseError, SweepError};
 use crate::model::{CycleConditions, CycleModel, CycleResult, CycleSetting, PhaseSetting};
 
 /// Lines read per chunk.
@@ -75,7 +75,7 @@ impl BatchCase<'_> {
     /// The model's setting and conditions, range-checked like `evaluate`'s
     /// flags; the error names the field.
     #[inline]
-    pub fn setting(&self) -> Result<(CycleSetting, CycleConditions), String> {
+    pub fn setting(&self) -> Result<(CycleSetting, CycleConditions), CaseError> {
         use AxisKind as K;
         let chk = |k: AxisKind, v: f64| k.check_field(v);
         let speed = chk(K::Speed, self.speed_mps)?;
@@ -140,43 +140,43 @@ impl BatchCase<'_> {
     pub fn setting_for<M: CycleModel + ?Sized>(
         &self,
         m: &M,
-    ) -> Result<(CycleSetting, CycleConditions), String> {
+    ) -> Result<(CycleSetting, CycleConditions), CaseError> {
         let (s, cond) = self.setting()?;
         let max = m.ecm().glide().density().max_depth_m();
         if s.depth_m > max {
-            return Err(format!(
-                "field `depth_m`: {} is beyond the density table's last row ({max} m)",
-                s.depth_m
-            ));
+            return Err(CaseError::BeyondDensityTable {
+                depth_m: s.depth_m,
+                max_m: max,
+            });
         }
         Ok((s, cond))
     }
 }
 
 /// Parses one line into a case; the error names the field and column.
-pub fn parse_case(line: &[u8]) -> Result<BatchCase<'_>, String> {
+pub fn parse_case(line: &[u8]) -> Result<BatchCase<'_>, CaseError> {
     serde_json::from_slice(line).map_err(|_| {
         // Parse again with path tracking: only bad lines pay for it.
         let de = &mut serde_json::Deserializer::from_slice(line);
         match serde_path_to_error::deserialize::<_, BatchCase>(de) {
-            Ok(_) => "malformed case".to_string(),
+            Ok(_) => CaseError::Malformed,
             Err(e) => {
-                let path = e.path().to_string();
+                let mut path = e.path().to_string();
+                if path == "." {
+                    path.clear();
+                }
                 let inner = e.into_inner();
                 let msg = inner.to_string();
                 let msg = msg.rfind(" at line ").map_or(&msg[..], |i| &msg[..i]);
-                let field = if path == "." || path.is_empty() {
-                    String::new()
-                } else {
-                    format!("field `{path}`: ")
-                };
-                let kind = match inner.classify() {
-                    serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
-                        "invalid JSON: "
-                    }
-                    _ => "",
-                };
-                format!("{kind}{field}{msg} (column {})", inner.column())
+                CaseError::Parse {
+                    syntax: matches!(
+                        inner.classify(),
+                        serde_json::error::Category::Syntax | serde_json::error::Category::Eof
+                    ),
+                    path,
+                    message: msg.to_string(),
+                    column: inner.column(),
+                }
             }
         }
     })
@@ -424,7 +424,7 @@ where
                 }
                 match parse_case(text) {
                     Ok(c) => Parsed::Case(c, Ok(0)),
-                    Err(m) => Parsed::Error(None, m),
+                    Err(m) => Parsed::Error(None, m.to_string()),
                 }
             })
             .collect();
@@ -489,7 +489,7 @@ where
 
 /// Evaluates a parsed case, or says why it cannot be.
 fn evaluate<'a, M: CycleModel>(c: &BatchCase, m: &M) -> Result<(f64, CycleResult), Cow<'a, str>> {
-    let (s, cond) = c.setting_for(m).map_err(Cow::Owned)?;
+    let (s, cond) = c.setting_for(m).map_err(|e| Cow::Owned(e.to_string()))?;
     Ok((s.depth_m, m.evaluate_cycle(&s, &cond)))
 }
 
@@ -517,17 +517,22 @@ mod tests {
 
     #[test]
     fn case_errors_name_the_field() {
-        let e = parse_case(br#"{"speed_mps":"x","gamma_deg":30,"depth_m":100}"#).unwrap_err();
+        let e = parse_case(br#"{"speed_mps":"x","gamma_deg":30,"depth_m":100}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("field `speed_mps`: invalid type"), "{e}");
-        let e = parse_case(br#"{"speed_mps":0.3,"gamma_deg":30}"#).unwrap_err();
+        let e = parse_case(br#"{"speed_mps":0.3,"gamma_deg":30}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing field `depth_m`"), "{e}");
-        let e =
-            parse_case(br#"{"speed_mps":0.3,"gamma_deg":30,"depth_m":1,"spede":1}"#).unwrap_err();
+        let e = parse_case(br#"{"speed_mps":0.3,"gamma_deg":30,"depth_m":1,"spede":1}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("unknown field `spede`"), "{e}");
         let c =
             parse_case(br#"{"speed_mps":0.3,"gamma_deg":95,"depth_m":100,"id":[1,"a"]}"#).unwrap();
         assert_eq!(c.id.unwrap().get(), r#"[1,"a"]"#);
-        let e = c.setting().unwrap_err();
+        let e = c.setting().unwrap_err().to_string();
         assert!(e.contains("field `gamma_deg`: value 95 must be"), "{e}");
     }
 }

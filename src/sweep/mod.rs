@@ -18,6 +18,77 @@ pub use batch::{BatchCase, BatchStats, CaseOutcome, ModelCache, Outcome, run_bat
 pub use engine::{SweepRow, blocks_per_chunk, run_ordered, sweep};
 pub use grid::{Grid, GridPoint, Shard, SpeedMode};
 
+/// Why one batch case (or one value of it) cannot be evaluated; the run
+/// writes it on the case's line and goes on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    /// A value outside its axis's range (the caller names the flag).
+    #[error("value {value} must be a finite number in [{lo}, {hi}]")]
+    OutOfRange {
+        /// The value.
+        value: f64,
+        /// Smallest value allowed.
+        lo: f64,
+        /// Largest value allowed.
+        hi: f64,
+    },
+    /// A field of a case outside its axis's range.
+    #[error("field `{field}`: value {value} must be a finite number in [{lo}, {hi}]")]
+    FieldOutOfRange {
+        /// The field, e.g. `speed_mps`.
+        field: &'static str,
+        /// The value.
+        value: f64,
+        /// Smallest value allowed.
+        lo: f64,
+        /// Largest value allowed.
+        hi: f64,
+    },
+    /// A dive deeper than the model's density table reaches.
+    #[error("field `depth_m`: {depth_m} is beyond the density table's last row ({max_m} m)")]
+    BeyondDensityTable {
+        /// The case's depth, m.
+        depth_m: f64,
+        /// The table's last row, m.
+        max_m: f64,
+    },
+    /// A line that is not a case: invalid JSON, or a field missing, unknown
+    /// or of the wrong type.
+    #[error("{}{}{message} (column {column})", json_prefix(*.syntax), field_prefix(.path))]
+    Parse {
+        /// Whether the JSON itself is malformed (not just a field).
+        syntax: bool,
+        /// JSON path of the field (empty at the top level).
+        path: String,
+        /// serde's message, without its position.
+        message: String,
+        /// 1-based column of the error.
+        column: usize,
+    },
+    /// A line that fails to parse but parses with path tracking.
+    #[error("malformed case")]
+    Malformed,
+}
+
+fn json_prefix(syntax: bool) -> &'static str {
+    if syntax { "invalid JSON: " } else { "" }
+}
+
+fn field_prefix(path: &str) -> String {
+    if path.is_empty() {
+        String::new()
+    } else {
+        format!("field `{path}`: ")
+    }
+}
+
+/// The message, for callers that report errors as text (the Python bindings).
+impl From<CaseError> for String {
+    fn from(e: CaseError) -> Self {
+        e.to_string()
+    }
+}
+
 /// Errors of sweeps and batch runs.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {

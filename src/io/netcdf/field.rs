@@ -341,7 +341,7 @@ fn read_one(
                 .ok()
                 .and_then(|vs| vs.iter().find(|c| c.is_coordinate_variable_for(&d.name)))
                 .expect("time has a coordinate");
-            let t = cf_times_to_unix(c, &d.values).map_err(|m| err(path, m))?;
+            let t = cf_times_to_unix(c, &d.values).map_err(|m| err(path, m.to_string()))?;
             if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
                 return Err(err(
                     path,

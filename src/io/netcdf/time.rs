@@ -6,11 +6,64 @@ use chrono::{DateTime, NaiveDate, SecondsFormat, Utc};
 use netcdf_reader::NcVariable;
 use netcdf_reader::cf::{CfCalendar, CfDateTime, decode_time_exact, parse_time_units};
 
+/// A mission time or a CF time coordinate that cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TimeError {
+    /// Not an RFC 3339 time.
+    #[error("{text:?} is not an RFC 3339 time such as 2026-03-01T06:00:00Z ({reason})")]
+    NotRfc3339 {
+        /// The text given.
+        text: String,
+        /// chrono's reason.
+        reason: String,
+    },
+    /// A time coordinate without `units`.
+    #[error("time coordinate `{variable}` has no units")]
+    NoUnits {
+        /// The variable.
+        variable: String,
+    },
+    /// A calendar that does not match UTC mission times.
+    #[error(
+        "time coordinate `{variable}` uses calendar {calendar:?}; only standard, gregorian and proleptic_gregorian match a UTC mission time"
+    )]
+    Calendar {
+        /// The variable.
+        variable: String,
+        /// Its calendar (lower case, trimmed).
+        calendar: String,
+    },
+    /// Units that are not "<unit> since <date>".
+    #[error(
+        "time coordinate `{variable}`: units {units:?} are not \"<seconds|hours|days> since <date>\" ({reason})"
+    )]
+    Units {
+        /// The variable.
+        variable: String,
+        /// Its units.
+        units: String,
+        /// The parser's reason.
+        reason: String,
+    },
+    /// A value that decodes to no valid time.
+    #[error("time `{variable}`[{index}] = {value} is not a valid time")]
+    Value {
+        /// The variable.
+        variable: String,
+        /// Index of the value.
+        index: usize,
+        /// The value, in the coordinate's units.
+        value: f64,
+    },
+}
+
 /// Parses an RFC 3339 time ("2026-03-01T06:00:00Z", any offset) into
 /// seconds since 1970-01-01T00:00:00 UTC.
-pub fn parse_rfc3339(s: &str) -> Result<f64, String> {
-    let t = DateTime::parse_from_rfc3339(s.trim())
-        .map_err(|e| format!("{s:?} is not an RFC 3339 time such as 2026-03-01T06:00:00Z ({e})"))?;
+pub fn parse_rfc3339(s: &str) -> Result<f64, TimeError> {
+    let t = DateTime::parse_from_rfc3339(s.trim()).map_err(|e| TimeError::NotRfc3339 {
+        text: s.to_string(),
+        reason: e.to_string(),
+    })?;
     Ok(t.timestamp() as f64 + f64::from(t.timestamp_subsec_nanos()) * 1e-9)
 }
 
@@ -60,11 +113,13 @@ fn strip_utc(units: &str) -> String {
 /// Converts the values of a CF time coordinate to Unix seconds. `Err` says
 /// what is wrong (no units, not "<unit> since <date>", a calendar other
 /// than standard / gregorian / proleptic_gregorian).
-pub fn cf_times_to_unix(var: &NcVariable, values: &[f64]) -> Result<Vec<f64>, String> {
+pub fn cf_times_to_unix(var: &NcVariable, values: &[f64]) -> Result<Vec<f64>, TimeError> {
     let units = var
         .attribute("units")
         .and_then(|a| a.value.as_string())
-        .ok_or_else(|| format!("time coordinate `{}` has no units", var.name()))?;
+        .ok_or_else(|| TimeError::NoUnits {
+            variable: var.name().to_string(),
+        })?;
     let cal_name = var
         .attribute("calendar")
         .and_then(|a| a.value.as_string())
@@ -73,17 +128,16 @@ pub fn cf_times_to_unix(var: &NcVariable, values: &[f64]) -> Result<Vec<f64>, St
         "standard" | "gregorian" | "" => CfCalendar::Standard,
         "proleptic_gregorian" => CfCalendar::ProlepticGregorian,
         other => {
-            return Err(format!(
-                "time coordinate `{}` uses calendar {other:?}; only standard, gregorian and proleptic_gregorian match a UTC mission time",
-                var.name()
-            ));
+            return Err(TimeError::Calendar {
+                variable: var.name().to_string(),
+                calendar: other.to_string(),
+            });
         }
     };
-    let tref = parse_time_units(&strip_utc(&units), calendar).map_err(|e| {
-        format!(
-            "time coordinate `{}`: units {units:?} are not \"<seconds|hours|days> since <date>\" ({e})",
-            var.name()
-        )
+    let tref = parse_time_units(&strip_utc(&units), calendar).map_err(|e| TimeError::Units {
+        variable: var.name().to_string(),
+        units: units.clone(),
+        reason: e.to_string(),
     })?;
     values
         .iter()
@@ -92,7 +146,11 @@ pub fn cf_times_to_unix(var: &NcVariable, values: &[f64]) -> Result<Vec<f64>, St
             decode_time_exact(v, &tref)
                 .ok()
                 .and_then(|t| cf_to_unix(&t))
-                .ok_or_else(|| format!("time `{}`[{i}] = {v} is not a valid time", var.name()))
+                .ok_or_else(|| TimeError::Value {
+                    variable: var.name().to_string(),
+                    index: i,
+                    value: v,
+                })
         })
         .collect()
 }

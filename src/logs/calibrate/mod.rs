@@ -17,7 +17,7 @@
 //! the fit sees exactly the model that `validate` and `optimize` use.
 
 use super::validate::{SpeedMode, mape_pct, measured_energy_j, model_energy_j};
-use super::{DeviceRole, Dive, FlownDive, LogsError};
+use super::{DeviceRole, Dive, DiveSkip, FlownDive, LogsError};
 use crate::model::{Ecm, Vehicle};
 
 mod fit;
@@ -258,7 +258,7 @@ pub struct CalibrationReport {
     /// Dives used.
     pub dives: Vec<u32>,
     /// Dives left out, with reasons.
-    pub skipped: Vec<(u32, String)>,
+    pub skipped: Vec<(u32, DiveSkip)>,
     /// MAPE of the starting vehicle on the dives used, percent.
     pub prior_mape_pct: f64,
     /// MAPE of the final fit on the dives it was fitted to, percent.
@@ -540,11 +540,10 @@ pub fn calibrate(
             measured_energy_j(d.dive),
             model_energy_j(&prior_ecm, &d.flown, SpeedMode::Water),
         ) {
-            (None, _) => skipped.push((d.dive.id, "no measured energy".to_string())),
-            (Some(m), _) if !(m > 0.0) => skipped.push((
-                d.dive.id,
-                format!("measured energy {m:.1} J is not positive"),
-            )),
+            (None, _) => skipped.push((d.dive.id, DiveSkip::NoMeasuredEnergy)),
+            (Some(m), _) if !(m > 0.0) => {
+                skipped.push((d.dive.id, DiveSkip::MeasuredNotPositive { measured_j: m }))
+            }
             (_, Err(e)) => skipped.push((d.dive.id, e)),
             _ => used.push(d),
         }

@@ -13,6 +13,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::RenderError;
 use super::plot::Drawing;
 use crate::current::{CurrentField, CurrentGrid};
 use crate::io::waypoints::waypoints;
@@ -516,8 +517,8 @@ impl Drawing for PlanMap<'_> {
         (WIDTH_PX, self.layout.height_px)
     }
 
-    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        self.draw_all(root).map_err(|e| e.to_string())
+    fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
+        self.draw_all(root).map_err(RenderError::draw)
     }
 }
 
