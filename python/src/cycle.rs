@@ -147,7 +147,7 @@ pub fn evaluate<'py>(
                 });
                 if !ok {
                     for i in start..start + len {
-                        case(i).setting_for(m).map_err(|e| (i, e))?;
+                        case(i).setting_for(m).map_err(|e| (i, e.to_string()))?;
                     }
                 }
                 let (mut g_d, mut g_a) = (Vec::new(), Vec::new());
@@ -178,7 +178,7 @@ pub fn evaluate<'py>(
             _ => fill_into(b.n, ns, fs, Vec::new(), |start, len, cols| {
                 for j in 0..len {
                     let i = start + j;
-                    let (s, cond) = case(i).setting_for(m).map_err(|e| (i, e))?;
+                    let (s, cond) = case(i).setting_for(m).map_err(|e| (i, e.to_string()))?;
                     let r = m.evaluate_cycle(&s, &cond);
                     let numbers = cycle_numbers(&r, s.depth_m);
                     for (col, &k) in cols.numbers.iter_mut().zip(&nums) {

@@ -2,10 +2,12 @@
 //! 150 lines unless a `// Long because:` comment just above it says why, no
 //! lower layer importing a higher one, and `io` under 30 % of the lines.
 //!
-//! When this was written the known offenders were all the lead's, in flight:
-//! `io/mission.rs` (1397 lines; `parse_mission_reading` 575 lines,
-//! `parse_grid` 168), `io/plan_out.rs` `plan_table` (152) and io's share
-//! (about 32 %). The rules stay as they are; the offenders move.
+//! Known offenders when this was written (the rules stay; the offenders
+//! move): `io/mission.rs` (1399 lines; `parse_mission_reading` 577 lines,
+//! `parse_grid` 168) and io's share (32.4 %), both being reworked;
+//! `io/plan_out.rs` `plan_table` (152); not yet split:
+//! `model/dynamics/simulate.rs` `Simulator::run_in` (298) and
+//! `plan/route/smooth.rs` `smooth` (163).
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -288,42 +288,234 @@ pub fn seaglider_vehicle(
 ) -> Result<(crate::model::Vehicle, Vec<String>), IoError> {
     let mut v = crate::model::Vehicle::builtin("seaglider").expect("built-in seaglider");
     let base = v.clone();
-    let mut warn: Vec<String> = Vec::new();
-    let sg_cal = |n: &str| {
-        log.and_then(|l| {
+    let mut cs = Constants {
+        c,
+        log,
+        warn: Vec::new(),
+    };
+    let mass = cs.get("mass")?;
+    let rho0 = cs.get("rho0")?;
+    let length = cs.get("glider_length")?;
+    let (hd_a, hd_b, hd_c) = (cs.get("hd_a")?, cs.get("hd_b")?, cs.get("hd_c")?);
+    let rho0 = match rho0 {
+        Some(r) => cs.range("rho0", r, 990.0, 1060.0)?,
+        None => {
+            cs.defaulted(
+                "rho0 (for the lift and drag mapping)",
+                "1028.025 kg/m^3".into(),
+            );
+            1028.025
+        }
+    };
+    let l = match length {
+        Some(x) => cs.range("glider_length", x, 0.5, 5.0)?,
+        None => {
+            cs.defaulted("glider_length", "1.8 m".into());
+            1.8
+        }
+    };
+    hydrodynamics(&mut cs, &mut v, &base, rho0, l, (hd_a, hd_b, hd_c))?;
+    mass_and_ballast(&mut cs, &mut v, &base, mass, rho0)?;
+    pumps(&mut cs, &mut v, &base)?;
+    if let Some(t) = cs.get("therm_expan")? {
+        cs.warn.push(format!(
+            "therm_expan = {t}: not used (the model has no hull thermal expansion)"
+        ));
+    }
+    from_log(&mut v, &base, log, &mut cs.warn);
+    let id = c.text("id_str").unwrap_or_default();
+    v.name = if id.is_empty() {
+        "Seaglider".into()
+    } else {
+        format!("Seaglider SG{id}")
+    };
+    v.description = format!(
+        "Made by glider-plan vehicle from-seaglider from {}{} (K_L, K_D, K_D0 from hd_a, hd_c, hd_b with rho0 = {rho0} kg/m^3 and l = {l} m, K_D0 at 0.25 m/s; see docs/validation.md). Defaulted or commented-out values: {}.",
+        c.file,
+        log.map(|l| format!(" and {}", l.file)).unwrap_or_default(),
+        cs.warn.len()
+    );
+    Ok((v, cs.warn))
+}
+
+/// The Seaglider flight model (Eriksen et al. 2001) as the ECM's lift and
+/// drag coefficients, from hd_a, hd_b, hd_c with density `rho0` (kg/m^3)
+/// and hull length `l` (m).
+fn hydrodynamics(
+    cs: &mut Constants,
+    v: &mut crate::model::Vehicle,
+    base: &crate::model::Vehicle,
+    rho0: f64,
+    l: f64,
+    (hd_a, hd_b, hd_c): (Option<f64>, Option<f64>, Option<f64>),
+) -> Result<(), IoError> {
+    // L = q l^2 hd_a alpha, D = q l^2 (hd_b q^-1/4 + hd_c alpha^2), q = rho V^2/2,
+    // alpha in degrees.
+    let deg = 180.0 / std::f64::consts::PI;
+    let h = &mut v.hydrodynamics;
+    match hd_a {
+        Some(a) => h.k_l_kg_per_m_rad = rho0 * l * l * cs.range("hd_a", a, 1e-5, 1.0)? * deg / 2.0,
+        None => cs.defaulted(
+            "hydrodynamics.k_l_kg_per_m_rad",
+            base.hydrodynamics.k_l_kg_per_m_rad.to_string(),
+        ),
+    }
+    match hd_c {
+        Some(x) => {
+            h.k_d_kg_per_m_rad2 = rho0 * l * l * cs.range("hd_c", x, 0.0, 1.0)? * deg * deg / 2.0
+        }
+        None => cs.defaulted(
+            "hydrodynamics.k_d_kg_per_m_rad2",
+            base.hydrodynamics.k_d_kg_per_m_rad2.to_string(),
+        ),
+    }
+    match hd_b {
+        Some(b) => {
+            // Exact at V_REF; the Seaglider's profile drag grows as V^1.5.
+            const V_REF_MPS: f64 = 0.25;
+            h.k_d0_kg_per_m = rho0
+                * l
+                * l
+                * cs.range("hd_b", b, 1e-5, 1.0)?
+                * (rho0 * V_REF_MPS * V_REF_MPS / 2.0).powf(-0.25)
+                / 2.0
+        }
+        None => cs.defaulted(
+            "hydrodynamics.k_d0_kg_per_m",
+            base.hydrodynamics.k_d0_kg_per_m.to_string(),
+        ),
+    }
+    Ok(())
+}
+
+/// The mass, the hull compressibility and the ballast range.
+fn mass_and_ballast(
+    cs: &mut Constants,
+    v: &mut crate::model::Vehicle,
+    base: &crate::model::Vehicle,
+    mass: Option<f64>,
+    rho0: f64,
+) -> Result<(), IoError> {
+    match mass {
+        Some(m) => {
+            let m = cs.range("mass", m, 10.0, 500.0)?;
+            v.mass.stationary_mass_kg = m - v.mass.moving_mass_kg;
+            cs.warn.push(format!(
+                "mass.moving_mass_kg = {}: defaulted (the battery pack; not in the constants), stationary mass = mass - that",
+                v.mass.moving_mass_kg
+            ));
+        }
+        None => cs.defaulted(
+            "mass.stationary_mass_kg",
+            base.mass.stationary_mass_kg.to_string(),
+        ),
+    }
+    match (cs.get("volmax")?, cs.get("abs_compress")?) {
+        (Some(vol), Some(k)) => {
+            // cc x 1/dbar, a dbar taken as a metre.
+            v.mass.hull_compressibility_m3_per_m = cs.range("volmax", vol, 1e3, 1e6)?
+                * 1e-6
+                * cs.range("abs_compress", k, 0.0, 1e-3)?;
+        }
+        _ => cs.defaulted(
+            "mass.hull_compressibility_m3_per_m (needs volmax and abs_compress)",
+            base.mass.hull_compressibility_m3_per_m.to_string(),
+        ),
+    }
+    match (
+        cs.get("vbd_min_cnts")?,
+        cs.get("vbd_max_cnts")?,
+        cs.get("vbd_cnts_per_cc")?,
+    ) {
+        (Some(lo), Some(hi), Some(k)) if k != 0.0 && hi > lo => {
+            // Half the VBD's range either side of neutral.
+            v.limits.ballast_max_kg = 0.5 * (hi - lo) / k.abs() * 1e-6 * rho0;
+        }
+        _ => cs.defaulted(
+            "limits.ballast_max_kg (needs vbd_min_cnts, vbd_max_cnts, vbd_cnts_per_cc)",
+            base.limits.ballast_max_kg.to_string(),
+        ),
+    }
+    Ok(())
+}
+
+/// The pump's power and flow lines.
+fn pumps(
+    cs: &mut Constants,
+    v: &mut crate::model::Vehicle,
+    base: &crate::model::Vehicle,
+) -> Result<(), IoError> {
+    let p = &mut v.power;
+    match (cs.get("pump_power_intercept")?, cs.get("pump_power_slope")?) {
+        (Some(a), Some(b)) => {
+            p.pump_power.intercept_w = cs.range("pump_power_intercept", a, 0.01, 500.0)?;
+            p.pump_power.slope_w_per_m = cs.range("pump_power_slope", b, -1.0, 1.0)?;
+        }
+        _ => cs.defaulted("power.pump_power", format!("{:?}", base.power.pump_power)),
+    }
+    match (cs.get("pump_rate_intercept")?, cs.get("pump_rate_slope")?) {
+        (Some(a), Some(b)) => {
+            // cc/s and cc/s per dbar.
+            p.pump_flow.intercept_m3_per_s =
+                cs.range("pump_rate_intercept", a, 1e-3, 100.0)? * 1e-6;
+            p.pump_flow.slope_m3_per_s_per_m = cs.range("pump_rate_slope", b, -1.0, 1.0)? * 1e-6;
+        }
+        _ => cs.defaulted("power.pump_flow", format!("{:?}", base.power.pump_flow)),
+    }
+    Ok(())
+}
+
+/// The constants of a `.m` file (and a dive's log) as `seaglider_vehicle`
+/// reads them, with the warnings so far.
+struct Constants<'a> {
+    c: &'a CalibConstants,
+    log: Option<&'a LogFacts>,
+    warn: Vec<String>,
+}
+
+impl Constants<'_> {
+    /// The log's `sg_cal_<name>` and the log's file name.
+    fn sg_cal(&self, n: &str) -> Option<(f64, String)> {
+        self.log.and_then(|l| {
             l.sg_cal
                 .iter()
                 .find(|(k, _)| k == n)
                 .map(|(_, x)| (*x, l.file.clone()))
         })
-    };
-    // A constant: active in the .m, else the .nc's sg_cal_*, else commented out.
-    let get = |name: &str, warn: &mut Vec<String>| -> Result<Option<f64>, IoError> {
+    }
+
+    /// A constant: active in the .m, else the .nc's sg_cal_*, else commented out.
+    fn get(&mut self, name: &str) -> Result<Option<f64>, IoError> {
+        let c = self.c;
         if let Some((x, _)) = c.active_number(name)? {
             return Ok(Some(x));
         }
-        if let Some((x, f)) = sg_cal(name) {
-            warn.push(format!(
+        if let Some((x, f)) = self.sg_cal(name) {
+            self.warn.push(format!(
                 "{name} = {x}: not in {}; taken from {f}'s sg_cal_{name}",
                 c.file
             ));
             return Ok(Some(x));
         }
         if let Some((x, line)) = c.commented_number(name) {
-            warn.push(format!(
+            self.warn.push(format!(
                 "{name} = {x}: taken from a commented-out line ({}:{line}); the basestation does not use it",
                 c.file
             ));
             return Ok(Some(x));
         }
         Ok(None)
-    };
-    let defaulted = |path: &str, value: String, warn: &mut Vec<String>| {
-        warn.push(format!(
+    }
+
+    fn defaulted(&mut self, path: &str, value: String) {
+        self.warn.push(format!(
             "{path} = {value}: defaulted (built-in seaglider, SG561)"
         ));
-    };
-    let range = |name: &str, x: f64, lo: f64, hi: f64| -> Result<f64, IoError> {
+    }
+
+    /// `x` if in lo..=hi, else an error on the constant's line.
+    fn range(&self, name: &str, x: f64, lo: f64, hi: f64) -> Result<f64, IoError> {
+        let c = self.c;
         if (lo..=hi).contains(&x) {
             Ok(x)
         } else {
@@ -345,163 +537,7 @@ pub fn seaglider_vehicle(
                 format!("{x} is outside {lo}..{hi}"),
             ))
         }
-    };
-    let mass = get("mass", &mut warn)?;
-    let rho0 = get("rho0", &mut warn)?;
-    let length = get("glider_length", &mut warn)?;
-    let (hd_a, hd_b, hd_c) = (
-        get("hd_a", &mut warn)?,
-        get("hd_b", &mut warn)?,
-        get("hd_c", &mut warn)?,
-    );
-    let rho0 = match rho0 {
-        Some(r) => range("rho0", r, 990.0, 1060.0)?,
-        None => {
-            defaulted(
-                "rho0 (for the lift and drag mapping)",
-                "1028.025 kg/m^3".into(),
-                &mut warn,
-            );
-            1028.025
-        }
-    };
-    let l = match length {
-        Some(x) => range("glider_length", x, 0.5, 5.0)?,
-        None => {
-            defaulted("glider_length", "1.8 m".into(), &mut warn);
-            1.8
-        }
-    };
-    // The Seaglider flight model (Eriksen et al. 2001), alpha in degrees:
-    // L = q l^2 hd_a alpha, D = q l^2 (hd_b q^-1/4 + hd_c alpha^2), q = rho V^2/2.
-    let deg = 180.0 / std::f64::consts::PI;
-    let h = &mut v.hydrodynamics;
-    match hd_a {
-        Some(a) => h.k_l_kg_per_m_rad = rho0 * l * l * range("hd_a", a, 1e-5, 1.0)? * deg / 2.0,
-        None => defaulted(
-            "hydrodynamics.k_l_kg_per_m_rad",
-            base.hydrodynamics.k_l_kg_per_m_rad.to_string(),
-            &mut warn,
-        ),
     }
-    match hd_c {
-        Some(x) => {
-            h.k_d_kg_per_m_rad2 = rho0 * l * l * range("hd_c", x, 0.0, 1.0)? * deg * deg / 2.0
-        }
-        None => defaulted(
-            "hydrodynamics.k_d_kg_per_m_rad2",
-            base.hydrodynamics.k_d_kg_per_m_rad2.to_string(),
-            &mut warn,
-        ),
-    }
-    match hd_b {
-        Some(b) => {
-            // Exact at V_REF; the Seaglider's profile drag grows as V^1.5.
-            const V_REF_MPS: f64 = 0.25;
-            h.k_d0_kg_per_m = rho0
-                * l
-                * l
-                * range("hd_b", b, 1e-5, 1.0)?
-                * (rho0 * V_REF_MPS * V_REF_MPS / 2.0).powf(-0.25)
-                / 2.0
-        }
-        None => defaulted(
-            "hydrodynamics.k_d0_kg_per_m",
-            base.hydrodynamics.k_d0_kg_per_m.to_string(),
-            &mut warn,
-        ),
-    }
-    match mass {
-        Some(m) => {
-            let m = range("mass", m, 10.0, 500.0)?;
-            v.mass.stationary_mass_kg = m - v.mass.moving_mass_kg;
-            warn.push(format!(
-                "mass.moving_mass_kg = {}: defaulted (the battery pack; not in the constants), stationary mass = mass - that",
-                v.mass.moving_mass_kg
-            ));
-        }
-        None => defaulted(
-            "mass.stationary_mass_kg",
-            base.mass.stationary_mass_kg.to_string(),
-            &mut warn,
-        ),
-    }
-    match (get("volmax", &mut warn)?, get("abs_compress", &mut warn)?) {
-        (Some(vol), Some(k)) => {
-            // cc x 1/dbar, a dbar taken as a metre.
-            v.mass.hull_compressibility_m3_per_m =
-                range("volmax", vol, 1e3, 1e6)? * 1e-6 * range("abs_compress", k, 0.0, 1e-3)?;
-        }
-        _ => defaulted(
-            "mass.hull_compressibility_m3_per_m (needs volmax and abs_compress)",
-            base.mass.hull_compressibility_m3_per_m.to_string(),
-            &mut warn,
-        ),
-    }
-    match (
-        get("vbd_min_cnts", &mut warn)?,
-        get("vbd_max_cnts", &mut warn)?,
-        get("vbd_cnts_per_cc", &mut warn)?,
-    ) {
-        (Some(lo), Some(hi), Some(k)) if k != 0.0 && hi > lo => {
-            // Half the VBD's range either side of neutral.
-            v.limits.ballast_max_kg = 0.5 * (hi - lo) / k.abs() * 1e-6 * rho0;
-        }
-        _ => defaulted(
-            "limits.ballast_max_kg (needs vbd_min_cnts, vbd_max_cnts, vbd_cnts_per_cc)",
-            base.limits.ballast_max_kg.to_string(),
-            &mut warn,
-        ),
-    }
-    let p = &mut v.power;
-    match (
-        get("pump_power_intercept", &mut warn)?,
-        get("pump_power_slope", &mut warn)?,
-    ) {
-        (Some(a), Some(b)) => {
-            p.pump_power.intercept_w = range("pump_power_intercept", a, 0.01, 500.0)?;
-            p.pump_power.slope_w_per_m = range("pump_power_slope", b, -1.0, 1.0)?;
-        }
-        _ => defaulted(
-            "power.pump_power",
-            format!("{:?}", base.power.pump_power),
-            &mut warn,
-        ),
-    }
-    match (
-        get("pump_rate_intercept", &mut warn)?,
-        get("pump_rate_slope", &mut warn)?,
-    ) {
-        (Some(a), Some(b)) => {
-            // cc/s and cc/s per dbar.
-            p.pump_flow.intercept_m3_per_s = range("pump_rate_intercept", a, 1e-3, 100.0)? * 1e-6;
-            p.pump_flow.slope_m3_per_s_per_m = range("pump_rate_slope", b, -1.0, 1.0)? * 1e-6;
-        }
-        _ => defaulted(
-            "power.pump_flow",
-            format!("{:?}", base.power.pump_flow),
-            &mut warn,
-        ),
-    }
-    if let Some(t) = get("therm_expan", &mut warn)? {
-        warn.push(format!(
-            "therm_expan = {t}: not used (the model has no hull thermal expansion)"
-        ));
-    }
-    from_log(&mut v, &base, log, &mut warn);
-    let id = c.text("id_str").unwrap_or_default();
-    v.name = if id.is_empty() {
-        "Seaglider".into()
-    } else {
-        format!("Seaglider SG{id}")
-    };
-    v.description = format!(
-        "Made by glider-plan vehicle from-seaglider from {}{} (K_L, K_D, K_D0 from hd_a, hd_c, hd_b with rho0 = {rho0} kg/m^3 and l = {l} m, K_D0 at 0.25 m/s; see docs/validation.md). Defaulted or commented-out values: {}.",
-        c.file,
-        log.map(|l| format!(" and {}", l.file)).unwrap_or_default(),
-        warn.len()
-    );
-    Ok((v, warn))
 }
 
 /// The powers and sensors a dive's log gives.
