@@ -3,14 +3,15 @@
 
 use std::io::{BufRead, BufReader, Write};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use clap::Args;
 
 use super::{CliError, ModelKind, progress_bar};
 use crate::io::rows::write_batch_line;
 use crate::io::write::Outputs;
-use crate::io::{Output, load_vehicle};
-use crate::model::AnyCycleModel;
+use crate::io::{IoError, Output, load_vehicle};
+use crate::model::{AnyCycleModel, ModelError};
 use crate::sweep::{CaseOutcome, ModelCache, SweepError, blocks_per_chunk, run_batch};
 
 /// Flags of `batch`.
@@ -35,10 +36,30 @@ pub struct BatchArgs {
     pub model: ModelKind,
 }
 
+/// Why `batch` cannot build a vehicle's model (cloned onto every case
+/// that names the vehicle).
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum BatchVehicleError {
+    /// The vehicle cannot be loaded.
+    #[error("{0}")]
+    Load(Arc<IoError>),
+    /// The vehicle cannot describe a glider.
+    #[error("vehicle {name}: {source}")]
+    Model {
+        /// The vehicle's name or file.
+        name: String,
+        /// The cause.
+        source: Arc<ModelError>,
+    },
+}
+
 /// Builds the model of a vehicle name or file, once per name.
-fn make_model(kind: ModelKind, name: &str) -> Result<AnyCycleModel, String> {
-    let v = load_vehicle(name, None).map_err(|e| e.to_string())?;
-    AnyCycleModel::new(kind.into(), &v, None).map_err(|e| format!("vehicle {name}: {e}"))
+fn make_model(kind: ModelKind, name: &str) -> Result<AnyCycleModel, BatchVehicleError> {
+    let v = load_vehicle(name, None).map_err(|e| BatchVehicleError::Load(Arc::new(e)))?;
+    AnyCycleModel::new(kind.into(), &v, None).map_err(|e| BatchVehicleError::Model {
+        name: name.to_string(),
+        source: Arc::new(e),
+    })
 }
 
 /// Runs `batch`.

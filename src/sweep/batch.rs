@@ -182,22 +182,24 @@ pub fn parse_case(line: &[u8]) -> Result<BatchCase<'_>, CaseError> {
     })
 }
 
-/// Models by vehicle name, each built once on first use.
-pub struct ModelCache<M, F> {
+/// Models by vehicle name, each built once on first use; `E` is the
+/// builder's error.
+pub struct ModelCache<M, F, E = String> {
     models: Vec<M>,
-    by_name: HashMap<String, Result<usize, String>>,
+    by_name: HashMap<String, Result<usize, E>>,
     make: F,
     default: usize,
 }
 
-impl<M, F> ModelCache<M, F>
+impl<M, F, E> ModelCache<M, F, E>
 where
     M: CycleModel,
-    F: FnMut(&str) -> Result<M, String>,
+    F: FnMut(&str) -> Result<M, E>,
+    E: Clone,
 {
     /// A cache whose cases without a `vehicle` use `default_vehicle`; `make`
     /// builds a model from a name or path.
-    pub fn new(default_vehicle: &str, mut make: F) -> Result<Self, String> {
+    pub fn new(default_vehicle: &str, mut make: F) -> Result<Self, E> {
         let m = make(default_vehicle)?;
         let mut by_name = HashMap::new();
         by_name.insert(default_vehicle.to_string(), Ok(0));
@@ -211,7 +213,7 @@ where
 
     /// The model index for a name (the default for `None`); a name that
     /// fails is remembered, so it fails fast on every later line.
-    pub fn resolve(&mut self, name: Option<&str>) -> Result<usize, String> {
+    pub fn resolve(&mut self, name: Option<&str>) -> Result<usize, E> {
         let Some(name) = name else {
             return Ok(self.default);
         };
@@ -344,9 +346,9 @@ fn read_line_capped<R: BufRead>(
 ///
 /// # Panics
 /// If `bufs` is empty.
-pub fn run_batch<M, F, R, T>(
+pub fn run_batch<M, F, E, R, T>(
     input: R,
-    models: &mut ModelCache<M, F>,
+    models: &mut ModelCache<M, F, E>,
     bufs: &mut [T],
     per_case: impl Fn(&CaseOutcome, &mut T) + Sync,
     consume: impl FnMut(&mut T) -> std::io::Result<()> + Send,
@@ -354,7 +356,8 @@ pub fn run_batch<M, F, R, T>(
 ) -> Result<BatchStats, SweepError>
 where
     M: CycleModel,
-    F: FnMut(&str) -> Result<M, String> + Send,
+    F: FnMut(&str) -> Result<M, E> + Send,
+    E: Clone + std::fmt::Display + Send,
     R: BufRead + Send,
     T: Send,
 {
@@ -365,9 +368,9 @@ where
     rayon::scope(|_| run_batch_on_pool(input, models, bufs, per_case, consume, progress))
 }
 
-fn run_batch_on_pool<M, F, R, T>(
+fn run_batch_on_pool<M, F, E, R, T>(
     mut input: R,
-    models: &mut ModelCache<M, F>,
+    models: &mut ModelCache<M, F, E>,
     bufs: &mut [T],
     per_case: impl Fn(&CaseOutcome, &mut T) + Sync,
     mut consume: impl FnMut(&mut T) -> std::io::Result<()> + Send,
@@ -375,7 +378,8 @@ fn run_batch_on_pool<M, F, R, T>(
 ) -> Result<BatchStats, SweepError>
 where
     M: CycleModel,
-    F: FnMut(&str) -> Result<M, String>,
+    F: FnMut(&str) -> Result<M, E>,
+    E: Clone + std::fmt::Display,
     R: BufRead,
     T: Send,
 {
@@ -431,7 +435,10 @@ where
         // Vehicles are resolved in order, on one thread: each is built once.
         for p in &mut parsed {
             if let Parsed::Case(c, m) = p {
-                *m = models.resolve(c.vehicle.as_deref());
+                // The message is what the case's output line says.
+                *m = models
+                    .resolve(c.vehicle.as_deref())
+                    .map_err(|e| e.to_string());
             }
         }
         let ms = models.models();
