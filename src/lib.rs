@@ -43,6 +43,7 @@ pub mod io;
 pub mod logs;
 pub mod model;
 pub mod plan;
+pub mod render;
 pub mod sweep;
 
 pub use app::{AppError, LoadedMission};

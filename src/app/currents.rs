@@ -7,10 +7,10 @@ use std::path::Path;
 
 use super::{AppError, LoadedMission};
 use crate::current::{LocalCurrent, Probe, Water};
-use crate::io::current_map::{DacMap, MapCell, dac_map_bytes};
 use crate::io::netcdf::{format_rfc3339, parse_rfc3339};
 use crate::plan::Position;
 use crate::plan::geometry::interpolate;
+use crate::render::current_map::{DacMap, MapCell, dac_map_bytes};
 
 /// What to show, beside the mission.
 #[derive(Debug, Clone, Default)]

@@ -5,14 +5,14 @@
 use std::path::PathBuf;
 
 use super::{AppError, LoadedMission};
-use crate::io::map::PlanMap;
 use crate::io::plan_out::{current_source_doc, plan_doc};
-use crate::io::plot::encode;
-use crate::io::report_html::{ReportInput, plan_report};
 use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::PlanDoc;
 use crate::plan::{Plan, SearchSettings, plan_mission};
+use crate::render::map::PlanMap;
+use crate::render::plot::encode;
+use crate::render::report_html::{ReportInput, plan_report};
 
 /// The cycle model of kind `kind` for a loaded mission (its vehicle,
 /// density and margins); `file` names the mission in the error.

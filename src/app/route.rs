@@ -10,8 +10,6 @@ use super::optimize::mission_model;
 use super::{AppError, LoadedMission};
 use crate::current::{Current, Ocean};
 use crate::io::plan_out::{current_source_doc, plan_doc};
-use crate::io::plot::draw_bytes;
-use crate::io::route_map::{RouteMap, Walls, route_figure};
 use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::{
@@ -24,6 +22,8 @@ use crate::plan::route::{
     route_mission,
 };
 use crate::plan::{Objective, Plan, Position, RouteMode, SearchSettings, plan_mission};
+use crate::render::plot::draw_bytes;
+use crate::render::route_map::{RouteMap, Walls, route_figure};
 
 /// Lattice spacings `route` accepts, km.
 pub const RESOLUTION_KM: (f64, f64) = (0.01, 1000.0);

@@ -9,8 +9,8 @@ use super::{CliError, print_stdout};
 use crate::app::currents::{CurrentsRequest, currents};
 use crate::app::load_mission;
 use crate::io::netcdf::format_rfc3339;
-use crate::io::plot::check_figure_path;
 use crate::io::write::Outputs;
+use crate::render::plot::check_figure_path;
 
 /// Flags of `currents`.
 #[derive(Debug, Clone, Args)]

@@ -9,9 +9,9 @@ use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::{PlanFile, PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
 use crate::io::plan_out::plan_table;
-use crate::io::plot::check_figure_path;
 use crate::io::write::{OutputId, Outputs};
 use crate::plan::WaterUse;
+use crate::render::plot::check_figure_path;
 
 /// Flags of `optimize`.
 #[derive(Debug, Clone, Args)]

@@ -11,10 +11,10 @@ use super::{CliError, ModelKind, print_stdout};
 use crate::app::route::{RouteRequest, route, route_geojson_bytes, route_map, saving};
 use crate::app::{load_mission, status_result};
 use crate::io::plan_out::plan_table;
-use crate::io::plot::check_figure_path;
 use crate::io::write::Outputs;
 use crate::plan::route::{FixedDepthGlider, RouteObjective, RoutedMission};
 use crate::plan::{Plan, PlanStatus, WaterUse};
+use crate::render::plot::check_figure_path;
 
 /// `--objective`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -174,7 +174,9 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
     let waypoints = read_waypoints(&cx, &m.waypoints)?;
     let latlon = matches!(waypoints[0].position, Position::LatLon { .. });
     let start_s = match &m.start_time {
-        Some(t) => Some(crate::io::netcdf::parse_rfc3339(t).map_err(|e| cx.bad("start_time", e))?),
+        Some(t) => Some(
+            crate::io::netcdf::parse_rfc3339(t).map_err(|e| cx.bad("start_time", e.to_string()))?,
+        ),
         None => None,
     };
     let altitude_m = m.margins.altitude_m;
