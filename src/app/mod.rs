@@ -18,11 +18,11 @@ pub use crate::io::IoError;
 /// as the CLI's tables, CSV rows and plan.json name them (the Python
 /// bindings' arrays carry the same names).
 pub mod columns {
-    pub use crate::io::plan_out::{FLIGHT_NUMBERS, flight_json, flight_numbers};
     pub use crate::io::report::{
         CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers, lanes_flag_column,
         lanes_number_column,
     };
+    pub use crate::plan::doc::{FLIGHT_NUMBERS, flight_json, flight_numbers};
 }
 
 /// Vehicle files and JSON read as the CLI reads them: errors name the

@@ -5,10 +5,10 @@
 use std::path::PathBuf;
 
 use super::{AppError, LoadedMission};
-use crate::io::plan_out::{current_source_doc, plan_doc};
 use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::PlanDoc;
+use crate::plan::doc::{current_source_doc, plan_doc};
 use crate::plan::{Plan, SearchSettings, plan_mission};
 use crate::render::map::PlanMap;
 use crate::render::plot::encode;

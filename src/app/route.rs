@@ -9,13 +9,13 @@ use std::path::Path;
 use super::optimize::mission_model;
 use super::{AppError, LoadedMission};
 use crate::current::{Current, Ocean};
-use crate::io::plan_out::{current_source_doc, plan_doc};
 use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::{
     FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, PlanDoc, RouteDoc,
     RouteWaypointDoc, SearchDoc, StraightDoc,
 };
+use crate::plan::doc::{current_source_doc, plan_doc};
 use crate::plan::route::{
     FixedDepthGlider, MARGIN_FRACTION, RouteError, RouteField, RouteObjective, RouteProblem,
     RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,

@@ -16,6 +16,7 @@ pub mod schema;
 pub mod shell;
 pub mod simulate;
 pub mod sweep;
+pub mod table;
 pub mod validate;
 pub mod vehicle;
 

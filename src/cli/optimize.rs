@@ -8,7 +8,7 @@ use clap::Args;
 use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::{PlanFile, PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
-use crate::io::plan_out::plan_table;
+use crate::cli::table::plan_table;
 use crate::io::write::{OutputId, Outputs};
 use crate::plan::WaterUse;
 use crate::render::plot::check_figure_path;

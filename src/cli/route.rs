@@ -10,7 +10,7 @@ use clap::{Args, ValueEnum};
 use super::{CliError, ModelKind, print_stdout};
 use crate::app::route::{RouteRequest, route, route_geojson_bytes, route_map, saving};
 use crate::app::{load_mission, status_result};
-use crate::io::plan_out::plan_table;
+use crate::cli::table::plan_table;
 use crate::io::write::Outputs;
 use crate::plan::route::{FixedDepthGlider, RouteObjective, RoutedMission};
 use crate::plan::{Plan, PlanStatus, WaterUse};

@@ -8,8 +8,8 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::plan_out::main_part;
 use super::waypoints::{waypoint_label, waypoints};
+use crate::plan::doc::main_part;
 use crate::plan::geometry::{interpolate, local_to_latlon};
 use crate::plan::{Leg, LegPlan, Plan, Position};
 

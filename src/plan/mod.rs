@@ -9,6 +9,7 @@
 //! order (see docs/mission-format.md for how budgets handle it).
 
 pub mod allocate;
+pub mod clock;
 pub mod doc;
 pub mod geometry;
 pub mod leg;

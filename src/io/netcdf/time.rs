@@ -2,7 +2,7 @@
 //! standard / gregorian / proleptic_gregorian) and RFC 3339 mission times,
 //! both as Unix seconds (s since 1970-01-01T00:00:00 UTC, no leap seconds).
 
-use chrono::{DateTime, NaiveDate, SecondsFormat, Utc};
+use chrono::{DateTime, NaiveDate};
 use netcdf_reader::NcVariable;
 use netcdf_reader::cf::{CfCalendar, CfDateTime, decode_time_exact, parse_time_units};
 
@@ -67,18 +67,7 @@ pub fn parse_rfc3339(s: &str) -> Result<f64, TimeError> {
     Ok(t.timestamp() as f64 + f64::from(t.timestamp_subsec_nanos()) * 1e-9)
 }
 
-/// Formats seconds since 1970 UTC as RFC 3339 UTC to the second
-/// ("2026-03-01T06:00:00Z"); "invalid time" outside chrono's range.
-pub fn format_rfc3339(time_s: f64) -> String {
-    let secs = time_s.round();
-    if !secs.is_finite() || secs.abs() > 1e13 {
-        return "invalid time".into();
-    }
-    DateTime::<Utc>::from_timestamp(secs as i64, 0).map_or_else(
-        || "invalid time".into(),
-        |t| t.to_rfc3339_opts(SecondsFormat::Secs, true),
-    )
-}
+pub use crate::plan::clock::format_rfc3339;
 
 /// A CF date-time (standard or proleptic Gregorian after 1582) as Unix seconds.
 fn cf_to_unix(t: &CfDateTime) -> Option<f64> {

@@ -248,7 +248,7 @@ impl<'a> PlanMap<'a> {
                             pieces.push((samples(f0, f1), Some(e)));
                             f0 = f1;
                         }
-                        let depth_m = crate::io::plan_out::main_part(parts).flight.setting.depth_m;
+                        let depth_m = crate::plan::doc::main_part(parts).flight.setting.depth_m;
                         DrawnLeg { pieces, depth_m }
                     }
                     Err(_) => DrawnLeg {

@@ -19,6 +19,13 @@ use serde::{Deserialize, Serialize};
 
 use super::PlanStatus;
 
+pub mod build;
+
+pub use build::{
+    FLIGHT_NUMBERS, current_source_doc, flight_json, flight_numbers, main_part, margins_doc,
+    plan_doc,
+};
+
 /// A key that plans either omit or write, possibly as `null`: absent is
 /// `None`, `null` is `Some(None)` (plans older than the key omit it).
 mod double_option {
