@@ -83,6 +83,13 @@ impl CycleArgs {
             t_add_s: check_range("--t-add", self.t_add, 0.0, 1e7)?,
             t_com_s: check_range("--t-com", self.t_com, 0.0, 1e7)?,
         };
+        // As missions refuse surface.t_com_s > surface.t_add_s.
+        if cond.t_com_s > cond.t_add_s {
+            return Err(CliError::BadInput(format!(
+                "--t-com {}: the modem time is part of the surface time and cannot exceed --t-add ({} s)",
+                self.t_com, self.t_add
+            )));
+        }
         Ok((
             CycleSetting {
                 descent: PhaseSetting::from_deg(speed, gamma),

@@ -39,6 +39,9 @@ fn opt(v: Option<f64>) -> String {
 pub fn run(a: &DacArgs) -> Result<(), CliError> {
     let mut outs = Outputs::new();
     super::declare_inputs(&mut outs, &a.logs.logs);
+    if let Some(v) = &a.vehicle {
+        outs.input(std::path::Path::new(v));
+    }
     if let Some(p) = &a.plot {
         check_figure_path("--plot", p)?;
     }

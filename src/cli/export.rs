@@ -2,13 +2,14 @@
 //! files a pilot uploads to the glider, from a plan.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 
 use super::{CliError, print_stdout};
 use crate::io::export::{self, ExportPlan, seaglider, slocum};
-use crate::io::{IoError, load_vehicle, write_atomic};
+use crate::io::write::Outputs;
+use crate::io::{IoError, load_vehicle};
 use crate::model::{Ecm, Phase};
 
 /// Which glider's files.
@@ -71,9 +72,17 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
             a.output.display()
         ))
     })?;
-    for f in &files {
-        write_atomic(&a.output.join(&f.name), f.text.as_bytes())?;
+    // The plan and the vehicle are inputs even inside the output folder.
+    let mut outs = Outputs::new();
+    outs.input(&a.plan);
+    if let Some(v) = &a.vehicle {
+        outs.input(Path::new(v));
     }
+    for f in &files {
+        let id = outs.reserve("--output", &a.output.join(&f.name))?;
+        outs.put(id, f.text.as_bytes())?;
+    }
+    outs.commit()?;
     let mut o = String::new();
     let _ = writeln!(
         o,

@@ -129,6 +129,13 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     let routed = route_mission(&problem, loaded.mission.route == RouteMode::Free, &st).map_err(
         |e| match e {
             RouteError::Lattice(m) => CliError::BadInput(format!("{}: {m}", a.mission.display())),
+            e @ RouteError::TooLarge { .. } => CliError::BadInput(match a.resolution_km {
+                Some(k) => format!("--resolution-km {k}: {e} (a larger --resolution-km)"),
+                None => format!(
+                    "{}: {e} (give a larger --resolution-km)",
+                    a.mission.display()
+                ),
+            }),
             e @ RouteError::NoRoute { .. } => CliError::Infeasible(e.to_string()),
         },
     )?;

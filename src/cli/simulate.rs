@@ -202,6 +202,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     if let Some(m) = &a.mission {
         outs.input(m);
     }
+    outs.input(std::path::Path::new(&a.cycle.vehicle));
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
     let mut conditions = conditions;

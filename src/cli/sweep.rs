@@ -258,6 +258,9 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     let mode = grid.mode();
     // The rows and the figure are committed together, after the work.
     let mut outs = Outputs::new();
+    for v in grid.vehicles() {
+        outs.input(std::path::Path::new(v));
+    }
     let to_file = a.flags.output.as_deref().filter(|p| p.as_os_str() != "-");
     let out_rows = outs.reserve_opt("--output", to_file)?;
     let out_plot = outs.reserve_opt("--plot", a.flags.plot.as_deref())?;

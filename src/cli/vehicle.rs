@@ -8,7 +8,7 @@ use clap::{Args, Subcommand};
 
 use super::{CliError, print_stdout};
 use crate::io::logs::calib_constants::{CalibConstants, LogFacts, seaglider_vehicle};
-use crate::io::write_atomic;
+use crate::io::write::Outputs;
 
 /// Flags of `vehicle`.
 #[derive(Debug, Clone, Args)]
@@ -71,7 +71,14 @@ fn from_seaglider(a: &FromSeagliderArgs) -> Result<(), CliError> {
         ))
     })?;
     let json = serde_json::to_string_pretty(&v).map_err(|e| CliError::Output(e.to_string()))?;
-    write_atomic(&a.output, (json + "\n").as_bytes())?;
+    let mut outs = Outputs::new();
+    outs.input(&a.constants);
+    if let Some(p) = &a.log {
+        outs.input(p);
+    }
+    let id = outs.reserve("--output", &a.output)?;
+    outs.put(id, (json + "\n").as_bytes())?;
+    outs.commit()?;
     let mut out = String::new();
     for w in &warnings {
         let _ = writeln!(out, "warning: {w}");

@@ -100,7 +100,11 @@ fn temporary_for(path: &Path) -> std::io::Result<NamedTempFile> {
         .file_name()
         .map(|n| n.to_string_lossy().chars().take(TEMP_NAME_CHARS).collect())
         .unwrap_or_else(|| "out".into());
+    // 0666 less the user's umask (the open applies it), as any program's
+    // new file: tempfile's own 0600 would hide a plan from a shared
+    // basestation account or web folder.
     let t = tempfile::Builder::new()
+        .permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666))
         .prefix(&format!("{TEMP_PREFIX}{name}."))
         .suffix(&format!("{TEMP_PID_TAG}{}", std::process::id()))
         .rand_bytes(6)
@@ -123,7 +127,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
 enum Sink {
     /// A temporary renamed onto the target at commit.
     Temp(BufWriter<NamedTempFile>),
-    /// A special file (device, pipe, terminal) written in place.
+    /// `/dev/null`, written in place.
     Direct(BufWriter<File>),
 }
 
@@ -131,21 +135,48 @@ enum Sink {
 /// into place by [`AtomicStream::commit`]: memory stays flat for any size,
 /// and a run that fails (or is dropped uncommitted) leaves nothing behind.
 ///
-/// A target that exists and is not a regular file (`/dev/null`,
-/// `/dev/stdout`, a named pipe, a terminal) is written directly: renaming
-/// onto it would replace the device or pipe with a plain file. Its write
-/// errors (`/dev/full`) still surface at commit.
+/// A target is a regular file or a new name; `/dev/null` is written in
+/// place (discarding the output). Anything else that is not a regular
+/// file - a named pipe, a device, a socket, a folder, anything under /dev
+/// or /proc - is refused at once: opening a pipe blocks until a reader
+/// comes, and a rename would replace the device or pipe with a plain file.
 pub struct AtomicStream {
     path: PathBuf,
     sink: Option<Sink>,
 }
 
-/// A device, pipe or terminal, or anything under /dev or /proc
-/// (`/dev/stdout` is a link to whatever stdout is, even a plain file).
+/// The one special file an output may be.
+fn is_null(path: &Path) -> bool {
+    path == Path::new("/dev/null")
+}
+
+/// Why `path` cannot be an output, if it cannot: it exists and is not a
+/// regular file, or it lies under /dev or /proc (`/dev/stdout` is a link
+/// to whatever stdout is). Only `stat`: nothing is opened.
+fn not_an_output(path: &Path) -> Option<&'static str> {
+    use std::os::unix::fs::FileTypeExt;
+    if is_null(path) {
+        return None;
+    }
+    let meta = std::fs::metadata(path);
+    match meta.as_ref().map(|m| m.file_type()) {
+        Ok(t) if t.is_dir() => Some("is a folder"),
+        Ok(t) if t.is_fifo() => Some("is a named pipe (FIFO), not a regular file"),
+        Ok(t) if t.is_char_device() || t.is_block_device() => {
+            Some("is a device, not a regular file")
+        }
+        Ok(t) if t.is_socket() => Some("is a socket, not a regular file"),
+        Ok(t) if !t.is_file() => Some("is not a regular file"),
+        _ if path.starts_with("/dev") || path.starts_with("/proc") => {
+            Some("lies under /dev or /proc: outputs are regular files")
+        }
+        _ => None,
+    }
+}
+
+/// Whether `path` is written in place rather than replaced.
 fn is_special(path: &Path) -> bool {
-    path.starts_with("/dev")
-        || path.starts_with("/proc")
-        || std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+    is_null(path)
 }
 
 impl AtomicStream {
@@ -157,8 +188,8 @@ impl AtomicStream {
             file: path.display().to_string(),
             source,
         };
-        if path.is_dir() {
-            return Err(err(std::io::Error::other("is a folder")));
+        if let Some(why) = not_an_output(path) {
+            return Err(err(std::io::Error::other(why)));
         }
         let sink = if is_special(path) {
             let f = std::fs::OpenOptions::new()
@@ -404,7 +435,8 @@ impl Outputs {
         Self::default()
     }
 
-    /// Declares a file the run reads: no output may be it.
+    /// Declares a file the run reads: no output may be it (compared by
+    /// device and inode, so another spelling or a hard link is caught).
     pub fn input(&mut self, path: &Path) -> &mut Self {
         self.inputs.push(path.to_path_buf());
         self
@@ -617,33 +649,31 @@ mod tests {
     }
 
     #[test]
-    fn a_full_device_fails_at_commit() {
-        if !Path::new("/dev/full").exists() {
-            return;
-        }
-        let mut s = AtomicStream::create(Path::new("/dev/full")).unwrap();
-        s.write_all(b"lost").unwrap();
-        assert!(s.commit().is_err());
-    }
-
-    #[test]
-    fn special_files_are_written_in_place_not_replaced() {
+    fn devices_pipes_and_folders_are_refused_at_once() {
         use std::os::unix::fs::FileTypeExt;
-        // A named pipe stands in for /dev/null: a rename onto it would turn
-        // it into a plain file.
         let dir = tempfile::tempdir().unwrap();
         let fifo = dir.path().join("pipe");
         let made = std::process::Command::new("mkfifo").arg(&fifo).status();
         assert!(made.is_ok_and(|s| s.success()), "mkfifo");
-        let reader = {
-            let fifo = fifo.clone();
-            std::thread::spawn(move || std::fs::read(fifo).unwrap())
-        };
-        write_atomic(&fifo, b"through the pipe").unwrap();
-        // Checked before joining: a replaced pipe would leave the reader waiting.
-        let t = std::fs::symlink_metadata(&fifo).unwrap().file_type();
-        assert!(t.is_fifo());
-        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        // No reader: an open would block here for ever.
+        let e = write_atomic(&fifo, b"never").unwrap_err().to_string();
+        assert!(e.contains("named pipe") && e.contains("pipe"), "{e}");
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+        let e = write_atomic(dir.path(), b"x").unwrap_err().to_string();
+        assert!(e.contains("is a folder"), "{e}");
+        for dev in ["/dev/full", "/dev/zero", "/dev/stdout"] {
+            if Path::new(dev).exists() {
+                let e = write_atomic(Path::new(dev), b"x").unwrap_err().to_string();
+                assert!(e.contains(dev), "{e}");
+            }
+        }
+        // /dev/null still takes (and discards) an output.
+        write_atomic(Path::new("/dev/null"), b"gone").unwrap();
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }

@@ -547,6 +547,11 @@ fn parse_bounds(v: &Vehicle, opts: &CalibrationOptions) -> Result<Bounds, LogsEr
             )));
         }
         let (dlo, dhi) = p.default_bounds();
+        if lo.max(dlo) > hi.min(dhi) {
+            return Err(bad(format!(
+                "[{lo}, {hi}] lies outside [{dlo}, {dhi}], where it must be"
+            )));
+        }
         out.push((*p, lo.max(dlo), hi.min(dhi)));
     }
     Ok(Bounds(out))

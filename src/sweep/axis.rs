@@ -172,6 +172,15 @@ pub fn parse_values(flag: &str, text: &str) -> Result<Vec<f64>, SweepError> {
             ));
         }
         let q = (stop - start) / step;
+        // 1e308 - -1e308 overflows: no count of values follows from it.
+        if !q.is_finite() {
+            return Err(SweepError::bad(
+                flag,
+                format!(
+                    "`{text}`: (stop - start) / step overflows; give a range of at most {MAX_AXIS_LEN} values within +-1e300"
+                ),
+            ));
+        }
         // Within rounding: 0.198:0.766:0.004 must include 0.766.
         let tol = 1e-9 * q.abs().max(1.0);
         if q < -tol {

@@ -12,6 +12,7 @@ mod exit_codes;
 mod export;
 mod golden;
 mod hardening;
+mod hardening2;
 mod logs;
 mod logs_hostile;
 mod logs_synthetic;

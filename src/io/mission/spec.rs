@@ -271,6 +271,12 @@ fn read_vehicle(
     if s.trim_start().starts_with('"') {
         let name: String = serde_json::from_str(s).map_err(|e| cx.bad("vehicle", e.to_string()))?;
         files.push(base.join(&name));
+        if base.join(&name).is_dir() {
+            return Err(cx.bad(
+                "vehicle",
+                format!("`{name}` is a folder, not a vehicle file or a built-in name"),
+            ));
+        }
         return load_vehicle(&name, Some(base)).map_err(|e| match e {
             IoError::NotFound(msg) => cx.bad("vehicle", msg),
             other => other,

@@ -20,7 +20,8 @@ pub struct MissionWater {
     pub source: serde_json::Value,
     /// What the readers say (assumed units, a start past the forecast).
     pub warnings: Vec<String>,
-    /// The files read (a JSON grid), so that no output overwrites them.
+    /// The files read (a JSON grid, the NetCDF current files, the
+    /// bathymetry), so that no output overwrites them.
     pub files: Vec<PathBuf>,
 }
 
@@ -43,6 +44,7 @@ impl MissionSpec {
                 route: &area.track,
                 around: &area.around,
             };
+            water.files.push(self.base.join(path));
             let (f, src) = netcdf::read_bathymetry(&req)
                 .map_err(|e| cx.bad("bathymetry.netcdf.path", e.to_string()))?;
             water.source["bathymetry"] = src;
@@ -125,6 +127,9 @@ impl MissionSpec {
                         "a NetCDF current needs lat/lon waypoints".into(),
                     ));
                 }
+                // Inputs before the read, so no output can replace them.
+                let paths = spec.path.iter().chain(spec.paths.iter().flatten());
+                water.files.extend(paths.map(|p| self.base.join(p)));
                 let window = self.start_s.map(|t| (t, t + area.horizon_s));
                 let r = read_netcdf_current(spec, &self.base, area, window, self.max_depth_m)
                     .map_err(|(p, e)| cx.bad(p, e))?;

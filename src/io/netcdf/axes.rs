@@ -140,6 +140,7 @@ pub fn dims_of(file: &NcFile, var: &NcVariable) -> Result<Vec<Dim>, String> {
         } else {
             values
         };
+        check_axis(&c.name, role, &values)?;
         out.push(Dim {
             name: d.name.clone(),
             role,
@@ -167,6 +168,71 @@ pub fn dims_of(file: &NcFile, var: &NcVariable) -> Result<Vec<Dim>, String> {
         ));
     }
     Ok(out)
+}
+
+/// Deepest depth level a coordinate may hold, m (the deepest trench is
+/// about 11 km).
+pub const MAX_LEVEL_M: f64 = 12_000.0;
+
+/// Refuses a coordinate that no route can be read on: latitude, longitude
+/// and depth must be strictly monotonic (increasing, or decreasing, which
+/// is read reversed) and within their physical ranges. Without this an
+/// unsorted or repeated axis reaches the interpolators, which assume
+/// strictly increasing axes, and panics there.
+fn check_axis(name: &str, role: Role, values: &[f64]) -> Result<(), String> {
+    let (what, lo, hi) = match role {
+        Role::Lat => ("latitude", -90.0, 90.0),
+        // The missions' own range: -180..180 and 0..360 files both fit.
+        Role::Lon => ("longitude", -180.0, 360.0),
+        Role::Depth => ("depth", 0.0, MAX_LEVEL_M),
+        Role::Time | Role::Single => return Ok(()),
+    };
+    if let Some(k) = values.iter().position(|v| !(lo..=hi).contains(v)) {
+        let why = if role == Role::Depth && values[k] < 0.0 {
+            " (a depth above the surface: is its `positive` attribute right?)"
+        } else {
+            ""
+        };
+        return Err(format!(
+            "{what} coordinate `{name}` holds {} at index {k}, outside [{lo}, {hi}]{why}",
+            show(values[k])
+        ));
+    }
+    if role == Role::Lon && values.len() > 1 {
+        let span = (values[values.len() - 1] - values[0]).abs();
+        if span > 360.0 {
+            return Err(format!(
+                "longitude coordinate `{name}` spans {span} degrees, more than one turn"
+            ));
+        }
+    }
+    let up = values.len() > 1 && values[1] > values[0];
+    if let Some(k) = values
+        .windows(2)
+        .position(|w| if up { w[1] <= w[0] } else { w[1] >= w[0] })
+    {
+        let (a, b) = (values[k], values[k + 1]);
+        let fault = if a == b {
+            "repeats"
+        } else {
+            "is not monotonic at"
+        };
+        return Err(format!(
+            "{what} coordinate `{name}` {fault} index {} ({a} then {b}): a coordinate must strictly increase or strictly decrease",
+            k + 1
+        ));
+    }
+    Ok(())
+}
+
+/// A value for a message: exponent form when huge or tiny (1e300, not
+/// three hundred digits).
+pub fn show(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Depths in metres, positive down, from a vertical coordinate.

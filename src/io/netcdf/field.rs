@@ -7,10 +7,11 @@ use netcdf_reader::{NcFile, NcVariable};
 use serde_json::{Value, json};
 
 use super::NetcdfError;
-use super::axes::{AxisPick, Dim, Role, dims_of, pick_lon, pick_plain};
+use super::axes::{AxisPick, Dim, Role, dims_of, pick_lon, pick_plain, show};
 use super::slab::{Picks, read_slab};
 use super::time::{cf_times_to_unix, format_rfc3339};
 use crate::current::{CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame, SeaFloor};
+use crate::io::mission::MAX_CURRENT_MPS;
 
 /// Extra cells read around the route's box on each side.
 const MARGIN_CELLS: usize = 2;
@@ -364,7 +365,8 @@ fn read_one(
         return Err(err(
             path,
             format!(
-                "depth levels must increase downwards: level {} is not below level {i}",
+                "depth levels of `{}` must increase downwards: level {} is not below level {i}",
+                zdim.map_or("depth", |d| d.name.as_str()),
                 i + 1
             ),
         ));
@@ -399,11 +401,13 @@ fn read_one(
     for (vals, s, var) in [(&mut east, scale[0], u), (&mut north, scale[1], v)] {
         for (k, x) in vals.iter_mut().enumerate() {
             *x *= s;
-            if x.abs() > 20.0 {
+            // The missions' JSON cap: a faster current is not sea water,
+            // and the route's cost table grows with the current's speed.
+            if x.abs() > MAX_CURRENT_MPS {
                 return Err(err(
                     path,
                     format!(
-                        "`{}` holds {x} m/s (value {k} of the box read), not a sea water velocity",
+                        "`{}` holds {x} m/s (value {k} of the box read), beyond the {MAX_CURRENT_MPS} m/s a sea water velocity may have",
                         var.name()
                     ),
                 ));
@@ -625,6 +629,33 @@ fn source_json(parts: &[(PathBuf, FilePart)], steps: &[(f64, CurrentGrid)]) -> V
     })
 }
 
+/// Deepest water and highest land a bathymetry value may give, m (the
+/// deepest trench is about 11 km, the highest peak under 9 km).
+const MAX_FLOOR_M: f64 = 12_000.0;
+
+/// Metres in one unit of a bathymetry variable: lengths are converted; a
+/// missing `units` is taken as metres (GEBCO writes "m"); anything else
+/// (degrees, a speed) is refused naming the variable.
+fn bathymetry_scale(var: &NcVariable) -> Result<f64, String> {
+    let Some(units) = attr(var, "units") else {
+        return Ok(1.0);
+    };
+    let scale = match units.trim().to_lowercase().as_str() {
+        "" | "m" | "meter" | "meters" | "metre" | "metres" => 1.0,
+        "cm" | "centimeter" | "centimeters" | "centimetre" | "centimetres" => 0.01,
+        "km" | "kilometer" | "kilometers" | "kilometre" | "kilometres" => 1000.0,
+        "ft" | "foot" | "feet" | "international_foot" => 0.3048,
+        "fathom" | "fathoms" | "fm" => 1.8288,
+        _ => {
+            return Err(format!(
+                "`{}` is in {units:?}, not a length (m, cm, km, ft or fathoms)",
+                var.name()
+            ));
+        }
+    };
+    Ok(scale)
+}
+
 /// What to read from a bathymetry file.
 #[derive(Debug, Clone)]
 pub struct BathymetryRequest<'a> {
@@ -691,7 +722,22 @@ pub fn read_bathymetry(req: &BathymetryRequest<'_>) -> Result<(SeaFloor, Value),
         lat: &lat,
         lon: &lon,
     };
+    let scale = bathymetry_scale(var).map_err(|m| err(path, m))?;
     let raw = read_slab(&file, var, &dims, &picks).map_err(|m| err(path, m))?;
+    if let Some(k) = raw.iter().position(|x| (x * scale).abs() > MAX_FLOOR_M) {
+        let (i, j) = (k / lon.len(), k % lon.len());
+        return Err(err(
+            path,
+            format!(
+                "`{}` holds {} ({} m) at lat {}, lon {}: no sea floor or land lies beyond {MAX_FLOOR_M} m",
+                var.name(),
+                show(raw[k]),
+                show(raw[k] * scale),
+                lat.coords[i],
+                lon.coords[j]
+            ),
+        ));
+    }
     let positive_down = attr(var, "positive")
         .is_some_and(|p| p.trim().eq_ignore_ascii_case("down"))
         || attr(var, "standard_name").is_some_and(|s| s.contains("depth"))
@@ -699,6 +745,7 @@ pub fn read_bathymetry(req: &BathymetryRequest<'_>) -> Result<(SeaFloor, Value),
     let depth: Vec<f64> = raw
         .iter()
         .map(|&x| {
+            let x = x * scale;
             let d = if positive_down { x } else { -x };
             if d > 0.0 { d } else { f64::NAN }
         })

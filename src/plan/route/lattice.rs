@@ -53,6 +53,17 @@ pub const MOVES_32_EXTRA: [(i32, i32); 16] = [
 /// Most nodes a lattice may have (a 2000 x 2000 lattice); more is refused.
 pub const MAX_NODES: usize = 4_000_000;
 
+/// Most edges (nodes x headings) a lattice may have: 250,000 nodes at 16
+/// headings (a 500 x 500 lattice; 125,000 nodes at 32). Past it the
+/// search tables alone pass [`BYTES_PER_EDGE`] x `MAX_EDGES` (about 1 GB),
+/// and a search takes minutes; the route is refused at once instead.
+pub const MAX_EDGES: usize = 4_000_000;
+
+/// Memory a route search holds per lattice edge, bytes, measured
+/// (docs/routing.md): the edge's depth cap and its node's share of the
+/// currents at each depth level, the search's labels and the water flags.
+pub const BYTES_PER_EDGE: usize = 250;
+
 /// Metres per degree of latitude on the pinned sphere.
 pub fn metres_per_degree() -> f64 {
     EARTH_RADIUS_M * std::f64::consts::PI / 180.0
@@ -108,7 +119,16 @@ impl Lattice {
         };
         let (frame, (s0, s1), (g0, g1)) = match (start, goal) {
             (Position::LatLon { .. }, Position::LatLon { .. }) => {
-                (Frame::LatLon, start.coords(), goal.coords())
+                // The goal's longitude unwrapped to within half a turn of
+                // the start's: a leg across 180E (or 0E) is laid the short
+                // way, in longitudes past 180 (or below 0) that the fields
+                // wrap back.
+                let (g0, g1) = goal.coords();
+                (
+                    Frame::LatLon,
+                    start.coords(),
+                    (g0, unwrap_lon(g1, start.coords().1)),
+                )
             }
             (Position::Local { .. }, Position::Local { .. }) => {
                 (Frame::Local, start.coords(), goal.coords())
@@ -154,6 +174,10 @@ impl Lattice {
             moves,
         };
         if let Some(((lo0, hi0), (lo1, hi1))) = extent {
+            let (lo1, hi1) = match frame {
+                Frame::LatLon => turn_toward(lo1, hi1, lat.origin.1, lat.cols, d1),
+                Frame::Local => (lo1, hi1),
+            };
             let clip = |o: f64, d: f64, n: usize, lo: f64, hi: f64| -> (usize, usize) {
                 let a = ((lo - o) / d - 1e-9).ceil().max(0.0) as usize;
                 let b = (((hi - o) / d + 1e-9).floor().max(-1.0) as i64).min(n as i64 - 1);
@@ -165,11 +189,15 @@ impl Lattice {
             lat.rows = b0 - a0;
             lat.cols = b1 - a1;
         }
-        if lat.rows.saturating_mul(lat.cols) > MAX_NODES {
-            return bad(format!(
-                "a {resolution_m:.0} m lattice over this route has {} x {} nodes (limit {MAX_NODES}); use a coarser resolution",
-                lat.rows, lat.cols
-            ));
+        if lat.rows.saturating_mul(lat.cols) > MAX_NODES
+            || lat.len().saturating_mul(lat.moves.len()) > MAX_EDGES
+        {
+            return Err(RouteError::TooLarge {
+                resolution_m,
+                rows: lat.rows,
+                cols: lat.cols,
+                headings: lat.moves.len(),
+            });
         }
         for (name, p) in [("start", start), ("goal", goal)] {
             if lat.node_at(p).is_none() {
@@ -232,9 +260,17 @@ impl Lattice {
         self.make_position(a0, a1)
     }
 
-    /// Fractional (row, col) of a position.
+    /// Fractional (row, col) of a position (a longitude a whole turn away
+    /// from the lattice's, as -179.8 for 180.2, brought onto it).
     pub fn frac_index(&self, p: &Position) -> (f64, f64) {
         let (a0, a1) = p.coords();
+        let a1 = match self.frame {
+            Frame::LatLon => {
+                let mid = self.origin.1 + 0.5 * self.step.1 * self.cols.saturating_sub(1) as f64;
+                unwrap_lon(a1, mid)
+            }
+            Frame::Local => a1,
+        };
         (
             (a0 - self.origin.0) / self.step.0,
             (a1 - self.origin.1) / self.step.1,
@@ -262,6 +298,37 @@ impl Lattice {
         let (ni, nj) = (i as i64 + di as i64, j as i64 + dj as i64);
         (ni >= 0 && nj >= 0 && (ni as usize) < self.rows && (nj as usize) < self.cols)
             .then(|| self.index(ni as usize, nj as usize))
+    }
+}
+
+/// `lon` moved by whole turns to within half a turn of `near`, degrees;
+/// unchanged (to the bit) when it already is.
+pub fn unwrap_lon(lon: f64, near: f64) -> f64 {
+    if (lon - near).abs() <= 180.0 {
+        lon
+    } else {
+        lon + 360.0 * ((near - lon) / 360.0).round()
+    }
+}
+
+/// A field's longitude range (lo, hi) as the lattice starting at `origin`
+/// with `cols` columns `step` apart sees it: a global field is not clipped
+/// at all (it wraps), a regional one is moved by the whole turns that put
+/// the lattice's middle inside it (a 0..360 field under a lattice laid in
+/// -180..180, or the reverse); unchanged when the middle already is.
+fn turn_toward(lo: f64, hi: f64, origin: f64, cols: usize, step: f64) -> (f64, f64) {
+    if hi - lo >= 359.0 {
+        return (f64::NEG_INFINITY, f64::INFINITY);
+    }
+    let mid = origin + 0.5 * step * cols.saturating_sub(1) as f64;
+    if (lo..=hi).contains(&mid) {
+        return (lo, hi);
+    }
+    let shift = 360.0 * ((mid - lo) / 360.0).floor();
+    if (lo + shift..=hi + shift).contains(&mid) {
+        (lo + shift, hi + shift)
+    } else {
+        (lo, hi)
     }
 }
 

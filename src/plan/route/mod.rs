@@ -53,6 +53,24 @@ pub enum RouteError {
     /// start or goal off the field).
     #[error("{0}")]
     Lattice(String),
+    /// The lattice would pass [`lattice::MAX_EDGES`] (nodes x headings):
+    /// refused before anything is allocated for it.
+    #[error(
+        "a {resolution_m} m lattice over this route has {rows} x {cols} nodes x {headings} headings = {edges} edges, over the cap of {cap} (about {cap_mb} MB of search tables); use a coarser resolution",
+        edges = rows * cols * headings,
+        cap = lattice::MAX_EDGES,
+        cap_mb = lattice::MAX_EDGES * lattice::BYTES_PER_EDGE / 1_000_000
+    )]
+    TooLarge {
+        /// The node spacing asked for, m.
+        resolution_m: f64,
+        /// Nodes along the first axis.
+        rows: usize,
+        /// Nodes along the second axis.
+        cols: usize,
+        /// Headings per node.
+        headings: usize,
+    },
     /// No path: walls or currents cut the goal off.
     #[error("no route from waypoint {from} to waypoint {to}: {reason}")]
     NoRoute {

@@ -1,0 +1,633 @@
+//! Hostile input on the newer surfaces (issue 22): NetCDF axes and units,
+//! a NetCDF current past the cap, the route lattice's size, inputs never
+//! overwritten, routes across the antimeridian, and logs. Every fixture is
+//! written here; each test failed before its fix.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use netcdf3::{DataSet, FileWriter, Version};
+use serde_json::json;
+
+use crate::common::{repo, run, stderr};
+use crate::netcdf::{Nc3, axis, mission_json, write_mission};
+
+/// A still, two-level field on `lat` x `lon`.
+fn field(lat: Vec<f64>, lon: Vec<f64>) -> Nc3 {
+    Nc3::from_fn(lat, lon, Some(vec![0.0, 500.0]), None, |_, _, _, _| {
+        (0.1, 0.0)
+    })
+}
+
+/// Runs `cmd` (optimize, route, currents) on `mission` and checks exit 2,
+/// no panic and each needle in the message.
+fn refused_by(cmd: &str, mission: &Path, needles: &[&str]) {
+    let out = mission.with_file_name(format!("{cmd}-never.out"));
+    let mut args = vec![cmd, mission.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    if cmd != "currents" {
+        args.push("--quiet");
+    }
+    let o = run(&args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{cmd} {needles:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "{cmd}: {n:?} not in {err}");
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn netcdf_axes_that_repeat_or_are_unsorted_or_unphysical_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let route = [(40.5, 10.5), (41.0, 11.0)];
+    let cases: Vec<(&str, Nc3, Vec<&str>)> = vec![
+        (
+            "replat.nc",
+            field(vec![40.0, 40.5, 40.5, 41.0, 41.5], axis(10.0, 0.5, 5)),
+            vec!["`lat` repeats index 2"],
+        ),
+        (
+            "unsorted.nc",
+            field(vec![40.0, 41.0, 40.5, 41.5, 42.0], axis(10.0, 0.5, 5)),
+            vec!["`lat` is not monotonic at index 2"],
+        ),
+        (
+            "replon.nc",
+            field(axis(40.0, 0.5, 5), vec![10.0, 10.5, 11.0, 11.0, 12.0]),
+            vec!["`lon` repeats"],
+        ),
+        (
+            "lat95.nc",
+            field(vec![40.0, 40.5, 41.0, 41.5, 95.5], axis(10.0, 0.5, 5)),
+            vec!["`lat` holds 95.5", "outside [-90, 90]"],
+        ),
+        (
+            "deep.nc",
+            {
+                let mut f = field(axis(40.0, 0.5, 5), axis(10.0, 0.5, 5));
+                f.depth = Some((vec![0.0, 1e300], "down", "m"));
+                f
+            },
+            vec!["`depth` holds 1e300"],
+        ),
+        (
+            "negdown.nc",
+            {
+                let mut f = field(axis(40.0, 0.5, 5), axis(10.0, 0.5, 5));
+                f.depth = Some((vec![0.0, -500.0], "down", "m"));
+                f
+            },
+            vec!["`depth` holds -500", "positive"],
+        ),
+        (
+            "repdepth.nc",
+            {
+                let mut f = field(axis(40.0, 0.5, 5), axis(10.0, 0.5, 5));
+                f.depth = Some((vec![500.0, 500.0], "down", "m"));
+                f
+            },
+            vec!["`depth` repeats"],
+        ),
+    ];
+    for (name, nc, needles) in cases {
+        nc.write(&d.join(name));
+        let m = write_mission(
+            d,
+            &format!("{name}.json"),
+            &mission_json(name, &route, None),
+        );
+        let mut want = vec![name];
+        want.extend(needles.iter().copied());
+        for cmd in ["optimize", "route", "currents"] {
+            refused_by(cmd, &m, &want);
+        }
+    }
+}
+
+#[test]
+fn a_decreasing_latitude_axis_plans_as_its_increasing_twin() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let route = [(40.5, 10.5), (41.5, 11.5)];
+    let f = |_: usize, _: f64, la: f64, lo: f64| (0.1 * (la - 40.0), 0.05 * (lo - 10.0));
+    let up = Nc3::from_fn(axis(40.0, 0.5, 5), axis(10.0, 0.5, 5), None, None, f);
+    up.write(&d.join("up.nc"));
+    let down = Nc3::from_fn(axis(42.0, -0.5, 5), axis(10.0, 0.5, 5), None, None, f);
+    down.write(&d.join("down.nc"));
+    let mut plans = Vec::new();
+    for name in ["up.nc", "down.nc"] {
+        let m = write_mission(
+            d,
+            &format!("{name}.json"),
+            &mission_json(name, &route, None),
+        );
+        let out = d.join(format!("{name}.plan.json"));
+        for cmd in ["optimize", "route"] {
+            let o = run(&[
+                cmd,
+                m.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--quiet",
+            ]);
+            assert_eq!(o.status.code(), Some(0), "{cmd} {name}: {}", stderr(&o));
+            let v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+            plans.push(v["total"].clone());
+        }
+    }
+    assert_eq!(plans[0], plans[2]);
+    assert_eq!(plans[1], plans[3]);
+}
+
+/// A GEBCO-style bathymetry file: `var` on lat x lon with `units`.
+fn write_bathymetry(path: &Path, lat: &[f64], lon: &[f64], units: Option<&str>, value: f64) {
+    let mut ds = DataSet::new();
+    ds.add_fixed_dim("lat", lat.len()).unwrap();
+    ds.add_var_f64("lat", &["lat"]).unwrap();
+    ds.add_var_attr_string("lat", "units", "degrees_north")
+        .unwrap();
+    ds.add_fixed_dim("lon", lon.len()).unwrap();
+    ds.add_var_f64("lon", &["lon"]).unwrap();
+    ds.add_var_attr_string("lon", "units", "degrees_east")
+        .unwrap();
+    ds.add_var_f64("elevation", &["lat", "lon"]).unwrap();
+    if let Some(u) = units {
+        ds.add_var_attr_string("elevation", "units", u).unwrap();
+    }
+    let mut w = FileWriter::create_new(path).unwrap();
+    w.set_def(&ds, Version::Classic, 0).unwrap();
+    w.write_var_f64("lat", lat).unwrap();
+    w.write_var_f64("lon", lon).unwrap();
+    w.write_var_f64("elevation", &vec![value; lat.len() * lon.len()])
+        .unwrap();
+    w.close().unwrap();
+}
+
+/// The deepest target depth of the plan `optimize` makes with the
+/// bathymetry `bathy` (exit code and plan, or the message).
+fn plan_with_bathymetry(d: &Path, bathy: &str) -> Result<f64, String> {
+    let route = [(40.5, 10.5), (41.0, 11.0)];
+    let mut m = mission_json("cur.nc", &route, None);
+    m["bathymetry"] = json!({"netcdf": {"path": bathy}});
+    m["bounds"]["depth_m"] = json!([20.0, 1000.0]);
+    let p = write_mission(d, &format!("{bathy}.json"), &m);
+    let out = d.join(format!("{bathy}.plan.json"));
+    let o = run(&[
+        "optimize",
+        p.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{err}");
+    if o.status.code() == Some(2) {
+        assert!(!out.exists());
+        return Err(err);
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let depth = v["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["depth_cap_m"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    Ok(depth)
+}
+
+#[test]
+fn bathymetry_units_are_converted_and_absurd_floors_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    Nc3::from_fn(
+        axis(40.0, 0.5, 5),
+        axis(10.0, 0.5, 5),
+        Some(vec![0.0, 200.0, 1000.0]),
+        None,
+        |_, _, _, _| (0.0, 0.0),
+    )
+    .write(&d.join("cur.nc"));
+    let (lat, lon) = (axis(40.0, 0.5, 5), axis(10.0, 0.5, 5));
+    // 300 m of water in each unit: the dive keeps 20 m above it.
+    for (name, units, value) in [
+        ("m.nc", Some("m"), -300.0),
+        ("none.nc", None, -300.0),
+        ("cm.nc", Some("cm"), -30000.0),
+        ("km.nc", Some("km"), -0.3),
+        ("ft.nc", Some("ft"), -300.0 / 0.3048),
+        ("fathoms.nc", Some("fathoms"), -300.0 / 1.8288),
+    ] {
+        write_bathymetry(&d.join(name), &lat, &lon, units, value);
+        let depth = plan_with_bathymetry(d, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            (depth - 280.0).abs() < 1e-6,
+            "{name}: deepest dive {depth} m, not 280"
+        );
+    }
+    for (name, units, value, needle) in [
+        (
+            "deg.nc",
+            Some("degrees"),
+            -300.0,
+            "`elevation` is in \"degrees\", not a length",
+        ),
+        ("huge.nc", Some("m"), -1e20, "`elevation` holds -1e20"),
+        ("cm20km.nc", Some("km"), -20.0, "(-20000 m)"),
+    ] {
+        write_bathymetry(&d.join(name), &lat, &lon, units, value);
+        let e = plan_with_bathymetry(d, name).expect_err(name);
+        assert!(e.contains(name) && e.contains(needle), "{name}: {e}");
+    }
+    write_bathymetry(
+        &d.join("replat.nc"),
+        &[40.0, 40.5, 40.5, 41.0, 41.5],
+        &lon,
+        Some("m"),
+        -300.0,
+    );
+    let e = plan_with_bathymetry(d, "replat.nc").expect_err("repeated latitude");
+    assert!(
+        e.contains("replat.nc") && e.contains("`lat` repeats"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_netcdf_current_past_the_cap_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    Nc3::from_fn(
+        axis(40.0, 0.5, 5),
+        axis(10.0, 0.5, 5),
+        Some(vec![0.0, 500.0]),
+        None,
+        |_, _, _, _| (19.9, 0.0),
+    )
+    .write(&d.join("fast.nc"));
+    let m = write_mission(
+        d,
+        "fast.json",
+        &mission_json("fast.nc", &[(40.5, 10.5), (40.8, 10.8)], None),
+    );
+    let t = Instant::now();
+    refused_by("route", &m, &["fast.nc", "`uo` holds 19.9 m/s", "5 m/s"]);
+    assert!(t.elapsed() < Duration::from_secs(20));
+}
+
+#[test]
+fn a_lattice_past_its_size_cap_is_refused_quickly_naming_the_flag() {
+    let m = repo().join("missions").join("netcdf-route.json");
+    let t = Instant::now();
+    let o = run(&[
+        "route",
+        m.to_str().unwrap(),
+        "--resolution-km",
+        "0.1",
+        "--quiet",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--resolution-km 0.1"), "{err}");
+    assert!(err.contains("cap"), "{err}");
+    assert!(t.elapsed() < Duration::from_secs(20), "{:?}", t.elapsed());
+}
+
+/// The bytes of a file, to show a run left it alone.
+fn bytes(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap()
+}
+
+#[test]
+fn netcdf_currents_bathymetry_and_logs_are_never_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let route = [(40.5, 10.5), (41.0, 11.0)];
+    field(axis(40.0, 0.5, 5), axis(10.0, 0.5, 5)).write(&d.join("cur.nc"));
+    write_bathymetry(
+        &d.join("gebco.nc"),
+        &axis(40.0, 0.5, 5),
+        &axis(10.0, 0.5, 5),
+        Some("m"),
+        -300.0,
+    );
+    let mut m = mission_json("cur.nc", &route, None);
+    m["bathymetry"] = json!({"netcdf": {"path": "gebco.nc"}});
+    let mission = write_mission(d, "m.json", &m);
+    let (cur, gebco) = (bytes(&d.join("cur.nc")), bytes(&d.join("gebco.nc")));
+    let ms = mission.to_str().unwrap();
+    // Another spelling of the same file: compared by identity, not name.
+    let cur_twin = d.join(".").join("cur.nc");
+    let cur_s = cur_twin.to_str().unwrap();
+    let geb = d.join("gebco.nc");
+    let geb_s = geb.to_str().unwrap();
+    for args in [
+        vec!["optimize", ms, "-o", cur_s, "--quiet"],
+        vec!["optimize", ms, "--kml", geb_s, "--quiet"],
+        vec!["optimize", ms, "--geojson", cur_s, "--quiet"],
+        vec!["optimize", ms, "--report", geb_s, "--quiet"],
+        vec!["route", ms, "-o", geb_s, "--quiet"],
+        vec!["route", ms, "--geojson", cur_s, "--quiet"],
+        vec!["currents", ms, "-o", cur_s],
+        vec![
+            "simulate",
+            "--mission",
+            ms,
+            "--speed",
+            "0.4",
+            "--gamma",
+            "25",
+            "--depth",
+            "200",
+            "-o",
+            geb_s,
+        ],
+    ] {
+        let o = run(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("refusing to overwrite"), "{args:?}: {err}");
+        assert_eq!(bytes(&d.join("cur.nc")), cur, "{args:?}");
+        assert_eq!(bytes(&d.join("gebco.nc")), gebco, "{args:?}");
+    }
+    // A basestation log given as the vehicle file's output.
+    let nc = d.join("p5610006.nc");
+    std::fs::copy(
+        crate::common::shared_data().join("seaglider-sg561/nc/p5610006.nc"),
+        &nc,
+    )
+    .unwrap();
+    let log = bytes(&nc);
+    let consts = crate::common::shared_data().join("seaglider-sg561/sg_calib_constants.m");
+    let o = run(&[
+        "vehicle",
+        "from-seaglider",
+        consts.to_str().unwrap(),
+        "--log",
+        nc.to_str().unwrap(),
+        "-o",
+        nc.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(bytes(&nc), log);
+}
+
+#[test]
+fn export_leaves_its_plan_and_vehicle_in_the_output_folder_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let m = repo().join("missions/norwegian-sea-seaglider.json");
+    // The plan is named as the file the export writes first.
+    let plan = d.join("targets");
+    let o = run(&[
+        "optimize",
+        m.to_str().unwrap(),
+        "-o",
+        plan.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let before = bytes(&plan);
+    let o = run(&[
+        "export",
+        plan.to_str().unwrap(),
+        "--format",
+        "seaglider",
+        "--output",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(bytes(&plan), before);
+    // Nothing written: the set is committed together or not at all.
+    assert_eq!(std::fs::read_dir(d).unwrap().count(), 1);
+}
+
+#[test]
+fn a_fifo_or_device_output_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()));
+    let m = repo().join("missions/scs-transect.json");
+    for out in [
+        fifo.to_str().unwrap(),
+        "/dev/zero",
+        dir.path().to_str().unwrap(),
+    ] {
+        let t = Instant::now();
+        let mut child = std::process::Command::new(crate::common::bin())
+            .args(["optimize", m.to_str().unwrap(), "-o", out, "--quiet"])
+            .stdin(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // A blocking open on the pipe would hang: give it 30 s at most.
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            if t.elapsed() > Duration::from_secs(30) {
+                child.kill().unwrap();
+                panic!("{out}: still running after 30 s");
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        assert_eq!(status.code(), Some(2), "{out}: {err}");
+        assert!(err.contains(out), "{out}: {err}");
+        assert!(
+            err.contains("not a regular file") || err.contains("is a folder"),
+            "{out}: {err}"
+        );
+    }
+}
+
+#[test]
+fn outputs_get_the_users_umask() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let m = repo().join("missions/scs-transect.json");
+    for (umask, want) in [("022", 0o644), ("077", 0o600), ("002", 0o664)] {
+        let out = dir.path().join(format!("plan-{umask}.json"));
+        let script = format!("umask {umask}; exec \"$0\" optimize \"$1\" -o \"$2\" --quiet");
+        let o = std::process::Command::new("sh")
+            .args(["-c", &script])
+            .arg(crate::common::bin())
+            .arg(&m)
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, want, "umask {umask}: {mode:o}");
+    }
+}
+
+/// Routes `mission` with `route` and returns (exit code, total distance m,
+/// stderr).
+fn route_distance(mission: &Path) -> (Option<i32>, f64, String) {
+    let out = mission.with_extension("route.json");
+    let t = Instant::now();
+    let o = run(&[
+        "route",
+        mission.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(t.elapsed() < Duration::from_secs(60), "{:?}", t.elapsed());
+    let err = stderr(&o);
+    if o.status.code() != Some(0) {
+        return (o.status.code(), f64::NAN, err);
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    (Some(0), v["total"]["distance_m"].as_f64().unwrap(), err)
+}
+
+#[test]
+fn routes_cross_the_antimeridian_the_short_way() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let f = |_: usize, _: f64, _: f64, lo: f64| (0.1 + 0.05 * lo.to_radians().cos(), 0.0);
+    for (name, lon0) in [("g360.nc", 0.0), ("g180.nc", -180.0)] {
+        Nc3::from_fn(
+            axis(-10.0, 2.0, 11),
+            axis(lon0, 2.0, 180),
+            Some(vec![0.0, 1000.0]),
+            None,
+            f,
+        )
+        .write(&d.join(name));
+    }
+    // 0.4 degrees of longitude at 5 N: 44.3 km (the field reaches 10 N,
+    // so the great circle's bulge poleward stays inside).
+    let great_circle = 0.4_f64.to_radians() * 6_371_000.0 * 5.0_f64.to_radians().cos();
+    for (name, route) in [
+        ("g360.nc", [(5.0, 179.8), (5.0, -179.8)]),
+        ("g360.nc", [(5.0, 179.8), (5.0, 180.2)]),
+        ("g180.nc", [(5.0, 179.8), (5.0, -179.8)]),
+        ("g180.nc", [(5.0, -179.8), (5.0, 179.8)]),
+        ("g360.nc", [(5.0, 359.8), (5.0, 0.2)]),
+        ("g180.nc", [(5.0, -0.2), (5.0, 0.2)]),
+    ] {
+        let m = write_mission(
+            d,
+            &format!("{name}.{}.json", route[0].1),
+            &mission_json(name, &route, None),
+        );
+        let (code, dist, err) = route_distance(&m);
+        assert_eq!(code, Some(0), "{name} {route:?}: {err}");
+        assert!(
+            (dist / great_circle - 1.0).abs() < 0.05,
+            "{name} {route:?}: {dist} m against {great_circle} m"
+        );
+    }
+    // A JSON lat/lon grid across the seam.
+    let lon: Vec<f64> = axis(179.0, 0.25, 9);
+    let lat: Vec<f64> = axis(4.0, 0.25, 9);
+    let row = vec![0.05; lon.len()];
+    let grid = json!({
+        "lat": lat,
+        "lon": lon,
+        "north_mps": vec![row.clone(); lat.len()],
+        "east_mps": vec![row; lat.len()],
+    });
+    std::fs::write(d.join("grid.json"), grid.to_string()).unwrap();
+    let m = write_mission(
+        d,
+        "grid-mission.json",
+        &json!({
+            "name": "seam grid",
+            "current": {"grid": {"file": "grid.json"}},
+            "bounds": {"depth_m": [50.0, 500.0]},
+            "waypoints": [{"lat": 5.0, "lon": 179.8}, {"lat": 5.0, "lon": -179.8}],
+        }),
+    );
+    let (code, dist, err) = route_distance(&m);
+    assert_eq!(code, Some(0), "grid: {err}");
+    assert!((dist / great_circle - 1.0).abs() < 0.05, "grid: {dist}");
+}
+
+#[test]
+fn small_ones_left_from_the_last_campaign() {
+    // evaluate refuses a modem time longer than the surface time.
+    let o = run(&[
+        "evaluate", "--speed", "0.4", "--gamma", "25", "--depth", "200", "--t-add", "100",
+        "--t-com", "300",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--t-com 300") && stderr(&o).contains("--t-add"));
+    // A bound wholly outside a coefficient's range is bad input.
+    let dir = tempfile::tempdir().unwrap();
+    let fitted = dir.path().join("fitted.json");
+    let v = repo().join("vehicles/seaglider.json");
+    let logs = crate::common::shared_data().join("seaglider-sg249");
+    let o = run(&[
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--vehicle",
+        v.to_str().unwrap(),
+        "--output",
+        fitted.to_str().unwrap(),
+        "--bound",
+        "power.control_power_w=-5:-1",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("power.control_power_w") && err.contains("[-5, -1]"),
+        "{err}"
+    );
+    assert!(!fitted.exists());
+    // A mission whose vehicle is a folder: the mission file and the field.
+    std::fs::create_dir(dir.path().join("v")).unwrap();
+    let m = write_mission(
+        dir.path(),
+        "folder.json",
+        &json!({
+            "name": "folder vehicle",
+            "vehicle": "v",
+            "waypoints": [{"lat": 18.0, "lon": 112.0}, {"lat": 18.1, "lon": 112.1}],
+        }),
+    );
+    let o = run(&["optimize", m.to_str().unwrap(), "--quiet"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("folder.json") && err.contains("vehicle") && err.contains("is a folder"),
+        "{err}"
+    );
+    // A sweep range that overflows says so.
+    let o = run(&[
+        "sweep",
+        "--speed",
+        "-1e308:1e308:1e307",
+        "--gamma",
+        "25",
+        "--depth",
+        "200",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--speed") && err.contains("overflows"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
