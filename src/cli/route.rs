@@ -130,11 +130,8 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         |e| match e {
             RouteError::Lattice(m) => CliError::BadInput(format!("{}: {m}", a.mission.display())),
             e @ RouteError::TooLarge { .. } => CliError::BadInput(match a.resolution_km {
-                Some(k) => format!("--resolution-km {k}: {e} (a larger --resolution-km)"),
-                None => format!(
-                    "{}: {e} (give a larger --resolution-km)",
-                    a.mission.display()
-                ),
+                Some(k) => format!("--resolution-km {k}: {e}"),
+                None => format!("{}: {e} (with --resolution-km)", a.mission.display()),
             }),
             e @ RouteError::NoRoute { .. } => CliError::Infeasible(e.to_string()),
         },

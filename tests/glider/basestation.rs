@@ -263,7 +263,7 @@ fn truncated_or_foreign_netcdf_is_exit_2_with_the_file() {
 /// Writes a NetCDF-3 classic copy of a basestation NetCDF-4 file: every
 /// numeric scalar and 1-D variable (as doubles) and every 1-D text
 /// variable, the layout older basestations write.
-fn to_classic(src: &std::path::Path, dst: &std::path::Path) {
+pub fn to_classic(src: &std::path::Path, dst: &std::path::Path) {
     use netcdf_reader::{NcFile, NcType};
     let f = NcFile::open(src).unwrap();
     let mut ds = netcdf3::DataSet::new();

@@ -631,3 +631,107 @@ fn small_ones_left_from_the_last_campaign() {
     );
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn a_slocum_segment_under_two_names_counts_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = crate::common::shared_data().join("slocum-comet/raw");
+    for f in [
+        "comet-2016-174-05-000.dbd",
+        "comet-2016-174-05-000.ebd",
+        "comet-2016-174-05-001.dbd",
+        "comet-2016-174-05-001.ebd",
+        "11d38bfd.cac",
+        "9e3250d8.cac",
+    ] {
+        std::fs::copy(raw.join(f), dir.path().join(f)).unwrap();
+    }
+    let dac = |d: &Path| run(&["dac", d.to_str().unwrap(), "--attack-angle", "3"]);
+    let o = dac(dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::copy(
+        raw.join("comet-2016-174-05-000.dbd"),
+        dir.path().join("renamed-copy.dbd"),
+    )
+    .unwrap();
+    let o = dac(dir.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("renamed-copy.dbd")
+            && err.contains("comet-2016-174-05-000.dbd")
+            && err.contains("read twice"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_basestation_file_cut_short_is_refused_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    // A NetCDF-3 copy (older basestations; NetCDF-4 files check their
+    // own structure), whole first: it reads.
+    let whole = dir.path().join("whole").join("p5610006.nc");
+    std::fs::create_dir(whole.parent().unwrap()).unwrap();
+    crate::basestation::to_classic(
+        &crate::common::shared_data().join("seaglider-sg561/nc/p5610006.nc"),
+        &whole,
+    );
+    let o = run(&["dac", whole.to_str().unwrap(), "--attack-angle", "3"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let bytes = bytes(&whole);
+    let cut = dir.path().join("p5610006.nc");
+    std::fs::write(&cut, &bytes[..bytes.len() * 43 / 100]).unwrap();
+    let consts = crate::common::shared_data().join("seaglider-sg561/sg_calib_constants.m");
+    let out = dir.path().join("v.json");
+    for args in [
+        vec!["dac", cut.to_str().unwrap(), "--attack-angle", "3"],
+        vec![
+            "vehicle",
+            "from-seaglider",
+            consts.to_str().unwrap(),
+            "--log",
+            cut.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    ] {
+        let o = run(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("p5610006.nc") && err.contains("cut short"),
+            "{err}"
+        );
+        assert!(err.contains("43 %"), "{err}");
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn empty_binary_or_commented_calibration_constants_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("v.json");
+    let binary: Vec<u8> = (0..=255u8).cycle().take(4096).collect();
+    for (name, text) in [
+        ("empty.m", b"".to_vec()),
+        ("binary.m", binary),
+        (
+            "commented.m",
+            b"% id_str = '561';\n% mass = 52.2;\n%  volmax=53109;% FM_ignore\n".to_vec(),
+        ),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let o = run(&[
+            "vehicle",
+            "from-seaglider",
+            p.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name), "{name}: {err}");
+        assert!(!out.exists(), "{name}");
+    }
+}

@@ -62,6 +62,32 @@ struct Nc {
     nc: NcFile,
 }
 
+/// The least size a NetCDF-3 (classic or 64-bit offset) file's header
+/// implies: the end of its last fixed variable, and of the last record of
+/// its record variables (record stride taken unpadded, so a bound from
+/// below). `None` for NetCDF-4 (HDF5 checks its own structure).
+fn classic_size(nc: &NcFile) -> Option<u64> {
+    let numrecs = nc.as_classic()?.numrecs();
+    let vars = nc.variables().ok()?;
+    let stride: u64 = vars
+        .iter()
+        .filter(|v| v.is_record_var)
+        .map(|v| v.record_size)
+        .sum();
+    let end = |v: &netcdf_reader::NcVariable| {
+        if v.is_record_var {
+            numrecs.checked_sub(1).map_or(0, |r| {
+                v.data_offset
+                    .saturating_add(r.saturating_mul(stride))
+                    .saturating_add(v.record_size)
+            })
+        } else {
+            v.data_offset.saturating_add(v._data_size)
+        }
+    };
+    vars.iter().map(end).max()
+}
+
 impl Nc {
     fn open(path: &Path) -> Result<Self, IoError> {
         let file = path.display().to_string();
@@ -73,6 +99,19 @@ impl Nc {
         let nc = NcFile::open(path).map_err(damaged)?;
         // Listing the variables reads the whole header: a cut file fails here.
         nc.variables().map_err(damaged)?;
+        let len = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
+        if let Some(need) = classic_size(&nc)
+            && len < need
+        {
+            return Err(IoError::NetCdf {
+                file: file.clone(),
+                variable: String::new(),
+                message: format!(
+                    "cut short: {len} bytes, where its header's dimensions need at least {need} ({:.0} % of it is there)",
+                    100.0 * len as f64 / need as f64
+                ),
+            });
+        }
         Ok(Self { file, nc })
     }
 

@@ -133,7 +133,16 @@ impl CalibConstants {
 
     /// Reads a constants file.
     pub fn read(path: &Path) -> Result<Self, IoError> {
-        Ok(Self::parse(&read_text(path)?, &path.display().to_string()))
+        let c = Self::parse(&read_text(path)?, &path.display().to_string());
+        // An empty, binary or wholly commented file assigns nothing: the
+        // vehicle would be made of the defaults (another glider's values).
+        if c.active.is_empty() {
+            return Err(IoError::NotFound(format!(
+                "{}: no assignment (`name = value;` outside a comment): an empty, binary or fully commented sg_calib_constants.m gives no vehicle",
+                c.file
+            )));
+        }
+        Ok(c)
     }
 
     fn number(&self, name: &str, a: &Assignment) -> Result<f64, IoError> {

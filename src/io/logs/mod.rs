@@ -362,6 +362,57 @@ fn classify(paths: &[PathBuf]) -> Result<Vec<Dataset>, IoError> {
     Ok(sets)
 }
 
+/// Header bytes read to identify a Slocum binary file (its ASCII header
+/// is a few hundred bytes).
+const SLOCUM_HEADER_BYTES: u64 = 16 * 1024;
+
+/// Refuses two Slocum binary files that are one file under two names:
+/// the header's `the8x3_filename` (the glider's own mission and segment
+/// number), `filename_extension` and `fileopen_time` name a file uniquely,
+/// so the same segment is counted once, as the Seaglider readers refuse a
+/// dive read twice. A header that does not parse is left to the reader.
+fn refuse_repeated_segments(files: &[PathBuf]) -> Result<(), IoError> {
+    use std::io::Read;
+    let mut seen: Vec<([String; 3], &PathBuf)> = Vec::new();
+    for f in files {
+        let mut bytes = Vec::new();
+        let Ok(file) = std::fs::File::open(f) else {
+            continue;
+        };
+        if file
+            .take(SLOCUM_HEADER_BYTES)
+            .read_to_end(&mut bytes)
+            .is_err()
+        {
+            continue;
+        }
+        let Ok((h, _)) = dbd::parse_header(&bytes, &f.display().to_string()) else {
+            continue;
+        };
+        let field = |k| h.get(k).unwrap_or_default().to_string();
+        let key = [
+            field("the8x3_filename"),
+            field("filename_extension"),
+            field("fileopen_time"),
+        ];
+        if key[0].is_empty() {
+            continue;
+        }
+        if let Some((_, first)) = seen.iter().find(|(k, _)| *k == key) {
+            return Err(IoError::NotFound(format!(
+                "{} is {} again (the8x3_filename {}, {}, opened {}): the same segment is read twice; give each file once",
+                f.display(),
+                first.display(),
+                key[0],
+                key[1],
+                key[2]
+            )));
+        }
+        seen.push((key, f));
+    }
+    Ok(())
+}
+
 /// Reads every dive in `paths` (files or folders). The same dive read twice
 /// (under two file names, or from two formats) is an error naming both.
 pub fn read_logs(paths: &[PathBuf], opts: &ReadOptions) -> Result<DiveSet, IoError> {
@@ -399,6 +450,7 @@ pub fn read_logs(paths: &[PathBuf], opts: &ReadOptions) -> Result<DiveSet, IoErr
             Dataset::Sg249(e, d, g) => sg249::read(&e, &d, g.as_deref(), opts)?,
             Dataset::Slocum(f) => slocum::read(&f)?,
             Dataset::SlocumRaw(files) => {
+                refuse_repeated_segments(&files)?;
                 let dirs: Vec<PathBuf> = opts.cache_dir.iter().cloned().collect();
                 let (segs, skipped) = dbd::read_segments(&files, &dirs)?;
                 let mut set = slocum::dives(&segs)?;

@@ -54,15 +54,17 @@ pub const MOVES_32_EXTRA: [(i32, i32); 16] = [
 pub const MAX_NODES: usize = 4_000_000;
 
 /// Most edges (nodes x headings) a lattice may have: 250,000 nodes at 16
-/// headings (a 500 x 500 lattice; 125,000 nodes at 32). Past it the
-/// search tables alone pass [`BYTES_PER_EDGE`] x `MAX_EDGES` (about 1 GB),
-/// and a search takes minutes; the route is refused at once instead.
+/// headings (a 500 x 500 lattice; 125,000 nodes at 32). At the cap a
+/// search holds about [`BYTES_PER_EDGE`] x `MAX_EDGES` (440 MB) and runs
+/// for seconds; past it the route is refused at once instead of running
+/// for minutes in gigabytes.
 pub const MAX_EDGES: usize = 4_000_000;
 
-/// Memory a route search holds per lattice edge, bytes, measured
-/// (docs/routing.md): the edge's depth cap and its node's share of the
-/// currents at each depth level, the search's labels and the water flags.
-pub const BYTES_PER_EDGE: usize = 250;
+/// Memory a route search holds per lattice edge, bytes, as measured on
+/// missions/netcdf-route.json (a six-step forecast; docs/routing.md):
+/// each edge's depth cap and its node's share of the currents at every
+/// depth level and time step, the search's labels and the water flags.
+pub const BYTES_PER_EDGE: usize = 110;
 
 /// Metres per degree of latitude on the pinned sphere.
 pub fn metres_per_degree() -> f64 {
