@@ -79,6 +79,16 @@ pub fn route(
             file: req.mission_file.clone(),
             message,
         },
+        e @ RouteError::TooLarge { .. } => match req.resolution_km {
+            Some(k) => AppError::Argument {
+                flag: "--resolution-km".into(),
+                message: format!("{k}: {e}"),
+            },
+            None => AppError::Mission {
+                file: req.mission_file.clone(),
+                message: format!("{e} (with --resolution-km)"),
+            },
+        },
         e @ RouteError::NoRoute { .. } => AppError::NoRoute(e.to_string()),
     })?;
     say("route: flying the straight legs for comparison");

@@ -181,6 +181,11 @@ pub(super) fn parse_bounds(v: &Vehicle, opts: &CalibrationOptions) -> Result<Bou
             )));
         }
         let (dlo, dhi) = p.default_bounds();
+        if lo.max(dlo) > hi.min(dhi) {
+            return Err(bad(format!(
+                "[{lo}, {hi}] lies outside [{dlo}, {dhi}], where it must be"
+            )));
+        }
         out.push((*p, lo.max(dlo), hi.min(dhi)));
     }
     Ok(Bounds(out))
