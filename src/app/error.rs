@@ -20,6 +20,12 @@ pub enum AppError {
         /// What the model says.
         source: ModelError,
     },
+    /// A vehicle given beside a plan cannot be modelled.
+    #[error("vehicle: {0}")]
+    VehicleModel(ModelError),
+    /// The command files made from a plan did not read back as written.
+    #[error("export check failed: {0}")]
+    ExportCheck(crate::io::export::ExportError),
     /// A command-line or call argument is out of its range.
     #[error("{flag} {message}")]
     Argument {
@@ -86,7 +92,10 @@ impl AppError {
     pub fn is_output(&self) -> bool {
         matches!(
             self,
-            AppError::Io(IoError::Write { .. }) | AppError::Output { .. } | AppError::Allocation(_)
+            AppError::Io(IoError::Write { .. })
+                | AppError::Output { .. }
+                | AppError::Allocation(_)
+                | AppError::ExportCheck(_)
         )
     }
 }

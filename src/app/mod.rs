@@ -5,6 +5,7 @@
 
 pub mod currents;
 mod error;
+pub mod export;
 pub mod mission;
 pub mod optimize;
 pub mod route;

@@ -7,9 +7,12 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 
 use super::{CliError, print_stdout};
-use crate::io::export::{self, ExportPlan, seaglider, slocum};
+use crate::app::{
+    self,
+    export::{Exported, export_plan},
+};
+use crate::io::export::{ExportPlan, seaglider};
 use crate::io::write::Outputs;
-use crate::io::{IoError, load_vehicle};
 use crate::model::{Ecm, Phase};
 
 /// Which glider's files.
@@ -42,30 +45,16 @@ pub struct ExportArgs {
 
 /// Runs `export`.
 pub fn run(a: &ExportArgs) -> Result<(), CliError> {
-    let file = a.plan.display().to_string();
-    let text = std::fs::read_to_string(&a.plan).map_err(|source| IoError::Read {
-        file: file.clone(),
-        source,
-    })?;
-    let plan = export::read_plan(&text, &file)?;
-    let ecm = match (&a.vehicle, a.format) {
-        (Some(v), ExportFormat::Seaglider) => {
-            let v = load_vehicle(v, None)?;
-            Some(Ecm::new(&v).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?)
-        }
-        (Some(_), ExportFormat::Slocum) => {
-            return Err(CliError::BadInput(
-                "--vehicle maps Seaglider parameters back; Slocum files carry pitch and pump volume directly".into(),
-            ));
-        }
-        (None, _) => None,
+    let format = match a.format {
+        ExportFormat::Seaglider => app::export::ExportFormat::Seaglider,
+        ExportFormat::Slocum => app::export::ExportFormat::Slocum,
     };
     // Every file is made and read back before the first is written.
-    let files = match a.format {
-        ExportFormat::Seaglider => seaglider::files(&plan),
-        ExportFormat::Slocum => slocum::files(&plan),
-    }
-    .map_err(|e| CliError::Output(format!("export check failed: {e}")))?;
+    let Exported {
+        plan,
+        files,
+        vehicle: ecm,
+    } = export_plan(&a.plan, format, a.vehicle.as_deref())?;
     std::fs::create_dir_all(&a.output).map_err(|e| {
         CliError::Output(format!(
             "{}: cannot create directory: {e}",
