@@ -2,9 +2,9 @@
 //! the per-leg optimizer for a leg given by its length and its current
 //! (uniform, or a profile against depth).
 
-use glider::current::{Current, CurrentError, DepthProfile, LocalCurrent};
 use glider::app::IoError;
 use glider::app::columns::{FLIGHT_NUMBERS, flight_json, flight_numbers};
+use glider::current::{Current, CurrentError, DepthProfile, LocalCurrent};
 use glider::model::ranges;
 use glider::model::{CycleConditions, CycleModel, Margins, MarginsKept};
 use glider::plan::{
