@@ -19,7 +19,7 @@ pub use crate::io::IoError;
 /// as the CLI's tables, CSV rows and plan.json name them (the Python
 /// bindings' arrays carry the same names).
 pub mod columns {
-    pub use crate::io::report::{
+    pub use crate::model::report::{
         CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers, lanes_flag_column,
         lanes_number_column,
     };

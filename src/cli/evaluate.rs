@@ -7,7 +7,7 @@ use clap::Args;
 use super::args::CycleArgs;
 use super::{CliError, ModelKind, build_model, print_stdout};
 use crate::io::load_vehicle;
-use crate::io::report::{CycleReport, PhaseReport};
+use crate::model::report::{CycleReport, PhaseReport};
 use crate::model::{CycleConditions, CycleModel, CycleSetting};
 
 /// Flags of `evaluate`.

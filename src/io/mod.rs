@@ -7,7 +7,6 @@ pub mod json;
 pub mod logs;
 pub mod mission;
 pub mod netcdf;
-pub mod report;
 pub mod route_out;
 pub mod rows;
 pub mod simulation;

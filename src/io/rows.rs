@@ -5,7 +5,7 @@
 
 use std::fmt::Write as _;
 
-use super::report::{CycleReport, PhaseReport};
+use crate::model::report::{CycleReport, PhaseReport};
 use crate::model::{CycleResult, PhaseGlide, Violations};
 use crate::sweep::{CaseOutcome, Outcome, SweepRow};
 

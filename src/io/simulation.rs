@@ -7,12 +7,12 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::IoError;
-use super::report::CycleReport;
 use super::write::AtomicFile;
 use crate::model::EnergyBreakdown;
 use crate::model::dynamics::{
     PhaseEnd, SimTimes, Simulation, SimulationConfig, rotation_body_to_inertial,
 };
+use crate::model::report::CycleReport;
 
 /// Column names of the time-series CSV, in order.
 pub const CSV_COLUMNS: &[&str] = &[

@@ -10,6 +10,7 @@ pub mod grid;
 pub mod margins;
 pub mod ocean;
 pub mod ranges;
+pub mod report;
 pub mod vehicle;
 
 pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseColumns, PhaseLanes};

@@ -1,9 +1,11 @@
-//! Serializable reports of model results, in the units people read
-//! (degrees, mL); shared by `evaluate --json`, `batch` and plan outputs.
+//! A cycle result as a document, in the units people read (degrees, mL):
+//! the one type of `evaluate --json`, `batch` rows and the sweep and
+//! simulation outputs, beside the result it reports (as `plan::doc` is
+//! the plan's). No files here: the writers in `io` serialize it.
 
 use serde::Serialize;
 
-use crate::model::{CycleLanes, CycleResult, LANES, Limit, PhaseGlide, PhaseLanes, Violation};
+use super::{CycleLanes, CycleResult, LANES, Limit, PhaseGlide, PhaseLanes, Violation};
 
 /// One violation as written out.
 #[derive(Debug, Clone, Serialize)]
