@@ -18,7 +18,7 @@ CASES = [
     (0.25, 35.0, 750.0, {"speed_ascent_mps": 0.45, "gamma_ascent_deg": 20.0}),
     (0.3, 30.0, 300.0, {"current_down_mps": -0.02, "t_add_s": 120.0}),
     (0.05, 20.0, 50.0, {"current_down_mps": 0.2}),
-    (2.0, 60.0, 1000.0, {"t_com_s": 1e7}),
+    (2.0, 60.0, 1000.0, {"t_add_s": 1e7, "t_com_s": 1e7}),
 ]
 
 FLAG = {"speed_ascent_mps": "--speed-ascent", "gamma_ascent_deg": "--gamma-ascent",
