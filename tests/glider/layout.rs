@@ -2,12 +2,9 @@
 //! 150 lines unless a `// Long because:` comment just above it says why, no
 //! lower layer importing a higher one, and `io` under 30 % of the lines.
 //!
-//! Known offenders when this was written (the rules stay; the offenders
-//! move): `io/mission.rs` (1399 lines; `parse_mission_reading` 577 lines,
-//! `parse_grid` 168) and io's share (32.4 %), both being reworked;
-//! `io/plan_out.rs` `plan_table` (152); not yet split:
-//! `model/dynamics/simulate.rs` `Simulator::run_in` (298) and
-//! `plan/route/smooth.rs` `smooth` (163).
+//! When this was written, `io/mission.rs` was 1399 lines (its
+//! `parse_mission_reading` 577), `Simulator::run_in` 298 and io held
+//! 32.4 % (40.6 % before the restructuring); none is left.
 
 use std::fs;
 use std::path::{Path, PathBuf};

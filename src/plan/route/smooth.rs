@@ -82,16 +82,7 @@ pub fn smooth<C: EdgeCost + ?Sized>(
     let last = pts.len() - 1;
     pts[0] = start;
     pts[last] = goal;
-    // Caps of the lattice edges.
-    let caps: Vec<f64> = nodes
-        .windows(2)
-        .map(|w| {
-            (0..lat.moves.len())
-                .find(|&m| lat.neighbour(w[0], m) == Some(w[1]))
-                .and_then(|m| g.edge_cap_m(w[0], m))
-                .unwrap_or(f64::NAN)
-        })
-        .collect();
+    let caps = lattice_caps(g, nodes);
     let edge = |k: usize, t: f64| real.cost(&query(&pts[k], &pts[k + 1], caps[k], t));
     let steady = real.is_steady();
     // Steady: every lattice edge once, in parallel (time does not matter).
@@ -103,108 +94,27 @@ pub fn smooth<C: EdgeCost + ?Sized>(
     let edge_at = |k: usize, t: f64| {
         if steady { cached[k] } else { edge(k, t) }
     };
-    // The lattice path flown in time order.
-    let mut lattice = Smoothed {
-        waypoints: pts.clone(),
-        caps_m: caps.clone(),
-        depart_s: Vec::with_capacity(last),
-        values: Vec::with_capacity(last),
-        cost: 0.0,
-        lattice_cost: 0.0,
-        smoothed: false,
+    let (lattice, lattice_ok) = fly_lattice(&pts, &caps, &edge_at, t0_s);
+    let search = Shortcuts {
+        g,
+        pts: &pts,
+        caps: &caps,
+        real,
+        max_leg_m,
+        batch: rayon::current_num_threads().max(1),
     };
-    let mut t = t0_s;
-    let mut lattice_ok = true;
-    for k in 0..last {
-        lattice.depart_s.push(t);
-        match edge_at(k, t) {
-            Some(v) => {
-                t += v.time_s;
-                lattice.cost += v.cost;
-                lattice.values.push(v);
-            }
-            None => {
-                lattice_ok = false;
-                break;
-            }
-        }
-    }
-    let lattice_cost = if lattice_ok {
-        lattice.cost
-    } else {
-        f64::INFINITY
-    };
-    lattice.lattice_cost = lattice_cost;
-
-    let batch = rayon::current_num_threads().max(1);
     let mut out = Smoothed {
         waypoints: vec![pts[0]],
         caps_m: Vec::new(),
         depart_s: Vec::new(),
         values: Vec::new(),
         cost: 0.0,
-        lattice_cost,
+        lattice_cost: lattice.lattice_cost,
         smoothed: true,
     };
     let (mut i, mut t) = (0usize, t0_s);
     while i < last {
-        // The chain of lattice edges from i, flown from time t.
-        let first = edge_at(i, t);
-        let mut chain_cost = first.map_or(f64::INFINITY, |v| v.cost);
-        let mut chain_t = t + first.map_or(0.0, |v| v.time_s);
-        let mut seeds: Vec<CycleSetting> = first.and_then(|v| v.setting).into_iter().collect();
-        let mut best: (usize, Option<EdgeValue>, f64) = (i + 1, first, caps[i]);
-        let mut j = i + 2;
-        let mut misses = 0;
-        'reach: while j <= last {
-            let hi = (j + batch - 1).min(last);
-            // The chain's cost up to each candidate, in time order.
-            let mut chain = Vec::with_capacity(hi + 1 - j);
-            for jj in j..=hi {
-                let e = if chain_cost.is_finite() {
-                    edge_at(jj - 1, chain_t)
-                } else {
-                    None
-                };
-                chain_cost += e.map_or(f64::INFINITY, |v| v.cost);
-                chain_t += e.map_or(0.0, |v| v.time_s);
-                seeds.extend(e.and_then(|v| v.setting));
-                chain.push((chain_cost, seeds.len()));
-            }
-            // Candidate shortcuts run in parallel; they are taken in order.
-            let cands: Vec<Option<(f64, EdgeValue)>> = chain
-                .par_iter()
-                .enumerate()
-                .map(|(k, &(_, n_seeds))| {
-                    let jj = j + k;
-                    let cap = g.clear_between(&pts[i], &pts[jj])?;
-                    let q = query(&pts[i], &pts[jj], cap, t);
-                    if q.length_m > max_leg_m {
-                        return None;
-                    }
-                    real.cost_seeded(&q, &seeds[..n_seeds]).map(|v| (cap, v))
-                })
-                .collect();
-            for ((jj, cand), &(cost, _)) in (j..=hi).zip(cands).zip(&chain) {
-                match cand {
-                    Some((cap, v)) if v.cost <= cost + ROUNDING * cost.abs() => {
-                        best = (jj, Some(v), cap);
-                        misses = 0;
-                    }
-                    // Past an edge that cannot be flown only a shortcut
-                    // helps: keep looking.
-                    _ if !cost.is_finite() => {}
-                    _ => {
-                        misses += 1;
-                        if misses > PATIENCE {
-                            break 'reach;
-                        }
-                    }
-                }
-            }
-            j = hi + 1;
-        }
-        let (to, v, cap) = best;
+        let (to, v, cap) = search.farthest(i, t, &edge_at);
         let Some(v) = v else {
             return if lattice_ok {
                 Ok(lattice)
@@ -227,4 +137,146 @@ pub fn smooth<C: EdgeCost + ?Sized>(
         return Ok(lattice);
     }
     Ok(out)
+}
+
+/// The depth cap of each lattice edge of `nodes`, m (NaN where unknown).
+fn lattice_caps(g: &RouteGraph, nodes: &[usize]) -> Vec<f64> {
+    let lat = &g.lattice;
+    nodes
+        .windows(2)
+        .map(|w| {
+            (0..lat.moves.len())
+                .find(|&m| lat.neighbour(w[0], m) == Some(w[1]))
+                .and_then(|m| g.edge_cap_m(w[0], m))
+                .unwrap_or(f64::NAN)
+        })
+        .collect()
+}
+
+/// The lattice path flown edge by edge in time order from `t0_s`, and
+/// whether every edge could be flown (its `lattice_cost` is infinite when
+/// not).
+fn fly_lattice(
+    pts: &[Position],
+    caps: &[f64],
+    edge_at: &impl Fn(usize, f64) -> Option<EdgeValue>,
+    t0_s: f64,
+) -> (Smoothed, bool) {
+    let last = pts.len() - 1;
+    let mut lattice = Smoothed {
+        waypoints: pts.to_vec(),
+        caps_m: caps.to_vec(),
+        depart_s: Vec::with_capacity(last),
+        values: Vec::with_capacity(last),
+        cost: 0.0,
+        lattice_cost: 0.0,
+        smoothed: false,
+    };
+    let mut t = t0_s;
+    let mut lattice_ok = true;
+    for k in 0..last {
+        lattice.depart_s.push(t);
+        match edge_at(k, t) {
+            Some(v) => {
+                t += v.time_s;
+                lattice.cost += v.cost;
+                lattice.values.push(v);
+            }
+            None => {
+                lattice_ok = false;
+                break;
+            }
+        }
+    }
+    lattice.lattice_cost = if lattice_ok {
+        lattice.cost
+    } else {
+        f64::INFINITY
+    };
+    (lattice, lattice_ok)
+}
+
+/// The shortcut search over one lattice path.
+struct Shortcuts<'a, C: EdgeCost + ?Sized> {
+    g: &'a RouteGraph,
+    pts: &'a [Position],
+    caps: &'a [f64],
+    real: &'a C,
+    max_leg_m: f64,
+    /// Candidates costed in parallel at a time.
+    batch: usize,
+}
+
+impl<C: EdgeCost + ?Sized> Shortcuts<'_, C> {
+    /// The farthest node a straight leg from node `i`, leaving at `t`,
+    /// reaches for no more than the chain of lattice edges it replaces:
+    /// (its index, its value, its depth cap, m). The value is `None` when
+    /// not even the next lattice edge can be flown.
+    fn farthest(
+        &self,
+        i: usize,
+        t: f64,
+        edge_at: &impl Fn(usize, f64) -> Option<EdgeValue>,
+    ) -> (usize, Option<EdgeValue>, f64) {
+        let (pts, last) = (self.pts, self.pts.len() - 1);
+        // The chain of lattice edges from i, flown from time t.
+        let first = edge_at(i, t);
+        let mut chain_cost = first.map_or(f64::INFINITY, |v| v.cost);
+        let mut chain_t = t + first.map_or(0.0, |v| v.time_s);
+        let mut seeds: Vec<CycleSetting> = first.and_then(|v| v.setting).into_iter().collect();
+        let mut best: (usize, Option<EdgeValue>, f64) = (i + 1, first, self.caps[i]);
+        let mut j = i + 2;
+        let mut misses = 0;
+        'reach: while j <= last {
+            let hi = (j + self.batch - 1).min(last);
+            // The chain's cost up to each candidate, in time order.
+            let mut chain = Vec::with_capacity(hi + 1 - j);
+            for jj in j..=hi {
+                let e = if chain_cost.is_finite() {
+                    edge_at(jj - 1, chain_t)
+                } else {
+                    None
+                };
+                chain_cost += e.map_or(f64::INFINITY, |v| v.cost);
+                chain_t += e.map_or(0.0, |v| v.time_s);
+                seeds.extend(e.and_then(|v| v.setting));
+                chain.push((chain_cost, seeds.len()));
+            }
+            // Candidate shortcuts run in parallel; they are taken in order.
+            let cands: Vec<Option<(f64, EdgeValue)>> = chain
+                .par_iter()
+                .enumerate()
+                .map(|(k, &(_, n_seeds))| {
+                    let jj = j + k;
+                    let cap = self.g.clear_between(&pts[i], &pts[jj])?;
+                    let q = query(&pts[i], &pts[jj], cap, t);
+                    if q.length_m > self.max_leg_m {
+                        return None;
+                    }
+                    self.real
+                        .cost_seeded(&q, &seeds[..n_seeds])
+                        .map(|v| (cap, v))
+                })
+                .collect();
+            for ((jj, cand), &(cost, _)) in (j..=hi).zip(cands).zip(&chain) {
+                match cand {
+                    Some((cap, v)) if v.cost <= cost + ROUNDING * cost.abs() => {
+                        best = (jj, Some(v), cap);
+                        misses = 0;
+                    }
+                    // Past an edge that cannot be flown only a shortcut
+                    // helps: keep looking.
+                    _ if !cost.is_finite() => {}
+                    _ => {
+                        misses += 1;
+                        if misses > PATIENCE {
+                            break 'reach;
+                        }
+                    }
+                }
+            }
+            j = hi + 1;
+        }
+        best
+    }
 }
