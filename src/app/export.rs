@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use super::AppError;
-use crate::io::export::{self, ExportFile, ExportPlan, seaglider, slocum};
+use crate::io::export::{self, ExportFile, ExportPlan, GliderKind, glider_kind, seaglider, slocum};
 use crate::io::{IoError, load_vehicle};
 use crate::model::Ecm;
 
@@ -27,11 +27,21 @@ pub struct Exported {
     pub files: Vec<ExportFile>,
     /// Seaglider only: the vehicle the parameters are mapped back through.
     pub vehicle: Option<Ecm>,
+    /// What the export let through but a pilot should know (a plan of the
+    /// other glider's exported in this one's format).
+    pub warnings: Vec<String>,
 }
 
 /// Reads the plan at `plan_path` and makes its `format` files; `vehicle`
-/// (a built-in name or a file; Seaglider only) maps the written
-/// parameters back to the glide they give.
+/// (a built-in name or a file) is the glider the files are for: the plan's
+/// depths and oil are checked against it (else against the built-in vehicle
+/// the plan names), and for Seaglider the written parameters are mapped back
+/// through it to the glide they give.
+///
+/// The plan's vehicle must be of the format's glider, unless `vehicle`
+/// names one that is: a Petrel-II plan (or one of a vehicle of no known
+/// family) is refused; a Seaglider plan as Slocum files, or the reverse, is
+/// made with a warning.
 pub fn export_plan(
     plan_path: &Path,
     format: ExportFormat,
@@ -42,19 +52,63 @@ pub fn export_plan(
         file: file.clone(),
         source,
     })?;
-    let plan = export::read_plan(&text, &file)?;
-    let vehicle = match (vehicle, format) {
-        (Some(v), ExportFormat::Seaglider) => {
-            let v = load_vehicle(v, None)?;
-            Some(Ecm::new(&v).map_err(AppError::VehicleModel)?)
-        }
-        (Some(_), ExportFormat::Slocum) => {
-            return Err(AppError::Argument {
-                flag: "--vehicle".into(),
-                message: "maps Seaglider parameters back; Slocum files carry pitch and pump volume directly".into(),
-            });
-        }
-        (None, _) => None,
+    let given = vehicle.map(|v| load_vehicle(v, None)).transpose()?;
+    let plan = export::read_plan_for(&text, &file, given.as_ref())?;
+    let want = match format {
+        ExportFormat::Seaglider => GliderKind::Seaglider,
+        ExportFormat::Slocum => GliderKind::Slocum,
+    };
+    let mut warnings = Vec::new();
+    match &given {
+        Some(v) => match glider_kind(&v.name) {
+            // A vehicle of no known family is the user's own: taken as named.
+            Some(k) if k != want => {
+                return Err(AppError::Argument {
+                    flag: "--vehicle".into(),
+                    message: format!(
+                        "{}: `{}` is a {} vehicle; {} files need a {} vehicle",
+                        vehicle.unwrap_or_default(),
+                        v.name,
+                        k.name(),
+                        want.name(),
+                        want.name()
+                    ),
+                });
+            }
+            _ => {}
+        },
+        None => match glider_kind(&plan.vehicle) {
+            Some(k) if k == want => {}
+            Some(k @ (GliderKind::Seaglider | GliderKind::Slocum)) => warnings.push(format!(
+                "the plan is for {} (a {}); its pitch, oil and depth are written as {} files unchecked against a {} (--vehicle names one to check them against)",
+                plan.vehicle,
+                k.name(),
+                want.name(),
+                want.name()
+            )),
+            k => {
+                let what = k.map_or("a vehicle of no known glider family".to_string(), |k| {
+                    format!("a {}", k.name())
+                });
+                return Err(AppError::Io(IoError::invalid(
+                    &file,
+                    &text,
+                    "vehicle",
+                    format!(
+                        "the plan is for `{}` ({what}), not a {}: its settings are not a {}'s; \
+                         --vehicle can name the {} it is to be flown by",
+                        plan.vehicle,
+                        want.name(),
+                        want.name(),
+                        want.name()
+                    ),
+                )));
+            }
+        },
+    }
+    let vehicle = match (given, format) {
+        (Some(v), ExportFormat::Seaglider) => Some(Ecm::new(&v).map_err(AppError::VehicleModel)?),
+        _ => None,
     };
     let files = match format {
         ExportFormat::Seaglider => seaglider::files(&plan),
@@ -65,5 +119,6 @@ pub fn export_plan(
         plan,
         files,
         vehicle,
+        warnings,
     })
 }

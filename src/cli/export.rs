@@ -37,8 +37,11 @@ pub struct ExportArgs {
     /// same names are replaced, each atomically).
     #[arg(long, short = 'o', value_name = "DIR")]
     pub output: PathBuf,
-    /// Seaglider only: a vehicle (built-in name or file) to map the written
-    /// parameters back through; the glide they give is printed beside the plan's.
+    /// The glider the files are for (built-in name or file): the plan's depths
+    /// and oil are checked against it, and it must be of the format's glider
+    /// (a plan of another is refused without it). Seaglider: the written
+    /// parameters are mapped back through it; the glide they give is printed
+    /// beside the plan's.
     #[arg(long, value_name = "NAME|PATH")]
     pub vehicle: Option<String>,
 }
@@ -54,7 +57,11 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
         plan,
         files,
         vehicle: ecm,
+        warnings,
     } = export_plan(&a.plan, format, a.vehicle.as_deref())?;
+    for w in &warnings {
+        eprintln!("warning: {}: {w}", a.plan.display());
+    }
     std::fs::create_dir_all(&a.output).map_err(|e| {
         CliError::Output(format!(
             "{}: cannot create directory: {e}",

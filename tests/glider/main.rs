@@ -10,6 +10,7 @@ mod docs;
 mod dynamics;
 mod exit_codes;
 mod export;
+mod export_checks;
 mod golden;
 mod hardening;
 mod hardening2;

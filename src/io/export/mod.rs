@@ -8,7 +8,70 @@ pub mod seaglider;
 pub mod slocum;
 
 use super::{IoError, json};
+use crate::model::Vehicle;
+use crate::model::vehicle::BUILTIN_VEHICLES;
 use crate::plan::doc::{PhaseDoc, PlanDoc, WaypointDoc};
+
+/// Most legs a plan may have to be exported (Seaglider `cmdfile.legNN`
+/// numbers; Slocum's two-digit files stop at 99).
+pub const MAX_LEGS: usize = 999;
+/// Deepest target depth any glider is taken to, m (the deepest ocean).
+pub const MAX_DEPTH_M: f64 = 12_000.0;
+/// Largest arrival radius, m.
+pub const MAX_RADIUS_M: f64 = 100_000.0;
+/// Longest leg, m.
+pub const MAX_LEG_M: f64 = 20_000_000.0;
+/// Largest |oil| written whatever the vehicle, mL.
+pub const MAX_OIL_ML: f64 = 5000.0;
+/// Slack on the vehicle's ballast range (fraction of it): the plan's oil is
+/// its ballast mass over the water's density, taken here at 1000 kg/m^3.
+const BALLAST_TOLERANCE: f64 = 0.02;
+
+/// The glider family a vehicle belongs to, as the export formats know them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GliderKind {
+    /// A Seaglider (the `seaglider` format's).
+    Seaglider,
+    /// A Slocum (the `slocum` format's).
+    Slocum,
+    /// A Petrel-II (no command-file format).
+    Petrel,
+}
+
+impl GliderKind {
+    /// The family's name as messages give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            GliderKind::Seaglider => "Seaglider",
+            GliderKind::Slocum => "Slocum",
+            GliderKind::Petrel => "Petrel",
+        }
+    }
+}
+
+/// The family a vehicle's name says it is of (`Seaglider SG561`,
+/// `Slocum G2`, `Petrel-II`, or a built-in name); `None` when it names none.
+pub fn glider_kind(name: &str) -> Option<GliderKind> {
+    let n = name.to_ascii_lowercase();
+    if n.contains("seaglider") {
+        Some(GliderKind::Seaglider)
+    } else if n.contains("slocum") {
+        Some(GliderKind::Slocum)
+    } else if n.contains("petrel") {
+        Some(GliderKind::Petrel)
+    } else {
+        None
+    }
+}
+
+/// The built-in vehicle a plan's `vehicle` names: by its built-in name or
+/// by the `name` its file gives (`Seaglider SG561`).
+pub fn builtin_vehicle_named(name: &str) -> Option<Vehicle> {
+    BUILTIN_VEHICLES.iter().find_map(|b| {
+        let v = Vehicle::builtin(b)?;
+        (b.eq_ignore_ascii_case(name) || v.name.eq_ignore_ascii_case(name.trim())).then_some(v)
+    })
+}
 
 /// Why a command file does not read, or an export does not read back to
 /// its plan (the latter a bug, never the user's).
@@ -185,16 +248,62 @@ pub struct ExportFile {
     pub text: String,
 }
 
-/// Reads plan.json text and checks that every leg can be exported.
+/// Reads plan.json text and checks that every leg can be exported, the
+/// ranges against the built-in vehicle the plan names (if it names one).
 pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
+    read_plan_for(text, file, None)
+}
+
+/// [`read_plan`], the depth and oil checked against `vehicle` when given
+/// (else against the built-in vehicle the plan names, if any): every value
+/// finite and in range, the legs numbered 1, 2, 3, ...
+pub fn read_plan_for(
+    text: &str,
+    file: &str,
+    vehicle: Option<&Vehicle>,
+) -> Result<ExportPlan, IoError> {
     let p: PlanDoc = json::parse_explained(text, file)?;
     let bad = |path: &str, msg: String| IoError::invalid(file, text, path, msg);
     if p.legs.is_empty() {
         return Err(bad("legs", "the plan has no legs".into()));
     }
+    if p.legs.len() > MAX_LEGS {
+        return Err(bad(
+            "legs",
+            format!(
+                "the plan has {} legs; at most {MAX_LEGS} are exported (split it)",
+                p.legs.len()
+            ),
+        ));
+    }
+    let named = if vehicle.is_none() {
+        builtin_vehicle_named(&p.vehicle)
+    } else {
+        None
+    };
+    let limits = vehicle.or(named.as_ref());
+    let rated = limits.and_then(|v| v.limits.rated_depth_m.map(|d| (v.name.as_str(), d)));
+    // Largest |oil| the buoyancy engine moves, mL, and whose.
+    let oil_max = limits.map(|v| {
+        let mut ml = v.limits.ballast_max_kg / 1000.0 * 1e6;
+        if let Some(o) = v.limits.oil_volume_max_m3 {
+            ml = ml.min(o * 1e6);
+        }
+        (v.name.as_str(), ml * (1.0 + BALLAST_TOLERANCE))
+    });
     let mut legs = Vec::with_capacity(p.legs.len());
     for (i, l) in p.legs.iter().enumerate() {
         let path = format!("legs[{i}]");
+        if l.leg != i + 1 {
+            return Err(bad(
+                &format!("{path}.leg"),
+                format!(
+                    "leg numbers must run 1, 2, 3, ... in order: this is leg {} but is numbered {}",
+                    i + 1,
+                    l.leg
+                ),
+            ));
+        }
         if !l.feasible {
             return Err(bad(
                 &path,
@@ -205,14 +314,40 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
                 ),
             ));
         }
-        let pos = |w: &WaypointDoc, end: &str| match (w.lat, w.lon) {
-            (Some(lat), Some(lon)) if lat.is_finite() && lon.is_finite() => {
-                Ok((w.name.clone(), lat, lon))
+        let pos = |w: &WaypointDoc, end: &str| {
+            let (lat, lon) = match (w.lat, w.lon) {
+                (Some(lat), Some(lon)) => (lat, lon),
+                _ => {
+                    return Err(bad(
+                        &format!("{path}.{end}"),
+                        "glider command files need lat/lon waypoints (this plan uses x_m/y_m)"
+                            .into(),
+                    ));
+                }
+            };
+            if !(lat.is_finite() && (-90.0..=90.0).contains(&lat)) {
+                return Err(bad(
+                    &format!("{path}.{end}.lat"),
+                    format!("latitude {lat} is not within -90..90 degrees"),
+                ));
             }
-            _ => Err(bad(
-                &format!("{path}.{end}"),
-                "glider command files need lat/lon waypoints (this plan uses x_m/y_m)".into(),
-            )),
+            if !(lon.is_finite() && (-180.0..=360.0).contains(&lon)) {
+                return Err(bad(
+                    &format!("{path}.{end}.lon"),
+                    format!("longitude {lon} is not within -180..360 degrees"),
+                ));
+            }
+            if let Some(r) = w.radius_m
+                && !(r.is_finite() && r > 0.0 && r <= MAX_RADIUS_M)
+            {
+                return Err(bad(
+                    &format!("{path}.{end}.radius_m"),
+                    format!(
+                        "arrival radius {r} m is not a positive length of at most {MAX_RADIUS_M} m"
+                    ),
+                ));
+            }
+            Ok((w.name.clone(), lat, lon))
         };
         let phase = |p: &Option<PhaseDoc>, name: &str| -> Result<ExportPhase, IoError> {
             let missing = || bad(&format!("{path}.{name}"), "missing or incomplete".into());
@@ -231,6 +366,29 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
                     "speeds must be positive and every value finite".into(),
                 ));
             }
+            for (key, deg) in [("pitch_deg", pitch), ("gamma_deg", p.gamma_deg)] {
+                if deg.abs() > 90.0 {
+                    return Err(bad(
+                        &format!("{path}.{name}.{key}"),
+                        format!("{deg} degrees is not within -90..90"),
+                    ));
+                }
+            }
+            let oil_path = format!("{path}.{name}.oil_ml");
+            if oil.abs() > MAX_OIL_ML {
+                return Err(bad(
+                    &oil_path,
+                    format!("{oil} mL of oil is past any glider's pump (at most {MAX_OIL_ML} mL)"),
+                ));
+            }
+            if let Some((who, max)) = oil_max
+                && oil.abs() > max
+            {
+                return Err(bad(
+                    &oil_path,
+                    format!("{oil} mL of oil is past {who}'s ballast range (+-{max:.0} mL)"),
+                ));
+            }
             Ok(ExportPhase {
                 speed_mps: p.speed_mps,
                 gamma_abs_deg: p.gamma_deg.abs(),
@@ -243,6 +401,29 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
             .depth_m
             .filter(|d| d.is_finite() && *d > 0.0)
             .ok_or_else(|| bad(&format!("{path}.depth_m"), "missing or not positive".into()))?;
+        if depth > MAX_DEPTH_M {
+            return Err(bad(
+                &format!("{path}.depth_m"),
+                format!("{depth} m is deeper than any glider dives (at most {MAX_DEPTH_M} m)"),
+            ));
+        }
+        if let Some((who, rating)) = rated
+            && depth > rating * (1.0 + 1e-9)
+        {
+            return Err(bad(
+                &format!("{path}.depth_m"),
+                format!("{depth} m is past {who}'s rated depth of {rating} m"),
+            ));
+        }
+        if !(l.length_m.is_finite() && l.length_m > 0.0 && l.length_m <= MAX_LEG_M) {
+            return Err(bad(
+                &format!("{path}.length_m"),
+                format!(
+                    "leg length {} m is not a positive length of at most {MAX_LEG_M} m",
+                    l.length_m
+                ),
+            ));
+        }
         let (Some(dives), Some(cycles)) = (l.dives, l.cycles) else {
             return Err(bad(&path, "dives and cycles are missing".into()));
         };
