@@ -5,9 +5,46 @@
 use std::path::Path;
 
 use super::AppError;
-use crate::io::export::{self, ExportFile, ExportPlan, GliderKind, glider_kind, seaglider, slocum};
+use crate::io::export::{self, ExportFile, ExportPlan, seaglider, slocum};
 use crate::io::{IoError, load_vehicle};
 use crate::model::Ecm;
+
+/// The glider family a vehicle belongs to, as the export formats know them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GliderKind {
+    /// A Seaglider (the `seaglider` format's).
+    Seaglider,
+    /// A Slocum (the `slocum` format's).
+    Slocum,
+    /// A Petrel-II (no command-file format).
+    Petrel,
+}
+
+impl GliderKind {
+    /// The family's name as messages give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            GliderKind::Seaglider => "Seaglider",
+            GliderKind::Slocum => "Slocum",
+            GliderKind::Petrel => "Petrel",
+        }
+    }
+}
+
+/// The family a vehicle's name says it is of (`Seaglider SG561`,
+/// `Slocum G2`, `Petrel-II`, or a built-in name); `None` when it names none.
+pub fn glider_kind(name: &str) -> Option<GliderKind> {
+    let n = name.to_ascii_lowercase();
+    if n.contains("seaglider") {
+        Some(GliderKind::Seaglider)
+    } else if n.contains("slocum") {
+        Some(GliderKind::Slocum)
+    } else if n.contains("petrel") {
+        Some(GliderKind::Petrel)
+    } else {
+        None
+    }
+}
 
 /// Which glider's files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

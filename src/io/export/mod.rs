@@ -9,69 +9,8 @@ pub mod slocum;
 
 use super::{IoError, json};
 use crate::model::Vehicle;
-use crate::model::vehicle::BUILTIN_VEHICLES;
+pub use crate::model::vehicle::export_bounds::*;
 use crate::plan::doc::{PhaseDoc, PlanDoc, WaypointDoc};
-
-/// Most legs a plan may have to be exported (Seaglider `cmdfile.legNN`
-/// numbers; Slocum's two-digit files stop at 99).
-pub const MAX_LEGS: usize = 999;
-/// Deepest target depth any glider is taken to, m (the deepest ocean).
-pub const MAX_DEPTH_M: f64 = 12_000.0;
-/// Largest arrival radius, m.
-pub const MAX_RADIUS_M: f64 = 100_000.0;
-/// Longest leg, m.
-pub const MAX_LEG_M: f64 = 20_000_000.0;
-/// Largest |oil| written whatever the vehicle, mL.
-pub const MAX_OIL_ML: f64 = 5000.0;
-/// Slack on the vehicle's ballast range (fraction of it): the plan's oil is
-/// its ballast mass over the water's density, taken here at 1000 kg/m^3.
-const BALLAST_TOLERANCE: f64 = 0.02;
-
-/// The glider family a vehicle belongs to, as the export formats know them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GliderKind {
-    /// A Seaglider (the `seaglider` format's).
-    Seaglider,
-    /// A Slocum (the `slocum` format's).
-    Slocum,
-    /// A Petrel-II (no command-file format).
-    Petrel,
-}
-
-impl GliderKind {
-    /// The family's name as messages give it.
-    pub fn name(self) -> &'static str {
-        match self {
-            GliderKind::Seaglider => "Seaglider",
-            GliderKind::Slocum => "Slocum",
-            GliderKind::Petrel => "Petrel",
-        }
-    }
-}
-
-/// The family a vehicle's name says it is of (`Seaglider SG561`,
-/// `Slocum G2`, `Petrel-II`, or a built-in name); `None` when it names none.
-pub fn glider_kind(name: &str) -> Option<GliderKind> {
-    let n = name.to_ascii_lowercase();
-    if n.contains("seaglider") {
-        Some(GliderKind::Seaglider)
-    } else if n.contains("slocum") {
-        Some(GliderKind::Slocum)
-    } else if n.contains("petrel") {
-        Some(GliderKind::Petrel)
-    } else {
-        None
-    }
-}
-
-/// The built-in vehicle a plan's `vehicle` names: by its built-in name or
-/// by the `name` its file gives (`Seaglider SG561`).
-pub fn builtin_vehicle_named(name: &str) -> Option<Vehicle> {
-    BUILTIN_VEHICLES.iter().find_map(|b| {
-        let v = Vehicle::builtin(b)?;
-        (b.eq_ignore_ascii_case(name) || v.name.eq_ignore_ascii_case(name.trim())).then_some(v)
-    })
-}
 
 /// Why a command file does not read, or an export does not read back to
 /// its plan (the latter a bug, never the user's).
@@ -254,6 +193,7 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
     read_plan_for(text, file, None)
 }
 
+// Long because: one check after another, each naming its field.
 /// [`read_plan`], the depth and oil checked against `vehicle` when given
 /// (else against the built-in vehicle the plan names, if any): every value
 /// finite and in range, the legs numbered 1, 2, 3, ...
@@ -276,11 +216,10 @@ pub fn read_plan_for(
             ),
         ));
     }
-    let named = if vehicle.is_none() {
-        builtin_vehicle_named(&p.vehicle)
-    } else {
-        None
-    };
+    let named = vehicle
+        .is_none()
+        .then(|| Vehicle::builtin_named(&p.vehicle))
+        .flatten();
     let limits = vehicle.or(named.as_ref());
     let rated = limits.and_then(|v| v.limits.rated_depth_m.map(|d| (v.name.as_str(), d)));
     // Largest |oil| the buoyancy engine moves, mL, and whose.
