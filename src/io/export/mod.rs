@@ -8,6 +8,8 @@ pub mod seaglider;
 pub mod slocum;
 
 use super::{IoError, json};
+use crate::model::Vehicle;
+pub use crate::model::vehicle::export_bounds::*;
 use crate::plan::doc::{PhaseDoc, PlanDoc, WaypointDoc};
 
 /// Why a command file does not read, or an export does not read back to
@@ -185,16 +187,62 @@ pub struct ExportFile {
     pub text: String,
 }
 
-/// Reads plan.json text and checks that every leg can be exported.
+/// Reads plan.json text and checks that every leg can be exported, the
+/// ranges against the built-in vehicle the plan names (if it names one).
 pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
+    read_plan_for(text, file, None)
+}
+
+// Long because: one check after another, each naming its field.
+/// [`read_plan`], the depth and oil checked against `vehicle` when given
+/// (else against the built-in vehicle the plan names, if any): every value
+/// finite and in range, the legs numbered 1, 2, 3, ...
+pub fn read_plan_for(
+    text: &str,
+    file: &str,
+    vehicle: Option<&Vehicle>,
+) -> Result<ExportPlan, IoError> {
     let p: PlanDoc = json::parse_explained(text, file)?;
     let bad = |path: &str, msg: String| IoError::invalid(file, text, path, msg);
     if p.legs.is_empty() {
         return Err(bad("legs", "the plan has no legs".into()));
     }
+    if p.legs.len() > MAX_LEGS {
+        return Err(bad(
+            "legs",
+            format!(
+                "the plan has {} legs; at most {MAX_LEGS} are exported (split it)",
+                p.legs.len()
+            ),
+        ));
+    }
+    let named = vehicle
+        .is_none()
+        .then(|| Vehicle::builtin_named(&p.vehicle))
+        .flatten();
+    let limits = vehicle.or(named.as_ref());
+    let rated = limits.and_then(|v| v.limits.rated_depth_m.map(|d| (v.name.as_str(), d)));
+    // Largest |oil| the buoyancy engine moves, mL, and whose.
+    let oil_max = limits.map(|v| {
+        let mut ml = v.limits.ballast_max_kg / 1000.0 * 1e6;
+        if let Some(o) = v.limits.oil_volume_max_m3 {
+            ml = ml.min(o * 1e6);
+        }
+        (v.name.as_str(), ml * (1.0 + BALLAST_TOLERANCE))
+    });
     let mut legs = Vec::with_capacity(p.legs.len());
     for (i, l) in p.legs.iter().enumerate() {
         let path = format!("legs[{i}]");
+        if l.leg != i + 1 {
+            return Err(bad(
+                &format!("{path}.leg"),
+                format!(
+                    "leg numbers must run 1, 2, 3, ... in order: this is leg {} but is numbered {}",
+                    i + 1,
+                    l.leg
+                ),
+            ));
+        }
         if !l.feasible {
             return Err(bad(
                 &path,
@@ -205,14 +253,40 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
                 ),
             ));
         }
-        let pos = |w: &WaypointDoc, end: &str| match (w.lat, w.lon) {
-            (Some(lat), Some(lon)) if lat.is_finite() && lon.is_finite() => {
-                Ok((w.name.clone(), lat, lon))
+        let pos = |w: &WaypointDoc, end: &str| {
+            let (lat, lon) = match (w.lat, w.lon) {
+                (Some(lat), Some(lon)) => (lat, lon),
+                _ => {
+                    return Err(bad(
+                        &format!("{path}.{end}"),
+                        "glider command files need lat/lon waypoints (this plan uses x_m/y_m)"
+                            .into(),
+                    ));
+                }
+            };
+            if !(lat.is_finite() && (-90.0..=90.0).contains(&lat)) {
+                return Err(bad(
+                    &format!("{path}.{end}.lat"),
+                    format!("latitude {lat} is not within -90..90 degrees"),
+                ));
             }
-            _ => Err(bad(
-                &format!("{path}.{end}"),
-                "glider command files need lat/lon waypoints (this plan uses x_m/y_m)".into(),
-            )),
+            if !(lon.is_finite() && (-180.0..=360.0).contains(&lon)) {
+                return Err(bad(
+                    &format!("{path}.{end}.lon"),
+                    format!("longitude {lon} is not within -180..360 degrees"),
+                ));
+            }
+            if let Some(r) = w.radius_m
+                && !(r.is_finite() && r > 0.0 && r <= MAX_RADIUS_M)
+            {
+                return Err(bad(
+                    &format!("{path}.{end}.radius_m"),
+                    format!(
+                        "arrival radius {r} m is not a positive length of at most {MAX_RADIUS_M} m"
+                    ),
+                ));
+            }
+            Ok((w.name.clone(), lat, lon))
         };
         let phase = |p: &Option<PhaseDoc>, name: &str| -> Result<ExportPhase, IoError> {
             let missing = || bad(&format!("{path}.{name}"), "missing or incomplete".into());
@@ -231,6 +305,29 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
                     "speeds must be positive and every value finite".into(),
                 ));
             }
+            for (key, deg) in [("pitch_deg", pitch), ("gamma_deg", p.gamma_deg)] {
+                if deg.abs() > 90.0 {
+                    return Err(bad(
+                        &format!("{path}.{name}.{key}"),
+                        format!("{deg} degrees is not within -90..90"),
+                    ));
+                }
+            }
+            let oil_path = format!("{path}.{name}.oil_ml");
+            if oil.abs() > MAX_OIL_ML {
+                return Err(bad(
+                    &oil_path,
+                    format!("{oil} mL of oil is past any glider's pump (at most {MAX_OIL_ML} mL)"),
+                ));
+            }
+            if let Some((who, max)) = oil_max
+                && oil.abs() > max
+            {
+                return Err(bad(
+                    &oil_path,
+                    format!("{oil} mL of oil is past {who}'s ballast range (+-{max:.0} mL)"),
+                ));
+            }
             Ok(ExportPhase {
                 speed_mps: p.speed_mps,
                 gamma_abs_deg: p.gamma_deg.abs(),
@@ -243,6 +340,29 @@ pub fn read_plan(text: &str, file: &str) -> Result<ExportPlan, IoError> {
             .depth_m
             .filter(|d| d.is_finite() && *d > 0.0)
             .ok_or_else(|| bad(&format!("{path}.depth_m"), "missing or not positive".into()))?;
+        if depth > MAX_DEPTH_M {
+            return Err(bad(
+                &format!("{path}.depth_m"),
+                format!("{depth} m is deeper than any glider dives (at most {MAX_DEPTH_M} m)"),
+            ));
+        }
+        if let Some((who, rating)) = rated
+            && depth > rating * (1.0 + 1e-9)
+        {
+            return Err(bad(
+                &format!("{path}.depth_m"),
+                format!("{depth} m is past {who}'s rated depth of {rating} m"),
+            ));
+        }
+        if !(l.length_m.is_finite() && l.length_m > 0.0 && l.length_m <= MAX_LEG_M) {
+            return Err(bad(
+                &format!("{path}.length_m"),
+                format!(
+                    "leg length {} m is not a positive length of at most {MAX_LEG_M} m",
+                    l.length_m
+                ),
+            ));
+        }
         let (Some(dives), Some(cycles)) = (l.dives, l.cycles) else {
             return Err(bad(&path, "dives and cycles are missing".into()));
         };
