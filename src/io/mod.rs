@@ -11,7 +11,6 @@ pub mod route_out;
 pub mod rows;
 pub mod simulation;
 pub mod vehicle;
-pub mod waypoints;
 pub mod write;
 
 pub use vehicle::{load_vehicle, load_vehicle_file, parse_vehicle};

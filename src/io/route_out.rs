@@ -8,9 +8,9 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::waypoints::{waypoint_label, waypoints};
 use crate::plan::doc::main_part;
 use crate::plan::geometry::{interpolate, local_to_latlon};
+use crate::plan::waypoints::{waypoint_label, waypoints};
 use crate::plan::{Leg, LegPlan, Plan, Position};
 
 /// Longest step between the points of a leg's polyline, m.

@@ -17,6 +17,7 @@ pub mod mission;
 pub mod route;
 pub mod search;
 pub mod simplex;
+pub mod waypoints;
 
 use rayon::prelude::*;
 

@@ -17,7 +17,7 @@ use super::RenderError;
 use super::map::PlanMap;
 use super::plot::{Drawing, palette, to_svg};
 use crate::io::route_out::xml_escape as esc;
-use crate::io::waypoints::{waypoint_label, waypoints};
+use crate::plan::waypoints::{waypoint_label, waypoints};
 use crate::plan::{Plan, Position};
 
 /// What the report is made of.

@@ -1,22 +1,15 @@
 //! Times: CF time coordinates ("hours since 2000-01-01", calendars
-//! standard / gregorian / proleptic_gregorian) and RFC 3339 mission times,
-//! both as Unix seconds (s since 1970-01-01T00:00:00 UTC, no leap seconds).
+//! standard / gregorian / proleptic_gregorian) as Unix seconds (s since
+//! 1970-01-01T00:00:00 UTC, no leap seconds); RFC 3339 mission times are
+//! the planner's (`plan::clock`), re-exported here.
 
-use chrono::{DateTime, NaiveDate};
+use chrono::NaiveDate;
 use netcdf_reader::NcVariable;
 use netcdf_reader::cf::{CfCalendar, CfDateTime, decode_time_exact, parse_time_units};
 
-/// A mission time or a CF time coordinate that cannot be read.
+/// A CF time coordinate that cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TimeError {
-    /// Not an RFC 3339 time.
-    #[error("{text:?} is not an RFC 3339 time such as 2026-03-01T06:00:00Z ({reason})")]
-    NotRfc3339 {
-        /// The text given.
-        text: String,
-        /// chrono's reason.
-        reason: String,
-    },
     /// A time coordinate without `units`.
     #[error("time coordinate `{variable}` has no units")]
     NoUnits {
@@ -57,17 +50,7 @@ pub enum TimeError {
     },
 }
 
-/// Parses an RFC 3339 time ("2026-03-01T06:00:00Z", any offset) into
-/// seconds since 1970-01-01T00:00:00 UTC.
-pub fn parse_rfc3339(s: &str) -> Result<f64, TimeError> {
-    let t = DateTime::parse_from_rfc3339(s.trim()).map_err(|e| TimeError::NotRfc3339 {
-        text: s.to_string(),
-        reason: e.to_string(),
-    })?;
-    Ok(t.timestamp() as f64 + f64::from(t.timestamp_subsec_nanos()) * 1e-9)
-}
-
-pub use crate::plan::clock::format_rfc3339;
+pub use crate::plan::clock::{format_rfc3339, parse_rfc3339};
 
 /// A CF date-time (standard or proleptic Gregorian after 1582) as Unix seconds.
 fn cf_to_unix(t: &CfDateTime) -> Option<f64> {

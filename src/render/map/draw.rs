@@ -4,7 +4,7 @@ use super::{
     DrawnLeg, MARGIN_PX, PlanMap, Projection, SIDE_PX, TITLE_PX, TickFormat, WIDTH_PX, X_LABELS_PX,
     Y_LABELS_PX, energy_range, land_cells, nice_below, viridis,
 };
-use crate::io::waypoints::{waypoint_label, waypoints};
+use crate::plan::waypoints::{waypoint_label, waypoints};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;

@@ -16,8 +16,8 @@ use plotters::prelude::*;
 use super::RenderError;
 use super::plot::Drawing;
 use crate::current::{CurrentField, CurrentGrid};
-use crate::io::waypoints::waypoints;
 use crate::plan::geometry::{EARTH_RADIUS_M, interpolate};
+use crate::plan::waypoints::waypoints;
 use crate::plan::{Plan, Position};
 
 mod draw;
