@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::AppError;
 use crate::io::IoError;
 use crate::io::mission::{MissionSpec, parse_mission_spec, read_mission_spec};
 use crate::model::{DensityModel, Margins, Vehicle};
@@ -31,6 +32,17 @@ pub struct LoadedMission {
     /// The other files the mission read (its vehicle and grid files), so
     /// that no output overwrites them.
     pub files: Vec<PathBuf>,
+}
+
+impl LoadedMission {
+    /// What the current (and bathymetry) were read from, as plan.json
+    /// states it.
+    pub fn current_source_doc(&self) -> Result<crate::plan::doc::CurrentSource, AppError> {
+        crate::plan::doc::current_source_doc(&self.current_source).map_err(|e| AppError::Output {
+            file: "current_source".into(),
+            message: e.to_string(),
+        })
+    }
 }
 
 /// Reads a mission file (`-`: standard input) with its water read for `use_`.

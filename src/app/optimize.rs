@@ -7,8 +7,7 @@ use std::path::PathBuf;
 use super::{AppError, LoadedMission};
 use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
 use crate::model::{AnyCycleModel, CycleModelKind};
-use crate::plan::doc::PlanDoc;
-use crate::plan::doc::{current_source_doc, plan_doc};
+use crate::plan::doc::{PlanDoc, plan_doc};
 use crate::plan::{Plan, SearchSettings, plan_mission};
 use crate::render::map::PlanMap;
 use crate::render::plot::encode;
@@ -46,13 +45,7 @@ pub fn plan_document(
     // The loader's warnings (assumed units, a start past the forecast) first.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
     let mut doc = plan_doc(&plan, &loaded.vehicle.name, model.kind().name());
-    doc.current_source =
-        Some(
-            current_source_doc(&loaded.current_source).map_err(|e| AppError::Output {
-                file: "current_source".into(),
-                message: e.to_string(),
-            })?,
-        );
+    doc.current_source = Some(loaded.current_source_doc()?);
     Ok((plan, doc))
 }
 

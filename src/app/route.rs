@@ -13,9 +13,8 @@ use crate::io::route_out::{RouteGeo, route_geojson};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::{
     FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, PlanDoc, RouteDoc,
-    RouteWaypointDoc, SearchDoc, StraightDoc,
+    RouteWaypointDoc, SearchDoc, StraightDoc, plan_doc,
 };
-use crate::plan::doc::{current_source_doc, plan_doc};
 use crate::plan::route::{
     FixedDepthGlider, MARGIN_FRACTION, RouteError, RouteField, RouteObjective, RouteProblem,
     RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
@@ -278,13 +277,7 @@ fn route_doc(
     let mut doc = plan_doc(plan, &loaded.vehicle.name, model.kind().name());
     // Which forecast the route was searched in: the files, the box and
     // the time steps read, as `optimize` states it.
-    doc.current_source =
-        Some(
-            current_source_doc(&loaded.current_source).map_err(|e| AppError::Output {
-                file: "current_source".into(),
-                message: e.to_string(),
-            })?,
-        );
+    doc.current_source = Some(loaded.current_source_doc()?);
     let waypoints: Vec<RouteWaypointDoc> = routed
         .mission
         .legs
