@@ -276,24 +276,6 @@ pub const SEAGLIDER_JSON: &str = include_str!("../../vehicles/seaglider.json");
 /// The built-in Slocum G2 file, as shipped in `vehicles/slocum-g2.json`.
 pub const SLOCUM_G2_JSON: &str = include_str!("../../vehicles/slocum-g2.json");
 
-/// What any glider can fly: the bounds `export` checks a plan against.
-pub mod export_bounds {
-    /// Most legs a plan may have to be exported (Seaglider `cmdfile.legNN`
-    /// numbers; Slocum's two-digit files stop at 99).
-    pub const MAX_LEGS: usize = 999;
-    /// Deepest target depth any glider is taken to, m (the deepest ocean).
-    pub const MAX_DEPTH_M: f64 = 12_000.0;
-    /// Largest arrival radius, m.
-    pub const MAX_RADIUS_M: f64 = 100_000.0;
-    /// Longest leg, m.
-    pub const MAX_LEG_M: f64 = 20_000_000.0;
-    /// Largest |oil| written whatever the vehicle, mL.
-    pub const MAX_OIL_ML: f64 = 5000.0;
-    /// Slack on the vehicle's ballast range (fraction of it): the plan's oil is
-    /// its ballast mass over the water's density, taken here at 1000 kg/m^3.
-    pub const BALLAST_TOLERANCE: f64 = 0.02;
-}
-
 /// Names of the built-in vehicles, for `--vehicle NAME`.
 pub const BUILTIN_VEHICLES: &[&str] = &["petrel-ii", "seaglider", "slocum-g2"];
 

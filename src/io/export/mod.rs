@@ -9,8 +9,24 @@ pub mod slocum;
 
 use super::{IoError, json};
 use crate::model::Vehicle;
-pub use crate::model::vehicle::export_bounds::*;
 use crate::plan::doc::{PhaseDoc, PlanDoc, WaypointDoc};
+
+// What any glider can fly: the bounds a plan is checked against before
+// any file is written.
+/// Most legs a plan may have to be exported (Seaglider `cmdfile.legNN`
+/// numbers; Slocum's two-digit files stop at 99).
+pub const MAX_LEGS: usize = 999;
+/// Deepest target depth any glider is taken to, m (the deepest ocean).
+pub const MAX_DEPTH_M: f64 = 12_000.0;
+/// Largest arrival radius, m.
+pub const MAX_RADIUS_M: f64 = 100_000.0;
+/// Longest leg, m.
+pub const MAX_LEG_M: f64 = 20_000_000.0;
+/// Largest |oil| written whatever the vehicle, mL.
+pub const MAX_OIL_ML: f64 = 5000.0;
+/// Slack on the vehicle's ballast range (fraction of it): the plan's oil is
+/// its ballast mass over the water's density, taken here at 1000 kg/m^3.
+pub const BALLAST_TOLERANCE: f64 = 0.02;
 
 /// Why a command file does not read, or an export does not read back to
 /// its plan (the latter a bug, never the user's).
