@@ -56,6 +56,16 @@ pub enum ExportFormat {
     Slocum,
 }
 
+impl ExportFormat {
+    /// The format's name as `--format` gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ExportFormat::Seaglider => "seaglider",
+            ExportFormat::Slocum => "slocum",
+        }
+    }
+}
+
 /// A plan's command files, checked, not yet written.
 pub struct Exported {
     /// The plan as the exporters read it.
@@ -64,9 +74,6 @@ pub struct Exported {
     pub files: Vec<ExportFile>,
     /// Seaglider only: the vehicle the parameters are mapped back through.
     pub vehicle: Option<Ecm>,
-    /// What the export let through but a pilot should know (a plan of the
-    /// other glider's exported in this one's format).
-    pub warnings: Vec<String>,
 }
 
 /// Reads the plan at `plan_path` and makes its `format` files; `vehicle`
@@ -76,9 +83,9 @@ pub struct Exported {
 /// through it to the glide they give.
 ///
 /// The plan's vehicle must be of the format's glider, unless `vehicle`
-/// names one that is: a Petrel-II plan (or one of a vehicle of no known
-/// family) is refused; a Seaglider plan as Slocum files, or the reverse, is
-/// made with a warning.
+/// names one that is: a Petrel-II plan, one of a vehicle of no known
+/// family, and a Seaglider plan as Slocum files (or the reverse) are
+/// refused, naming the plan's vehicle and the format.
 pub fn export_plan(
     plan_path: &Path,
     format: ExportFormat,
@@ -95,7 +102,6 @@ pub fn export_plan(
         ExportFormat::Seaglider => GliderKind::Seaglider,
         ExportFormat::Slocum => GliderKind::Slocum,
     };
-    let mut warnings = Vec::new();
     match &given {
         Some(v) => match glider_kind(&v.name) {
             // A vehicle of no known family is the user's own: taken as named.
@@ -116,13 +122,6 @@ pub fn export_plan(
         },
         None => match glider_kind(&plan.vehicle) {
             Some(k) if k == want => {}
-            Some(k @ (GliderKind::Seaglider | GliderKind::Slocum)) => warnings.push(format!(
-                "the plan is for {} (a {}); its pitch, oil and depth are written as {} files unchecked against a {} (--vehicle names one to check them against)",
-                plan.vehicle,
-                k.name(),
-                want.name(),
-                want.name()
-            )),
             k => {
                 let what = k.map_or("a vehicle of no known glider family".to_string(), |k| {
                     format!("a {}", k.name())
@@ -132,11 +131,12 @@ pub fn export_plan(
                     &text,
                     "vehicle",
                     format!(
-                        "the plan is for `{}` ({what}), not a {}: its settings are not a {}'s; \
-                         --vehicle can name the {} it is to be flown by",
+                        "the plan is for `{}` ({what}), not a {}: its pitch, oil and depth are not a {}'s, \
+                         so no {} files are made from it; --vehicle can name the {} it is to be flown by",
                         plan.vehicle,
                         want.name(),
                         want.name(),
+                        format.name(),
                         want.name()
                     ),
                 )));
@@ -156,6 +156,5 @@ pub fn export_plan(
         plan,
         files,
         vehicle,
-        warnings,
     })
 }

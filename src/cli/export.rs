@@ -57,11 +57,7 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
         plan,
         files,
         vehicle: ecm,
-        warnings,
     } = export_plan(&a.plan, format, a.vehicle.as_deref())?;
-    for w in &warnings {
-        eprintln!("warning: {}: {w}", a.plan.display());
-    }
     std::fs::create_dir_all(&a.output).map_err(|e| {
         CliError::Output(format!(
             "{}: cannot create directory: {e}",

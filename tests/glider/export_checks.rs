@@ -94,17 +94,19 @@ fn values_no_glider_flies_are_refused_by_their_field() {
 }
 
 #[test]
-fn the_fixture_still_exports_in_both_formats() {
+fn the_fixture_exports_as_seaglider_and_is_refused_as_slocum() {
     let tmp = tempfile::tempdir().unwrap();
     let o = export(tmp.path(), &fixture(), "seaglider", &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stderr(&o).is_empty(), "{}", stderr(&o));
-    // A Seaglider plan as Slocum files: written (the golden export does
-    // it), with a warning that no Slocum checked it.
+    // A Seaglider plan as Slocum files (the warning of before, issue 22):
+    // refused, naming the plan's vehicle and the format.
     let tmp = tempfile::tempdir().unwrap();
+    refused(tmp.path(), &fixture(), "slocum", &[], "field `vehicle`");
     let o = export(tmp.path(), &fixture(), "slocum", &[]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stderr(&o).contains("warning"), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("Seaglider SG561") && e.contains("no slocum files"), "{e}");
+    assert!(e.contains("--vehicle"), "{e}");
     // Checked against the Slocum named: SG561's 950 m dives are past its 200 m.
     let tmp = tempfile::tempdir().unwrap();
     refused(
@@ -167,6 +169,20 @@ fn a_plan_of_another_glider_needs_a_vehicle_of_the_formats() {
         &["--vehicle", "seaglider"],
         "legs[0].descent.oil_ml",
     );
+    // A Slocum plan as Seaglider files: refused the same way; as Slocum
+    // files, written.
+    let slocum_plan: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("tests/data/export/bornholm-slocum.plan.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    refused(tmp.path(), &slocum_plan, "seaglider", &[], "field `vehicle`");
+    let e = stderr(&export(tmp.path(), &slocum_plan, "seaglider", &[]));
+    assert!(e.contains("Slocum G2") && e.contains("no seaglider files"), "{e}");
+    let o = export(tmp.path(), &slocum_plan, "slocum", &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+    std::fs::remove_dir_all(tmp.path().join("out")).unwrap();
     // A vehicle of no known glider family: refused without --vehicle.
     let mut other = fixture();
     other["vehicle"] = json!("Mystery glider");

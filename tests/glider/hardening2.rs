@@ -413,6 +413,28 @@ fn export_leaves_its_plan_and_vehicle_in_the_output_folder_alone() {
     assert_eq!(bytes(&plan), before);
     // Nothing written: the set is committed together or not at all.
     assert_eq!(std::fs::read_dir(d).unwrap().count(), 1);
+    // The --vehicle file named as a command file the export writes.
+    let elsewhere = dir.path().join("plans");
+    std::fs::create_dir(&elsewhere).unwrap();
+    let plan2 = elsewhere.join("plan.json");
+    std::fs::rename(&plan, &plan2).unwrap();
+    let vehicle = d.join("cmdfile.leg01");
+    std::fs::copy(repo().join("vehicles/seaglider.json"), &vehicle).unwrap();
+    let vbefore = bytes(&vehicle);
+    let o = run(&[
+        "export",
+        plan2.to_str().unwrap(),
+        "--format",
+        "seaglider",
+        "--output",
+        d.to_str().unwrap(),
+        "--vehicle",
+        vehicle.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("refusing to overwrite"), "{}", stderr(&o));
+    assert_eq!(bytes(&vehicle), vbefore);
+    assert!(!d.join("targets").exists());
 }
 
 #[test]
@@ -455,6 +477,12 @@ fn a_fifo_or_device_output_is_refused_at_once() {
             "{out}: {err}"
         );
     }
+    // `-o /dev/stdout` (here a pipe): outputs are files, replaced whole at
+    // the end; a stream is refused (docs/commands.md).
+    let o = run(&["optimize", m.to_str().unwrap(), "-o", "/dev/stdout", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/dev/stdout"), "{}", stderr(&o));
+    assert!(crate::common::stdout(&o).is_empty());
 }
 
 #[test]
@@ -733,5 +761,90 @@ fn empty_binary_or_commented_calibration_constants_are_refused() {
         assert_eq!(o.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(name), "{name}: {err}");
         assert!(!out.exists(), "{name}");
+    }
+}
+
+/// Every longitude a plan.json gives (keys `lon`, `lon_deg`), degrees.
+fn json_lons(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                match (k.as_str(), x.as_f64()) {
+                    ("lon" | "lon_deg", Some(l)) => out.push(l),
+                    _ => json_lons(x, out),
+                }
+            }
+        }
+        serde_json::Value::Array(a) => a.iter().for_each(|x| json_lons(x, out)),
+        _ => {}
+    }
+}
+
+/// The longitudes of GeoJSON positions ([lon, lat] arrays of numbers).
+fn geojson_lons(v: &serde_json::Value, out: &mut Vec<f64>) {
+    if let Some(a) = v.as_array() {
+        if a.len() >= 2 && a.iter().all(|x| x.is_f64() || x.is_i64()) {
+            out.push(a[0].as_f64().unwrap());
+        } else {
+            a.iter().for_each(|x| geojson_lons(x, out));
+        }
+    } else if let Some(m) = v.as_object() {
+        m.values().for_each(|x| geojson_lons(x, out));
+    }
+}
+
+#[test]
+fn routed_longitudes_across_the_seam_are_wrapped_in_every_output() {
+    // Before: the lattice's unwrapped longitudes (180.2, 359.9) reached
+    // plan.json's legs and route waypoints, the KML and the table.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let f = |_: usize, _: f64, _: f64, lo: f64| (0.1 + 0.05 * lo.to_radians().cos(), 0.0);
+    Nc3::from_fn(axis(-10.0, 2.0, 11), axis(0.0, 2.0, 180), Some(vec![0.0, 1000.0]), None, f)
+        .write(&d.join("g360.nc"));
+    for route in [[(5.0, 179.8), (5.0, -179.8)], [(5.0, 359.8), (5.0, 0.2)]] {
+        let m = write_mission(
+            d,
+            &format!("seam{}.json", route[0].1),
+            &mission_json("g360.nc", &route, None),
+        );
+        let (plan, geo, kml) = (d.join("p.json"), d.join("p.geojson"), d.join("p.kml"));
+        let o = run(&[
+            "route",
+            m.to_str().unwrap(),
+            "-o",
+            plan.to_str().unwrap(),
+            "--geojson",
+            geo.to_str().unwrap(),
+            "--kml",
+            kml.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{route:?}: {}", stderr(&o));
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+        let mut lons = Vec::new();
+        json_lons(&doc, &mut lons);
+        // The route's own waypoints and every leg's ends are among them.
+        let routed = doc["route"]["waypoints"].as_array().unwrap().len();
+        assert!(lons.len() >= routed + 2 * doc["legs"].as_array().unwrap().len());
+        let mut geo_lons = Vec::new();
+        geojson_lons(
+            &serde_json::from_str(&std::fs::read_to_string(&geo).unwrap()).unwrap(),
+            &mut geo_lons,
+        );
+        // RFC 7946: positions in [-180, 180]; a line across the seam is
+        // cut there (a part may end at 180 exactly).
+        assert!(geo_lons.iter().all(|l| (-180.0..=180.0).contains(l)), "{geo_lons:?}");
+        let kml = std::fs::read_to_string(&kml).unwrap();
+        let kml_lons: Vec<f64> = kml
+            .split("<coordinates>")
+            .skip(1)
+            .flat_map(|s| s.split("</coordinates>").next().unwrap().split_whitespace())
+            .map(|t| t.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert!(!kml_lons.is_empty());
+        for l in lons.iter().chain(&kml_lons) {
+            assert!((-180.0..180.0).contains(l), "{route:?}: lon {l} in {lons:?} {kml_lons:?}");
+        }
     }
 }

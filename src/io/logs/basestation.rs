@@ -56,6 +56,14 @@ pub enum BasestationDac {
     GlideSlope,
 }
 
+fn damaged(file: &str, e: netcdf_reader::Error) -> IoError {
+    IoError::NetCdf {
+        file: file.to_string(),
+        variable: String::new(),
+        message: format!("not a readable NetCDF file (truncated or damaged?): {e}"),
+    }
+}
+
 /// An open basestation file with its name for errors.
 struct Nc {
     file: String,
@@ -91,15 +99,22 @@ fn classic_size(nc: &NcFile) -> Option<u64> {
 impl Nc {
     fn open(path: &Path) -> Result<Self, IoError> {
         let file = path.display().to_string();
-        let damaged = |e: netcdf_reader::Error| IoError::NetCdf {
-            file: file.clone(),
-            variable: String::new(),
-            message: format!("not a readable NetCDF file (truncated or damaged?): {e}"),
-        };
-        let nc = NcFile::open(path).map_err(damaged)?;
-        // Listing the variables reads the whole header: a cut file fails here.
-        nc.variables().map_err(damaged)?;
+        let nc = NcFile::open(path).map_err(|e| damaged(&file, e))?;
         let len = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
+        Self::checked(nc, file, len)
+    }
+
+    /// A file held in memory, `name` naming it in messages.
+    fn from_bytes(bytes: &[u8], name: &str) -> Result<Self, IoError> {
+        let nc = NcFile::from_bytes(bytes).map_err(|e| damaged(name, e))?;
+        Self::checked(nc, name.to_string(), bytes.len() as u64)
+    }
+
+    /// The open file, once its header is read whole and a classic file is
+    /// found to be as long (`len` bytes) as its header says.
+    fn checked(nc: NcFile, file: String, len: u64) -> Result<Self, IoError> {
+        // Listing the variables reads the whole header: a cut file fails here.
+        nc.variables().map_err(|e| damaged(&file, e))?;
         if let Some(need) = classic_size(&nc)
             && len < need
         {
@@ -231,7 +246,26 @@ impl Nc {
 
 /// Reads one basestation dive file.
 pub fn read_dive(path: &Path, opts: &ReadOptions) -> Result<RawDive, IoError> {
-    let f = Nc::open(path)?;
+    dive_of(&Nc::open(path)?, opts)
+}
+
+/// Reads one basestation dive file held in memory, as [`read_dive`] reads
+/// it from disk; `name` names it in messages. The fuzz targets' entry point.
+pub fn read_dive_from_bytes(
+    bytes: &[u8],
+    name: &str,
+    opts: &ReadOptions,
+) -> Result<RawDive, IoError> {
+    dive_of(&Nc::from_bytes(bytes, name)?, opts)
+}
+
+/// Reads the vehicle constants of a file held in memory, as
+/// [`calib_constants`] reads them from disk. The fuzz targets' entry point.
+pub fn calib_constants_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<(String, f64)>, IoError> {
+    constants_of(&Nc::from_bytes(bytes, name)?)
+}
+
+fn dive_of(f: &Nc, opts: &ReadOptions) -> Result<RawDive, IoError> {
     let lf = f.log_file()?;
     let id = match f.scalar("log_DIVE")? {
         Some(d) => d,
@@ -242,17 +276,17 @@ pub fn read_dive(path: &Path, opts: &ReadOptions) -> Result<RawDive, IoError> {
     if !(id >= 0.0 && id.fract() == 0.0 && id <= u32::MAX as f64) {
         return Err(f.err("log_DIVE", format!("`{id}` is not a dive number")));
     }
-    let samples = samples(&f, opts)?;
+    let samples = samples(f, opts)?;
     let mut raw =
-        dive_from_log(&lf, id as u32, samples, f.file.clone()).map_err(|e| as_variable(&f, e))?;
-    if let Some((start, end)) = gps_fixes(&f)? {
+        dive_from_log(&lf, id as u32, samples, f.file.clone()).map_err(|e| as_variable(f, e))?;
+    if let Some((start, end)) = gps_fixes(f)? {
         raw.dive.start_fix = start;
         raw.dive.end_fix = end;
         if let Some(c) = &mut raw.counter {
             c.time_s = end.time_s;
         }
     }
-    let (pumps, pitches) = gc_moves(&f, &lf).map_err(|e| as_variable(&f, e))?;
+    let (pumps, pitches) = gc_moves(f, &lf).map_err(|e| as_variable(f, e))?;
     if !pumps.is_empty() || !pitches.is_empty() {
         let log = raw.dive.devices.get_or_insert_with(DeviceLog::default);
         log.pump_moves = pumps;
@@ -493,7 +527,10 @@ pub(crate) fn log_lines(path: &Path) -> Result<LogFile, IoError> {
 
 /// The file's vehicle constants: every numeric `sg_cal_NAME` as (NAME, value).
 pub fn calib_constants(path: &Path) -> Result<Vec<(String, f64)>, IoError> {
-    let f = Nc::open(path)?;
+    constants_of(&Nc::open(path)?)
+}
+
+fn constants_of(f: &Nc) -> Result<Vec<(String, f64)>, IoError> {
     let vars =
         f.nc.variables()
             .map_err(|e| f.err("variables", format!("cannot list: {e}")))?;

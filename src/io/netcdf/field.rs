@@ -289,8 +289,23 @@ fn depth_range(depths: &[f64], max_depth_m: f64) -> (usize, usize) {
     (0, (k + 1).min(depths.len()).max(1))
 }
 
+/// Opens the file a path names: read from disk, or (the from-bytes entry
+/// points) made from bytes already in memory.
+type Opener<'a> = &'a dyn Fn(&Path) -> Result<NcFile, NetcdfError>;
+
+/// An in-memory file, `path` naming it in messages.
+fn from_bytes(path: &Path, bytes: &[u8]) -> Result<NcFile, NetcdfError> {
+    NcFile::from_bytes(bytes).map_err(|e| {
+        err(
+            path,
+            format!("not a readable NetCDF file (truncated, or another format): {e}"),
+        )
+    })
+}
+
 fn read_one(
     path: &Path,
+    open: Opener<'_>,
     req: &FieldRequest<'_>,
     warnings: &mut Vec<String>,
 ) -> Result<FilePart, NetcdfError> {
@@ -504,10 +519,24 @@ fn floor_of(p: &FilePart, levels: &[usize]) -> SeaFloor {
 
 /// Reads a current field over the route's box from one or more files.
 pub fn read_field(req: &FieldRequest<'_>) -> Result<FieldRead, NetcdfError> {
+    read_field_with(req, &open)
+}
+
+/// Reads a current field from one file held in memory, as [`read_field`]
+/// reads it from disk; `req.paths` names it in messages (each name is
+/// given the same bytes). The fuzz targets' entry point.
+pub fn read_field_from_bytes(
+    bytes: &[u8],
+    req: &FieldRequest<'_>,
+) -> Result<FieldRead, NetcdfError> {
+    read_field_with(req, &|path| from_bytes(path, bytes))
+}
+
+fn read_field_with(req: &FieldRequest<'_>, open: Opener<'_>) -> Result<FieldRead, NetcdfError> {
     let mut warnings = Vec::new();
     let mut parts: Vec<(PathBuf, FilePart)> = Vec::new();
     for path in req.paths {
-        let part = read_one(path, req, &mut warnings)?;
+        let part = read_one(path, open, req, &mut warnings)?;
         if let Some((q, first)) = parts.first() {
             let same =
                 first.lat == part.lat && first.lon == part.lon && first.depth_m == part.depth_m;
@@ -674,8 +703,24 @@ pub struct BathymetryRequest<'a> {
 /// (negative below sea level, land at or above 0), or a depth variable
 /// (`positive = "down"` or a standard_name with "depth": positive below).
 pub fn read_bathymetry(req: &BathymetryRequest<'_>) -> Result<(SeaFloor, Value), NetcdfError> {
+    read_bathymetry_in(open(req.path)?, req)
+}
+
+/// Reads a bathymetry grid from a file held in memory, as
+/// [`read_bathymetry`] reads it from disk; `req.path` names it in
+/// messages. The fuzz targets' entry point.
+pub fn read_bathymetry_from_bytes(
+    bytes: &[u8],
+    req: &BathymetryRequest<'_>,
+) -> Result<(SeaFloor, Value), NetcdfError> {
+    read_bathymetry_in(from_bytes(req.path, bytes)?, req)
+}
+
+fn read_bathymetry_in(
+    file: NcFile,
+    req: &BathymetryRequest<'_>,
+) -> Result<(SeaFloor, Value), NetcdfError> {
     let path = req.path;
-    let file = open(path)?;
     let vars = file.variables().map_err(|e| err(path, e.to_string()))?;
     let names = ["elevation", "z", "depth", "deptho", "Band1"];
     let var = match req.variable {

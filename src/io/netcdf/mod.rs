@@ -15,7 +15,10 @@ mod field;
 mod slab;
 mod time;
 
-pub use field::{BathymetryRequest, FieldRead, FieldRequest, read_bathymetry, read_field};
+pub use field::{
+    BathymetryRequest, FieldRead, FieldRequest, read_bathymetry, read_bathymetry_from_bytes,
+    read_field, read_field_from_bytes,
+};
 pub use time::{format_rfc3339, parse_rfc3339};
 
 /// An error reading a NetCDF file: the file and what is wrong with it.

@@ -43,6 +43,7 @@ use rayon::prelude::*;
 use crate::current::Ocean;
 use crate::model::{CycleModel, CycleSetting};
 use crate::plan::geometry::{Position, length_and_bearing};
+use crate::plan::leg::Leg;
 use crate::plan::search::depth_levels;
 use crate::plan::{LegPart, LegPlan, Mission, Plan, PlanStatus, SearchSettings, fly_leg};
 
@@ -355,6 +356,44 @@ pub struct RoutedMission {
     pub depart_s: Vec<f64>,
 }
 
+/// A longitude in [-180, 180), degrees; unchanged (to the bit) when it
+/// already is.
+fn wrap_lon(lon: f64) -> f64 {
+    if (-180.0..180.0).contains(&lon) {
+        lon
+    } else {
+        (lon + 180.0).rem_euclid(360.0) - 180.0
+    }
+}
+
+/// A position with its longitude in [-180, 180).
+fn wrap_position(p: Position) -> Position {
+    match p {
+        Position::LatLon { lat_deg, lon_deg } => Position::LatLon {
+            lat_deg,
+            lon_deg: wrap_lon(lon_deg),
+        },
+        local => local,
+    }
+}
+
+/// A routed leg with every position's longitude in [-180, 180): the
+/// lattice lays a route across the antimeridian in longitudes unwrapped
+/// past it (180.2 for -179.8), which the plan, its table and its maps must
+/// not show. The leg's currents were read at the unwrapped positions; the
+/// fields take both forms alike.
+fn wrapped(mut leg: Leg) -> Leg {
+    leg.start = wrap_position(leg.start);
+    leg.end = wrap_position(leg.end);
+    for s in &mut leg.segments {
+        s.midpoint = wrap_position(s.midpoint);
+    }
+    if let Some((_, p)) = &mut leg.shallowest {
+        *p = wrap_position(*p);
+    }
+    leg
+}
+
 /// Routes a whole mission: each pair of consecutive waypoints, or (with
 /// `free`) only the first to the last; the arrival time of one pair is the
 /// departure of the next.
@@ -417,7 +456,7 @@ pub fn route_mission<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
                     to: ids.1,
                     reason: "a routed leg leaves the field".into(),
                 })?;
-            legs.push(leg);
+            legs.push(wrapped(leg));
             waypoint_of.push((k + 2 == w.len()).then_some(ids.1));
             settings.push(
                 r.route.values[k]
@@ -485,7 +524,7 @@ pub fn fly_waypoints<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         depart_s.push(t);
         settings.push(f.as_ref().map(|f| f.setting).map_err(|e| e.clone()));
         t += f.as_ref().map_or(0.0, |f| f.time_s);
-        legs.push(leg);
+        legs.push(wrapped(leg));
     }
     Ok(RoutedMission {
         mission: Mission { legs, ..m.clone() },

@@ -23,7 +23,10 @@ done
 "$bin" optimize missions/scs-transect.json -q --plot "$out/scs-transect.map.svg" --report "$out/scs-transect.report.html" > /dev/null
 "$bin" route missions/netcdf-route.json -q --plot "$out/netcdf-route.route-map.svg" > /dev/null
 "$bin" sweep --depth 200:1000:400 --gamma 15:45:10 --speed 0.2:0.6:0.1 -o "$out/sweep.csv"
-for f in seaglider slocum; do
-  rm -rf "$out/export-$f"
-  "$bin" export "$out/norwegian-sea-seaglider.optimize.json" --format "$f" --output "$out/export-$f" > /dev/null
+# Each format from a plan of its own glider (a Seaglider plan is refused as
+# Slocum files, issue 22): the Slocum one from tests/data/export's mission.
+"$bin" optimize tests/data/export/bornholm-slocum.json -q -o "$out/bornholm-slocum.optimize.json" > /dev/null
+for f in seaglider:norwegian-sea-seaglider slocum:bornholm-slocum; do
+  rm -rf "$out/export-${f%%:*}"
+  "$bin" export "$out/${f#*:}.optimize.json" --format "${f%%:*}" --output "$out/export-${f%%:*}" > /dev/null
 done

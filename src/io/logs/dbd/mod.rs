@@ -501,7 +501,19 @@ fn read_pair(
         return Ok((t, seg, p));
     };
     let flight = DbdFile::read_with(fp, lists)?;
-    let files: Vec<&DbdFile> = std::iter::once(&flight).chain(science.as_ref()).collect();
+    let (t, seg) = segment_of(&flight, science.as_ref(), &pair.stem)?;
+    Ok((t, seg, None))
+}
+
+/// A flight file and its science file merged by time into the segment
+/// `name` (for [`super::super::slocum::dives`]), with its first time (s
+/// since 1970; infinite when it has no record).
+pub fn segment_of(
+    flight: &DbdFile,
+    science: Option<&DbdFile>,
+    name: &str,
+) -> Result<(f64, Segment), DbdError> {
+    let files: Vec<&DbdFile> = std::iter::once(flight).chain(science).collect();
     let merged = merge_by_time(&files)?;
     let values = merged_values(&files, &merged, &SENSORS);
     let records = merged
@@ -512,9 +524,9 @@ fn read_pair(
             Record::new(m.record + 1, m.time_s, v)
         })
         .collect();
-    let file = fp.display().to_string();
-    let source = match &pair.science {
-        Some(s) => format!("{file} + {}", s.display()),
+    let file = flight.file.clone();
+    let source = match science {
+        Some(s) => format!("{file} + {}", s.file),
         None => file.clone(),
     };
     let t = merged.first().map(|r| r.time_s).unwrap_or(f64::INFINITY);
@@ -522,12 +534,11 @@ fn read_pair(
         t,
         Segment {
             id: 0,
-            name: pair.stem.clone(),
+            name: name.to_string(),
             file,
             source,
             records,
         },
-        None,
     ))
 }
 
