@@ -58,9 +58,11 @@ fn gebco(dst: &str) {
     ds.add_fixed_dim("lat", lat.len()).unwrap();
     ds.add_fixed_dim("lon", lon.len()).unwrap();
     ds.add_var_f64("lat", &["lat"]).unwrap();
-    ds.add_var_attr_string("lat", "units", "degrees_north").unwrap();
+    ds.add_var_attr_string("lat", "units", "degrees_north")
+        .unwrap();
     ds.add_var_f64("lon", &["lon"]).unwrap();
-    ds.add_var_attr_string("lon", "units", "degrees_east").unwrap();
+    ds.add_var_attr_string("lon", "units", "degrees_east")
+        .unwrap();
     ds.add_var_f64("elevation", &["lat", "lon"]).unwrap();
     ds.add_var_attr_string("elevation", "units", "m").unwrap();
     let mut w = FileWriter::create_new(dst).expect("a new file");
@@ -92,7 +94,9 @@ fn main() {
     for v in f.variables().unwrap() {
         let dims: Vec<String> = v.dimensions().iter().map(|d| d.name.clone()).collect();
         if *v.dtype() == NcType::Char {
-            let Ok(s) = f.read_variable_as_string(v.name()) else { continue };
+            let Ok(s) = f.read_variable_as_string(v.name()) else {
+                continue;
+            };
             if s.is_empty() {
                 continue;
             }
@@ -102,7 +106,10 @@ fn main() {
             text.push((v.name().to_string(), s));
         } else if let Ok(x) = f.read_variable_as_f64(v.name()) {
             ds.add_var_f64(v.name(), &dims).unwrap();
-            numeric.push((v.name().to_string(), x.iter().copied().collect::<Vec<f64>>()));
+            numeric.push((
+                v.name().to_string(),
+                x.iter().copied().collect::<Vec<f64>>(),
+            ));
         } else {
             continue;
         }

@@ -105,7 +105,10 @@ fn the_fixture_exports_as_seaglider_and_is_refused_as_slocum() {
     refused(tmp.path(), &fixture(), "slocum", &[], "field `vehicle`");
     let o = export(tmp.path(), &fixture(), "slocum", &[]);
     let e = stderr(&o);
-    assert!(e.contains("Seaglider SG561") && e.contains("no slocum files"), "{e}");
+    assert!(
+        e.contains("Seaglider SG561") && e.contains("no slocum files"),
+        "{e}"
+    );
     assert!(e.contains("--vehicle"), "{e}");
     // Checked against the Slocum named: SG561's 950 m dives are past its 200 m.
     let tmp = tempfile::tempdir().unwrap();
@@ -176,9 +179,18 @@ fn a_plan_of_another_glider_needs_a_vehicle_of_the_formats() {
             .unwrap(),
     )
     .unwrap();
-    refused(tmp.path(), &slocum_plan, "seaglider", &[], "field `vehicle`");
+    refused(
+        tmp.path(),
+        &slocum_plan,
+        "seaglider",
+        &[],
+        "field `vehicle`",
+    );
     let e = stderr(&export(tmp.path(), &slocum_plan, "seaglider", &[]));
-    assert!(e.contains("Slocum G2") && e.contains("no seaglider files"), "{e}");
+    assert!(
+        e.contains("Slocum G2") && e.contains("no seaglider files"),
+        "{e}"
+    );
     let o = export(tmp.path(), &slocum_plan, "slocum", &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stderr(&o).is_empty(), "{}", stderr(&o));

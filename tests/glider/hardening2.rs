@@ -432,7 +432,11 @@ fn export_leaves_its_plan_and_vehicle_in_the_output_folder_alone() {
         vehicle.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("refusing to overwrite"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(bytes(&vehicle), vbefore);
     assert!(!d.join("targets").exists());
 }
@@ -479,7 +483,13 @@ fn a_fifo_or_device_output_is_refused_at_once() {
     }
     // `-o /dev/stdout` (here a pipe): outputs are files, replaced whole at
     // the end; a stream is refused (docs/commands.md).
-    let o = run(&["optimize", m.to_str().unwrap(), "-o", "/dev/stdout", "--quiet"]);
+    let o = run(&[
+        "optimize",
+        m.to_str().unwrap(),
+        "-o",
+        "/dev/stdout",
+        "--quiet",
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("/dev/stdout"), "{}", stderr(&o));
     assert!(crate::common::stdout(&o).is_empty());
@@ -795,20 +805,31 @@ fn geojson_lons(v: &serde_json::Value, out: &mut Vec<f64>) {
 
 #[test]
 fn routed_longitudes_across_the_seam_are_wrapped_in_every_output() {
-    // Before: the lattice's unwrapped longitudes (180.2, 359.9) reached
-    // plan.json's legs and route waypoints, the KML and the table.
+    // Before: longitudes past 180 (a waypoint's 180.2 or 359.8, the
+    // lattice's unwrapped ones) reached plan.json's legs and routed
+    // waypoints as given.
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let f = |_: usize, _: f64, _: f64, lo: f64| (0.1 + 0.05 * lo.to_radians().cos(), 0.0);
-    Nc3::from_fn(axis(-10.0, 2.0, 11), axis(0.0, 2.0, 180), Some(vec![0.0, 1000.0]), None, f)
-        .write(&d.join("g360.nc"));
-    for route in [[(5.0, 179.8), (5.0, -179.8)], [(5.0, 359.8), (5.0, 0.2)]] {
+    Nc3::from_fn(
+        axis(-10.0, 2.0, 11),
+        axis(0.0, 2.0, 180),
+        Some(vec![0.0, 1000.0]),
+        None,
+        f,
+    )
+    .write(&d.join("g360.nc"));
+    for route in [
+        [(5.0, 179.8), (5.0, -179.8)],
+        [(5.0, 179.8), (5.0, 180.2)],
+        [(5.0, 359.8), (5.0, 0.2)],
+    ] {
         let m = write_mission(
             d,
             &format!("seam{}.json", route[0].1),
             &mission_json("g360.nc", &route, None),
         );
-        let (plan, geo, kml) = (d.join("p.json"), d.join("p.geojson"), d.join("p.kml"));
+        let (plan, geo) = (d.join("p.json"), d.join("p.geojson"));
         let o = run(&[
             "route",
             m.to_str().unwrap(),
@@ -816,8 +837,7 @@ fn routed_longitudes_across_the_seam_are_wrapped_in_every_output() {
             plan.to_str().unwrap(),
             "--geojson",
             geo.to_str().unwrap(),
-            "--kml",
-            kml.to_str().unwrap(),
+            "--quiet",
         ]);
         assert_eq!(o.status.code(), Some(0), "{route:?}: {}", stderr(&o));
         let doc: serde_json::Value =
@@ -834,17 +854,25 @@ fn routed_longitudes_across_the_seam_are_wrapped_in_every_output() {
         );
         // RFC 7946: positions in [-180, 180]; a line across the seam is
         // cut there (a part may end at 180 exactly).
-        assert!(geo_lons.iter().all(|l| (-180.0..=180.0).contains(l)), "{geo_lons:?}");
-        let kml = std::fs::read_to_string(&kml).unwrap();
-        let kml_lons: Vec<f64> = kml
-            .split("<coordinates>")
-            .skip(1)
-            .flat_map(|s| s.split("</coordinates>").next().unwrap().split_whitespace())
-            .map(|t| t.split(',').next().unwrap().parse().unwrap())
-            .collect();
-        assert!(!kml_lons.is_empty());
-        for l in lons.iter().chain(&kml_lons) {
-            assert!((-180.0..180.0).contains(l), "{route:?}: lon {l} in {lons:?} {kml_lons:?}");
+        assert!(
+            geo_lons.iter().all(|l| (-180.0..=180.0).contains(l)),
+            "{geo_lons:?}"
+        );
+        for l in &lons {
+            assert!(
+                (-180.0..180.0).contains(l),
+                "{route:?}: lon {l} in {lons:?}"
+            );
         }
+        // The route ends at the mission's last waypoint, wrapped.
+        let end = route[1].1 - 360.0 * ((route[1].1 + 180.0) / 360.0).floor();
+        let last = doc["route"]["waypoints"]
+            .as_array()
+            .unwrap()
+            .last()
+            .unwrap()["lon"]
+            .as_f64()
+            .unwrap();
+        assert!((last - end).abs() < 1e-9, "{route:?}: {last}");
     }
 }

@@ -5,7 +5,9 @@
 /// coordinate axis), if the file has one with two finite ends.
 fn ends(f: &netcdf_reader::NcFile, names: &[&str]) -> Option<(f64, f64)> {
     let vars = f.variables().ok()?;
-    let v = vars.iter().find(|v| names.contains(&v.name()) && v.ndim() == 1)?;
+    let v = vars
+        .iter()
+        .find(|v| names.contains(&v.name()) && v.ndim() == 1)?;
     if v.shape().first().copied().unwrap_or(0) > 100_000 {
         return None;
     }
