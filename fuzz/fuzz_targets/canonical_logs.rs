@@ -14,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
     let (s, d) = (dir.join("samples.csv"), dir.join("dives.csv"));
     std::fs::write(&s, samples).unwrap();
     std::fs::write(&d, dives).unwrap();
-    let _ = glider_plan::io::logs::canonical::read(&s, &d);
+    let _ = glider_plan::io::logs::canonical::read(&s, &d, None);
 });
 
 fn glider_plan_fuzz_scratch() -> std::path::PathBuf {
