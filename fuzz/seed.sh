@@ -35,30 +35,21 @@ for e in $(find tests/data -name '*.eng' | head -8); do
 done
 printf '%s\n' '{"speed_mps":0.4,"gamma_deg":25,"depth_m":200}' > $c/batch_line/plain
 printf '%s\n' '{"speed_mps":0.3,"gamma_deg":30,"depth_m":500,"speed_ascent_mps":0.5,"gamma_ascent_deg":20,"current_down_mps":0.01,"t_add_s":600,"t_com_s":300,"vehicle":"petrel-ii","id":[1,"a",null]}' > $c/batch_line/full
-# NetCDF: the repository's files are NetCDF-4/HDF5; NetCDF-3 copies
-# (classic and 64-bit offset) come from examples/nc_to_classic.rs.
+# NetCDF: the repository's files are NetCDF-4/HDF5; a NetCDF-3 classic
+# bathymetry comes from examples/nc_to_classic.rs.
 mkdir -p $c/netcdf_currents $c/netcdf_bathymetry $c/basestation_nc $c/slocum_dbd
-classic="cargo run -q --example nc_to_classic --"
-for f in tests/data/netcdf/*.nc; do
-  n=$(basename "$f" .nc)
-  cp "$f" $c/netcdf_currents/
-  rm -f $c/netcdf_currents/$n.nc3 $c/netcdf_currents/$n.nc3-64
-  $classic "$f" $c/netcdf_currents/$n.nc3
-  $classic "$f" $c/netcdf_currents/$n.nc3-64 64
-done
+cp tests/data/netcdf/*.nc $c/netcdf_currents/
 rm -f $c/netcdf_bathymetry/gebco.nc3
-$classic --gebco $c/netcdf_bathymetry/gebco.nc3
+cargo run -q --example nc_to_classic -- --gebco $c/netcdf_bathymetry/gebco.nc3
 # The current files too: their `depth` and fill values, and HDF5 to parse.
 cp tests/data/netcdf/*.nc $c/netcdf_bathymetry/
-# Basestation dives: the two smallest of each glider, and a classic copy of one.
+# Basestation dives: two of SG561's and one of SG249's.
 for f in tests/data/seaglider-sg561/nc/p5610002.nc tests/data/seaglider-sg561/nc/p5610003.nc \
          tests/data/seaglider-sg249/nc/p2490011.nc; do
   cp "$f" $c/basestation_nc/
 done
-rm -f $c/basestation_nc/p5610002.nc3
-$classic tests/data/seaglider-sg561/nc/p5610002.nc $c/basestation_nc/p5610002.nc3 64
 # Slocum: each small .dbd/.ebd with the cache its header names, joined by
-# the target's @@CAC@@ marker; a large one whole.
+# the target's @@CAC@@ marker (every comet file is factored).
 r=tests/data/slocum-comet/raw
 for f in $r/*-003.dbd $r/*-005.dbd $r/*-003.ebd $r/*-005.ebd $r/*-008.ebd; do
   crc=$(head -c 2000 "$f" | tr -d '\r' | sed -n 's/^sensor_list_crc:[[:space:]]*//p' | head -1)
