@@ -1,18 +1,17 @@
 behavior_name=goto_list
-# goto_l02.ma: leg 2 of Norwegian Sea section (M1 to M2), then on to the route's end
+# goto_l02.ma: leg 2 of Bornholm Basin section (B1 to B2), then on to the route's end
 # written by glider-plan from its plan
 
 <start:b_arg>
 b_arg: num_legs_to_run(nodim) -2 # traverse the list once
 b_arg: start_when(enum) 0 # BAW_IMMEDIATELY
 b_arg: list_stop_when(enum) 7 # BAW_WHEN_WPT_DIST
-b_arg: list_when_wpt_dist(m) 1500 # arrival radius
+b_arg: list_when_wpt_dist(m) 500 # arrival radius
 b_arg: initial_wpt(enum) 0 # the first waypoint below
-b_arg: num_waypoints(nodim) 3
+b_arg: num_waypoints(nodim) 2
 <end:b_arg>
 <start:waypoints>
 # LONGITUDE LATITUDE
-906.0000 7000.0000 # M2
-936.0000 7007.2000 # turn
-924.0000 7018.0000 # recovery
+1554.0000 5512.0000 # B2
+1542.0000 5509.0000 # recovery
 <end:waypoints>
