@@ -7,7 +7,7 @@ use std::path::Path;
 use super::AppError;
 use crate::io::export::{self, ExportFile, ExportPlan, seaglider, slocum};
 use crate::io::{IoError, load_vehicle};
-use crate::model::Ecm;
+use crate::model::{Ecm, Vehicle};
 
 /// The glider family a vehicle belongs to, as the export formats know them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -90,6 +90,22 @@ pub fn export_plan(
         source,
     })?;
     let given = vehicle.map(|v| load_vehicle(v, None)).transpose()?;
+    export_text(&text, &file, format, given.map(|v| (vehicle.unwrap_or_default(), v)))
+}
+
+/// [`export_plan`] of a plan.json's text; `file` names it in errors,
+/// `given` is the vehicle the files are for with the name it was given by.
+pub fn export_text(
+    text: &str,
+    file: &str,
+    format: ExportFormat,
+    given: Option<(&str, Vehicle)>,
+) -> Result<Exported, AppError> {
+    let (vehicle, given) = match given {
+        Some((n, v)) => (Some(n), Some(v)),
+        None => (None, None),
+    };
+    let (text, file) = (text.to_string(), file.to_string());
     let plan = export::read_plan_for(&text, &file, given.as_ref())?;
     let want = match format {
         ExportFormat::Seaglider => GliderKind::Seaglider,

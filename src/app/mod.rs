@@ -4,10 +4,12 @@
 //! (`plan`); the CLI (`cli`) only parses flags, calls these and prints.
 
 pub mod currents;
+pub mod diff;
 mod error;
 pub mod export;
 pub mod mission;
 pub mod optimize;
+pub mod replan;
 pub mod route;
 
 pub use error::{AppError, status_result};

@@ -11,6 +11,7 @@ pub mod dive_logs;
 pub mod evaluate;
 pub mod export;
 pub mod optimize;
+pub mod replan;
 pub mod route;
 pub mod schema;
 pub mod shell;
@@ -42,6 +43,15 @@ pub enum Command {
     /// path, not only the straight legs, as a plan with the saving stated.
     #[command(after_help = exit_help(EXIT_ROUTE))]
     Route(route::RouteArgs),
+    /// Re-plan a mission at sea from the newest dive in a folder of logs:
+    /// its fix and time as the start, reached waypoints dropped, the battery
+    /// left from the dive's own counters; with the endurance to the reserve.
+    #[command(after_help = exit_help(EXIT_OPTIMIZE))]
+    Replan(replan::ReplanArgs),
+    /// Days, dives and km left to the battery reserve of a deployment, from
+    /// its dive logs' counters (no mission).
+    #[command(after_help = exit_help(EXIT_LOGS))]
+    Endurance(replan::EnduranceArgs),
     /// Glider command files from a plan: Seaglider targets and cmdfiles, or
     /// Slocum goto_l and yo mission files.
     #[command(after_help = exit_help(EXIT_EXPORT))]
@@ -275,6 +285,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Evaluate(a) => evaluate::run(&a),
         Command::Optimize(a) => optimize::run(&a),
         Command::Route(a) => route::run(&a),
+        Command::Replan(a) => replan::run(&a),
+        Command::Endurance(a) => replan::run_endurance(&a),
         Command::Export(a) => export::run(&a),
         Command::Schema(a) => schema::run(&a),
         Command::Simulate(a) => simulate::run(&a),

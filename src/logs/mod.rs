@@ -4,6 +4,7 @@
 //! calibration of a vehicle's energy coefficients by constrained least
 //! squares. Reading files is `io::logs`' job; this module sees typed dives.
 
+pub mod battery;
 pub mod calibrate;
 pub mod dac;
 pub mod flown;

@@ -13,6 +13,7 @@ pub mod dbd;
 pub mod seaglider;
 pub mod sg249;
 pub mod slocum;
+pub mod surfacing;
 
 use std::path::{Path, PathBuf};
 

@@ -246,11 +246,13 @@ pub fn plan_doc(plan: &Plan, vehicle: &str, model: &str) -> PlanDoc {
             time_s: plan.baseline_time_s,
         },
         current_source: None,
+        endurance: None,
         legs: plan.legs.iter().map(|lp| leg_doc(plan, lp)).collect(),
         margins: margins_doc(&plan.margins),
         model: model.to_string(),
         name: plan.name.clone(),
         reason: plan.reason.clone(),
+        replanned_from: None,
         route: None,
         shortfall: plan.shortfall.map(|s| match plan.status {
             PlanStatus::DeadlineMissed => Shortfall::Time { time_s: s },

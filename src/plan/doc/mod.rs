@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::PlanStatus;
 
 pub mod build;
+pub mod replan;
 
 pub use build::{
     FLIGHT_NUMBERS, current_source_doc, flight_json, flight_numbers, main_part, margins_doc,
@@ -57,6 +58,9 @@ pub struct PlanDoc {
     /// `optimize` and `route`; absent in plans made before it was.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current_source: Option<CurrentSource>,
+    /// How long the battery lasts to the reserve: written by `replan`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endurance: Option<replan::EnduranceDoc>,
     /// The legs in order.
     pub legs: Vec<LegDoc>,
     /// The margins the plan asked for.
@@ -67,6 +71,9 @@ pub struct PlanDoc {
     pub name: String,
     /// Why the plan is not optimal (`null` when it is).
     pub reason: Option<String>,
+    /// Where and when a re-plan at sea started: written by `replan`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replanned_from: Option<replan::ReplannedFromDoc>,
     /// What `route` adds: the straight legs compared, the routed
     /// waypoints, the fixed-depth route and the searches.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,0 +1,123 @@
+//! The newest surfacings of a deployment, for re-planning at sea: each dive
+//! of a Seaglider folder (basestation `.nc`, else the `.eng`/`.log` pair)
+//! with its glider's id (`$ID`) and, per battery pack, the cumulative
+//! amp-hours used (`$24V_AH`, `$10V_AH`) against the pack's capacity
+//! (`$AH0_24V`, `$AH0_10V`), as the glider's own log states them.
+
+use std::path::{Path, PathBuf};
+
+use super::seaglider::LogFile;
+use super::{ReadOptions, basestation, seaglider};
+use crate::io::IoError;
+use crate::logs::Dive;
+pub use crate::logs::battery::PackCounter;
+
+/// A dive as re-planning needs it: the dive, the file, the glider and the
+/// packs' counters at its surfacing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surfacing {
+    /// The dive (its `end_fix` is the surfacing fix).
+    pub dive: Dive,
+    /// The file it was read from (the `.nc`, or the `.log`).
+    pub file: PathBuf,
+    /// The glider's serial number (`$ID`), when the log gives it.
+    pub glider_id: Option<u32>,
+    /// Per pack, its counter (empty when the log has none).
+    pub packs: Vec<PackCounter>,
+}
+
+/// The packs of a Seaglider log: (counter line, capacity line, name).
+const PACKS: [(&str, &str, &str); 2] = [
+    ("24V_AH", "AH0_24V", "24V"),
+    ("10V_AH", "AH0_10V", "10V"),
+];
+
+/// Id and pack counters of a log's lines.
+fn packs_of(lf: &LogFile) -> Result<(Option<u32>, Vec<PackCounter>), IoError> {
+    let mut packs = Vec::new();
+    for (counter, capacity, name) in PACKS {
+        if let Some((volts, used_ah)) = lf.counter(counter)? {
+            let cap = lf.scalar(capacity)?.filter(|c| *c > 0.0);
+            if let Some(c) = cap
+                && !(c <= super::csv::MAX_COUNTER_AH)
+            {
+                let line = lf.get(capacity).map_or(0, |e| e.0);
+                return Err(super::csv::bad(
+                    &lf.file,
+                    line,
+                    &format!("${capacity}"),
+                    format!("{c} Ah is not a battery capacity"),
+                ));
+            }
+            packs.push(PackCounter {
+                pack: name.to_string(),
+                volts,
+                used_ah,
+                capacity_ah: cap,
+            });
+        }
+    }
+    let id = lf
+        .scalar("ID")?
+        .filter(|v| *v >= 0.0 && v.fract() == 0.0 && *v <= u32::MAX as f64)
+        .map(|v| v as u32);
+    Ok((id, packs))
+}
+
+/// Every dive in `dir`, in dive order. A dive with a basestation `.nc` is
+/// read from it, else from its `.eng`/`.log` pair. A folder with no
+/// Seaglider dive is an error naming it (Slocum counters are not read yet).
+pub fn read_surfacings(dir: &Path, opts: &ReadOptions) -> Result<Vec<Surfacing>, IoError> {
+    let read_err = |source| IoError::Read {
+        file: dir.display().to_string(),
+        source,
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(read_err)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    let ext = |p: &Path| {
+        p.extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+    };
+    let mut out: Vec<Surfacing> = Vec::new();
+    for f in files.iter().filter(|f| ext(f).as_deref() == Some("nc")) {
+        let raw = basestation::read_dive(f, opts)?;
+        let (glider_id, packs) = packs_of(&basestation::log_lines(f)?)?;
+        out.push(Surfacing {
+            dive: raw.dive,
+            file: f.clone(),
+            glider_id,
+            packs,
+        });
+    }
+    let var = opts.magnetic_variation_deg.unwrap_or(0.0);
+    for log in files.iter().filter(|f| ext(f).as_deref() == Some("log")) {
+        let eng = log.with_extension("eng");
+        if !eng.is_file() {
+            continue;
+        }
+        let raw = seaglider::read_pair(&eng, log, var)?;
+        if out.iter().any(|s| s.dive.id == raw.dive.id) {
+            continue;
+        }
+        let lf = LogFile::parse(&super::csv::read_text(log)?, &log.display().to_string());
+        let (glider_id, packs) = packs_of(&lf)?;
+        out.push(Surfacing {
+            dive: raw.dive,
+            file: log.clone(),
+            glider_id,
+            packs,
+        });
+    }
+    if out.is_empty() {
+        return Err(IoError::NotFound(format!(
+            "{}: no Seaglider dive (basestation .nc, or .eng with its .log) to re-plan from",
+            dir.display()
+        )));
+    }
+    out.sort_by_key(|s| s.dive.id);
+    Ok(out)
+}
