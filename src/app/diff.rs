@@ -80,7 +80,8 @@ mod tests {
 
     #[test]
     fn per_value() {
-        let old = "/ header\n$D_TGT,950\n$T_DIVE,632\n$GO\nM1 lat=7006.3 lon=838.4 radius=1500 goto=M2\n";
+        let old =
+            "/ header\n$D_TGT,950\n$T_DIVE,632\n$GO\nM1 lat=7006.3 lon=838.4 radius=1500 goto=M2\n";
         let new = "/ other header\n$D_TGT,900\n$T_DIVE,632\n$GO\nM1 lat=7006.3 lon=838.4 radius=1000 goto=M2\n$HEADING,-1\n";
         let d = value_diff("cmdfile", Some(old), new);
         assert_eq!(

@@ -90,7 +90,12 @@ pub fn export_plan(
         source,
     })?;
     let given = vehicle.map(|v| load_vehicle(v, None)).transpose()?;
-    export_text(&text, &file, format, given.map(|v| (vehicle.unwrap_or_default(), v)))
+    export_text(
+        &text,
+        &file,
+        format,
+        given.map(|v| (vehicle.unwrap_or_default(), v)),
+    )
 }
 
 /// [`export_plan`] of a plan.json's text; `file` names it in errors,

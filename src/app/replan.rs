@@ -17,15 +17,13 @@ use crate::io::logs::surfacing::{Surfacing, read_surfacings};
 use crate::io::mission::{MissionSpec, read_mission_spec};
 use crate::logs::Fix;
 use crate::logs::battery::{
-    PackEndurance, PackLeft, Pace, endurance, measured_pace, packs_left, plan_pace,
+    Pace, PackEndurance, PackLeft, endurance, measured_pace, packs_left, plan_pace,
 };
 use crate::logs::geo::displacement_m;
 use crate::model::CycleModelKind;
 use crate::plan::clock::format_rfc3339;
 use crate::plan::doc::PlanDoc;
-use crate::plan::doc::replan::{
-    EnduranceDoc, FixDoc, PackDoc, PackEnduranceDoc, ReplannedFromDoc,
-};
+use crate::plan::doc::replan::{EnduranceDoc, FixDoc, PackDoc, PackEnduranceDoc, ReplannedFromDoc};
 use crate::plan::route::RouteObjective;
 use crate::plan::{Objective, Plan, Position, WaterUse, Waypoint};
 
@@ -102,10 +100,7 @@ fn bad(file: &Path, message: String) -> AppError {
 /// The dives of the logs, checked against the mission: the same glider as
 /// its vehicle, the newest dive not older than the mission's start or an
 /// earlier re-plan's.
-fn checked_surfacings(
-    req: &ReplanRequest,
-    spec: &MissionSpec,
-) -> Result<Vec<Surfacing>, AppError> {
+fn checked_surfacings(req: &ReplanRequest, spec: &MissionSpec) -> Result<Vec<Surfacing>, AppError> {
     let all = read_surfacings(&req.logs, &ReadOptions::default())?;
     let want = serial_in_name(&spec.vehicle.name);
     for s in &all {
@@ -281,10 +276,8 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
         let model = mission_model(&loaded, req.model, &file)?;
         plan_document(&loaded, &model, &|| {})?
     };
-    let surf: Vec<(Fix, &[crate::logs::battery::PackCounter])> = all
-        .iter()
-        .map(|s| (s.dive.end_fix, &s.packs[..]))
-        .collect();
+    let surf: Vec<(Fix, &[crate::logs::battery::PackCounter])> =
+        all.iter().map(|s| (s.dive.end_fix, &s.packs[..])).collect();
     let measured = measured_pace(&surf, &left, req.dives_measured);
     let cycles: f64 = plan.legs.iter().map(|l| l.cycles()).sum();
     let planned = match (plan.energy_j, plan.time_s) {
@@ -460,10 +453,8 @@ pub fn deployment_endurance(
         return Err(bad(logs, "no dive".into()));
     };
     let left = packs_left(&newest.packs, reserve_fraction);
-    let surf: Vec<(Fix, &[crate::logs::battery::PackCounter])> = all
-        .iter()
-        .map(|s| (s.dive.end_fix, &s.packs[..]))
-        .collect();
+    let surf: Vec<(Fix, &[crate::logs::battery::PackCounter])> =
+        all.iter().map(|s| (s.dive.end_fix, &s.packs[..])).collect();
     let at_measured = measured_pace(&surf, &left, dives_measured)
         .map(|p| endurance(&left, &p, newest.dive.end_fix.time_s));
     Ok(DeploymentEndurance {

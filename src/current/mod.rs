@@ -13,6 +13,7 @@
 //! floor ([`SeaFloor`]) says how deep the water is and where the land is;
 //! an [`Ocean`] holds a mission's field and floor as one value.
 
+pub mod correct;
 mod floor;
 mod ocean;
 mod series;

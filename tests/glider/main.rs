@@ -25,6 +25,7 @@ mod netcdf;
 mod optimize;
 mod plan_doc;
 mod plan_output;
+mod replan;
 mod route;
 mod slocum_g2;
 mod slocum_raw;

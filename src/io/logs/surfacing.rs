@@ -27,10 +27,7 @@ pub struct Surfacing {
 }
 
 /// The packs of a Seaglider log: (counter line, capacity line, name).
-const PACKS: [(&str, &str, &str); 2] = [
-    ("24V_AH", "AH0_24V", "24V"),
-    ("10V_AH", "AH0_10V", "10V"),
-];
+const PACKS: [(&str, &str, &str); 2] = [("24V_AH", "AH0_24V", "24V"), ("10V_AH", "AH0_10V", "10V")];
 
 /// Id and pack counters of a log's lines.
 fn packs_of(lf: &LogFile) -> Result<(Option<u32>, Vec<PackCounter>), IoError> {
