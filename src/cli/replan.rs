@@ -56,15 +56,20 @@ pub struct ReplanArgs {
     pub model: ModelKind,
 }
 
+/// `--dives` in 1..=10000.
+fn check_dives(n: usize) -> Result<(), CliError> {
+    if n == 0 || n > 10_000 {
+        return Err(CliError::BadInput(format!(
+            "--dives {n}: must be in 1..=10000"
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `replan`.
 pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
     let reserve = check_range("--reserve", a.reserve, 0.0, 0.9)?;
-    if a.dives == 0 || a.dives > 10_000 {
-        return Err(CliError::BadInput(format!(
-            "--dives {}: must be in 1..=10000",
-            a.dives
-        )));
-    }
+    check_dives(a.dives)?;
     let req = ReplanRequest {
         mission: a.mission.clone(),
         logs: a.logs.clone(),
@@ -193,12 +198,7 @@ pub struct EnduranceArgs {
 /// Runs `endurance`.
 pub fn run_endurance(a: &EnduranceArgs) -> Result<(), CliError> {
     let reserve = check_range("--reserve", a.reserve, 0.0, 0.9)?;
-    if a.dives == 0 || a.dives > 10_000 {
-        return Err(CliError::BadInput(format!(
-            "--dives {}: must be in 1..=10000",
-            a.dives
-        )));
-    }
+    check_dives(a.dives)?;
     let e = deployment_endurance(&a.logs, &a.vehicle, reserve, a.dives)?;
     let f = e.newest.dive.end_fix;
     if a.json {
