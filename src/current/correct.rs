@@ -212,8 +212,10 @@ mod tests {
         let err = |n: f64, e: f64| (n - tr.north_mps).hypot(e - tr.east_mps);
         let raw = err(f.north_mps, f.east_mps);
         let corrected = err(f.north_mps + k.north_mps, f.east_mps + k.east_mps);
-        // The bias there is ~(-0.058, 0.040): 7.1 cm/s.
-        assert!((raw - 0.0705).abs() < 0.002, "raw {raw}");
+        // The bias there (69.976 N, 8.648 E) is (-0.06 + 0.02 sin(-0.048),
+        // 0.04 + 0.01 * 0.048) = (-0.06096, 0.04048): 7.32 cm/s, plus
+        // nothing else (the truth cancels).
+        assert!((raw - 0.07318).abs() < 1e-4, "raw {raw}");
         assert!(corrected < 0.7 * raw, "corrected {corrected} raw {raw}");
         // Far away and long after, the forecast is left as it is.
         let far = c.at(60.0, 0.0, t + 30.0 * 86_400.0);
