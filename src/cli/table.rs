@@ -113,7 +113,7 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         .clamp(5, 24);
     let _ = writeln!(
         o,
-        "{:>3} {:<rw$} {:>7} {:>6} {:>14} {:>14} {:>13} {:>13} {:>13} {:>11} {:>6} {:>6} {:>5} {:>7} {:>7} {:>8} {:>10}",
+        "{:>3} {:<rw$} {:>7} {:>6} {:>14} {:>14} {:>13} {:>13} {:>13} {:>11} {:>6} {:>6} {:>5} {:>7} {:>7} {:>8} {:>10} {:>6} {:>6}  {}",
         "leg",
         "route",
         "len km",
@@ -130,7 +130,10 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         "time h",
         "E kJ",
         "base kJ",
-        "kept b%/mm"
+        "kept b%/mm",
+        "km/d",
+        "h/dive",
+        "binding"
     );
     for lp in &plan.legs {
         let base = lp.baseline.as_ref().map_or("-".to_string(), |f| {
@@ -154,7 +157,7 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
                     let (kb, kr) = least_kept(f);
                     let _ = writeln!(
                         o,
-                        "{:>3} {:<rw$} {:>7.2} {:>6.0} {:>6.3}/{:>6.2}° {:>6.3}/{:>6.2}° {:>6.1}/{:>6.1} {:>6.0}/{:>6.0} {:>6.1}/{:>6.1} {:>5.0}/{:>5.0} {:>6.3} {:>6.1} {:>5} {:>7.2} {:>7.1} {:>8} {:>5.1}/{:>4.1}",
+                        "{:>3} {:<rw$} {:>7.2} {:>6.0} {:>6.3}/{:>6.2}° {:>6.3}/{:>6.2}° {:>6.1}/{:>6.1} {:>6.0}/{:>6.0} {:>6.1}/{:>6.1} {:>5.0}/{:>5.0} {:>6.3} {:>6.1} {:>5} {:>7.2} {:>7.1} {:>8} {:>5.1}/{:>4.1} {:>6.1} {:>6.2}  {}",
                         label,
                         if k == 0 { route.as_str() } else { "" },
                         p.fraction * lp.leg.length_m / 1e3,
@@ -179,6 +182,10 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
                         if k == 0 { base.clone() } else { String::new() },
                         100.0 * kb,
                         1e3 * kr,
+                        lp.leg.length_m / f.time_s * 86_400.0 / 1e3,
+                        f.time_s / f.cycles / 3600.0,
+                        crate::plan::binding_constraints(f, &plan.margins, lp.leg.depth_cap_m)
+                            .join(", "),
                     );
                 }
             }

@@ -6,6 +6,7 @@
 
 pub mod calibrate;
 pub mod dac;
+pub mod envelope;
 pub mod flown;
 pub mod geo;
 pub mod validate;

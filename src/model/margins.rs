@@ -153,6 +153,9 @@ pub struct MarginsKept {
     pub depth_rating_m: Option<f64>,
     /// (rated depth - dive depth) / rated depth (`None` without a rating).
     pub depth_rating_fraction: Option<f64>,
+    /// How far the phase stays inside the operating envelope (`None`
+    /// without one; set by the planner, which knows the dive's times).
+    pub envelope: Option<super::envelope::EnvelopeKept>,
 }
 
 impl MarginsKept {
@@ -169,6 +172,7 @@ impl MarginsKept {
                 .map(|a| a - steady.alpha_rad.abs().to_degrees()),
             depth_rating_m: rated.map(|r| r - depth_m),
             depth_rating_fraction: rated.map(|r| (r - depth_m) / r),
+            envelope: None,
         }
     }
 
@@ -182,5 +186,6 @@ impl MarginsKept {
             && self
                 .depth_rating_fraction
                 .is_none_or(|f| f >= m.depth_rating_fraction - tol)
+            && self.envelope.is_none_or(|e| e.keeps())
     }
 }

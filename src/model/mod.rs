@@ -5,6 +5,7 @@
 pub mod batch;
 pub mod dynamics;
 pub mod energy;
+pub mod envelope;
 pub mod glide;
 pub mod grid;
 pub mod margins;
@@ -17,6 +18,9 @@ pub use batch::{Column, CycleColumns, CycleLanes, LANES, PhaseColumns, PhaseLane
 pub use energy::{
     BrokenLimits, CycleConditions, CycleCost, CycleModel, CycleResult, CycleSetting, CycleTimes,
     Ecm, EnergyBreakdown, PhaseSetting, PhaseTerms,
+};
+pub use envelope::{
+    DiveFlight, Envelope, EnvelopeKept, EnvelopeLimit, EnvelopeViolation, PhaseFlight,
 };
 pub use glide::{
     GlideModel, Limit, LocalGlide, Phase, PhaseGlide, SteadyGlide, Violation, Violations,

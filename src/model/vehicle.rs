@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
+use super::envelope::Envelope;
 use super::ocean::DensityModel;
 
 /// A glider described in the energy model's terms. Every field carries its
@@ -34,6 +35,10 @@ pub struct Vehicle {
     /// The paper does not give it; absent means "estimate from the hull".
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stationary_inertia: Option<StationaryInertia>,
+    /// The settings a pilot lets it fly (docs/envelope.md); every bound
+    /// optional, absent: none.
+    #[serde(default, skip_serializing_if = "Envelope::is_empty")]
+    pub envelope: Envelope,
 }
 
 /// Masses and positions of the three mass parts (Section 2.2).
@@ -451,6 +456,9 @@ impl Vehicle {
         if let Some(e) = c.first {
             return Err(e);
         }
+        self.envelope
+            .validate()
+            .map_err(|e| e.prefixed("envelope"))?;
         self.environment
             .density
             .validate()

@@ -11,7 +11,8 @@
 use crate::current::{Current, CurrentField, LocalCurrent, Probe, SeaFloor, Water};
 use crate::model::Violations;
 use crate::model::{
-    CycleConditions, CycleModel, CycleResult, CycleSetting, EnergyBreakdown, MarginsKept, Phase,
+    CycleConditions, CycleModel, CycleResult, CycleSetting, DiveFlight, EnergyBreakdown,
+    MarginsKept, Phase,
 };
 
 use super::geometry::{Position, interpolate, length_and_bearing};
@@ -374,6 +375,9 @@ pub enum LegInfeasibility {
         /// Horizontal speed through the water, m/s.
         horizontal_mps: f64,
     },
+    /// The setting is outside the vehicle's (and mission's) operating
+    /// envelope: each bound it breaks, named.
+    Envelope(Vec<crate::model::EnvelopeViolation>),
     /// The along-track current leaves no forward ground speed.
     HeadCurrent {
         /// Phase that cannot make way.
@@ -413,6 +417,14 @@ impl std::fmt::Display for LegInfeasibility {
                 "cross-current {cross_mps:.3} m/s exceeds the {} horizontal speed {horizontal_mps:.3} m/s",
                 ph(phase)
             ),
+            LegInfeasibility::Envelope(vs) => {
+                let mut sep = "outside the operating envelope: ";
+                for v in vs {
+                    write!(f, "{sep}{v}")?;
+                    sep = "; ";
+                }
+                Ok(())
+            }
             LegInfeasibility::HeadCurrent { phase, ground_mps } => write!(
                 f,
                 "head current leaves the {} a ground speed of {ground_mps:.3} m/s",
@@ -459,12 +471,31 @@ pub fn fly_leg<M: CycleModel + ?Sized>(
     cond: &CycleConditions,
 ) -> Result<LegFlight, LegInfeasibility> {
     let cycle = model.evaluate_cycle(setting, cond);
-    let mut f = fly_leg_with_cycle(leg, setting, cond, cycle)?;
     let ecm = model.ecm();
+    let envelope = &ecm.vehicle().envelope;
+    let dive = DiveFlight::of_result(&cycle, setting.depth_m, cond.t_add_s);
+    if cycle.feasible()
+        && let Some(d) = &dive
+    {
+        let broken = envelope.check(d);
+        if !broken.is_empty() {
+            return Err(LegInfeasibility::Envelope(broken));
+        }
+    }
+    let mut f = fly_leg_with_cycle(leg, setting, cond, cycle)?;
     f.margins_kept = [
         ecm.margins_kept(&f.cycle.descent, setting.depth_m),
         ecm.margins_kept(&f.cycle.ascent, setting.depth_m),
     ];
+    if !envelope.is_empty()
+        && let Some(d) = &dive
+    {
+        for (k, m) in f.margins_kept.iter_mut().enumerate() {
+            if let Some(m) = m {
+                m.envelope = Some(envelope.kept(d, k));
+            }
+        }
+    }
     Ok(f)
 }
 

@@ -8,8 +8,8 @@ use argmin::core::{CostFunction, Error as ArgminError};
 use rayon::prelude::*;
 
 use crate::model::{
-    AngleTerms, BrokenLimits, CycleConditions, CycleModel, CycleSetting, Ecm, Limit, Phase,
-    PhaseSetting,
+    AngleTerms, BrokenLimits, CycleConditions, CycleModel, CycleSetting, DiveFlight, Ecm, Limit,
+    Phase, PhaseFlight, PhaseSetting,
 };
 
 use super::leg::{Leg, LegFlight, LegInfeasibility, describe_position, fly_leg, leg_cycles};
@@ -62,6 +62,46 @@ impl SearchBounds {
             gamma_rad: (g0.to_radians(), g1.to_radians()),
             depth_m,
         })
+    }
+}
+
+impl SearchBounds {
+    /// The box inside an operating envelope: its speed, |gamma| and depth
+    /// bounds intersected with the box's. `Err` says which pair does not
+    /// overlap.
+    pub fn within(&self, e: &crate::model::Envelope) -> Result<SearchBounds, String> {
+        let mut b = *self;
+        let cut = |r: (f64, f64), e: Option<[f64; 2]>, k: f64, what: &str, unit: &str| {
+            let Some([lo, hi]) = e else { return Ok(r) };
+            let (lo, hi) = (lo * k, hi * k);
+            let out = (r.0.max(lo), r.1.min(hi));
+            if out.0 > out.1 {
+                Err(format!(
+                    "the mission's bounds {what} [{:.4}, {:.4}] {unit} and the envelope's [{:.4}, {:.4}] {unit} do not overlap",
+                    r.0 / k,
+                    r.1 / k,
+                    lo / k,
+                    hi / k
+                ))
+            } else {
+                Ok(out)
+            }
+        };
+        b.speed_mps = cut(b.speed_mps, e.speed_mps, 1.0, "speed_mps", "m/s")?;
+        b.gamma_rad = cut(
+            b.gamma_rad,
+            e.gamma_deg,
+            std::f64::consts::PI / 180.0,
+            "gamma_deg",
+            "deg",
+        )?;
+        // The fastest horizontal speed needs V_r cos(gamma_min) >= its min:
+        // no use searching speeds slower than that min.
+        if let Some([u_lo, _]) = e.horizontal_speed_mps {
+            b.speed_mps.0 = b.speed_mps.0.max(u_lo.min(b.speed_mps.1));
+        }
+        b.depth_m.1 = b.depth_m.1.min(e.depth_cap_m());
+        Ok(b)
     }
 }
 
@@ -234,6 +274,10 @@ impl<M: CycleModel + ?Sized> LegProblem<'_, M> {
                     None,
                 );
             }
+            (None, Some(LegInfeasibility::Envelope(vs))) => vs
+                .iter()
+                .map(|v| ((v.value - v.bound).abs() / v.limit.scale()).min(1e6))
+                .sum::<f64>(),
             (None, None) => 0.0,
         };
         PENALTY * (1.0 + excess.clamp(0.0, 1e9))
@@ -256,6 +300,17 @@ impl<M: CycleModel + ?Sized> CostFunction for LegProblem<'_, M> {
             Err(broken) => return Ok(self.penalty(Some(&broken), None)),
         };
         let (t1, t2) = (c.descent_s, c.ascent_s);
+        let envelope = &self.model.ecm().vehicle().envelope;
+        if !envelope.is_empty() {
+            let dive = DiveFlight::of_cost(self.model.ecm().glide(), &c, &s, self.cond.t_add_s);
+            let mut excess = 0.0;
+            envelope.each_violation(&dive, &mut |v| {
+                excess += ((v.value - v.bound).abs() / v.limit.scale()).min(1e6);
+            });
+            if excess > 0.0 {
+                return Ok(PENALTY * (1.0 + excess.clamp(0.0, 1e9)));
+            }
+        }
         let u = c.horizontal_speed_mps;
         Ok(
             match leg_cycles(self.leg, u, s.depth_m, t1, t2, self.cond.t_add_s) {
@@ -467,6 +522,24 @@ pub(crate) fn depth_options(
 ) -> Option<DepthOptions> {
     let oil_cost = ecm.oil_cost_j_per_m3(z)?;
     let options = &grid.settings;
+    let envelope = &ecm.vehicle().envelope;
+    let in_envelope = |k: usize, s: &PhaseSetting, u: f64, time_s: f64| {
+        if envelope.is_empty() {
+            return true;
+        }
+        let sign = if k == 0 { -1.0 } else { 1.0 };
+        let g = sign * s.gamma_rad;
+        envelope.phase_ok(&PhaseFlight {
+            speed_mps: s.speed_mps,
+            gamma_abs_rad: s.gamma_rad.abs(),
+            pitch_abs_rad: envelope
+                .pitch_deg
+                .and_then(|_| ecm.glide().attack_angle_rad(g))
+                .map(|a| (g + a).abs()),
+            horizontal_speed_mps: u,
+            vertical_speed_mps: z / time_s,
+        })
+    };
     let descent = option_terms(ecm, &grid.speeds_mps, &grid.descent, z, current_down_mps);
     let mut fastest_u: f64 = 0.0;
     let mut phases: [Vec<Option<PhaseOption>>; 2] = [Vec::new(), Vec::new()];
@@ -487,7 +560,7 @@ pub(crate) fn depth_options(
                         || t.oil_m3.is_nan()
                         || t.pitch_j.is_nan()
                         || t.sensors_j.is_nan());
-                    (t.feasible && known).then(|| {
+                    (t.feasible && known && in_envelope(k, s, u, t.time_s * scale)).then(|| {
                         fastest_u = fastest_u.max(u);
                         PhaseOption {
                             setting: *s,
@@ -504,6 +577,10 @@ pub(crate) fn depth_options(
         fastest_u_mps: fastest_u,
     })
 }
+
+/// Prices of time, W, a depth level of the grid tries in turn when its
+/// best pair of phases dives longer than the envelope allows.
+const ENVELOPE_TIME_PRICES_W: [f64; 8] = [1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1e3, 1e4];
 
 /// What a pair of phase options is scored by.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -634,7 +711,26 @@ fn grid_candidates<M: CycleModel + ?Sized>(
             u_need = u_need.max(need);
             worst_cross = worst_cross.max(cc.abs());
         }
-        let pick = best_option_pair(&opts, ca_m, cc_m, u_need, pair_cost, c0, p.symmetric);
+        let mut pick = best_option_pair(&opts, ca_m, cc_m, u_need, pair_cost, c0, p.symmetric);
+        // A dive longer than the envelope allows: price time until the
+        // best pair is short enough (the times are a pair's, not a phase's).
+        let envelope = &ecm.vehicle().envelope;
+        let pair_time = |(i, j, _): (usize, usize, f64)| {
+            let t = |k: usize, id: usize| opts.phases[k][id].map_or(f64::INFINITY, |o| o.time_s);
+            t(0, i) + t(1, j)
+        };
+        for price_w in ENVELOPE_TIME_PRICES_W {
+            match pick {
+                Some(x) if !envelope.times_ok(pair_time(x), p.cond.t_add_s) => {
+                    let cost = PairCost::Energy {
+                        control_w: power.control_power_w,
+                        price_w: mu + price_w,
+                    };
+                    pick = best_option_pair(&opts, ca_m, cc_m, u_need, cost, c0, p.symmetric);
+                }
+                _ => break,
+            }
+        }
         let mut out = DepthPick {
             fastest_u: opts.fastest_u_mps,
             worst_cross,
@@ -736,6 +832,27 @@ pub fn optimize_leg<M: CycleModel + ?Sized>(
             refinements: 0,
         };
     }
+    let envelope = &p.model.ecm().vehicle().envelope;
+    let tight;
+    let p = if envelope.is_empty() {
+        p
+    } else {
+        match p.bounds.within(envelope) {
+            Ok(bounds) => {
+                tight = LegProblem {
+                    bounds,
+                    ..p.clone()
+                };
+                &tight
+            }
+            Err(why) => {
+                return LegSearch {
+                    best: Err(why),
+                    refinements: 0,
+                };
+            }
+        }
+    };
     if p.bounds.depth_m.1 < p.bounds.depth_m.0 {
         let water = match p.leg.shallowest {
             Some((d, at)) => format!(

@@ -332,6 +332,9 @@ pub fn seaglider_vehicle(
         ));
     }
     from_log(&mut v, &base, log, &mut cs.warn);
+    if let Some(l) = log {
+        super::pilot::envelope_from_log(&mut v, Path::new(&l.file), rho0, &mut cs.warn)?;
+    }
     let id = c.text("id_str").unwrap_or_default();
     v.name = if id.is_empty() {
         "Seaglider".into()

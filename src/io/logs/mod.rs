@@ -10,6 +10,7 @@ pub mod calib_constants;
 pub mod canonical;
 pub mod csv;
 pub mod dbd;
+pub mod pilot;
 pub mod seaglider;
 pub mod sg249;
 pub mod slocum;

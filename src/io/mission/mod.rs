@@ -83,6 +83,10 @@ pub struct MissionFile {
     /// docs/margins.md).
     #[serde(default)]
     pub margins: Margins,
+    /// An operating envelope that tightens the vehicle's, bound by bound
+    /// (docs/envelope.md).
+    #[serde(default)]
+    pub envelope: crate::model::Envelope,
     /// When the mission starts (RFC 3339, e.g. "2026-03-01T06:00:00Z");
     /// needed with a current that changes in time.
     #[serde(default)]

@@ -154,7 +154,17 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
     let cx = Cx { file, text };
     check_ranges(&cx, &m)?;
     let mut files = Vec::new();
-    let vehicle = read_vehicle(&cx, &m, base, &mut files)?;
+    let mut vehicle = read_vehicle(&cx, &m, base, &mut files)?;
+    vehicle.envelope = vehicle.envelope.tightened_by(&m.envelope);
+    vehicle.envelope.validate().map_err(|e| {
+        cx.bad(
+            &format!("envelope.{}", e.path()),
+            format!(
+                "{} (the vehicle's envelope tightened by the mission's)",
+                e.message()
+            ),
+        )
+    })?;
     if let Some(d) = &m.density {
         d.validate()
             .map_err(|e| cx.bad(&format!("density.{}", e.path()), e.message().to_string()))?;

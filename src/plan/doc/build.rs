@@ -21,6 +21,16 @@ fn kept_doc(k: &MarginsKept) -> MarginsKeptDoc {
         depth_rating_fraction: k.depth_rating_fraction,
         depth_rating_m: k.depth_rating_m,
         r_p1_m: k.r_p1_m,
+        envelope: k.envelope.map(|e| super::EnvelopeKeptDoc {
+            speed_mps: e.speed_mps,
+            horizontal_speed_mps: e.horizontal_speed_mps,
+            gamma_deg: e.gamma_deg,
+            pitch_deg: e.pitch_deg,
+            vertical_speed_mps: e.vertical_speed_mps,
+            dive_time_s: e.dive_time_s,
+            surfacing_interval_s: e.surfacing_interval_s,
+            depth_m: e.depth_m,
+        }),
     }
 }
 

@@ -361,6 +361,40 @@ pub struct MarginsKeptDoc {
     pub depth_rating_m: Option<f64>,
     /// Battery travel left to the nearer end, m.
     pub r_p1_m: f64,
+    /// How far the phase stays inside the operating envelope, each bound
+    /// the envelope sets (absent without an envelope).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub envelope: Option<EnvelopeKeptDoc>,
+}
+
+/// The distance of a phase from each bound of the operating envelope (to
+/// the nearer end of a range); absent where the envelope sets no such bound.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct EnvelopeKeptDoc {
+    /// Speed through the water, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mps: Option<f64>,
+    /// Horizontal speed, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizontal_speed_mps: Option<f64>,
+    /// |gamma|, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma_deg: Option<f64>,
+    /// |pitch|, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<f64>,
+    /// Vertical speed above the min, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_speed_mps: Option<f64>,
+    /// Longest dive less this dive, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dive_time_s: Option<f64>,
+    /// Longest time between surfacings less this dive's, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surfacing_interval_s: Option<f64>,
+    /// Deepest dive (or the abort depth) less this dive's depth, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_m: Option<f64>,
 }
 
 /// Energy by consumer, J.

@@ -1,0 +1,200 @@
+//! A Seaglider's operating envelope from the pilot's own parameters (the
+//! `$NAME` lines of its `.log`, the `log_NAME` variables of its
+//! basestation `.nc`): what `vehicle from-seaglider` puts in the vehicle's
+//! `envelope`, and the ballast `$MAX_BUOY` allows. Reading the file is
+//! `io::logs::pilot`'s job; this sees numbers.
+
+use crate::model::{Envelope, Vehicle};
+
+/// The pilot's parameters an envelope is made of, as the log gives them
+/// (its units: minutes, cc, A/D counts).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PilotParams {
+    /// `$SPEED_LIMITS`: the horizontal speeds the glider's flight control
+    /// keeps to, m/s (min, max).
+    pub speed_limits_mps: Option<[f64; 2]>,
+    /// `$GLIDE_SLOPE`: the steepest glide it flies, degrees.
+    pub glide_slope_deg: Option<f64>,
+    /// `$MAX_BUOY`: the most buoyancy it uses to dive or climb, cc.
+    pub max_buoy_cc: Option<f64>,
+    /// `$T_DIVE`: the dive's planned duration, minutes.
+    pub t_dive_min: Option<f64>,
+    /// `$T_MISSION`: the dive's time-out, minutes.
+    pub t_mission_min: Option<f64>,
+    /// `$D_TGT`: the dive's target depth, m.
+    pub d_tgt_m: Option<f64>,
+    /// `$D_ABORT`: the abort depth, m.
+    pub d_abort_m: Option<f64>,
+    /// `$PITCH_MIN`, `$PITCH_MAX`, `$C_PITCH`: the battery's A/D travel and
+    /// its level-flight position, counts; `$PITCH_CNV`, cm per count.
+    pub pitch_ad: Option<([f64; 3], f64)>,
+    /// `$ROLL_DEG`: the roll it turns with, degrees.
+    pub roll_deg: Option<f64>,
+    /// `$AH0_24V`, `$AH0_10V`: the packs' capacities, Ah.
+    pub capacity_ah: [Option<f64>; 2],
+    /// `$MINV_24V`, `$MINV_10V`: the packs' least volts.
+    pub min_volts: [Option<f64>; 2],
+}
+
+/// The envelope the parameters give, the rest taken from `defaults` (the
+/// built-in vehicle's), with one note per value: where it came from, or
+/// that it was defaulted, or that the model does not use it. `file` names
+/// the log in the notes; `rho_kg_per_m3` turns `$MAX_BUOY`'s cc into kg.
+pub fn seaglider_envelope(
+    p: &PilotParams,
+    defaults: &Envelope,
+    file: &str,
+) -> (Envelope, Vec<String>) {
+    let mut e = defaults.clone();
+    let mut notes = Vec::new();
+    let mut took = Vec::new();
+    if let Some(s) = p.speed_limits_mps {
+        e.horizontal_speed_mps = Some(s);
+        took.push(format!(
+            "horizontal_speed_mps [{}, {}] ($SPEED_LIMITS)",
+            s[0], s[1]
+        ));
+    }
+    if let Some(g) = p.glide_slope_deg {
+        let lo = defaults.gamma_deg.map_or(5.0, |d| d[0]).min(g);
+        e.gamma_deg = Some([lo, g]);
+        took.push(format!("gamma_deg max {g} ($GLIDE_SLOPE)"));
+    }
+    if let Some(t) = p.t_dive_min {
+        e.max_dive_time_s = Some(t * 60.0);
+        took.push(format!("max_dive_time_s {} ($T_DIVE {t} min)", t * 60.0));
+    }
+    if let Some(t) = p.t_mission_min {
+        e.max_surfacing_interval_s = Some(t * 60.0);
+        took.push(format!(
+            "max_surfacing_interval_s {} ($T_MISSION {t} min)",
+            t * 60.0
+        ));
+    }
+    if let Some(d) = p.d_tgt_m {
+        e.max_dive_depth_m = Some(d);
+        took.push(format!("max_dive_depth_m {d} ($D_TGT)"));
+    }
+    if let Some(d) = p.d_abort_m {
+        e.abort_depth_m = Some(d);
+        took.push(format!("abort_depth_m {d} ($D_ABORT)"));
+    }
+    // A target at or past the abort depth is the pilot's slip, not an
+    // envelope: keep the abort depth and cap the target just short of it.
+    if let (Some(d), Some(a)) = (e.max_dive_depth_m, e.abort_depth_m)
+        && d >= a
+    {
+        e.max_dive_depth_m = Some(a - 1.0);
+        notes.push(format!(
+            "envelope.max_dive_depth_m = {} m: $D_TGT {d} m is not shallower than $D_ABORT {a} m",
+            a - 1.0
+        ));
+    }
+    if let (Some(t), Some(m)) = (e.max_dive_time_s, e.max_surfacing_interval_s)
+        && t > m
+    {
+        e.max_dive_time_s = Some(m);
+    }
+    if !took.is_empty() {
+        notes.push(format!("envelope from {file}: {}", took.join(", ")));
+    }
+    for (name, set) in [
+        (
+            "speed_mps",
+            e.speed_mps.is_some() && p.speed_limits_mps.is_none(),
+        ),
+        ("pitch_deg", e.pitch_deg.is_some()),
+        ("min_vertical_speed_mps", e.min_vertical_speed_mps.is_some()),
+        ("gamma_deg min", e.gamma_deg.is_some()),
+    ] {
+        if set {
+            notes.push(format!(
+                "envelope.{name}: defaulted (built-in seaglider; the log has no such parameter, docs/envelope.md)"
+            ));
+        }
+    }
+    if let Some(([lo, hi, c], cnv)) = p.pitch_ad {
+        notes.push(format!(
+            "$PITCH_MIN/$PITCH_MAX/$C_PITCH/$PITCH_CNV: battery travel {:.1} to {:.1} mm about level flight; not used (the vehicle's r_p1 limits are about the model's origin)",
+            (lo - c) * cnv * 10.0,
+            (hi - c) * cnv * 10.0
+        ));
+    }
+    if let Some(r) = p.roll_deg {
+        notes.push(format!(
+            "$ROLL_DEG {r}: not used (the model flies straight glides)"
+        ));
+    }
+    let packs: Vec<String> = ["24V", "10V"]
+        .iter()
+        .zip(p.capacity_ah.iter().zip(&p.min_volts))
+        .filter_map(|(n, (ah, v))| {
+            let ah = (*ah)?;
+            Some(format!(
+                "{n} {ah} Ah{}",
+                v.map(|v| format!(" to {v} V")).unwrap_or_default()
+            ))
+        })
+        .collect();
+    if !packs.is_empty() {
+        notes.push(format!(
+            "battery {} ($AH0_*, $MINV_*): give it to a mission as objective.battery_j",
+            packs.join(", ")
+        ));
+    }
+    (e, notes)
+}
+
+/// Caps the vehicle's ballast range at what `$MAX_BUOY` allows: `cc` of
+/// buoyancy at density `rho_kg_per_m3`, kg. Returns the note, if it binds.
+pub fn cap_ballast_at_max_buoy(v: &mut Vehicle, cc: f64, rho_kg_per_m3: f64) -> Option<String> {
+    let kg = cc * 1e-6 * rho_kg_per_m3;
+    let was = v.limits.ballast_max_kg;
+    if kg > 0.0 && kg < was {
+        v.limits.ballast_max_kg = kg;
+        return Some(format!(
+            "limits.ballast_max_kg = {kg:.4} kg: $MAX_BUOY {cc} cc at {rho_kg_per_m3} kg/m^3 (the VBD range gave {was:.4} kg)"
+        ));
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sg561_dive_9_parameters_make_its_envelope() {
+        // $SPEED_LIMITS,0.173,0.260 $GLIDE_SLOPE,30 $T_DIVE,300
+        // $T_MISSION,350 $D_TGT,900 $D_ABORT,1020 (p5610009.log).
+        let p = PilotParams {
+            speed_limits_mps: Some([0.173, 0.26]),
+            glide_slope_deg: Some(30.0),
+            t_dive_min: Some(300.0),
+            t_mission_min: Some(350.0),
+            d_tgt_m: Some(900.0),
+            d_abort_m: Some(1020.0),
+            ..PilotParams::default()
+        };
+        let (e, notes) = seaglider_envelope(&p, &Envelope::default(), "p5610009.log");
+        assert_eq!(e.horizontal_speed_mps, Some([0.173, 0.26]));
+        assert_eq!(e.gamma_deg, Some([5.0, 30.0]));
+        assert_eq!(e.max_dive_time_s, Some(18_000.0));
+        assert_eq!(e.max_surfacing_interval_s, Some(21_000.0));
+        assert_eq!(e.max_dive_depth_m, Some(900.0));
+        assert_eq!(e.abort_depth_m, Some(1020.0));
+        assert!(e.validate().is_ok());
+        assert!(notes[0].contains("$SPEED_LIMITS"), "{notes:?}");
+    }
+
+    #[test]
+    fn max_buoy_caps_the_ballast() {
+        let mut v = Vehicle::builtin("seaglider").unwrap();
+        // 150 cc at 1027 kg/m^3 is 0.15405 kg, under SG561's 0.42 kg.
+        let n = cap_ballast_at_max_buoy(&mut v, 150.0, 1027.0);
+        assert!((v.limits.ballast_max_kg - 0.15405).abs() < 1e-12);
+        assert!(n.is_some());
+        // A cap above the range changes nothing.
+        assert!(cap_ballast_at_max_buoy(&mut v, 1000.0, 1027.0).is_none());
+    }
+}
