@@ -129,7 +129,7 @@ pub fn seaglider_envelope(
         .iter()
         .zip(p.capacity_ah.iter().zip(&p.min_volts))
         .filter_map(|(n, (ah, v))| {
-            let ah = (*ah)?;
+            let ah = (*ah).filter(|a| *a > 0.0)?;
             Some(format!(
                 "{n} {ah} Ah{}",
                 v.map(|v| format!(" to {v} V")).unwrap_or_default()

@@ -7,6 +7,7 @@ mod cli_evaluate;
 mod cli_simulate;
 mod common;
 mod docs;
+mod envelope;
 mod dynamics;
 mod exit_codes;
 mod export;

@@ -44,6 +44,22 @@ const LOG_LINES_USED: &[&str] = &[
     "VBD_CNV",
     "PITCH_AD_RATE",
     "PITCH_CNV",
+    // The pilot's envelope (io::logs::pilot).
+    "SPEED_LIMITS",
+    "GLIDE_SLOPE",
+    "MAX_BUOY",
+    "T_DIVE",
+    "T_MISSION",
+    "D_TGT",
+    "D_ABORT",
+    "PITCH_MIN",
+    "PITCH_MAX",
+    "C_PITCH",
+    "ROLL_DEG",
+    "AH0_24V",
+    "AH0_10V",
+    "MINV_24V",
+    "MINV_10V",
 ];
 
 /// Which of the basestation's DAC estimates is the glider's own.
