@@ -6,7 +6,7 @@ behavior_name=goto_list
 b_arg: num_legs_to_run(nodim) -2 # traverse the list once
 b_arg: start_when(enum) 0 # BAW_IMMEDIATELY
 b_arg: list_stop_when(enum) 7 # BAW_WHEN_WPT_DIST
-b_arg: list_when_wpt_dist(m) 3200 # arrival radius
+b_arg: list_when_wpt_dist(m) 1600 # arrival radius
 b_arg: initial_wpt(enum) 0 # the first waypoint below
 b_arg: num_waypoints(nodim) 1
 <end:b_arg>

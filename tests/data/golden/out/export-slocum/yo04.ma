@@ -1,26 +1,26 @@
 behavior_name=yo
 # yo04.ma: leg 4 of Norwegian Sea section (turn to recovery), written by glider-plan from its plan
-# planned: descent V_r 0.169 m/s at 15.0 deg, ascent V_r 0.169 m/s at 15.0 deg, 4 dives
+# planned: descent V_r 0.198 m/s at 21.8 deg, ascent V_r 0.198 m/s at 22.5 deg, 7 dives
 
 <start:b_arg>
 b_arg: start_when(enum) 2 # BAW_PITCH_IDLE
 b_arg: num_half_cycles_to_do(nodim) 2 # one dive and one climb per surfacing, as planned
 # arguments for dive_to
-b_arg: d_target_depth(m) 950
+b_arg: d_target_depth(m) 671
 b_arg: d_target_altitude(m) 20
 b_arg: d_use_bpump(enum) 2 # absolute, cc from neutral
-b_arg: d_bpump_value(X) -87.1
+b_arg: d_bpump_value(X) -80.2
 b_arg: d_use_pitch(enum) 3 # servo on pitch, rad
-b_arg: d_pitch_value(X) -0.1868 # -10.7 deg
+b_arg: d_pitch_value(X) -0.3309 # -19.0 deg
 b_arg: d_stop_when_hover_for(sec) 180
 b_arg: d_stop_when_stalled_for(sec) 240
 # arguments for climb_to
 b_arg: c_target_depth(m) 3
 b_arg: c_target_altitude(m) -1
 b_arg: c_use_bpump(enum) 2
-b_arg: c_bpump_value(X) 80.3
+b_arg: c_bpump_value(X) 73.2
 b_arg: c_use_pitch(enum) 3
-b_arg: c_pitch_value(X) 0.1868 # 10.7 deg
+b_arg: c_pitch_value(X) 0.3449 # 19.8 deg
 b_arg: c_stop_when_hover_for(sec) 180
 b_arg: c_stop_when_stalled_for(sec) 240
 <end:b_arg>
