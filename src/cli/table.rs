@@ -113,7 +113,7 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         .clamp(5, 24);
     let _ = writeln!(
         o,
-        "{:>3} {:<rw$} {:>7} {:>6} {:>14} {:>14} {:>13} {:>13} {:>13} {:>11} {:>6} {:>6} {:>5} {:>7} {:>7} {:>8} {:>10} {:>6} {:>6}  {}",
+        "{:>3} {:<rw$} {:>7} {:>6} {:>14} {:>14} {:>13} {:>13} {:>13} {:>11} {:>6} {:>6} {:>5} {:>7} {:>7} {:>8} {:>10} {:>6} {:>6}  binding",
         "leg",
         "route",
         "len km",
@@ -133,7 +133,6 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         "kept b%/mm",
         "km/d",
         "h/dive",
-        "binding"
     );
     for lp in &plan.legs {
         let base = lp.baseline.as_ref().map_or("-".to_string(), |f| {

@@ -11,6 +11,7 @@
 pub mod allocate;
 pub mod clock;
 pub mod doc;
+pub mod envelope;
 pub mod geometry;
 pub mod leg;
 pub mod mission;
@@ -24,6 +25,7 @@ use rayon::prelude::*;
 use crate::model::{CycleModel, EnergyBreakdown, Margins};
 
 pub use allocate::{Budget, TIME_PRICES_W, TradeoffCurve};
+pub use envelope::binding_constraints;
 pub use geometry::Position;
 pub use leg::{Leg, LegFlight, LegInfeasibility, WaypointTag, fly_leg};
 pub use mission::{
@@ -136,56 +138,6 @@ impl LegPlan {
             self.time_s() + extra * per_cycle_s,
         ))
     }
-}
-
-/// What holds a flight where it is: the margins it uses up (ballast,
-/// battery travel, stall, depth rating), the leg's depth cap and the
-/// envelope bounds it sits on, by name, or `"none"` when the energy alone
-/// put it there. "On" a bound: within 0.5 % of the ballast or battery
-/// reserve, 0.1 deg, 2 mm/s, 1 mm/s vertical, a minute or a metre.
-pub fn binding_constraints(
-    f: &LegFlight,
-    margins: &Margins,
-    depth_cap_m: f64,
-) -> Vec<&'static str> {
-    let mut out = Vec::new();
-    if (f.setting.depth_m - depth_cap_m).abs() <= 1.0 {
-        out.push("depth cap");
-    }
-    for k in f.margins_kept.iter().flatten() {
-        if k.ballast_fraction <= margins.ballast_fraction + 0.005 {
-            out.push("ballast");
-        }
-        if k.r_p1_m <= margins.r_p1_m + 5e-4 {
-            out.push("battery travel");
-        }
-        if k.attack_deg.is_some_and(|a| a <= 0.1) {
-            out.push("stall");
-        }
-        if let Some(e) = &k.envelope {
-            let near = |v: Option<f64>, tol: f64| v.is_some_and(|x| x <= tol);
-            for (v, tol, name) in [
-                (e.speed_mps, 0.002, "speed"),
-                (e.horizontal_speed_mps, 0.002, "horizontal speed"),
-                (e.gamma_deg, 0.1, "glide angle"),
-                (e.pitch_deg, 0.1, "pitch"),
-                (e.vertical_speed_mps, 0.001, "vertical speed"),
-                (e.dive_time_s, 60.0, "dive time"),
-                (e.surfacing_interval_s, 60.0, "surfacing interval"),
-                (e.depth_m, 1.0, "envelope depth"),
-            ] {
-                if near(v, tol) {
-                    out.push(name);
-                }
-            }
-        }
-    }
-    out.sort_unstable();
-    out.dedup();
-    if out.is_empty() {
-        out.push("none");
-    }
-    out
 }
 
 /// The plan of a mission.

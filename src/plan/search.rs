@@ -65,46 +65,6 @@ impl SearchBounds {
     }
 }
 
-impl SearchBounds {
-    /// The box inside an operating envelope: its speed, |gamma| and depth
-    /// bounds intersected with the box's. `Err` says which pair does not
-    /// overlap.
-    pub fn within(&self, e: &crate::model::Envelope) -> Result<SearchBounds, String> {
-        let mut b = *self;
-        let cut = |r: (f64, f64), e: Option<[f64; 2]>, k: f64, what: &str, unit: &str| {
-            let Some([lo, hi]) = e else { return Ok(r) };
-            let (lo, hi) = (lo * k, hi * k);
-            let out = (r.0.max(lo), r.1.min(hi));
-            if out.0 > out.1 {
-                Err(format!(
-                    "the mission's bounds {what} [{:.4}, {:.4}] {unit} and the envelope's [{:.4}, {:.4}] {unit} do not overlap",
-                    r.0 / k,
-                    r.1 / k,
-                    lo / k,
-                    hi / k
-                ))
-            } else {
-                Ok(out)
-            }
-        };
-        b.speed_mps = cut(b.speed_mps, e.speed_mps, 1.0, "speed_mps", "m/s")?;
-        b.gamma_rad = cut(
-            b.gamma_rad,
-            e.gamma_deg,
-            std::f64::consts::PI / 180.0,
-            "gamma_deg",
-            "deg",
-        )?;
-        // The fastest horizontal speed needs V_r cos(gamma_min) >= its min:
-        // no use searching speeds slower than that min.
-        if let Some([u_lo, _]) = e.horizontal_speed_mps {
-            b.speed_mps.0 = b.speed_mps.0.max(u_lo.min(b.speed_mps.1));
-        }
-        b.depth_m.1 = b.depth_m.1.min(e.depth_cap_m());
-        Ok(b)
-    }
-}
-
 /// Settings of the search (not of the problem).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchSettings {

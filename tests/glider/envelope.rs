@@ -4,11 +4,9 @@
 
 use std::path::Path;
 
-use glider_plan::io::logs::pilot::read_pilot_params;
-use glider_plan::model::{
-    CycleConditions, CycleSetting, Ecm, Envelope, EnvelopeLimit, Vehicle,
-};
 use glider_plan::current::{Current, LocalCurrent};
+use glider_plan::io::logs::pilot::read_pilot_params;
+use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Envelope, EnvelopeLimit, Vehicle};
 use glider_plan::plan::{Leg, LegInfeasibility, fly_leg};
 
 use super::common::{repo, run, shared_data, stderr, stdout};
@@ -42,7 +40,10 @@ fn sg249_envelope_is_read_from_its_own_nc() {
     assert!(s[0] > 0.05 && s[0] < s[1] && s[1] < 1.0, "{s:?}");
     let (d, a) = (p.d_tgt_m.unwrap(), p.d_abort_m.unwrap());
     // SG249 dived 700-990 m (tests/data/README.md).
-    assert!((700.0..=1000.0).contains(&d) && a > d, "D_TGT {d}, D_ABORT {a}");
+    assert!(
+        (700.0..=1000.0).contains(&d) && a > d,
+        "D_TGT {d}, D_ABORT {a}"
+    );
     let (t, m) = (p.t_dive_min.unwrap(), p.t_mission_min.unwrap());
     assert!(t > 60.0 && t <= m, "T_DIVE {t}, T_MISSION {m}");
     assert!(p.glide_slope_deg.is_some() && p.max_buoy_cc.is_some());
@@ -74,7 +75,10 @@ fn from_seaglider_fills_the_envelope_and_caps_ballast_at_max_buoy() {
     // 150 cc at the constants' rho0 1028.025 kg/m^3.
     assert!((v.limits.ballast_max_kg - 150e-6 * 1028.025).abs() < 1e-12);
     let err = format!("{}{}", stdout(&o), stderr(&o));
-    assert!(err.contains("$SPEED_LIMITS") && err.contains("$MAX_BUOY"), "{err}");
+    assert!(
+        err.contains("$SPEED_LIMITS") && err.contains("$MAX_BUOY"),
+        "{err}"
+    );
     assert!(err.contains("envelope.pitch_deg: defaulted"), "{err}");
 }
 
@@ -104,7 +108,10 @@ fn norwegian_sea_plan_keeps_sg561s_envelope_and_flies_like_it() {
             let g = p["gamma_deg"].as_f64().unwrap().abs();
             let u = v_r * g.to_radians().cos();
             let [ulo, uhi] = e.horizontal_speed_mps.unwrap();
-            assert!(u >= ulo * (1.0 - 1e-9) && u <= uhi * (1.0 + 1e-9), "{ph} u {u}");
+            assert!(
+                u >= ulo * (1.0 - 1e-9) && u <= uhi * (1.0 + 1e-9),
+                "{ph} u {u}"
+            );
             // Where SG561 flies: 15-30 deg glides, 0.17-0.3 m/s, 3-6 h dives
             // (the 21-29 deg, 0.25-0.36 m/s, 3-5 h dives are the
             // pilot's settings over every dive; the plan may go flatter
@@ -115,7 +122,12 @@ fn norwegian_sea_plan_keeps_sg561s_envelope_and_flies_like_it() {
             assert!((10.0..=45.0).contains(&pitch), "{ph} pitch {pitch}");
             assert!(p["vertical_speed_mps"].as_f64().unwrap() >= 0.05);
             let kept = &p["margins_kept"]["envelope"];
-            for k in ["horizontal_speed_mps", "gamma_deg", "pitch_deg", "dive_time_s"] {
+            for k in [
+                "horizontal_speed_mps",
+                "gamma_deg",
+                "pitch_deg",
+                "dive_time_s",
+            ] {
                 assert!(kept[k].as_f64().unwrap() >= -1e-6, "{ph} {k} {kept}");
             }
         }
@@ -129,7 +141,10 @@ fn table_names_each_legs_binding_constraint_and_km_per_day() {
     let m = repo().join("missions/norwegian-sea-seaglider.json");
     let o = run(&["optimize", m.to_str().unwrap()]);
     let t = stdout(&o);
-    assert!(t.contains("km/d") && t.contains("h/dive") && t.contains("binding"), "{t}");
+    assert!(
+        t.contains("km/d") && t.contains("h/dive") && t.contains("binding"),
+        "{t}"
+    );
     // Every leg of this plan is held by SG561's T_DIVE (5 h).
     let legs: Vec<&str> = t.lines().filter(|l| l.contains('→')).collect();
     assert_eq!(legs.len(), 4);
@@ -140,12 +155,7 @@ fn table_names_each_legs_binding_constraint_and_km_per_day() {
 }
 
 fn one_leg() -> Leg {
-    Leg::straight(
-        10_000.0,
-        LocalCurrent::Uniform(Current::default()),
-        1000.0,
-    )
-    .unwrap()
+    Leg::straight(10_000.0, LocalCurrent::Uniform(Current::default()), 1000.0).unwrap()
 }
 
 #[test]
@@ -164,9 +174,15 @@ fn a_setting_outside_the_envelope_is_a_named_violation() {
         panic!("outside the envelope must be refused");
     };
     let limits: Vec<EnvelopeLimit> = vs.iter().map(|v| v.limit).collect();
-    assert!(limits.contains(&EnvelopeLimit::HorizontalSpeedMin), "{vs:?}");
+    assert!(
+        limits.contains(&EnvelopeLimit::HorizontalSpeedMin),
+        "{vs:?}"
+    );
     assert!(limits.contains(&EnvelopeLimit::DiveTime), "{vs:?}");
-    let dive = vs.iter().find(|v| v.limit == EnvelopeLimit::DiveTime).unwrap();
+    let dive = vs
+        .iter()
+        .find(|v| v.limit == EnvelopeLimit::DiveTime)
+        .unwrap();
     let w = 0.113 * 15f64.to_radians().sin();
     assert!((dive.value - 2.0 * 900.0 / w).abs() < 1e-6 * dive.value);
     assert_eq!(dive.bound, 18_000.0);
@@ -216,7 +232,10 @@ fn mission_with(envelope: &str, tag: &str) -> std::path::PathBuf {
 
 #[test]
 fn a_mission_envelope_is_obeyed() {
-    let p = mission_with("{\"max_dive_depth_m\": 400, \"max_dive_time_s\": 7200}", "tight");
+    let p = mission_with(
+        "{\"max_dive_depth_m\": 400, \"max_dive_time_s\": 7200}",
+        "tight",
+    );
     let o = run(&["optimize", p.to_str().unwrap(), "--json", "-q"]);
     let _ = std::fs::remove_file(&p);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -232,9 +251,18 @@ fn bad_envelope_fields_exit_2_naming_the_field() {
     for (env, field) in [
         ("{\"max_dive_time_s\": 1}", "envelope.max_dive_time_s"),
         ("{\"gamma_deg\": [30, 10]}", "envelope.gamma_deg"),
-        ("{\"horizontal_speed_mps\": [0.1, 9]}", "envelope.horizontal_speed_mps"),
-        ("{\"max_dive_depth_m\": 800, \"abort_depth_m\": 700}", "envelope.max_dive_depth_m"),
-        ("{\"min_vertical_speed_mps\": -0.1}", "envelope.min_vertical_speed_mps"),
+        (
+            "{\"horizontal_speed_mps\": [0.1, 9]}",
+            "envelope.horizontal_speed_mps",
+        ),
+        (
+            "{\"max_dive_depth_m\": 800, \"abort_depth_m\": 700}",
+            "envelope.max_dive_depth_m",
+        ),
+        (
+            "{\"min_vertical_speed_mps\": -0.1}",
+            "envelope.min_vertical_speed_mps",
+        ),
         ("{\"pitch\": 20}", "pitch"),
     ] {
         let p = mission_with(env, "bad");

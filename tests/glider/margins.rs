@@ -140,6 +140,9 @@ fn the_stall_limit_removes_the_seaglider_high_attack_plans() {
         WaterUse::Track,
     )
     .unwrap();
+    // The stall alone: SG561's operating envelope (glide angle at least
+    // 10 deg) would refuse these glides before the stall does.
+    m.vehicle.envelope = Default::default();
     let limit = m.vehicle.limits.max_attack_deg.unwrap();
     let mut stall_free = m.vehicle.clone();
     stall_free.limits.max_attack_deg = None;

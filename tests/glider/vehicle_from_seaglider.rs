@@ -48,7 +48,6 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
         ("/hydrodynamics/k_l_kg_per_m_rad", 0.006),
         ("/hydrodynamics/k_d_kg_per_m_rad2", 0.006),
         ("/hydrodynamics/k_d0_kg_per_m", 0.006),
-        ("/limits/ballast_max_kg", 0.005),
         ("/mass/hull_compressibility_m3_per_m", 1e-10),
         ("/power/pump_power/intercept_w", 1e-12),
         ("/power/pump_power/slope_w_per_m", 1e-12),
@@ -63,6 +62,9 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
             f(&b, p)
         );
     }
+    // The ballast is the log's $MAX_BUOY 150 cc at rho0 (the VBD range
+    // alone gives the built-in's 0.42 kg; docs/envelope.md).
+    assert!((f(&a, "/limits/ballast_max_kg") - 150e-6 * 1028.025).abs() < 1e-12);
     let mass = f(&a, "/mass/stationary_mass_kg") + f(&a, "/mass/moving_mass_kg");
     assert!((mass - 53.959).abs() < 1e-12);
     // The sensors are the log's, with its own currents at its volts.
