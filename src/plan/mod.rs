@@ -11,6 +11,7 @@
 pub mod allocate;
 pub mod clock;
 pub mod doc;
+pub mod envelope;
 pub mod geometry;
 pub mod leg;
 pub mod mission;
@@ -24,6 +25,7 @@ use rayon::prelude::*;
 use crate::model::{CycleModel, EnergyBreakdown, Margins};
 
 pub use allocate::{Budget, TIME_PRICES_W, TradeoffCurve};
+pub use envelope::binding_constraints;
 pub use geometry::Position;
 pub use leg::{Leg, LegFlight, LegInfeasibility, WaypointTag, fly_leg};
 pub use mission::{
@@ -255,7 +257,8 @@ fn baseline_flight<M: CycleModel + ?Sized>(
     base.depth_m = base
         .depth_m
         .min(leg.depth_cap_m)
-        .min(model.ecm().max_dive_depth_m());
+        .min(model.ecm().max_dive_depth_m())
+        .min(model.ecm().vehicle().envelope.depth_cap_m());
     fly_leg(model, leg, &base, &mission.cond).map_err(|e| e.to_string())
 }
 
