@@ -109,9 +109,6 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
                 format,
                 Some((&name, r.loaded.vehicle.clone())),
             )?;
-            for w in &ex.warnings {
-                eprintln!("warning: {w}");
-            }
             for file in ex.files {
                 let path = dir.join(&file.name);
                 let old = std::fs::read_to_string(&path).ok();
