@@ -30,6 +30,10 @@ pub struct ValidateArgs {
     /// Plot measured against modelled energy (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Print the result as JSON (per dive, the MAPEs, how many dives were
+    /// used of how many, and why each other one was skipped) instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs `validate`.
@@ -98,19 +102,34 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
             unknown.join(", ")
         );
     }
+    // Every dive read is used or skipped with its reason.
+    let mut skips: Vec<(u32, String)> = skipped
+        .iter()
+        .map(|s| (s.dive, s.reason.clone()))
+        .chain(v.skipped.iter().map(|(id, why)| (*id, why.to_string())))
+        .collect();
+    skips.sort_by_key(|s| s.0);
+    let total = v.dives.len() + skips.len();
+    if a.json {
+        out = json_report(&vehicle.name, &v, &skips)?;
+    }
     if v.dives.is_empty() {
         print_stdout(&out)?;
         return Err(CliError::BadInput(
             "no dive has both a measured energy and a modelled one".into(),
         ));
     }
-    let _ = writeln!(
-        out,
-        "{} dives; MAPE with DAC {:.2} %, without DAC {:.2} %",
-        v.dives.len(),
-        v.mape_water_pct(),
-        v.mape_ground_pct()
-    );
+    if !a.json {
+        let _ = writeln!(
+            out,
+            "{} dives; MAPE with DAC {:.2} %, without DAC {:.2} % (used {} of {} dives)",
+            v.dives.len(),
+            v.mape_water_pct(),
+            v.mape_ground_pct(),
+            v.dives.len(),
+            total
+        );
+    }
     if let Some(id) = out_csv {
         outs.put(id, csv.as_bytes())?;
     }
@@ -164,5 +183,63 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     outs.commit()?;
     print_stdout(&out)?;
+    if 2 * v.dives.len() < total {
+        return Err(CliError::Infeasible(format!(
+            "validated {} of {total} dives (fewer than half): the MAPE does not describe these logs",
+            v.dives.len()
+        )));
+    }
     Ok(())
+}
+
+/// The `--json` report.
+fn json_report(
+    vehicle: &str,
+    v: &crate::logs::ValidationSummary,
+    skips: &[(u32, String)],
+) -> Result<String, CliError> {
+    let dives: Vec<_> = v
+        .dives
+        .iter()
+        .map(|d| {
+            let t = &d.model_water_terms;
+            serde_json::json!({
+                "dive": d.dive,
+                "max_depth_m": d.max_depth_m,
+                "cycles": d.cycles,
+                "measured_j": d.measured_j,
+                "model_dac_j": d.model_water_j,
+                "error_dac_pct": d.error_water_pct(),
+                "model_no_dac_j": d.model_ground_j,
+                "error_no_dac_pct": d.error_ground_pct(),
+                "model_dac_terms_j": {
+                    "buoyancy": t.buoyancy,
+                    "pitch": t.pitch,
+                    "control": t.control,
+                    "sensors": t.sensors,
+                    "comms": t.comms,
+                },
+                // On a two-pack Seaglider the motors draw from the 24 V
+                // pack, the rest from the 10 V one.
+                "model_dac_motors_j": t.buoyancy + t.pitch,
+                "model_dac_electronics_j": t.control + t.sensors + t.comms,
+            })
+        })
+        .collect();
+    let num = |x: f64| if x.is_finite() { serde_json::json!(x) } else { serde_json::Value::Null };
+    let doc = serde_json::json!({
+        "vehicle": vehicle,
+        "dives_used": v.dives.len(),
+        "dives_read": v.dives.len() + skips.len(),
+        "skipped": skips
+            .iter()
+            .map(|(d, r)| serde_json::json!({"dive": d, "reason": r}))
+            .collect::<Vec<_>>(),
+        "mape_dac_pct": num(v.mape_water_pct()),
+        "mape_no_dac_pct": num(v.mape_ground_pct()),
+        "dives": dives,
+    });
+    serde_json::to_string_pretty(&doc)
+        .map(|s| s + "\n")
+        .map_err(|e| CliError::Output(e.to_string()))
 }

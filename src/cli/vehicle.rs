@@ -32,13 +32,17 @@ pub enum VehicleCommand {
 /// Flags of `vehicle from-seaglider`.
 #[derive(Debug, Clone, Args)]
 pub struct FromSeagliderArgs {
-    /// The glider's sg_calib_constants.m.
+    /// The glider's sg_calib_constants.m (optional with a basestation .nc
+    /// as --log: its sg_cal_* are the constants).
     #[arg(value_name = "SG_CALIB_CONSTANTS")]
-    pub constants: PathBuf,
+    pub constants: Option<PathBuf>,
     /// A dive's .log (its .eng beside it) or basestation .nc: devices,
-    /// sensors, pitch rate; a .nc's sg_cal_* fill constants the .m lacks.
-    #[arg(long, value_name = "FILE")]
-    pub log: Option<PathBuf>,
+    /// sensors, pitch rate, $D_ABORT, battery packs; a .nc's sg_cal_* fill
+    /// constants the .m lacks, its CTD gives the density profile.
+    /// Further dives (after the first) add their CTD records to the
+    /// density profile, their moves to the pump's lines and their $D_ABORT.
+    #[arg(long, value_name = "FILE", num_args = 1..)]
+    pub log: Vec<PathBuf>,
     /// Where to write the vehicle file.
     #[arg(long, short, value_name = "FILE")]
     pub output: PathBuf,
@@ -52,28 +56,44 @@ pub fn run(a: &VehicleArgs) -> Result<(), CliError> {
 }
 
 fn from_seaglider(a: &FromSeagliderArgs) -> Result<(), CliError> {
-    if !a.constants.is_file() {
-        return Err(CliError::BadInput(format!(
-            "{}: no such file",
-            a.constants.display()
-        )));
-    }
-    let c = CalibConstants::read(&a.constants)?;
-    let log = match &a.log {
-        Some(p) => Some(LogFacts::read(p)?),
+    let c = match &a.constants {
+        Some(m) => {
+            if !m.is_file() {
+                return Err(CliError::BadInput(format!("{}: no such file", m.display())));
+            }
+            if m.extension().is_some_and(|e| e.eq_ignore_ascii_case("nc")) {
+                return Err(CliError::BadInput(format!(
+                    "{}: a basestation NetCDF file, not an sg_calib_constants.m: give it as --log {} (its sg_cal_* are the constants)",
+                    m.display(),
+                    m.display()
+                )));
+            }
+            Some(CalibConstants::read(m)?)
+        }
         None => None,
     };
-    let (v, warnings) = seaglider_vehicle(&c, log.as_ref())?;
+    let mut log: Option<LogFacts> = None;
+    for p in &a.log {
+        let f = LogFacts::read(p)?;
+        match &mut log {
+            Some(l) => l.add_dive(f),
+            None => log = Some(f),
+        }
+    }
+    let (v, warnings) = seaglider_vehicle(c.as_ref(), log.as_ref())?;
+    let source = a.constants.as_ref().or(a.log.first());
     v.validate().map_err(|e| {
         CliError::BadInput(format!(
             "{}: the vehicle these constants give is not valid: {e}",
-            a.constants.display()
+            source.map(|p| p.display().to_string()).unwrap_or_default()
         ))
     })?;
     let json = serde_json::to_string_pretty(&v).map_err(|e| CliError::Output(e.to_string()))?;
     let mut outs = Outputs::new();
-    outs.input(&a.constants);
-    if let Some(p) = &a.log {
+    if let Some(m) = &a.constants {
+        outs.input(m);
+    }
+    for p in &a.log {
         outs.input(p);
     }
     let id = outs.reserve("--output", &a.output)?;

@@ -8,6 +8,7 @@ pub mod calibrate;
 pub mod dac;
 pub mod flown;
 pub mod geo;
+pub mod own_vehicle;
 pub mod validate;
 
 pub use calibrate::{CalibrationOptions, CalibrationReport, FitStatus, calibrate};

@@ -4,7 +4,7 @@
 //! out) and once with the ground speed as V_r (the paper's "without DAC").
 
 use super::{DeviceRole, Dive, DiveSkip, FlownDive};
-use crate::model::{CycleConditions, CycleSetting, Ecm, PhaseSetting};
+use crate::model::{CycleConditions, CycleSetting, Ecm, EnergyBreakdown, PhaseSetting};
 
 /// Which speed the model is given as V_r.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,7 +17,17 @@ pub enum SpeedMode {
 
 /// Energy the model gives for a flown dive, J, or why it gives none.
 pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f64, DiveSkip> {
-    let mut total = 0.0;
+    model_energy(ecm, flown, mode).map(|e| e.total)
+}
+
+/// [`model_energy_j`] term by term (buoyancy engine, pitch, control,
+/// sensors, comms), J.
+pub fn model_energy(
+    ecm: &Ecm,
+    flown: &FlownDive,
+    mode: SpeedMode,
+) -> Result<EnergyBreakdown, DiveSkip> {
+    let mut total = EnergyBreakdown::default();
     for (i, c) in flown.cycles.iter().enumerate() {
         let speed = |p: &super::flown::FlownPhase| match mode {
             SpeedMode::Water => p.water_speed_mps(),
@@ -36,7 +46,7 @@ pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f
         };
         let r = ecm.evaluate(&setting, &cond);
         match r.energy {
-            Some(e) => total += e.total,
+            Some(e) => total = total.add(&e),
             None => {
                 let why: Vec<String> = r
                     .descent
@@ -84,6 +94,8 @@ pub struct DiveValidation {
     pub model_water_j: f64,
     /// Model with ground speed as V_r, J.
     pub model_ground_j: f64,
+    /// The model with V_r through the water, term by term, J.
+    pub model_water_terms: EnergyBreakdown,
 }
 
 impl DiveValidation {
@@ -139,7 +151,8 @@ pub fn validate_dive(
             measured_j: measured,
         });
     }
-    let water = model_energy_j(ecm, flown, SpeedMode::Water)?;
+    let terms = model_energy(ecm, flown, SpeedMode::Water)?;
+    let water = terms.total;
     let ground = model_energy_j(ecm, flown, SpeedMode::Ground)?;
     Ok(DiveValidation {
         dive: dive.id,
@@ -152,6 +165,7 @@ pub fn validate_dive(
         measured_j: measured,
         model_water_j: water,
         model_ground_j: ground,
+        model_water_terms: terms,
     })
 }
 

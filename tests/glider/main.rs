@@ -23,6 +23,7 @@ mod margins;
 mod model;
 mod netcdf;
 mod optimize;
+mod own_energy;
 mod plan_doc;
 mod plan_output;
 mod route;

@@ -44,6 +44,12 @@ const LOG_LINES_USED: &[&str] = &[
     "VBD_CNV",
     "PITCH_AD_RATE",
     "PITCH_CNV",
+    "AH0_24V",
+    "AH0_10V",
+    "D_ABORT",
+    "HD_A",
+    "HD_B",
+    "HD_C",
 ];
 
 /// Which of the basestation's DAC estimates is the glider's own.
@@ -489,6 +495,49 @@ fn gc_moves(f: &Nc, lf: &LogFile) -> Result<(Vec<PumpMove>, Vec<PitchMove>), IoE
 /// The file's `log_*` variables as the `.log` lines they came from.
 pub(crate) fn log_lines(path: &Path) -> Result<LogFile, IoError> {
     Nc::open(path)?.log_file()
+}
+
+/// What a basestation file says about its glider beyond the dive: the
+/// glider's own CTD density profile and its name.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GliderFacts {
+    /// (depth m, in-situ density kg/m^3) of every CTD record with both
+    /// (`ctd_depth` with `density_insitu`, else `density`).
+    pub ctd_density: Vec<(f64, f64)>,
+    /// The density variable read (`density_insitu` or `density`).
+    pub density_variable: Option<String>,
+    /// The glider, e.g. `SG249` (global `platform_id`).
+    pub platform: Option<String>,
+    /// The mission or project (global `project`, else `mission`).
+    pub mission: Option<String>,
+}
+
+/// The CTD density profile and the glider's name of a basestation file.
+pub fn glider_facts(path: &Path) -> Result<GliderFacts, IoError> {
+    let f = Nc::open(path)?;
+    let attr = |n: &str| {
+        f.nc.global_attribute(n)
+            .ok()
+            .and_then(|a| a.value.as_string())
+            .map(|s| s.trim_matches(char::from(0)).trim().to_string())
+            .filter(|s| !s.is_empty())
+    };
+    let mut out = GliderFacts {
+        platform: attr("platform_id"),
+        mission: attr("project").or_else(|| attr("mission")),
+        ..Default::default()
+    };
+    let var = ["density_insitu", "density"]
+        .into_iter()
+        .find(|v| f.has(v));
+    if let (Some(var), true) = (var, f.has("ctd_depth")) {
+        let (z, r) = (f.values("ctd_depth")?, f.values(var)?);
+        if z.len() == r.len() {
+            out.ctd_density = z.into_iter().zip(r).collect();
+            out.density_variable = Some(var.to_string());
+        }
+    }
+    Ok(out)
 }
 
 /// The file's vehicle constants: every numeric `sg_cal_NAME` as (NAME, value).

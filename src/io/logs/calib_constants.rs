@@ -173,12 +173,15 @@ impl CalibConstants {
         }
     }
 
-    /// The first commented-out number (`FM_ignore`-labelled first).
+    /// The commented-out number in force: the last one in the file, as
+    /// MATLAB would take it were the lines live (pilots append each new
+    /// flight-model regression below the older ones).
     pub fn commented_number(&self, name: &str) -> Option<(f64, usize)> {
         self.commented
             .get(name)?
             .iter()
-            .find_map(|a| self.number(name, a).ok().map(|v| (v, a.line)))
+            .filter_map(|a| self.number(name, a).ok().map(|v| (v, a.line)))
+            .max_by_key(|a| a.1)
     }
 
     /// A text value (`id_str='561'`).
@@ -202,8 +205,10 @@ mod tests {
         assert_eq!(c.active_number("mass").unwrap(), Some((53.959, 1)));
         assert_eq!(c.active_number("volmax").unwrap(), None);
         assert_eq!(c.commented_number("volmax"), Some((53109.0, 2)));
-        // The FM_ignore-labelled value comes first, though later in the file.
+        // The last assignment in the file is the one in force.
         assert_eq!(c.commented_number("glider_length"), Some((1.8, 4)));
+        let two = CalibConstants::parse("% hd_a=1e-3;% FM_ignore\n%  hd_a = 3e-3;\n", "c.m");
+        assert_eq!(two.commented_number("hd_a"), Some((3e-3, 2)));
         assert_eq!(c.text("id_str").as_deref(), Some("5;61"));
         assert_eq!(c.active_number("rho0").unwrap(), Some((1028.0, 5)));
         assert_eq!(c.commented_number("x"), Some((1.0, 5)));
@@ -221,27 +226,53 @@ pub struct LogFacts {
     pub device_ma: Vec<(String, f64)>,
     /// `$SENSORS` names with mean current (mA) and on-time (s).
     pub sensors: Vec<(String, f64, f64)>,
-    /// Battery volts (`$24V_AH`).
-    pub volts: Option<f64>,
+    /// The battery counters per pack (each device's volts).
+    pub packs: super::seaglider::PackCounters,
     /// Pitch A/D counts per s (`$PITCH_AD_RATE`) and cm per count (`$PITCH_CNV`).
     pub pitch_rate: Option<(f64, f64)>,
+    /// The depth the glider aborts a dive at (`$D_ABORT`), m.
+    pub d_abort_m: Option<f64>,
+    /// The pilot's flight parameters (`$HD_A`, `$HD_B`, `$HD_C`) as
+    /// (`hd_a`, value), ...
+    pub pilot: Vec<(String, f64)>,
     /// The dive as read (devices, `$GC` moves, records).
     pub dive: Option<crate::logs::Dive>,
     /// The `.nc`'s vehicle constants (`sg_cal_NAME`), when the log is a `.nc`.
     pub sg_cal: Vec<(String, f64)>,
+    /// The `.nc`'s CTD density profile and glider name (empty for a `.log`).
+    pub glider: super::basestation::GliderFacts,
+    /// The buoyancy moves (`$GC`) of this dive and of any further dives given.
+    pub pump_moves: Vec<crate::logs::PumpMove>,
 }
 
 impl LogFacts {
+    /// Adds what further dives of the same glider say: their CTD records
+    /// (a deeper profile), their buoyancy moves (the pump's lines over more
+    /// depths) and their `$D_ABORT` (the deepest the pilot allowed).
+    pub fn add_dive(&mut self, other: LogFacts) {
+        self.glider.ctd_density.extend(other.glider.ctd_density);
+        if self.glider.density_variable.is_none() {
+            self.glider.density_variable = other.glider.density_variable;
+        }
+        self.pump_moves.extend(other.pump_moves);
+        self.d_abort_m = match (self.d_abort_m, other.d_abort_m) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        self.file = format!("{} (+ {})", self.file, other.file);
+    }
+
     /// Reads a `.log` (with its `.eng` beside it) or a basestation `.nc`.
     pub fn read(path: &Path) -> Result<Self, IoError> {
         let is_nc = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("nc"));
-        let (lf, raw, sg_cal) = if is_nc {
+        let (lf, raw, sg_cal, glider) = if is_nc {
             (
                 super::basestation::log_lines(path)?,
                 super::basestation::read_dive(path, &super::ReadOptions::default())?,
                 super::basestation::calib_constants(path)?,
+                super::basestation::glider_facts(path)?,
             )
         } else {
             let (eng, log) = (path.with_extension("eng"), path.with_extension("log"));
@@ -251,6 +282,7 @@ impl LogFacts {
                 lf,
                 super::seaglider::read_pair(&eng, &log, 0.0)?,
                 Vec::new(),
+                Default::default(),
             )
         };
         let table = |names: &str, ma: &str| -> Result<Vec<(String, f64, f64)>, IoError> {
@@ -270,6 +302,12 @@ impl LogFacts {
                 })
                 .collect())
         };
+        let mut pilot = Vec::new();
+        for n in ["HD_A", "HD_B", "HD_C"] {
+            if let Some(x) = lf.scalar(n)? {
+                pilot.push((n.to_ascii_lowercase(), x));
+            }
+        }
         Ok(Self {
             file: path.display().to_string(),
             device_ma: table("DEVICES", "DEVICE_MAMPS")?
@@ -277,30 +315,46 @@ impl LogFacts {
                 .map(|(n, a, _)| (n, a))
                 .collect(),
             sensors: table("SENSORS", "SENSOR_MAMPS")?,
-            volts: lf.counter("24V_AH")?.map(|c| c.0),
+            packs: lf.pack_counters()?,
             pitch_rate: match (lf.scalar("PITCH_AD_RATE")?, lf.scalar("PITCH_CNV")?) {
                 (Some(r), Some(c)) => Some((r, c)),
                 _ => None,
             },
+            d_abort_m: lf.scalar("D_ABORT")?.filter(|d| *d > 0.0),
+            pilot,
+            pump_moves: raw
+                .dive
+                .devices
+                .as_ref()
+                .map(|d| d.pump_moves.clone())
+                .unwrap_or_default(),
             dive: Some(raw.dive),
             sg_cal,
+            glider,
         })
     }
 }
 
-/// A Seaglider vehicle file from its constants (and a dive's log), with a
-/// warning for every value that had to be defaulted or was taken from a
-/// commented-out line. Defaults are the built-in `seaglider` (SG561).
+/// A Seaglider vehicle file from its constants (`c`, the `.m`) and a dive's
+/// log (a `.nc` alone will do: its `sg_cal_*` are the constants), with the
+/// warnings: one line per kind of value that did not come from an active
+/// assignment (the `.nc`'s, commented-out lines', defaulted ones).
+/// Defaults are the built-in `seaglider` (SG561).
 pub fn seaglider_vehicle(
-    c: &CalibConstants,
+    c: Option<&CalibConstants>,
     log: Option<&LogFacts>,
 ) -> Result<(crate::model::Vehicle, Vec<String>), IoError> {
+    if c.is_none() && log.is_none_or(|l| l.sg_cal.is_empty()) {
+        return Err(IoError::NotFound(
+            "no constants: give the glider's sg_calib_constants.m or a basestation .nc with --log (its sg_cal_* are the constants)".into(),
+        ));
+    }
     let mut v = crate::model::Vehicle::builtin("seaglider").expect("built-in seaglider");
     let base = v.clone();
     let mut cs = Constants {
         c,
         log,
-        warn: Vec::new(),
+        ..Default::default()
     };
     let mass = cs.get("mass")?;
     let rho0 = cs.get("rho0")?;
@@ -309,42 +363,64 @@ pub fn seaglider_vehicle(
     let rho0 = match rho0 {
         Some(r) => cs.range("rho0", r, 990.0, 1060.0)?,
         None => {
-            cs.defaulted(
-                "rho0 (for the lift and drag mapping)",
-                "1028.025 kg/m^3".into(),
-            );
+            cs.defaulted("rho0 (for the lift and drag mapping)", "1028.025 kg/m^3");
             1028.025
         }
     };
     let l = match length {
         Some(x) => cs.range("glider_length", x, 0.5, 5.0)?,
         None => {
-            cs.defaulted("glider_length", "1.8 m".into());
+            cs.defaulted("glider_length", "1.8 m");
             1.8
         }
     };
     hydrodynamics(&mut cs, &mut v, &base, rho0, l, (hd_a, hd_b, hd_c))?;
     mass_and_ballast(&mut cs, &mut v, &base, mass, rho0)?;
     pumps(&mut cs, &mut v, &base)?;
+    let volmax = cs.get("volmax")?;
     if let Some(t) = cs.get("therm_expan")? {
-        cs.warn.push(format!(
-            "therm_expan = {t}: not used (the model has no hull thermal expansion)"
+        cs.notes.push(format!(
+            "therm_expan = {t} /degC: not modelled (the hull's {:.1} cc per degC of water colder than temp_ref; no temperature in the model)",
+            t * volmax.unwrap_or(0.0)
         ));
     }
-    from_log(&mut v, &base, log, &mut cs.warn);
-    let id = c.text("id_str").unwrap_or_default();
-    v.name = if id.is_empty() {
-        "Seaglider".into()
-    } else {
-        format!("Seaglider SG{id}")
-    };
+    from_log(&mut cs, &mut v, &base);
+    environment(&mut cs, &mut v, &base);
+    let name = glider_name(c, log);
+    v.name = name;
     v.description = format!(
-        "Made by glider-plan vehicle from-seaglider from {}{} (K_L, K_D, K_D0 from hd_a, hd_c, hd_b with rho0 = {rho0} kg/m^3 and l = {l} m, K_D0 at 0.25 m/s; see docs/validation.md). Defaulted or commented-out values: {}.",
-        c.file,
-        log.map(|l| format!(" and {}", l.file)).unwrap_or_default(),
-        cs.warn.len()
+        "Made by glider-plan vehicle from-seaglider from {} (K_L, K_D, K_D0 from hd_a, hd_c, hd_b with rho0 = {rho0} kg/m^3 and l = {l} m, K_D0 at 0.25 m/s; see docs/validation.md). Defaulted: {}.",
+        [c.map(|c| c.file.clone()), log.map(|l| l.file.clone())]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>()
+            .join(" and "),
+        if cs.defaulted.is_empty() {
+            "nothing".to_string()
+        } else {
+            cs.defaulted.join(", ")
+        }
     );
-    Ok((v, cs.warn))
+    Ok((v, cs.warnings()))
+}
+
+/// "Seaglider SG249 (NANOOS Apr-2024)": the `.nc`'s `platform_id` and
+/// project, else the `.m`'s `id_str` and `mission_title`.
+fn glider_name(c: Option<&CalibConstants>, log: Option<&LogFacts>) -> String {
+    let g = log.map(|l| &l.glider);
+    let id = g
+        .and_then(|g| g.platform.clone())
+        .or_else(|| c.and_then(|c| c.text("id_str")).map(|s| format!("SG{s}")))
+        .filter(|s| !s.is_empty());
+    let mission = g
+        .and_then(|g| g.mission.clone())
+        .or_else(|| c.and_then(|c| c.text("mission_title")))
+        .filter(|s| !s.is_empty());
+    match (id, mission) {
+        (Some(i), Some(m)) => format!("Seaglider {i} ({m})"),
+        (Some(i), None) => format!("Seaglider {i}"),
+        _ => "Seaglider".into(),
+    }
 }
 
 /// The Seaglider flight model (Eriksen et al. 2001) as the ECM's lift and
@@ -366,7 +442,7 @@ fn hydrodynamics(
         Some(a) => h.k_l_kg_per_m_rad = rho0 * l * l * cs.range("hd_a", a, 1e-5, 1.0)? * deg / 2.0,
         None => cs.defaulted(
             "hydrodynamics.k_l_kg_per_m_rad",
-            base.hydrodynamics.k_l_kg_per_m_rad.to_string(),
+            base.hydrodynamics.k_l_kg_per_m_rad,
         ),
     }
     match hd_c {
@@ -375,7 +451,7 @@ fn hydrodynamics(
         }
         None => cs.defaulted(
             "hydrodynamics.k_d_kg_per_m_rad2",
-            base.hydrodynamics.k_d_kg_per_m_rad2.to_string(),
+            base.hydrodynamics.k_d_kg_per_m_rad2,
         ),
     }
     match hd_b {
@@ -389,11 +465,10 @@ fn hydrodynamics(
                 * (rho0 * V_REF_MPS * V_REF_MPS / 2.0).powf(-0.25)
                 / 2.0
         }
-        None => cs.defaulted(
-            "hydrodynamics.k_d0_kg_per_m",
-            base.hydrodynamics.k_d0_kg_per_m.to_string(),
-        ),
+        None => cs.defaulted("hydrodynamics.k_d0_kg_per_m", base.hydrodynamics.k_d0_kg_per_m),
     }
+    // The stall limit of this glider's own lift and drag (docs/margins.md).
+    v.limits.max_attack_deg = Some((v.derived_max_attack_deg() * 10.0).floor() / 10.0);
     Ok(())
 }
 
@@ -409,15 +484,12 @@ fn mass_and_ballast(
         Some(m) => {
             let m = cs.range("mass", m, 10.0, 500.0)?;
             v.mass.stationary_mass_kg = m - v.mass.moving_mass_kg;
-            cs.warn.push(format!(
-                "mass.moving_mass_kg = {}: defaulted (the battery pack; not in the constants), stationary mass = mass - that",
-                v.mass.moving_mass_kg
-            ));
+            cs.defaulted(
+                "mass.moving_mass_kg (the battery pack; stationary mass = mass - that)",
+                v.mass.moving_mass_kg,
+            );
         }
-        None => cs.defaulted(
-            "mass.stationary_mass_kg",
-            base.mass.stationary_mass_kg.to_string(),
-        ),
+        None => cs.defaulted("mass.stationary_mass_kg", base.mass.stationary_mass_kg),
     }
     match (cs.get("volmax")?, cs.get("abs_compress")?) {
         (Some(vol), Some(k)) => {
@@ -428,7 +500,7 @@ fn mass_and_ballast(
         }
         _ => cs.defaulted(
             "mass.hull_compressibility_m3_per_m (needs volmax and abs_compress)",
-            base.mass.hull_compressibility_m3_per_m.to_string(),
+            base.mass.hull_compressibility_m3_per_m,
         ),
     }
     match (
@@ -442,32 +514,55 @@ fn mass_and_ballast(
         }
         _ => cs.defaulted(
             "limits.ballast_max_kg (needs vbd_min_cnts, vbd_max_cnts, vbd_cnts_per_cc)",
-            base.limits.ballast_max_kg.to_string(),
+            base.limits.ballast_max_kg,
         ),
     }
     Ok(())
 }
 
-/// The pump's power and flow lines.
+/// The pump's power and flow lines: the constants' when active (or the
+/// `.nc`'s), else the dive's own `$GC` moves, else commented-out lines.
 fn pumps(
     cs: &mut Constants,
     v: &mut crate::model::Vehicle,
     base: &crate::model::Vehicle,
 ) -> Result<(), IoError> {
+    let names = [
+        "pump_power_intercept",
+        "pump_power_slope",
+        "pump_rate_intercept",
+        "pump_rate_slope",
+    ];
+    let live = names.iter().all(|n| cs.live(n));
+    let moves = cs.log.map(|l| l.pump_moves.as_slice()).unwrap_or_default();
+    if !live && let Some(fit) = crate::logs::own_vehicle::pump_lines(moves) {
+        v.power.pump_power = fit.power;
+        v.power.pump_flow = fit.flow;
+        cs.notes.push(format!(
+            "pump lines from the dive's own $GC table ({} pumping moves at {:.0}-{:.0} m): {:.2} W + {:.5} W/m, {:.3} cc/s + {:.6} cc/s/m",
+            fit.moves,
+            fit.depth_range_m.0,
+            fit.depth_range_m.1,
+            fit.power.intercept_w,
+            fit.power.slope_w_per_m,
+            fit.flow.intercept_m3_per_s * 1e6,
+            fit.flow.slope_m3_per_s_per_m * 1e6
+        ));
+        return Ok(());
+    }
     let p = &mut v.power;
-    match (cs.get("pump_power_intercept")?, cs.get("pump_power_slope")?) {
+    match (cs.get(names[0])?, cs.get(names[1])?) {
         (Some(a), Some(b)) => {
-            p.pump_power.intercept_w = cs.range("pump_power_intercept", a, 0.01, 500.0)?;
-            p.pump_power.slope_w_per_m = cs.range("pump_power_slope", b, -1.0, 1.0)?;
+            p.pump_power.intercept_w = cs.range(names[0], a, 0.01, 500.0)?;
+            p.pump_power.slope_w_per_m = cs.range(names[1], b, -1.0, 1.0)?;
         }
         _ => cs.defaulted("power.pump_power", format!("{:?}", base.power.pump_power)),
     }
-    match (cs.get("pump_rate_intercept")?, cs.get("pump_rate_slope")?) {
+    match (cs.get(names[2])?, cs.get(names[3])?) {
         (Some(a), Some(b)) => {
             // cc/s and cc/s per dbar.
-            p.pump_flow.intercept_m3_per_s =
-                cs.range("pump_rate_intercept", a, 1e-3, 100.0)? * 1e-6;
-            p.pump_flow.slope_m3_per_s_per_m = cs.range("pump_rate_slope", b, -1.0, 1.0)? * 1e-6;
+            p.pump_flow.intercept_m3_per_s = cs.range(names[2], a, 1e-3, 100.0)? * 1e-6;
+            p.pump_flow.slope_m3_per_s_per_m = cs.range(names[3], b, -1.0, 1.0)? * 1e-6;
         }
         _ => cs.defaulted("power.pump_flow", format!("{:?}", base.power.pump_flow)),
     }
@@ -475,94 +570,170 @@ fn pumps(
 }
 
 /// The constants of a `.m` file (and a dive's log) as `seaglider_vehicle`
-/// reads them, with the warnings so far.
+/// reads them, with where each value came from so far.
+#[derive(Default)]
 struct Constants<'a> {
-    c: &'a CalibConstants,
+    c: Option<&'a CalibConstants>,
     log: Option<&'a LogFacts>,
-    warn: Vec<String>,
+    /// `name = value` taken from the `.nc`'s sg_cal_* though a `.m` was given.
+    from_nc: Vec<String>,
+    /// `name = value` taken from the log's `$HD_*` (the pilot's).
+    from_pilot: Vec<String>,
+    /// `name = value (line N)` taken from commented-out lines.
+    commented: Vec<String>,
+    /// `path = value` defaulted.
+    defaulted: Vec<String>,
+    /// Other notes, one line each.
+    notes: Vec<String>,
 }
 
 impl Constants<'_> {
-    /// The log's `sg_cal_<name>` and the log's file name.
-    fn sg_cal(&self, n: &str) -> Option<(f64, String)> {
-        self.log.and_then(|l| {
-            l.sg_cal
-                .iter()
-                .find(|(k, _)| k == n)
-                .map(|(_, x)| (*x, l.file.clone()))
-        })
+    /// The log's `sg_cal_<name>`.
+    fn sg_cal(&self, n: &str) -> Option<f64> {
+        self.log
+            .and_then(|l| l.sg_cal.iter().find(|(k, _)| k == n).map(|(_, x)| *x))
     }
 
-    /// A constant: active in the .m, else the .nc's sg_cal_*, else commented out.
+    /// True when `name` is assigned live: in the `.m` or the `.nc`'s sg_cal_*.
+    fn live(&self, name: &str) -> bool {
+        self.c.is_some_and(|c| c.active.contains_key(name)) || self.sg_cal(name).is_some()
+    }
+
+    /// A constant: active in the .m, else (hd_a, hd_b, hd_c) the pilot's
+    /// `$HD_*` the glider flies by, else the .nc's sg_cal_*, else the
+    /// latest commented-out one. The basestation's sg_cal_hd_* are its
+    /// per-dive flight-model regression (SG561's hd_a 0.00089 on dive 5,
+    /// 0.0028 on dive 6), not the glider's settings.
     fn get(&mut self, name: &str) -> Result<Option<f64>, IoError> {
-        let c = self.c;
-        if let Some((x, _)) = c.active_number(name)? {
+        if let Some(c) = self.c
+            && let Some((x, _)) = c.active_number(name)?
+        {
             return Ok(Some(x));
         }
-        if let Some((x, f)) = self.sg_cal(name) {
-            self.warn.push(format!(
-                "{name} = {x}: not in {}; taken from {f}'s sg_cal_{name}",
-                c.file
-            ));
+        if let Some(x) = self
+            .log
+            .and_then(|l| l.pilot.iter().find(|(k, _)| k == name).map(|(_, x)| *x))
+        {
+            self.from_pilot.push(format!("{name} = {x}"));
             return Ok(Some(x));
         }
-        if let Some((x, line)) = c.commented_number(name) {
-            self.warn.push(format!(
-                "{name} = {x}: taken from a commented-out line ({}:{line}); the basestation does not use it",
-                c.file
-            ));
+        if let Some(x) = self.sg_cal(name) {
+            if self.c.is_some() {
+                self.from_nc.push(format!("{name} = {x}"));
+            }
+            return Ok(Some(x));
+        }
+        if let Some(c) = self.c
+            && let Some((x, line)) = c.commented_number(name)
+        {
+            self.commented.push(format!("{name} = {x} (line {line})"));
             return Ok(Some(x));
         }
         Ok(None)
     }
 
-    fn defaulted(&mut self, path: &str, value: String) {
-        self.warn.push(format!(
-            "{path} = {value}: defaulted (built-in seaglider, SG561)"
-        ));
+    fn defaulted(&mut self, path: &str, value: impl std::fmt::Display) {
+        self.defaulted.push(format!("{path} = {value}"));
+    }
+
+    /// The grouped warnings: one line per source.
+    fn warnings(self) -> Vec<String> {
+        let mut w = Vec::new();
+        let (m, l) = (
+            self.c.map(|c| c.file.clone()).unwrap_or_default(),
+            self.log.map(|l| l.file.clone()).unwrap_or_default(),
+        );
+        if !self.from_nc.is_empty() {
+            w.push(format!(
+                "from {l}'s sg_cal_* (not assigned in {m}): {}",
+                self.from_nc.join(", ")
+            ));
+        }
+        if !self.from_pilot.is_empty() {
+            w.push(format!(
+                "from {l}'s pilot settings $HD_* (what the glider flies by; not assigned in the constants): {}",
+                self.from_pilot.join(", ")
+            ));
+        }
+        if !self.commented.is_empty() {
+            w.push(format!(
+                "from commented-out lines of {m} (the last of each, the one in force were it live; the basestation does not use them): {}",
+                self.commented.join(", ")
+            ));
+        }
+        if !self.defaulted.is_empty() {
+            w.push(format!(
+                "defaulted (not in this glider's files; the built-in seaglider's, SG561's): {}",
+                self.defaulted.join("; ")
+            ));
+        }
+        w.extend(self.notes);
+        w
     }
 
     /// `x` if in lo..=hi, else an error on the constant's line.
     fn range(&self, name: &str, x: f64, lo: f64, hi: f64) -> Result<f64, IoError> {
-        let c = self.c;
         if (lo..=hi).contains(&x) {
-            Ok(x)
-        } else {
-            let line = c
-                .active
-                .get(name)
-                .map(|a| a.line)
-                .or_else(|| {
-                    c.commented
-                        .get(name)
-                        .and_then(|a| a.first())
-                        .map(|a| a.line)
-                })
-                .unwrap_or(0);
-            Err(bad(
-                &c.file,
-                line,
-                name,
-                format!("{x} is outside {lo}..{hi}"),
-            ))
+            return Ok(x);
         }
+        let message = format!("{x} is outside {lo}..{hi}");
+        let Some(c) = self.c.filter(|c| {
+            c.active.contains_key(name) || (self.sg_cal(name).is_none() && c.commented.contains_key(name))
+        }) else {
+            let file = self.log.map(|l| l.file.clone()).unwrap_or_default();
+            return Err(bad(&file, 0, &format!("sg_cal_{name}"), message));
+        };
+        let line = c
+            .active
+            .get(name)
+            .map(|a| a.line)
+            .or_else(|| c.commented_number(name).map(|a| a.1))
+            .unwrap_or(0);
+        Err(bad(&c.file, line, name, message))
     }
 }
 
-/// The powers and sensors a dive's log gives.
-fn from_log(
-    v: &mut crate::model::Vehicle,
-    base: &crate::model::Vehicle,
-    log: Option<&LogFacts>,
-    warn: &mut Vec<String>,
-) {
+/// The density profile from the glider's own CTD (the `.nc`), and the
+/// rated depth from `$D_ABORT`.
+fn environment(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::model::Vehicle) {
+    let log = cs.log;
+    match log.and_then(|l| l.d_abort_m) {
+        Some(d) => v.limits.rated_depth_m = Some(d),
+        None => cs.defaulted(
+            "limits.rated_depth_m (no $D_ABORT)",
+            base.limits.rated_depth_m.unwrap_or(0.0),
+        ),
+    }
+    let extend = v.limits.rated_depth_m.unwrap_or(0.0);
+    let table = log.and_then(|l| {
+        crate::logs::own_vehicle::density_profile(&l.glider.ctd_density, 10.0, extend)
+    });
+    match (table, log) {
+        (Some(t), Some(l)) => {
+            let deepest = t.depth_m.iter().rev().nth(1).copied().unwrap_or(0.0);
+            cs.notes.push(format!(
+                "density from the glider's own CTD ({}'s {}): {:.1} kg/m^3 at the surface, {:.1} at {:.0} m; continued on its deepest 100 m's gradient to {:.0} m ({:.1})",
+                l.file,
+                l.glider.density_variable.as_deref().unwrap_or("density"),
+                t.density_kg_per_m3[0],
+                t.density_kg_per_m3[t.density_kg_per_m3.len() - 2],
+                deepest,
+                t.depth_m.last().copied().unwrap_or(0.0),
+                t.density_kg_per_m3.last().copied().unwrap_or(0.0),
+            ));
+            v.environment.density = crate::model::DensityModel::Table(t);
+        }
+        _ => cs.defaulted(
+            "environment.density (no CTD density in the log: give the dive's .nc)",
+            "1027.3 + 0.0045 z kg/m^3",
+        ),
+    }
+}
+
+/// The powers and sensors a dive's log gives, each device at its pack's volts.
+fn from_log(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::model::Vehicle) {
     use crate::logs::DeviceRole;
-    let default = |warn: &mut Vec<String>, path: &str, value: String| {
-        warn.push(format!(
-            "{path} = {value}: defaulted (built-in seaglider, SG561; give --log)"
-        ));
-    };
-    let Some(l) = log else {
+    let Some(l) = cs.log else {
         for (p, x) in [
             ("power.valve_power_w", base.power.valve_power_w),
             ("power.valve_flow_m3_per_s", base.power.valve_flow_m3_per_s),
@@ -577,15 +748,26 @@ fn from_log(
             ("power.control_power_w", base.power.control_power_w),
             ("power.comms_power_w", base.power.comms_power_w),
         ] {
-            default(warn, p, x.to_string());
+            cs.defaulted(&format!("{p} (give --log)"), x);
         }
-        default(warn, "sensors", format!("{} of SG561", base.sensors.len()));
+        cs.defaulted("sensors (give --log)", format!("{} of SG561", base.sensors.len()));
         return;
     };
-    let volts = l.volts.unwrap_or_else(|| {
-        warn.push("battery volts: no $24V_AH in the log; 14.5 V assumed".into());
-        14.5
-    });
+    if l.packs.high.is_none() {
+        cs.notes
+            .push("battery volts: no $24V_AH in the log; 14.5 V assumed".into());
+    }
+    let volts = |role: DeviceRole| match l.packs.volts(role) {
+        x if x > 0.0 => x,
+        _ => 14.5,
+    };
+    if l.packs.two_packs {
+        cs.notes.push(format!(
+            "two battery packs: motors at {:.2} V ($24V_AH), electronics, sensors and radio at {:.2} V ($10V_AH)",
+            volts(DeviceRole::Pump),
+            volts(DeviceRole::Control)
+        ));
+    }
     let ma = |pred: &dyn Fn(&str) -> bool| {
         l.device_ma
             .iter()
@@ -593,31 +775,23 @@ fn from_log(
             .map(|(_, a)| *a)
             .fold(None, |m: Option<f64>, a| Some(m.map_or(a, |m| m.max(a))))
     };
+    let role_ma = |r: DeviceRole| ma(&|n| super::device_role(n) == r);
     let p = &mut v.power;
-    match ma(&|n| super::device_role(n) == DeviceRole::Valve) {
-        Some(a) => p.valve_power_w = a * 1e-3 * volts,
-        None => default(
-            warn,
-            "power.valve_power_w",
-            base.power.valve_power_w.to_string(),
-        ),
+    match role_ma(DeviceRole::Valve) {
+        Some(a) => p.valve_power_w = a * 1e-3 * volts(DeviceRole::Valve),
+        None => cs.defaulted("power.valve_power_w", base.power.valve_power_w),
     }
-    match ma(&|n| super::device_role(n) == DeviceRole::Comms).filter(|a| *a > 0.0) {
-        Some(a) => p.comms_power_w = a * 1e-3 * volts,
-        None => default(
-            warn,
-            "power.comms_power_w",
-            base.power.comms_power_w.to_string(),
+    match role_ma(DeviceRole::Comms).filter(|a| *a > 0.0) {
+        Some(a) => p.comms_power_w = a * 1e-3 * volts(DeviceRole::Comms),
+        None => cs.defaulted(
+            "power.comms_power_w (no Iridium current in this dive's log)",
+            base.power.comms_power_w,
         ),
     }
     match l.pitch_rate {
         // counts/s x cm/count.
         Some((r, c)) if r > 0.0 && c != 0.0 => p.pitch_mass_speed_mps = r * c.abs() * 1e-2,
-        _ => default(
-            warn,
-            "power.pitch_mass_speed_mps",
-            base.power.pitch_mass_speed_mps.to_string(),
-        ),
+        _ => cs.defaulted("power.pitch_mass_speed_mps", base.power.pitch_mass_speed_mps),
     }
     let dive = l.dive.as_ref();
     let moves = dive.and_then(|d| d.devices.as_ref());
@@ -625,12 +799,11 @@ fn from_log(
         .map(|m| m.pitch_moves.iter().filter(|m| m.power_w > 0.0).collect())
         .unwrap_or_default();
     if pitch.is_empty() {
-        match ma(&|n| super::device_role(n) == DeviceRole::Pitch) {
-            Some(a) => p.pitch_motor_power.intercept_w = a * 1e-3 * volts,
-            None => default(
-                warn,
+        match role_ma(DeviceRole::Pitch) {
+            Some(a) => p.pitch_motor_power.intercept_w = a * 1e-3 * volts(DeviceRole::Pitch),
+            None => cs.defaulted(
                 "power.pitch_motor_power.intercept_w",
-                base.power.pitch_motor_power.intercept_w.to_string(),
+                base.power.pitch_motor_power.intercept_w,
             ),
         }
     } else {
@@ -648,11 +821,7 @@ fn from_log(
         })
         .unwrap_or_default();
     if bleeds.is_empty() {
-        default(
-            warn,
-            "power.valve_flow_m3_per_s",
-            base.power.valve_flow_m3_per_s.to_string(),
-        );
+        cs.defaulted("power.valve_flow_m3_per_s", base.power.valve_flow_m3_per_s);
     } else {
         let t: f64 = bleeds.iter().map(|m| m.duration_s).sum();
         p.valve_flow_m3_per_s = bleeds.iter().map(|m| -m.volume_m3).sum::<f64>() / t;
@@ -666,32 +835,53 @@ fn from_log(
     if span > 0.0 && control > 0.0 {
         p.control_power_w = control / span;
     } else {
-        default(
-            warn,
-            "power.control_power_w",
-            base.power.control_power_w.to_string(),
-        );
+        cs.defaulted("power.control_power_w", base.power.control_power_w);
     }
-    // Sensors: power while on; one 1 s sample per (depth profiled / on-time).
-    let profiled = 2.0 * dive.map(|d| d.max_depth_m()).unwrap_or(0.0);
+    sensors(cs, v, base, l, volts(DeviceRole::Sensor));
+}
+
+/// The log's sensors, each continuous at its mean power over the dive's
+/// flight (its power while on times its on-time over the flight time):
+/// the science file samples them in time, so their energy follows time.
+fn sensors(
+    cs: &mut Constants,
+    v: &mut crate::model::Vehicle,
+    base: &crate::model::Vehicle,
+    l: &LogFacts,
+    volts: f64,
+) {
+    let flight_s = l
+        .dive
+        .as_ref()
+        .and_then(|d| Some(d.samples.last()?.time_s - d.samples.first()?.time_s))
+        .unwrap_or(0.0);
+    let mut duties = Vec::new();
     let sensors: Vec<crate::model::vehicle::Sensor> = l
         .sensors
         .iter()
         .filter(|(_, a, s)| *a > 0.0 && *s > 0.0)
-        .map(|(n, a, s)| crate::model::vehicle::Sensor {
-            name: n.clone(),
-            power_w: a * 1e-3 * volts,
-            sample_depth_interval_m: if profiled > 0.0 { profiled / s } else { 0.0 },
-            sample_time_s: 1.0,
+        .map(|(n, a, s)| {
+            let (power_w, duty) =
+                crate::logs::own_vehicle::sensor_mean_power_w(a * 1e-3 * volts, *s, flight_s);
+            duties.push(format!("{n} {:.0} %", 100.0 * duty));
+            crate::model::vehicle::Sensor {
+                name: n.clone(),
+                power_w,
+                sample_depth_interval_m: 0.0,
+                sample_time_s: 0.0,
+            }
         })
         .collect();
     if sensors.is_empty() {
-        default(
-            warn,
-            "sensors",
-            format!("{} of SG561 (the log has no sensor on)", base.sensors.len()),
+        cs.defaulted(
+            "sensors (the log has no sensor on)",
+            format!("{} of SG561", base.sensors.len()),
         );
     } else {
+        cs.notes.push(format!(
+            "sensors continuous at their mean power over the dive's {flight_s:.0} s of flight (on-time / flight time: {})",
+            duties.join(", ")
+        ));
         v.sensors = sensors;
     }
 }

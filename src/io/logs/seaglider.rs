@@ -154,13 +154,28 @@ impl LogFile {
         }
     }
 
-    /// Names with their seconds and mA (`$DEVICES`-style triples).
+    /// The battery counters at this surfacing, per pack.
+    pub fn pack_counters(&self) -> Result<PackCounters, IoError> {
+        let high = self.counter("24V_AH")?;
+        let low = self.counter("10V_AH")?;
+        // A second pack is in use when it has a capacity or its counter runs.
+        let cap = self.scalar("AH0_10V")?.unwrap_or(0.0);
+        let two_packs = low.is_some_and(|(_, ah)| cap > 0.0 || ah > 0.0);
+        Ok(PackCounters {
+            high,
+            low,
+            two_packs,
+        })
+    }
+
+    /// Names with their seconds and mA (`$DEVICES`-style triples), each
+    /// device's energy at its pack's volts.
     pub(crate) fn device_table(
         &self,
         names: &str,
         secs: &str,
         mamps: &str,
-        volts: f64,
+        packs: &PackCounters,
         sensor: bool,
     ) -> Result<Vec<DeviceUse>, IoError> {
         let (Some(n), Some(s), Some(m)) = (self.get(names), self.get(secs), self.get(mamps)) else {
@@ -179,18 +194,56 @@ impl LogFile {
             .iter()
             .zip(sv.iter().zip(&mv))
             .filter(|(name, _)| name.as_str() != "nil")
-            .map(|(name, (s, ma))| DeviceUse {
-                name: name.clone(),
-                role: if sensor {
+            .map(|(name, (s, ma))| {
+                let role = if sensor {
                     DeviceRole::Sensor
                 } else {
                     device_role(name)
-                },
-                on_time_s: *s,
-                energy_j: s * ma * 1e-3 * volts,
+                };
+                DeviceUse {
+                    name: name.clone(),
+                    role,
+                    on_time_s: *s,
+                    energy_j: s * ma * 1e-3 * packs.volts(role),
+                }
             })
             .collect())
     }
+}
+
+/// A Seaglider's battery counters at one surfacing (`$24V_AH`, `$10V_AH`:
+/// volts and cumulative Ah). On a glider with two packs the motors (VBD,
+/// pitch, roll) draw from the high-voltage pack and the electronics,
+/// sensors and radio from the low-voltage one; with one pack (`$AH0_10V`
+/// 0 and its counter at 0) everything draws from the first.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PackCounters {
+    /// `$24V_AH` (volts, cumulative Ah).
+    pub high: Option<(f64, f64)>,
+    /// `$10V_AH` (volts, cumulative Ah).
+    pub low: Option<(f64, f64)>,
+    /// Both packs in use.
+    pub two_packs: bool,
+}
+
+impl PackCounters {
+    /// The volts a device of `role` runs at (0 without a counter).
+    pub fn volts(&self, role: DeviceRole) -> f64 {
+        let high = self.high.map_or(0.0, |c| c.0);
+        let low = self.low.filter(|_| self.two_packs).map(|c| c.0);
+        crate::logs::own_vehicle::device_volts(role, high, low)
+    }
+}
+
+/// The battery counters, per pack, of a dive's `.log` or basestation `.nc`
+/// (its `log_24V_AH`/`log_10V_AH`/`log_AH0_10V`).
+pub fn read_pack_counters(path: &Path) -> Result<PackCounters, IoError> {
+    let lf = if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("nc")) {
+        super::basestation::log_lines(path)?
+    } else {
+        LogFile::parse(&read_text(path)?, &path.display().to_string())
+    };
+    lf.pack_counters()
 }
 
 /// Reads one `.eng` + `.log` pair. `magnetic_variation_deg` is added to the
@@ -345,11 +398,10 @@ pub(crate) fn dive_from_log(
             "no surfacing fix after the dive",
         )
     })?;
-    let c24 = lf.counter("24V_AH")?;
-    let c10 = lf.counter("10V_AH")?;
-    let volts = c24.map(|c| c.0).unwrap_or(0.0);
-    let mut devices = lf.device_table("DEVICES", "DEVICE_SECS", "DEVICE_MAMPS", volts, false)?;
-    devices.extend(lf.device_table("SENSORS", "SENSOR_SECS", "SENSOR_MAMPS", volts, true)?);
+    let packs = lf.pack_counters()?;
+    let (c24, c10) = (packs.high, packs.low);
+    let mut devices = lf.device_table("DEVICES", "DEVICE_SECS", "DEVICE_MAMPS", &packs, false)?;
+    devices.extend(lf.device_table("SENSORS", "SENSOR_SECS", "SENSOR_MAMPS", &packs, true)?);
     let comms: f64 = devices
         .iter()
         .filter(|d| d.role == DeviceRole::Comms)

@@ -1,0 +1,231 @@
+//! A glider's own numbers from its dive records, for a vehicle made from
+//! its files (`vehicle from-seaglider`): the pump's power and flow lines
+//! from its buoyancy moves (the `$GC` table), a density profile from its
+//! own CTD, a sensor's duty from its on-time, and which battery pack a
+//! device draws from. Reading the files is `io`'s job; this module sees
+//! numbers.
+
+use super::{DeviceRole, PumpMove};
+use crate::model::ocean::DensityTable;
+use crate::model::vehicle::{PumpFlowLine, PumpPowerLine};
+
+/// The pump's lines fitted on a dive's pumping moves, with what they rest on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PumpLines {
+    /// Electrical power against depth, W and W/m.
+    pub power: PumpPowerLine,
+    /// Oil flow against depth, m^3/s and m^3/s/m.
+    pub flow: PumpFlowLine,
+    /// Pumping moves used.
+    pub moves: usize,
+    /// Depth range of those moves, m (shallowest, deepest).
+    pub depth_range_m: (f64, f64),
+}
+
+/// Least-squares line y = a + b x weighted by `w`; `b` = 0 when the x
+/// values span under `min_span` (a slope from one depth is noise).
+fn weighted_line(pts: &[(f64, f64, f64)], min_span: f64) -> (f64, f64) {
+    let sw: f64 = pts.iter().map(|p| p.2).sum();
+    let mx = pts.iter().map(|p| p.0 * p.2).sum::<f64>() / sw;
+    let my = pts.iter().map(|p| p.1 * p.2).sum::<f64>() / sw;
+    let (lo, hi) = pts
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.0), h.max(p.0))
+        });
+    if hi - lo < min_span {
+        return (my, 0.0);
+    }
+    let sxx: f64 = pts.iter().map(|p| p.2 * (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| p.2 * (p.0 - mx) * (p.1 - my)).sum();
+    let b = sxy / sxx;
+    (my - b * mx, b)
+}
+
+/// The pump's power and flow lines (P = a + b z, q = c + d z) from the
+/// pumping moves of a dive (oil pumped out, at least 1 s and 1 cc), each
+/// move weighted by its duration; `None` without such a move. With moves
+/// spanning under 50 m of depth the slopes are 0 (one depth gives no slope).
+pub fn pump_lines(moves: &[PumpMove]) -> Option<PumpLines> {
+    let used: Vec<&PumpMove> = moves
+        .iter()
+        .filter(|m| m.volume_m3 >= 1e-6 && m.duration_s >= 1.0 && m.power_w > 0.0)
+        .collect();
+    if used.is_empty() {
+        return None;
+    }
+    let p: Vec<_> = used
+        .iter()
+        .map(|m| (m.depth_m, m.power_w, m.duration_s))
+        .collect();
+    let q: Vec<_> = used
+        .iter()
+        .map(|m| (m.depth_m, m.volume_m3 / m.duration_s, m.duration_s))
+        .collect();
+    let (pa, pb) = weighted_line(&p, 50.0);
+    let (qa, qb) = weighted_line(&q, 50.0);
+    let lo = used.iter().map(|m| m.depth_m).fold(f64::INFINITY, f64::min);
+    let hi = used
+        .iter()
+        .map(|m| m.depth_m)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Some(PumpLines {
+        power: PumpPowerLine {
+            intercept_w: pa,
+            slope_w_per_m: pb,
+        },
+        flow: PumpFlowLine {
+            intercept_m3_per_s: qa,
+            slope_m3_per_s_per_m: qb,
+        },
+        moves: used.len(),
+        depth_range_m: (lo, hi),
+    })
+}
+
+/// A density profile from CTD records (depth m, density kg/m^3): the mean
+/// depth and density of each `bin_m` bin from the surface to the deepest record, the surface
+/// row the shallowest bin's, then one row at `extend_to_m` (when deeper)
+/// continued on the gradient of the deepest 100 m, so that a dive a little
+/// past the records is flown, not refused. Records outside 990-1060 kg/m^3
+/// or not finite are left out. `None` with fewer than two bins.
+pub fn density_profile(ctd: &[(f64, f64)], bin_m: f64, extend_to_m: f64) -> Option<DensityTable> {
+    let mut bins: std::collections::BTreeMap<i64, (f64, f64, usize)> = Default::default();
+    for &(z, r) in ctd {
+        if !(z.is_finite() && r.is_finite() && z >= 0.0 && (990.0..=1060.0).contains(&r)) {
+            continue;
+        }
+        let e = bins.entry((z / bin_m).floor() as i64).or_insert((0.0, 0.0, 0));
+        e.0 += z;
+        e.1 += r;
+        e.2 += 1;
+    }
+    let rows: Vec<(f64, f64)> = bins
+        .iter()
+        .map(|(_, (sz, sr, n))| (sz / *n as f64, sr / *n as f64))
+        .collect();
+    if rows.len() < 2 {
+        return None;
+    }
+    let mut depth_m = vec![0.0];
+    let mut rho = vec![rows[0].1];
+    for &(z, r) in rows.iter().filter(|r| r.0 > 0.0) {
+        depth_m.push(z);
+        rho.push(r);
+    }
+    let (zl, rl) = *rows.last()?;
+    if extend_to_m > zl {
+        let base = rows
+            .iter()
+            .rev()
+            .find(|(z, _)| *z <= zl - 100.0)
+            .copied()
+            .unwrap_or(rows[0]);
+        let g = if zl > base.0 {
+            (rl - base.1) / (zl - base.0)
+        } else {
+            0.0
+        };
+        depth_m.push(extend_to_m);
+        rho.push(rl + g.max(0.0) * (extend_to_m - zl));
+    }
+    Some(DensityTable {
+        depth_m,
+        density_kg_per_m3: rho,
+    })
+}
+
+/// A sensor's energy as the model costs it: on for `on_time_s` of a dive
+/// flown for `flight_s`, its mean power over the flight (power while on
+/// times its duty), W, and the duty. Sensors a Seaglider's science file
+/// samples every few seconds in each depth bin are on in proportion to
+/// time, so a continuous sensor at the duty-weighted power costs them as
+/// the device records do at any depth.
+pub fn sensor_mean_power_w(power_on_w: f64, on_time_s: f64, flight_s: f64) -> (f64, f64) {
+    let duty = if flight_s > 0.0 {
+        (on_time_s / flight_s).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    (power_on_w * duty, duty)
+}
+
+/// The pack a device draws from on a Seaglider with two packs: the motors
+/// (VBD pump and valve, pitch, roll) on the high-voltage pack, the
+/// electronics, sensors and radio on the low-voltage one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pack {
+    /// The motors' pack (`$24V_AH`).
+    High,
+    /// The electronics' pack (`$10V_AH`).
+    Low,
+}
+
+/// The pack of a device by its role.
+pub fn pack_of(role: DeviceRole) -> Pack {
+    match role {
+        DeviceRole::Pump | DeviceRole::Valve | DeviceRole::Pitch | DeviceRole::Roll => Pack::High,
+        DeviceRole::Comms | DeviceRole::Sensor | DeviceRole::Control => Pack::Low,
+    }
+}
+
+/// The battery volts a device of `role` runs at: its pack's when the
+/// glider has two packs (`low_v` given), else the one pack's.
+pub fn device_volts(role: DeviceRole, high_v: f64, low_v: Option<f64>) -> f64 {
+    match (pack_of(role), low_v) {
+        (Pack::Low, Some(v)) => v,
+        _ => high_v,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pump_lines_through_two_depths() {
+        // 20 W at the surface, 30 W at 1000 m; flow 1.2 cc/s and 1.0 cc/s.
+        let m = |z: f64, p: f64, q_cc: f64| PumpMove {
+            depth_m: z,
+            duration_s: 100.0,
+            volume_m3: q_cc * 100.0 * 1e-6,
+            power_w: p,
+        };
+        let l = pump_lines(&[m(0.0, 20.0, 1.2), m(1000.0, 30.0, 1.0)]).unwrap();
+        assert!((l.power.intercept_w - 20.0).abs() < 1e-9);
+        assert!((l.power.slope_w_per_m - 0.01).abs() < 1e-12);
+        assert!((l.flow.intercept_m3_per_s - 1.2e-6).abs() < 1e-15);
+        assert!((l.flow.slope_m3_per_s_per_m + 2e-10).abs() < 1e-18);
+        // One depth: no slope, the duration-weighted mean.
+        let one = pump_lines(&[m(990.0, 30.0, 1.0), m(995.0, 20.0, 1.0)]).unwrap();
+        assert_eq!(one.power.slope_w_per_m, 0.0);
+        assert!((one.power.intercept_w - 25.0).abs() < 1e-9);
+        // Bleeds are not pumping.
+        assert!(pump_lines(&[m(0.0, 20.0, -1.0)]).is_none());
+    }
+
+    #[test]
+    fn density_profile_bins_and_extends() {
+        // Linear 1025 + 0.005 z from 2 to 500 m.
+        let ctd: Vec<_> = (2..=500)
+            .map(|z| (z as f64, 1025.0 + 0.005 * z as f64))
+            .collect();
+        let t = density_profile(&ctd, 10.0, 600.0).unwrap();
+        assert_eq!(t.depth_m[0], 0.0);
+        assert_eq!(*t.depth_m.last().unwrap(), 600.0);
+        let r600 = *t.density_kg_per_m3.last().unwrap();
+        assert!((r600 - (1025.0 + 0.005 * 600.0)).abs() < 0.01, "{r600}");
+        let m = crate::model::DensityModel::Table(t);
+        assert!((m.density_kg_per_m3(255.0).unwrap() - 1026.275).abs() < 0.01);
+        assert!(density_profile(&[(1.0, 1025.0)], 10.0, 0.0).is_none());
+    }
+
+    #[test]
+    fn duty_and_packs() {
+        assert_eq!(sensor_mean_power_w(0.2, 50.0, 100.0), (0.1, 0.5));
+        assert_eq!(sensor_mean_power_w(0.2, 150.0, 100.0), (0.2, 1.0));
+        assert_eq!(device_volts(DeviceRole::Pump, 24.0, Some(10.0)), 24.0);
+        assert_eq!(device_volts(DeviceRole::Sensor, 24.0, Some(10.0)), 10.0);
+        assert_eq!(device_volts(DeviceRole::Comms, 14.6, None), 14.6);
+    }
+}
