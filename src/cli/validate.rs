@@ -226,7 +226,13 @@ fn json_report(
             })
         })
         .collect();
-    let num = |x: f64| if x.is_finite() { serde_json::json!(x) } else { serde_json::Value::Null };
+    let num = |x: f64| {
+        if x.is_finite() {
+            serde_json::json!(x)
+        } else {
+            serde_json::Value::Null
+        }
+    };
     let doc = serde_json::json!({
         "vehicle": vehicle,
         "dives_used": v.dives.len(),

@@ -95,7 +95,9 @@ pub fn density_profile(ctd: &[(f64, f64)], bin_m: f64, extend_to_m: f64) -> Opti
         if !(z.is_finite() && r.is_finite() && z >= 0.0 && (990.0..=1060.0).contains(&r)) {
             continue;
         }
-        let e = bins.entry((z / bin_m).floor() as i64).or_insert((0.0, 0.0, 0));
+        let e = bins
+            .entry((z / bin_m).floor() as i64)
+            .or_insert((0.0, 0.0, 0));
         e.0 += z;
         e.1 += r;
         e.2 += 1;

@@ -20,7 +20,13 @@ fn vehicle_and_validate(args: &[&str], logs: &str) -> (String, serde_json::Value
     let o = run(&a);
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     let made = stdout(&o);
-    let o = run(&["validate", logs, "--vehicle", out.to_str().unwrap(), "--json"]);
+    let o = run(&[
+        "validate",
+        logs,
+        "--vehicle",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     (made, json(&stdout(&o)))
 }
@@ -32,7 +38,7 @@ fn f(v: &serde_json::Value, k: &str) -> f64 {
 #[test]
 fn sg249_from_its_own_nc_alone_predicts_its_dives() {
     let d = shared_data().join("seaglider-sg249/nc");
-    let nc = d.join("p2490012.nc");
+    let nc = d.join("p2490015.nc");
     let (made, v) = vehicle_and_validate(&["--log", nc.to_str().unwrap()], d.to_str().unwrap());
     // Named after the glider, not SG561; its own pump line, density and depth.
     assert!(made.contains("Seaglider SG249 (NANOOS Apr-2024)"), "{made}");
@@ -57,7 +63,7 @@ fn sg249_from_its_own_nc_alone_predicts_its_dives() {
 #[test]
 fn sg561_from_its_own_files_predicts_its_dives() {
     let d = shared_data().join("seaglider-sg561");
-    let nc = d.join("nc/p5610005.nc");
+    let nc = d.join("nc/p5610009.nc");
     let m = d.join("sg_calib_constants.m");
     let (made, v) = vehicle_and_validate(
         &[m.to_str().unwrap(), "--log", nc.to_str().unwrap()],
@@ -70,7 +76,10 @@ fn sg561_from_its_own_files_predicts_its_dives() {
     let (with, without) = (f(&v, "mape_dac_pct"), f(&v, "mape_no_dac_pct"));
     assert!(with < 14.45, "{with} {v}");
     assert!(with < without, "{with} {without}");
-    assert_eq!((v["dives_read"].clone(), v["dives_used"].clone()), (8.into(), 7.into()));
+    assert_eq!(
+        (v["dives_read"].clone(), v["dives_used"].clone()),
+        (8.into(), 7.into())
+    );
 }
 
 #[test]
@@ -90,8 +99,13 @@ fn the_warnings_are_grouped_and_a_nc_in_place_of_the_m_is_named() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = stdout(&o);
-    // The latest regression (line 32), not the initial values (line 14).
-    assert!(text.contains("hd_a = 0.00379152 (line 32)"), "{text}");
+    // The last assignment in the file (line 30), not the earlier one (line 23);
+    // the hull's compressibility from the glider's sheet, not the .nc's.
+    assert!(text.contains("glider_length = 1.8 (line 30)"), "{text}");
+    assert!(
+        text.contains("abs_compress = 0.00000418 (line 19)"),
+        "{text}"
+    );
     // One line per source, not one per value.
     let warnings = text.lines().filter(|l| l.starts_with("warning:")).count();
     assert!(warnings <= 6, "{warnings}: {text}");
@@ -105,12 +119,12 @@ fn the_warnings_are_grouped_and_a_nc_in_place_of_the_m_is_named() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     // The stall limit from SG561's own lift and drag, the depth from $D_ABORT.
-    assert_eq!(v["limits"]["rated_depth_m"], 400.0);
+    assert_eq!(v["limits"]["rated_depth_m"], 700.0);
     let stall = v["limits"]["max_attack_deg"].as_f64().unwrap();
     assert!(stall > 1.0 && stall < 45.0, "{stall}");
     // A .nc where the .m goes: exit 2 saying what to do, no file written.
     let out2 = dir.path().join("w.json");
-    let nc = d.join("nc/p5610005.nc");
+    let nc = d.join("nc/p5610009.nc");
     let o = run(&[
         "vehicle",
         "from-seaglider",
@@ -139,7 +153,11 @@ fn device_records_at_their_packs_volts_add_up_to_the_counters() {
             .iter()
             .map(|u| u.energy_j)
             .sum();
-        assert!(rel(dev, e) < 0.01, "dive {}: {dev} J against {e} J", dive.id);
+        assert!(
+            rel(dev, e) < 0.01,
+            "dive {}: {dev} J against {e} J",
+            dive.id
+        );
     }
     let p = glider_plan::io::logs::seaglider::read_pack_counters(&d.join("p2490013.nc")).unwrap();
     assert!(!p.two_packs);

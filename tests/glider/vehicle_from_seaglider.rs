@@ -30,14 +30,12 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    // Values the .m holds only commented out are named, with their line.
+    // The pilot's $HD_* from the log; values the .m holds only commented
+    // out are named with their line (the last assignment, in force).
+    assert!(text.contains("hd_a = 0.0038360001"), "{text}");
+    assert!(text.contains("glider_length = 1.8 (line 30)"), "{text}");
     assert!(
-        text.contains("hd_a = 0.003836: taken from a commented-out line"),
-        "{text}"
-    );
-    assert!(text.contains("sg_calib_constants.m:14"), "{text}");
-    assert!(
-        text.contains("mass.moving_mass_kg = 10: defaulted"),
+        text.contains("mass.moving_mass_kg (the battery pack; stationary mass = mass - that) = 10"),
         "{text}"
     );
     let (a, b) = (json(&out), json(&repo().join("vehicles/seaglider.json")));
@@ -50,10 +48,6 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
         ("/hydrodynamics/k_d0_kg_per_m", 0.006),
         ("/limits/ballast_max_kg", 0.005),
         ("/mass/hull_compressibility_m3_per_m", 1e-10),
-        ("/power/pump_power/intercept_w", 1e-12),
-        ("/power/pump_power/slope_w_per_m", 1e-12),
-        ("/power/pump_flow/intercept_m3_per_s", 1e-18),
-        ("/power/pump_flow/slope_m3_per_s_per_m", 1e-20),
         ("/power/pitch_mass_speed_mps", 2e-5),
     ] {
         assert!(
@@ -65,7 +59,8 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
     }
     let mass = f(&a, "/mass/stationary_mass_kg") + f(&a, "/mass/moving_mass_kg");
     assert!((mass - 53.959).abs() < 1e-12);
-    // The sensors are the log's, with its own currents at its volts.
+    // The sensors are the log's, with its own currents at its volts,
+    // continuous at the duty of their on-time over the flight.
     let names: Vec<&str> = a["sensors"]
         .as_array()
         .unwrap()
@@ -73,11 +68,13 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
         .map(|s| s["name"].as_str().unwrap())
         .collect();
     assert_eq!(names, ["SBE_CT", "AA4330_CNF"]);
+    let p0 = f(&a, "/sensors/0/power_w");
     assert!(
-        (f(&a, "/sensors/0/power_w") - 23.4 * 1e-3 * 13.726).abs() < 0.05,
+        p0 > 0.0 && p0 < 23.4 * 1e-3 * 13.726 * 0.2,
         "{}",
         a["sensors"]
     );
+    assert_eq!(f(&a, "/sensors/0/sample_depth_interval_m"), 0.0);
     // The file plans the South China Sea transect.
     let mission = std::fs::read_to_string(repo().join("missions/scs-transect.json"))
         .unwrap()
@@ -113,12 +110,13 @@ fn netcdf_sg_cal_fills_what_the_m_lacks_and_bad_constants_are_exit_2() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    assert!(text.contains("sg_cal_hd_a"), "{text}");
-    // K_L from the basestation's hd_a 2.818e-3 /deg: 1028.025 x 1.8^2 x hd_a x (180/pi) / 2.
+    assert!(text.contains("$HD_*"), "{text}");
+    // K_L from the pilot's $HD_A 3.836e-3 /deg (not the basestation's
+    // per-dive regression 2.818e-3): 1028.025 x 1.8^2 x hd_a x (180/pi) / 2.
     let k_l = json(&out)["hydrodynamics"]["k_l_kg_per_m_rad"]
         .as_f64()
         .unwrap();
-    let want = 1028.025 * 1.8 * 1.8 * 0.002818382931264455 * (180.0 / std::f64::consts::PI) / 2.0;
+    let want = 1028.025 * 1.8 * 1.8 * 0.0038360001 * (180.0 / std::f64::consts::PI) / 2.0;
     assert!((k_l - want).abs() < 1e-9, "{k_l} {want}");
     // A constant that is not a number: exit 2, the file and the line.
     let m = dir.path().join("sg_calib_constants.m");

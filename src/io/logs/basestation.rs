@@ -527,9 +527,7 @@ pub fn glider_facts(path: &Path) -> Result<GliderFacts, IoError> {
         mission: attr("project").or_else(|| attr("mission")),
         ..Default::default()
     };
-    let var = ["density_insitu", "density"]
-        .into_iter()
-        .find(|v| f.has(v));
+    let var = ["density_insitu", "density"].into_iter().find(|v| f.has(v));
     if let (Some(var), true) = (var, f.has("ctd_depth")) {
         let (z, r) = (f.values("ctd_depth")?, f.values(var)?);
         if z.len() == r.len() {

@@ -465,7 +465,10 @@ fn hydrodynamics(
                 * (rho0 * V_REF_MPS * V_REF_MPS / 2.0).powf(-0.25)
                 / 2.0
         }
-        None => cs.defaulted("hydrodynamics.k_d0_kg_per_m", base.hydrodynamics.k_d0_kg_per_m),
+        None => cs.defaulted(
+            "hydrodynamics.k_d0_kg_per_m",
+            base.hydrodynamics.k_d0_kg_per_m,
+        ),
     }
     // The stall limit of this glider's own lift and drag (docs/margins.md).
     v.limits.max_attack_deg = Some((v.derived_max_attack_deg() * 10.0).floor() / 10.0);
@@ -535,7 +538,17 @@ fn pumps(
     ];
     let live = names.iter().all(|n| cs.live(n));
     let moves = cs.log.map(|l| l.pump_moves.as_slice()).unwrap_or_default();
-    if !live && let Some(fit) = crate::logs::own_vehicle::pump_lines(moves) {
+    let fit = crate::logs::own_vehicle::pump_lines(moves);
+    // A fit over moves at one depth has no slope: the constants' lines
+    // (even commented out, the glider's sheet) are better then.
+    let spans = fit.is_some_and(|f| f.depth_range_m.1 - f.depth_range_m.0 >= 200.0);
+    let sheet = names
+        .iter()
+        .all(|n| cs.c.is_some_and(|c| c.commented_number(n).is_some()) || cs.sg_cal(n).is_some());
+    if !live
+        && (spans || !sheet)
+        && let Some(fit) = fit
+    {
         v.power.pump_power = fit.power;
         v.power.pump_flow = fit.flow;
         cs.notes.push(format!(
@@ -600,10 +613,13 @@ impl Constants<'_> {
     }
 
     /// A constant: active in the .m, else (hd_a, hd_b, hd_c) the pilot's
-    /// `$HD_*` the glider flies by, else the .nc's sg_cal_*, else the
-    /// latest commented-out one. The basestation's sg_cal_hd_* are its
-    /// per-dive flight-model regression (SG561's hd_a 0.00089 on dive 5,
-    /// 0.0028 on dive 6), not the glider's settings.
+    /// `$HD_*` the glider flies by, else the .m's latest commented-out one
+    /// (the glider's own sheet), else the .nc's sg_cal_*. The basestation's
+    /// sg_cal_* are its per-dive flight-model regression (SG561's hd_a
+    /// 0.00089 on dive 5, 0.0028 on dive 6; abs_compress 8.6e-7 on SG561
+    /// and SG249 alike, where SG561's sheet says 4.18e-6): measured on
+    /// SG561, its sheet's abs_compress takes the MAPE with DAC from 16.5 %
+    /// to 13.5 %.
     fn get(&mut self, name: &str) -> Result<Option<f64>, IoError> {
         if let Some(c) = self.c
             && let Some((x, _)) = c.active_number(name)?
@@ -617,16 +633,16 @@ impl Constants<'_> {
             self.from_pilot.push(format!("{name} = {x}"));
             return Ok(Some(x));
         }
-        if let Some(x) = self.sg_cal(name) {
-            if self.c.is_some() {
-                self.from_nc.push(format!("{name} = {x}"));
-            }
-            return Ok(Some(x));
-        }
         if let Some(c) = self.c
             && let Some((x, line)) = c.commented_number(name)
         {
             self.commented.push(format!("{name} = {x} (line {line})"));
+            return Ok(Some(x));
+        }
+        if let Some(x) = self.sg_cal(name) {
+            if self.c.is_some() {
+                self.from_nc.push(format!("{name} = {x}"));
+            }
             return Ok(Some(x));
         }
         Ok(None)
@@ -637,7 +653,17 @@ impl Constants<'_> {
     }
 
     /// The grouped warnings: one line per source.
-    fn warnings(self) -> Vec<String> {
+    fn warnings(mut self) -> Vec<String> {
+        // A constant read twice is named once.
+        for list in [
+            &mut self.from_nc,
+            &mut self.from_pilot,
+            &mut self.commented,
+            &mut self.defaulted,
+        ] {
+            let mut seen = std::collections::BTreeSet::new();
+            list.retain(|x| seen.insert(x.clone()));
+        }
         let mut w = Vec::new();
         let (m, l) = (
             self.c.map(|c| c.file.clone()).unwrap_or_default(),
@@ -678,7 +704,8 @@ impl Constants<'_> {
         }
         let message = format!("{x} is outside {lo}..{hi}");
         let Some(c) = self.c.filter(|c| {
-            c.active.contains_key(name) || (self.sg_cal(name).is_none() && c.commented.contains_key(name))
+            c.active.contains_key(name)
+                || (self.sg_cal(name).is_none() && c.commented.contains_key(name))
         }) else {
             let file = self.log.map(|l| l.file.clone()).unwrap_or_default();
             return Err(bad(&file, 0, &format!("sg_cal_{name}"), message));
@@ -750,7 +777,10 @@ fn from_log(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::mod
         ] {
             cs.defaulted(&format!("{p} (give --log)"), x);
         }
-        cs.defaulted("sensors (give --log)", format!("{} of SG561", base.sensors.len()));
+        cs.defaulted(
+            "sensors (give --log)",
+            format!("{} of SG561", base.sensors.len()),
+        );
         return;
     };
     if l.packs.high.is_none() {
@@ -791,7 +821,10 @@ fn from_log(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::mod
     match l.pitch_rate {
         // counts/s x cm/count.
         Some((r, c)) if r > 0.0 && c != 0.0 => p.pitch_mass_speed_mps = r * c.abs() * 1e-2,
-        _ => cs.defaulted("power.pitch_mass_speed_mps", base.power.pitch_mass_speed_mps),
+        _ => cs.defaulted(
+            "power.pitch_mass_speed_mps",
+            base.power.pitch_mass_speed_mps,
+        ),
     }
     let dive = l.dive.as_ref();
     let moves = dive.and_then(|d| d.devices.as_ref());

@@ -238,7 +238,10 @@ impl PackCounters {
 /// The battery counters, per pack, of a dive's `.log` or basestation `.nc`
 /// (its `log_24V_AH`/`log_10V_AH`/`log_AH0_10V`).
 pub fn read_pack_counters(path: &Path) -> Result<PackCounters, IoError> {
-    let lf = if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("nc")) {
+    let lf = if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("nc"))
+    {
         super::basestation::log_lines(path)?
     } else {
         LogFile::parse(&read_text(path)?, &path.display().to_string())
