@@ -163,3 +163,28 @@ fn device_records_at_their_packs_volts_add_up_to_the_counters() {
     assert!(!p.two_packs);
     assert_eq!(p.high, Some((14.58, 5.522)));
 }
+
+/// The `.m` reader: active, commented-out and labelled assignments; the
+/// last commented-out one is in force.
+#[test]
+fn active_commented_and_labelled_assignments() {
+    let c = glider_plan::io::logs::calib_constants::CalibConstants::parse(
+        "  mass=53.959;% kg\n%  volmax=53109;% FM_ignore % cc\n%    glider_length=2;\n%     glider_length=1.8;% FM_ignore\nid_str='5;61'; rho0 = 1028 ; % x=1\nbad = 1 + ;\n",
+        "c.m",
+    );
+    assert_eq!(c.active_number("mass").unwrap(), Some((53.959, 1)));
+    assert_eq!(c.active_number("volmax").unwrap(), None);
+    assert_eq!(c.commented_number("volmax"), Some((53109.0, 2)));
+    // The last assignment in the file is the one in force.
+    assert_eq!(c.commented_number("glider_length"), Some((1.8, 4)));
+    let two = glider_plan::io::logs::calib_constants::CalibConstants::parse(
+        "% hd_a=1e-3;% FM_ignore\n%  hd_a = 3e-3;\n",
+        "c.m",
+    );
+    assert_eq!(two.commented_number("hd_a"), Some((3e-3, 2)));
+    assert_eq!(c.text("id_str").as_deref(), Some("5;61"));
+    assert_eq!(c.active_number("rho0").unwrap(), Some((1028.0, 5)));
+    assert_eq!(c.commented_number("x"), Some((1.0, 5)));
+    let e = c.active_number("bad").unwrap_err().to_string();
+    assert!(e.contains("c.m:6") && e.contains("bad"), "{e}");
+}

@@ -192,31 +192,6 @@ impl CalibConstants {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn active_commented_and_labelled_assignments() {
-        let c = CalibConstants::parse(
-            "  mass=53.959;% kg\n%  volmax=53109;% FM_ignore % cc\n%    glider_length=2;\n%     glider_length=1.8;% FM_ignore\nid_str='5;61'; rho0 = 1028 ; % x=1\nbad = 1 + ;\n",
-            "c.m",
-        );
-        assert_eq!(c.active_number("mass").unwrap(), Some((53.959, 1)));
-        assert_eq!(c.active_number("volmax").unwrap(), None);
-        assert_eq!(c.commented_number("volmax"), Some((53109.0, 2)));
-        // The last assignment in the file is the one in force.
-        assert_eq!(c.commented_number("glider_length"), Some((1.8, 4)));
-        let two = CalibConstants::parse("% hd_a=1e-3;% FM_ignore\n%  hd_a = 3e-3;\n", "c.m");
-        assert_eq!(two.commented_number("hd_a"), Some((3e-3, 2)));
-        assert_eq!(c.text("id_str").as_deref(), Some("5;61"));
-        assert_eq!(c.active_number("rho0").unwrap(), Some((1028.0, 5)));
-        assert_eq!(c.commented_number("x"), Some((1.0, 5)));
-        let e = c.active_number("bad").unwrap_err().to_string();
-        assert!(e.contains("c.m:6") && e.contains("bad"), "{e}");
-    }
-}
-
 /// What a dive's log says about the vehicle (from `--log`).
 #[derive(Debug, Clone, Default)]
 pub struct LogFacts {
