@@ -47,7 +47,9 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
         ("/hydrodynamics/k_d_kg_per_m_rad2", 0.006),
         ("/hydrodynamics/k_d0_kg_per_m", 0.006),
         ("/limits/ballast_max_kg", 0.005),
-        ("/mass/hull_compressibility_m3_per_m", 1e-10),
+        // volmax 53023.7 of the latest regression (line 31), where the
+        // file took the ballasting's 53109 (line 10): 0.16 % apart.
+        ("/mass/hull_compressibility_m3_per_m", 5e-10),
         ("/power/pitch_mass_speed_mps", 2e-5),
     ] {
         assert!(
