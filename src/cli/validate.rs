@@ -37,6 +37,8 @@ pub struct ValidateArgs {
 }
 
 /// Runs `validate`.
+// Long because: the table, the CSV, the plot and the JSON report are all
+// written from the one summary, in order, before the exit code is decided.
 pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     let mut outs = Outputs::new();
     super::declare_inputs(&mut outs, &a.logs.logs);
