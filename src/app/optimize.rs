@@ -5,11 +5,11 @@
 use std::path::PathBuf;
 
 use super::{AppError, LoadedMission};
-use crate::io::route_out::{RouteGeo, route_geojson, route_kml};
+use crate::io::route_out::{RouteGeo, route_geojson, route_gpx, route_kml};
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::{PlanDoc, plan_doc};
 use crate::plan::{Plan, SearchSettings, plan_mission};
-use crate::render::map::PlanMap;
+use crate::render::map::{PlanMap, leg_colours};
 use crate::render::plot::encode;
 use crate::render::report_html::{ReportInput, plan_report};
 
@@ -56,6 +56,8 @@ pub struct PlanFiles {
     pub geojson: bool,
     /// The route as KML.
     pub kml: bool,
+    /// The route as GPX.
+    pub gpx: bool,
     /// The map, drawn as this file's extension says (.svg or .png).
     pub plot: Option<PathBuf>,
     /// The HTML report, to this file.
@@ -71,6 +73,8 @@ pub enum PlanFile {
     Geojson,
     /// The route as KML.
     Kml,
+    /// The route as GPX.
+    Gpx,
     /// The map.
     Plot,
     /// The HTML report.
@@ -85,13 +89,27 @@ pub fn plan_files(
     json: &serde_json::Value,
 ) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
     let names = &loaded.mission.waypoint_names;
+    let map = PlanMap::new(plan, names, &loaded.mission.ocean.field);
+    map_files(want, loaded, &map, json)
+}
+
+/// [`plan_files`] of the plan a map draws (its plan, its waypoint names):
+/// `route` hands its own map, with the straight legs and the shoals.
+pub fn map_files(
+    want: &PlanFiles,
+    loaded: &LoadedMission,
+    map: &PlanMap<'_>,
+    json: &serde_json::Value,
+) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
+    let plan = map.plan;
     let mut files = Vec::new();
-    if want.geojson || want.kml {
-        let route =
-            RouteGeo::new(plan, names, loaded.mission.origin).map_err(|e| AppError::Mission {
+    if want.geojson || want.kml || want.gpx {
+        let route = RouteGeo::new(plan, map.names, loaded.mission.origin)
+            .map_err(|e| AppError::Mission {
                 file: want.mission_file.clone(),
                 message: e.to_string(),
-            })?;
+            })?
+            .with_leg_colours(leg_colours(plan));
         if want.geojson {
             let g = serde_json::to_string_pretty(&route_geojson(&route)).map_err(|e| {
                 AppError::Output {
@@ -104,16 +122,18 @@ pub fn plan_files(
         if want.kml {
             files.push((PlanFile::Kml, route_kml(&route).into_bytes()));
         }
+        if want.gpx {
+            files.push((PlanFile::Gpx, route_gpx(&route).into_bytes()));
+        }
     }
-    let map = PlanMap::new(plan, names, &loaded.mission.ocean.field);
     if let Some(p) = &want.plot {
-        files.push((PlanFile::Plot, encode(&map, p)?));
+        files.push((PlanFile::Plot, encode(map, p)?));
     }
     if let Some(p) = &want.report {
         let html = plan_report(&ReportInput {
             plan,
             plan_json: json,
-            map: &map,
+            map,
             mission_file: &want.mission_file,
         })
         .map_err(|e| AppError::Output {

@@ -4,12 +4,9 @@
 //! same leg cost, the plan.json document with its `route` section, and
 //! the route map sampled from the same ocean.
 
-use std::path::Path;
-
-use super::optimize::mission_model;
+use super::optimize::{PlanFile, PlanFiles, map_files, mission_model};
 use super::{AppError, LoadedMission};
-use crate::current::{Current, Ocean};
-use crate::io::route_out::{RouteGeo, route_geojson};
+use crate::current::Ocean;
 use crate::model::{AnyCycleModel, CycleModelKind};
 use crate::plan::doc::{
     FixedDepthDoc, FixedDepthFlown, FixedDepthNone, NoneStatus, ObjectiveDoc, PlanDoc, RouteDoc,
@@ -21,8 +18,7 @@ use crate::plan::route::{
     route_mission,
 };
 use crate::plan::{Objective, Plan, Position, RouteMode, SearchSettings, plan_mission};
-use crate::render::plot::draw_bytes;
-use crate::render::route_map::{RouteMap, Walls, route_figure};
+use crate::render::map::{Overlays, PlanMap, Track, Walls};
 
 /// Lattice spacings `route` accepts, km.
 pub const RESOLUTION_KM: (f64, f64) = (0.01, 1000.0);
@@ -364,24 +360,19 @@ fn route_doc(
     Ok(doc)
 }
 
-/// The route as GeoJSON (waypoints unnamed: the route's own turning
-/// points have no names yet).
-pub fn route_geojson_bytes(
+/// The files of a route `want` asks for (GeoJSON, KML, GPX, map,
+/// report), as `optimize` makes them of a plan, with the route's map (the
+/// straight legs, the GGS2-style route, shoals) and its waypoint names
+/// (the mission's; the turning points the route added numbered).
+pub fn route_files(
+    want: &PlanFiles,
     r: &Routed,
     loaded: &LoadedMission,
-    file: &str,
-) -> Result<Vec<u8>, AppError> {
-    let names = vec![String::new(); r.plan.legs.len() + 1];
-    let route =
-        RouteGeo::new(&r.plan, &names, loaded.mission.origin).map_err(|e| AppError::Mission {
-            file: file.to_string(),
-            message: e.to_string(),
-        })?;
-    let g = serde_json::to_string_pretty(&route_geojson(&route)).map_err(|e| AppError::Output {
-        file: "GeoJSON".into(),
-        message: e.to_string(),
-    })?;
-    Ok((g + "\n").into_bytes())
+    json: &serde_json::Value,
+) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
+    let (names, radii) = routed_names(r, loaded);
+    let map = route_plan_map(r, loaded, &names, radii);
+    map_files(want, loaded, &map, json)
 }
 
 /// The box a route map shows, in the field's frame, and its sampling.
@@ -467,15 +458,16 @@ impl MapFrame {
         }
     }
 
-    /// Land, and water shallower than `least_m`, at the centre of every
+    /// Land, water shallower than `least_m` and water shallower than
+    /// `deepest_m` (the floor limits the dive there) at the centre of every
     /// wall cell inside the field.
-    fn walls(&self, ocean: &Ocean, least_m: f64) -> (Vec<Position>, Vec<Position>) {
+    fn walls(&self, ocean: &Ocean, least_m: f64, deepest_m: f64) -> Walls {
         let (lo, hi, cell) = (self.lo, self.hi, self.cell());
         let inside = |a: f64, b: f64| {
             self.extent
                 .is_none_or(|((a0, a1), (b0, b1))| a >= a0 && a <= a1 && b >= b0 && b <= b1)
         };
-        let (mut land, mut shallow) = (Vec::new(), Vec::new());
+        let (mut land, mut shallow, mut floor) = (Vec::new(), Vec::new(), Vec::new());
         let n = |w: f64, c: f64| ((w / c).ceil() as usize).max(1);
         for i in 0..n(hi.0 - lo.0, cell.0) {
             for j in 0..n(hi.1 - lo.1, cell.1) {
@@ -490,43 +482,18 @@ impl MapFrame {
                 match (ocean.local(&p), ocean.water_depth_m(&p)) {
                     (None, _) => land.push(p),
                     (Some(_), Some(d)) if d < least_m => shallow.push(p),
+                    (Some(_), Some(d)) if d < deepest_m => floor.push(p),
                     _ => {}
                 }
             }
         }
-        (land, shallow)
-    }
-
-    /// Arrows of the depth-averaged current to `depth_m` (or the
-    /// clearance above a shallower floor) at `time_s`: 25 along the longer
-    /// side, as far apart on the shorter, where a glider can dive.
-    fn arrows(
-        &self,
-        ocean: &Ocean,
-        least_m: f64,
-        depth_m: f64,
-        time_s: f64,
-    ) -> Vec<(Position, Current)> {
-        let (lo, hi, unit) = (self.lo, self.hi, self.unit);
-        let step_m = self.cell_m * 100.0 / 24.0;
-        let count = |w: f64, u: f64| ((w * u / step_m).round() as usize).max(1);
-        let (k0, k1) = (count(hi.0 - lo.0, unit.0), count(hi.1 - lo.1, unit.1));
-        let mut arrows = Vec::new();
-        for i in 0..=k0 {
-            for j in 0..=k1 {
-                let a = lo.0 + (hi.0 - lo.0) * i as f64 / k0 as f64;
-                let b = lo.1 + (hi.1 - lo.1) * j as f64 / k1 as f64;
-                let p = self.at(a, b);
-                let water = ocean.water_depth_m(&p).unwrap_or(f64::INFINITY);
-                if let Some(l) = ocean.local(&p)
-                    && water >= least_m
-                {
-                    let dive = depth_m.min(water - ocean.altitude_m);
-                    arrows.push((p, l.dac_at(dive, time_s)));
-                }
-            }
+        Walls {
+            land,
+            shallow,
+            floor,
+            cell,
+            deepest_m,
         }
-        arrows
     }
 }
 
@@ -537,13 +504,44 @@ fn track(legs: &[crate::plan::Leg]) -> Vec<Position> {
     pts
 }
 
-/// The route map, drawn as `path`'s extension says: the route, the
-/// straight legs and the GGS2-style route over land and water too shallow
-/// to dive on a 100-cell grid along the longer side of the routes' box,
-/// with arrows of the depth-averaged current (to the deepest allowed dive,
-/// or the clearance above the floor where the water is shallower; at the
-/// start).
-pub fn route_map(r: &Routed, loaded: &LoadedMission, path: &Path) -> Result<Vec<u8>, AppError> {
+/// The names of the route's waypoints: the mission's where a routed
+/// waypoint is one of its waypoints, "" for the turning points the route
+/// added; and their arrival radii, m, as the mission gives them.
+fn routed_names(r: &Routed, loaded: &LoadedMission) -> (Vec<String>, Vec<Option<f64>>) {
+    let m = &loaded.mission;
+    // The mission's radius per waypoint: the first leg's start, then each end.
+    let radii: Vec<Option<f64>> = m
+        .legs
+        .first()
+        .map(|l| l.from.radius_m)
+        .into_iter()
+        .chain(m.legs.iter().map(|l| l.to.radius_m))
+        .collect();
+    r.routed
+        .waypoint_of
+        .iter()
+        .map(|of| match of {
+            Some(k) => (
+                m.waypoint_names.get(*k).cloned().unwrap_or_default(),
+                radii.get(*k).copied().flatten(),
+            ),
+            None => (String::new(), None),
+        })
+        .unzip()
+}
+
+/// The route's map (also the report's): the route's plan as `optimize`
+/// draws it (lat/lon in true aspect, legs coloured by energy, named
+/// waypoints, arrival circles, leg numbers, current arrows at the planned
+/// depth, scale bar), with the straight legs dashed over it, the
+/// GGS2-style route, and land and water too shallow to dive on a 100-cell
+/// grid along the longer side of the routes' box.
+pub fn route_plan_map<'a>(
+    r: &'a Routed,
+    loaded: &'a LoadedMission,
+    names: &'a [String],
+    radii: Vec<Option<f64>>,
+) -> PlanMap<'a> {
     let m = &loaded.mission;
     let ocean = &*m.ocean;
     let straight = track(&m.legs);
@@ -551,28 +549,31 @@ pub fn route_map(r: &Routed, loaded: &LoadedMission, path: &Path) -> Result<Vec<
     let fixed = r.fixed_route.as_ref().ok();
     let fixed_track = fixed.map_or_else(Vec::new, |(f, _)| track(&f.mission.legs));
     let frame = MapFrame::round(&[&straight, &route, &fixed_track], ocean);
-    let depth = m.bounds.depth_m.1;
     let least_m = m.bounds.depth_m.0 + ocean.altitude_m;
-    let (land, shallow) = frame.walls(ocean, least_m);
-    let arrows = frame.arrows(ocean, least_m, depth, m.start_s.unwrap_or(0.0));
-    let fig = route_figure(&RouteMap {
-        title: format!("{}: route and straight legs", m.name),
-        straight: &straight,
-        route: &route,
-        fixed_depth: &fixed_track,
-        fixed_depth_label: fixed.map_or_else(String::new, |(_, g)| {
-            format!(
+    let deepest_m = m.bounds.depth_m.1 + ocean.altitude_m;
+    let walls = frame.walls(ocean, least_m, deepest_m);
+    let mut tracks = vec![Track {
+        label: "straight legs".into(),
+        points: straight,
+        dashed: true,
+    }];
+    if let Some((_, g)) = fixed {
+        tracks.push(Track {
+            label: format!(
                 "fixed-depth least-time route (GGS2-style, {:.0} m)",
                 g.depth_m
-            )
-        }),
-        arrows: &arrows,
-        arrow_label: format!("depth-averaged current to {depth:.0} m or the floor, at the start"),
-        walls: Walls {
-            land: &land,
-            shallow: &shallow,
-            cell: frame.cell(),
-        },
-    });
-    Ok(draw_bytes(&fig, path)?)
+            ),
+            points: fixed_track,
+            dashed: false,
+        });
+    }
+    let mut map =
+        PlanMap::new(&r.plan, names, &m.ocean.field).with_overlays(Overlays { tracks, walls });
+    map.title = format!(
+        "{}: route (energy per km), straight legs, GGS2-style",
+        m.name
+    );
+    map.radii_m = radii;
+    map.label_unnamed = false;
+    map
 }

@@ -354,6 +354,20 @@ pub fn declare_inputs(outs: &mut crate::io::write::Outputs, paths: &[std::path::
     }
 }
 
+/// The one line a command that wrote files says on stderr, unless
+/// `quiet`: "wrote plan.json, map.png" (stdout, `-`, is not named).
+pub fn say_wrote(quiet: bool, files: &[&Option<std::path::PathBuf>]) {
+    let names: Vec<String> = files
+        .iter()
+        .filter_map(|p| p.as_ref())
+        .filter(|p| p.as_os_str() != "-")
+        .map(|p| p.display().to_string())
+        .collect();
+    if !quiet && !names.is_empty() {
+        eprintln!("wrote {}", names.join(", "));
+    }
+}
+
 /// Writes `text` to stdout. A closed pipe (as `head` causes) is not an
 /// error; any other failure (`/dev/full`) is.
 pub fn print_stdout(text: &str) -> Result<(), CliError> {

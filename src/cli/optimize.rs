@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::{CliError, ModelKind, print_stdout};
+use super::{CliError, ModelKind, print_stdout, say_wrote};
 use crate::app::optimize::{PlanFile, PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
 use crate::cli::table::plan_table;
@@ -31,6 +31,10 @@ pub struct OptimizeArgs {
     /// in the description, named waypoints. x/y missions need an `origin`.
     #[arg(long, value_name = "FILE")]
     pub kml: Option<PathBuf>,
+    /// Write the route as GPX 1.1 here (chart plotters, OpenCPN): the
+    /// waypoints and one route through them. x/y missions need an `origin`.
+    #[arg(long, value_name = "FILE")]
+    pub gpx: Option<PathBuf>,
     /// Draw the map of the plan (.svg or .png): true aspect, legs coloured
     /// by energy per km, current arrows at the planned depth, land, scale bar.
     #[arg(long, value_name = "FILE")]
@@ -42,9 +46,14 @@ pub struct OptimizeArgs {
     /// Print the plan JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// No progress bar.
+    /// Quiet: no progress bar, no table, no summary line (errors and
+    /// warnings still go to stderr; `--json` still prints the plan).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Every column of the table (default: the columns that fit 100
+    /// characters).
+    #[arg(long)]
+    pub wide: bool,
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
@@ -62,7 +71,11 @@ fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliErro
         .first()
         .is_some_and(|l| matches!(l.start, crate::plan::Position::Local { .. }));
     if local && loaded.mission.origin.is_none() {
-        for (flag, p) in [("--geojson", &a.geojson), ("--kml", &a.kml)] {
+        for (flag, p) in [
+            ("--geojson", &a.geojson),
+            ("--kml", &a.kml),
+            ("--gpx", &a.gpx),
+        ] {
             if p.is_some() {
                 return Err(CliError::BadInput(format!(
                     "{flag}: {}: {}",
@@ -94,6 +107,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
         ("--output", &a.output),
         ("--geojson", &a.geojson),
         ("--kml", &a.kml),
+        ("--gpx", &a.gpx),
         ("--plot", &a.plot),
         ("--report", &a.report),
     ] {
@@ -125,6 +139,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     let want = PlanFiles {
         geojson: a.geojson.is_some(),
         kml: a.kml.is_some(),
+        gpx: a.gpx.is_some(),
         plot: a.plot.clone(),
         report: a.report.clone(),
         mission_file: display_name(&a.mission),
@@ -134,6 +149,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
         let flag = match kind {
             PlanFile::Geojson => "--geojson",
             PlanFile::Kml => "--kml",
+            PlanFile::Gpx => "--gpx",
             PlanFile::Plot => "--plot",
             PlanFile::Report => "--report",
         };
@@ -147,9 +163,13 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     outs.commit()?;
     if a.json {
         print_stdout(&text)?;
-    } else {
-        print_stdout(&plan_table(&plan, &loaded.vehicle.name))?;
+    } else if !a.quiet {
+        print_stdout(&plan_table(&plan, &loaded.vehicle.name, a.wide))?;
     }
+    say_wrote(
+        a.quiet,
+        &[&a.output, &a.geojson, &a.kml, &a.gpx, &a.plot, &a.report],
+    );
     Ok(status_result(plan.status, plan.reason.as_deref())?)
 }
 

@@ -7,8 +7,9 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::{CliError, ModelKind, print_stdout};
-use crate::app::route::{RouteRequest, route, route_geojson_bytes, route_map, saving};
+use super::{CliError, ModelKind, print_stdout, say_wrote};
+use crate::app::optimize::{PlanFile, PlanFiles};
+use crate::app::route::{RouteRequest, route, route_files, saving};
 use crate::app::{load_mission, status_result};
 use crate::cli::table::plan_table;
 use crate::io::write::Outputs;
@@ -37,9 +38,22 @@ pub struct RouteArgs {
     /// Write the route as GeoJSON here (atomically).
     #[arg(long, value_name = "FILE")]
     pub geojson: Option<PathBuf>,
-    /// Draw the route, the straight legs and the currents (.svg or .png).
+    /// Write the route as KML here (Google Earth): legs coloured by energy
+    /// per km, their settings in the pop-ups, named waypoints.
+    #[arg(long, value_name = "FILE")]
+    pub kml: Option<PathBuf>,
+    /// Write the route as GPX 1.1 here (chart plotters, OpenCPN).
+    #[arg(long, value_name = "FILE")]
+    pub gpx: Option<PathBuf>,
+    /// Draw the route map (.svg or .png): the route coloured by energy per
+    /// km, the straight legs dashed, the GGS2-style route, land, shoals,
+    /// current arrows, in lat/lon at true aspect.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Write a self-contained HTML report (warnings, the comparison with
+    /// the straight legs and the GGS2-style route, map, leg table).
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
     /// Lattice spacing, km (default: the field's grid spacing).
     #[arg(long, value_name = "K")]
     pub resolution_km: Option<f64>,
@@ -52,9 +66,14 @@ pub struct RouteArgs {
     /// Print the plan JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// No progress messages.
+    /// Quiet: no progress messages, no table, no summary line (`--json`
+    /// still prints the plan).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Every column of the table (default: the columns that fit 100
+    /// characters).
+    #[arg(long)]
+    pub wide: bool,
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
@@ -78,9 +97,19 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     for f in &loaded.files {
         outs.input(f);
     }
-    let out_plan = outs.reserve_opt("--output", a.output.as_deref())?;
-    let out_geo = outs.reserve_opt("--geojson", a.geojson.as_deref())?;
-    let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
+    let mut ids = Vec::new();
+    for (flag, p) in [
+        ("--output", &a.output),
+        ("--geojson", &a.geojson),
+        ("--kml", &a.kml),
+        ("--gpx", &a.gpx),
+        ("--plot", &a.plot),
+        ("--report", &a.report),
+    ] {
+        if let Some(id) = outs.reserve_opt(flag, p.as_deref())? {
+            ids.push((flag, id));
+        }
+    }
     let file = a.mission.display().to_string();
     let req = RouteRequest {
         model: a.model.into(),
@@ -102,25 +131,45 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         .doc
         .to_text()
         .map_err(|e| CliError::Output(e.to_string()))?;
-    if let Some(id) = out_plan {
-        outs.put(id, text.as_bytes())?;
+    let json = serde_json::to_value(&r.doc).map_err(|e| CliError::Output(e.to_string()))?;
+    let want = PlanFiles {
+        geojson: a.geojson.is_some(),
+        kml: a.kml.is_some(),
+        gpx: a.gpx.is_some(),
+        plot: a.plot.clone(),
+        report: a.report.clone(),
+        mission_file: file.clone(),
+    };
+    let mut files = vec![("--output", text.as_bytes().to_vec())];
+    for (kind, bytes) in route_files(&want, &r, &loaded, &json)? {
+        let flag = match kind {
+            PlanFile::Geojson => "--geojson",
+            PlanFile::Kml => "--kml",
+            PlanFile::Gpx => "--gpx",
+            PlanFile::Plot => "--plot",
+            PlanFile::Report => "--report",
+        };
+        files.push((flag, bytes));
     }
-    if let Some(id) = out_geo {
-        outs.put(id, &route_geojson_bytes(&r, &loaded, &file)?)?;
-    }
-    if let (Some(id), Some(p)) = (out_plot, &a.plot) {
-        outs.put(id, &route_map(&r, &loaded, p)?)?;
+    for (flag, bytes) in files {
+        if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
+            outs.put(*id, &bytes)?;
+        }
     }
     outs.commit()?;
     if a.json {
         print_stdout(&text)?;
-    } else {
+    } else if !a.quiet {
         print_stdout(
-            &(plan_table(&r.plan, &loaded.vehicle.name)
+            &(plan_table(&r.plan, &loaded.vehicle.name, a.wide)
                 + &summary(&r.plan, &r.straight, &r.routed)
                 + &fixed_summary(&r.plan, &r.fixed)),
         )?;
     }
+    say_wrote(
+        a.quiet,
+        &[&a.output, &a.geojson, &a.kml, &a.gpx, &a.plot, &a.report],
+    );
     Ok(status_result(r.plan.status, r.plan.reason.as_deref())?)
 }
 

@@ -88,8 +88,164 @@ fn plan_totals(o: &mut String, plan: &Plan) {
     }
 }
 
-/// The readable plan table for stdout.
-pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
+/// Width of the default table, characters: a laptop terminal.
+pub const TABLE_WIDTH: usize = 100;
+
+/// A column of the leg table: its key, heading, width and whether the
+/// default (100-character) table shows it; `--wide` shows every column.
+/// New columns go to the end of the list and, unless they fit the
+/// default's 100 characters, are `wide` only.
+struct Column {
+    head: &'static str,
+    width: usize,
+    default: bool,
+}
+
+/// The columns after `leg` and `route`, in order: energy first.
+const COLUMNS: [Column; 15] = [
+    Column {
+        head: "E kJ",
+        width: 7,
+        default: true,
+    },
+    Column {
+        head: "time h",
+        width: 6,
+        default: true,
+    },
+    Column {
+        head: "len km",
+        width: 6,
+        default: true,
+    },
+    Column {
+        head: "dep m",
+        width: 5,
+        default: true,
+    },
+    Column {
+        head: "desc V/γ°",
+        width: 11,
+        default: true,
+    },
+    Column {
+        head: "asc V/γ°",
+        width: 11,
+        default: true,
+    },
+    Column {
+        head: "pitch° d/a",
+        width: 11,
+        default: true,
+    },
+    Column {
+        head: "oil mL d/a",
+        width: 10,
+        default: true,
+    },
+    Column {
+        head: "batt mm d/a",
+        width: 11,
+        default: false,
+    },
+    Column {
+        head: "hdg° d/a",
+        width: 9,
+        default: false,
+    },
+    Column {
+        head: "gs m/s",
+        width: 6,
+        default: false,
+    },
+    Column {
+        head: "cyc",
+        width: 6,
+        default: false,
+    },
+    Column {
+        head: "dives",
+        width: 5,
+        default: false,
+    },
+    Column {
+        head: "base kJ",
+        width: 8,
+        default: false,
+    },
+    Column {
+        head: "kept b%/mm",
+        width: 10,
+        default: false,
+    },
+];
+
+/// Widest route label ("from→to") in the default table.
+const ROUTE_WIDTH: usize = 14;
+
+/// One line of the table: `leg`, `route`, then the cells of the shown
+/// columns, right-aligned in their widths.
+fn table_line(o: &mut String, leg: &str, route: &str, rw: usize, cells: &[String], wide: bool) {
+    let _ = write!(o, "{leg:>3} {route:<rw$}");
+    for (c, v) in COLUMNS.iter().zip(cells) {
+        if wide || c.default {
+            let _ = write!(o, " {v:>w$}", w = c.width);
+        }
+    }
+    o.push('\n');
+}
+
+/// The cells of one leg part, in [`COLUMNS`] order.
+fn part_cells(lp: &LegPlan, p: &crate::plan::LegPart, first: bool, base: &str) -> Vec<String> {
+    let f = &p.flight;
+    let (d, a) = (&f.cycle.descent, &f.cycle.ascent);
+    let st = |g: &PhaseGlide, v: fn(&crate::model::SteadyGlide) -> f64| {
+        g.steady.as_ref().map_or(f64::NAN, v)
+    };
+    let (kb, kr) = least_kept(f);
+    let dives = lp.dives().map_or("-".into(), |d| d.to_string());
+    vec![
+        format!("{:.1}", p.fraction * f.energy_j.total / 1e3),
+        format!("{:.2}", p.fraction * f.time_s / 3600.0),
+        format!("{:.2}", p.fraction * lp.leg.length_m / 1e3),
+        format!("{:.0}", f.setting.depth_m),
+        format!("{:.3}/{:.1}", d.speed_mps, d.gamma_rad.to_degrees()),
+        format!("{:.3}/{:.1}", a.speed_mps, a.gamma_rad.to_degrees()),
+        format!(
+            "{:.1}/{:.1}",
+            st(d, |s| s.pitch_rad.to_degrees()),
+            st(a, |s| s.pitch_rad.to_degrees())
+        ),
+        format!(
+            "{:.0}/{:.0}",
+            st(d, |s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
+            st(a, |s| -s.ballast_kg / s.density_kg_per_m3 * 1e6)
+        ),
+        format!(
+            "{:.1}/{:.1}",
+            st(d, |s| s.r_p1_m * 1e3),
+            st(a, |s| s.r_p1_m * 1e3)
+        ),
+        format!(
+            "{:.0}/{:.0}",
+            f.heading_rad[0].to_degrees(),
+            f.heading_rad[1].to_degrees()
+        ),
+        format!("{:.3}", f.ground_speed_mps),
+        format!("{:.1}", p.fraction * f.cycles),
+        if first { dives } else { String::new() },
+        if first {
+            base.to_string()
+        } else {
+            String::new()
+        },
+        format!("{:.1}/{:.1}", 100.0 * kb, 1e3 * kr),
+    ]
+}
+
+/// The readable plan table for stdout: the columns that fit
+/// [`TABLE_WIDTH`] characters, or with `wide` every column.
+pub fn plan_table(plan: &Plan, vehicle: &str, wide: bool) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "{} — {} — {}", plan.name, vehicle, plan.status.name());
     if let Some(r) = &plan.reason {
@@ -110,28 +266,9 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         .map(|lp| route_label(lp, usize::MAX).chars().count())
         .max()
         .unwrap_or(5)
-        .clamp(5, 24);
-    let _ = writeln!(
-        o,
-        "{:>3} {:<rw$} {:>7} {:>6} {:>14} {:>14} {:>13} {:>13} {:>13} {:>11} {:>6} {:>6} {:>5} {:>7} {:>7} {:>8} {:>10}",
-        "leg",
-        "route",
-        "len km",
-        "dep m",
-        "desc Vr/gam",
-        "asc Vr/gam",
-        "pitch d/a",
-        "oil mL d/a",
-        "batt mm d/a",
-        "hdg d/a",
-        "gs m/s",
-        "cyc",
-        "dives",
-        "time h",
-        "E kJ",
-        "base kJ",
-        "kept b%/mm"
-    );
+        .clamp(5, if wide { 24 } else { ROUTE_WIDTH });
+    let heads: Vec<String> = COLUMNS.iter().map(|c| c.head.to_string()).collect();
+    table_line(&mut o, "leg", "route", rw, &heads, wide);
     for lp in &plan.legs {
         let base = lp.baseline.as_ref().map_or("-".to_string(), |f| {
             format!("{:.1}", f.energy_j.total / 1e3)
@@ -139,53 +276,27 @@ pub fn plan_table(plan: &Plan, vehicle: &str) -> String {
         let route = route_label(lp, rw);
         match &lp.parts {
             Ok(parts) => {
-                let dives = lp.dives().map_or("-".into(), |d| d.to_string());
                 for (k, p) in parts.iter().enumerate() {
-                    let f = &p.flight;
-                    let (d, a) = (&f.cycle.descent, &f.cycle.ascent);
-                    let st = |g: &PhaseGlide, v: fn(&crate::model::SteadyGlide) -> f64| {
-                        g.steady.as_ref().map_or(f64::NAN, v)
-                    };
                     let label = if parts.len() > 1 {
                         format!("{}{}", lp.leg.number(), (b'a' + k as u8) as char)
                     } else {
                         format!("{}", lp.leg.number())
                     };
-                    let (kb, kr) = least_kept(f);
-                    let _ = writeln!(
-                        o,
-                        "{:>3} {:<rw$} {:>7.2} {:>6.0} {:>6.3}/{:>6.2}° {:>6.3}/{:>6.2}° {:>6.1}/{:>6.1} {:>6.0}/{:>6.0} {:>6.1}/{:>6.1} {:>5.0}/{:>5.0} {:>6.3} {:>6.1} {:>5} {:>7.2} {:>7.1} {:>8} {:>5.1}/{:>4.1}",
-                        label,
-                        if k == 0 { route.as_str() } else { "" },
-                        p.fraction * lp.leg.length_m / 1e3,
-                        f.setting.depth_m,
-                        d.speed_mps,
-                        d.gamma_rad.to_degrees(),
-                        a.speed_mps,
-                        a.gamma_rad.to_degrees(),
-                        st(d, |s| s.pitch_rad.to_degrees()),
-                        st(a, |s| s.pitch_rad.to_degrees()),
-                        st(d, |s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
-                        st(a, |s| -s.ballast_kg / s.density_kg_per_m3 * 1e6),
-                        st(d, |s| s.r_p1_m * 1e3),
-                        st(a, |s| s.r_p1_m * 1e3),
-                        f.heading_rad[0].to_degrees(),
-                        f.heading_rad[1].to_degrees(),
-                        f.ground_speed_mps,
-                        p.fraction * f.cycles,
-                        if k == 0 { dives.as_str() } else { "" },
-                        p.fraction * f.time_s / 3600.0,
-                        p.fraction * f.energy_j.total / 1e3,
-                        if k == 0 { base.clone() } else { String::new() },
-                        100.0 * kb,
-                        1e3 * kr,
+                    let r = if k == 0 { route.as_str() } else { "" };
+                    table_line(
+                        &mut o,
+                        &label,
+                        r,
+                        rw,
+                        &part_cells(lp, p, k == 0, &base),
+                        wide,
                     );
                 }
             }
             Err(why) => {
                 let _ = writeln!(
                     o,
-                    "{:>3} {:<rw$} {:>7.2}  INFEASIBLE: {why}",
+                    "{:>3} {:<rw$} {:>7.2} km  INFEASIBLE: {why}",
                     lp.leg.number(),
                     route,
                     lp.leg.length_m / 1e3

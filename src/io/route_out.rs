@@ -26,6 +26,9 @@ pub struct RouteGeo<'a> {
     pub names: &'a [String],
     /// (lat, lon) of the local origin, degrees, for x/y plans.
     pub origin: Option<(f64, f64)>,
+    /// Per leg, the colour of its KML line as (red, green, blue) (the
+    /// map's energy-per-km colour); empty: one green for every feasible leg.
+    pub leg_rgb: Vec<Option<(u8, u8, u8)>>,
 }
 
 /// Why a route cannot be placed on the globe.
@@ -56,7 +59,14 @@ impl<'a> RouteGeo<'a> {
             plan,
             names,
             origin,
+            leg_rgb: Vec::new(),
         })
+    }
+
+    /// The route with each leg's KML colour.
+    pub fn with_leg_colours(mut self, rgb: Vec<Option<(u8, u8, u8)>>) -> Self {
+        self.leg_rgb = rgb;
+        self
     }
 
     /// (lat, lon) of a position, lon in [-180, 180).
@@ -174,10 +184,68 @@ impl Settings {
     }
 }
 
+/// Decimals of GeoJSON coordinates: 1e-7 degree, 1.1 cm of latitude.
+pub const GEOJSON_COORD_DECIMALS: i32 = 7;
+/// Significant digits of other GeoJSON numbers (settings, energies, times):
+/// a part in a million, far finer than any setting a glider takes, and
+/// free of float noise (`18.200000000000003` is written `18.2`).
+pub const GEOJSON_SIGNIFICANT: usize = 6;
+
+/// `x` to `d` decimals (the nearest double to the decimal: serde_json then
+/// writes the short form).
+fn round_decimals(x: f64, d: i32) -> f64 {
+    let k = 10f64.powi(d);
+    let r = (x * k).round() / k;
+    if r.is_finite() { r } else { x }
+}
+
+/// `x` to [`GEOJSON_SIGNIFICANT`] significant digits.
+fn round_significant(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    format!("{x:.*e}", GEOJSON_SIGNIFICANT - 1)
+        .parse()
+        .unwrap_or(x)
+}
+
+/// Every float in `v` rounded to [`GEOJSON_SIGNIFICANT`] digits, except
+/// under `coordinates`, rounded to [`GEOJSON_COORD_DECIMALS`] decimals.
+fn round_json(v: &mut Value, coords: bool) {
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            if let Some(x) = n.as_f64() {
+                let r = if coords {
+                    round_decimals(x, GEOJSON_COORD_DECIMALS)
+                } else {
+                    round_significant(x)
+                };
+                *v = json!(r);
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(|x| round_json(x, coords)),
+        Value::Object(o) => {
+            for (k, x) in o.iter_mut() {
+                round_json(x, coords || k == "coordinates");
+            }
+        }
+        _ => {}
+    }
+}
+
 /// The route as a GeoJSON FeatureCollection: one feature per leg (a
 /// LineString, or a MultiLineString when it crosses the antimeridian) with
-/// its settings as properties, then one Point per waypoint.
+/// its settings as properties, then one Point per waypoint. Coordinates
+/// are rounded to [`GEOJSON_COORD_DECIMALS`] decimals, other numbers to
+/// [`GEOJSON_SIGNIFICANT`] significant digits.
 pub fn route_geojson(r: &RouteGeo) -> Value {
+    let mut v = route_geojson_exact(r);
+    round_json(&mut v, false);
+    v
+}
+
+/// [`route_geojson`] before rounding.
+fn route_geojson_exact(r: &RouteGeo) -> Value {
     let names = r.waypoint_names();
     let mut features: Vec<Value> = r
         .plan
@@ -247,9 +315,74 @@ fn show(v: &Value) -> String {
     }
 }
 
+/// The pop-up rows of a leg in reading order, energy first: a heading a
+/// pilot reads (unit in parentheses) and the settings key it shows, with
+/// the factor from the key's unit to the heading's.
+const KML_ROWS: [(&str, &str, f64); 21] = [
+    ("Energy (kJ)", "energy_j", 1e-3),
+    ("Energy per km (kJ/km)", "energy_per_km_j", 1e-3),
+    ("Time (h)", "time_s", 1.0 / 3600.0),
+    ("Length (km)", "length_m", 1e-3),
+    ("Track (°)", "track_deg", 1.0),
+    ("Dive depth (m)", "depth_m", 1.0),
+    ("Dives", "dives", 1.0),
+    ("Cycles", "cycles", 1.0),
+    ("Descent speed (m/s)", "descent_speed_mps", 1.0),
+    ("Descent glide angle (°)", "descent_gamma_deg", 1.0),
+    ("Descent pitch (°)", "descent_pitch_deg", 1.0),
+    ("Descent oil (mL)", "descent_oil_ml", 1.0),
+    ("Descent battery position (mm)", "descent_r_p1_m", 1e3),
+    ("Descent heading (°)", "descent_heading_deg", 1.0),
+    ("Ascent speed (m/s)", "ascent_speed_mps", 1.0),
+    ("Ascent glide angle (°)", "ascent_gamma_deg", 1.0),
+    ("Ascent pitch (°)", "ascent_pitch_deg", 1.0),
+    ("Ascent oil (mL)", "ascent_oil_ml", 1.0),
+    ("Ascent battery position (mm)", "ascent_r_p1_m", 1e3),
+    ("Ascent heading (°)", "ascent_heading_deg", 1.0),
+    ("Split in parts", "split", 1.0),
+];
+
+/// A leg's KML pop-up: a two-column table of [`KML_ROWS`] (and the reason
+/// for an infeasible leg).
+fn kml_description(settings: &[(String, Value)]) -> String {
+    let get = |k: &str| settings.iter().find(|(n, _)| n == k).map(|(_, v)| v);
+    let mut desc = String::from("<table>");
+    let mut row = |label: &str, text: String| {
+        let _ = write!(
+            desc,
+            "<tr><th align=\"left\">{}</th><td align=\"right\">{}</td></tr>",
+            xml_escape(label),
+            xml_escape(&text)
+        );
+    };
+    if let Some(why) = get("reason") {
+        row("Infeasible", show(why));
+    }
+    for (label, key, k) in KML_ROWS {
+        let Some(v) = get(key) else { continue };
+        let text = match v {
+            Value::Bool(b) => (if *b { "yes" } else { "no" }).to_string(),
+            Value::Number(n) if n.is_f64() || k != 1.0 => {
+                show(&json!(n.as_f64().unwrap_or(f64::NAN) * k))
+            }
+            other => show(other),
+        };
+        row(label, text);
+    }
+    desc.push_str("</table>");
+    desc
+}
+
+/// A KML colour (`aabbggrr`, opaque) of (red, green, blue).
+fn kml_colour((r, g, b): (u8, u8, u8)) -> String {
+    format!("ff{b:02x}{g:02x}{r:02x}")
+}
+
 /// The route as KML: a folder of leg placemarks (LineStrings, tessellated,
-/// coloured green or red for feasible or not) whose descriptions hold the
-/// leg's settings, and a folder of waypoint placemarks.
+/// each coloured as [`RouteGeo::leg_rgb`] says (the map's energy-per-km
+/// colours), else green; red for an infeasible leg) whose pop-ups show the
+/// leg's energy, time and settings under readable headings, and a folder
+/// of waypoint placemarks.
 pub fn route_kml(r: &RouteGeo) -> String {
     let names = r.waypoint_names();
     let mut o = String::new();
@@ -264,23 +397,10 @@ pub fn route_kml(r: &RouteGeo) -> String {
         );
     }
     let _ = writeln!(o, "<Folder><name>Legs</name>");
-    for lp in &r.plan.legs {
+    for (k, lp) in r.plan.legs.iter().enumerate() {
         let i = lp.leg.index;
         let settings = leg_settings(lp, &names[i], &names[i + 1]);
-        let mut desc = String::from("<table>");
-        for (k, v) in &settings {
-            let _ = write!(
-                desc,
-                "<tr><td>{k}</td><td>{}</td></tr>",
-                xml_escape(&show(v))
-            );
-        }
-        desc.push_str("</table>");
-        let style = if lp.parts.is_ok() {
-            "leg"
-        } else {
-            "infeasible"
-        };
+        let desc = kml_description(&settings);
         let _ = writeln!(o, "<Placemark>");
         let _ = writeln!(
             o,
@@ -290,7 +410,21 @@ pub fn route_kml(r: &RouteGeo) -> String {
             xml_escape(&names[i + 1])
         );
         let _ = writeln!(o, "<description>{}</description>", xml_escape(&desc));
-        let _ = writeln!(o, "<styleUrl>#{style}</styleUrl>");
+        match (lp.parts.is_ok(), r.leg_rgb.get(k).copied().flatten()) {
+            (true, Some(rgb)) => {
+                let _ = writeln!(
+                    o,
+                    "<Style><LineStyle><color>{}</color><width>5</width></LineStyle></Style>",
+                    kml_colour(rgb)
+                );
+            }
+            (true, None) => {
+                let _ = writeln!(o, "<styleUrl>#leg</styleUrl>");
+            }
+            (false, _) => {
+                let _ = writeln!(o, "<styleUrl>#infeasible</styleUrl>");
+            }
+        }
         let coords: Vec<String> = r
             .track(&lp.leg)
             .iter()
@@ -317,6 +451,60 @@ pub fn route_kml(r: &RouteGeo) -> String {
     let _ = writeln!(o, "</Folder>");
     let _ = writeln!(o, "</Document>");
     let _ = writeln!(o, "</kml>");
+    o
+}
+
+/// The route as GPX 1.1 (chart plotters, OpenCPN, handheld GPS): the
+/// waypoints as `wpt`, and one `rte` through them whose points carry the
+/// names and, from the second on, the leg that ends there (number,
+/// energy, time) in `desc`. Coordinates to 1e-7 degree, longitudes in
+/// [-180, 180).
+pub fn route_gpx(r: &RouteGeo) -> String {
+    let names = r.waypoint_names();
+    let pts = waypoints(r.plan);
+    let mut o = String::new();
+    let _ = writeln!(o, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        o,
+        r#"<gpx version="1.1" creator="glider-plan" xmlns="http://www.topografix.com/GPX/1/1">"#
+    );
+    let _ = writeln!(
+        o,
+        "<metadata><name>{}</name></metadata>",
+        xml_escape(&r.plan.name)
+    );
+    for (i, p) in pts.iter().enumerate() {
+        let (lat, lon) = r.latlon(p);
+        let _ = writeln!(
+            o,
+            r#"<wpt lat="{lat:.7}" lon="{lon:.7}"><name>{}</name></wpt>"#,
+            xml_escape(&names[i])
+        );
+    }
+    let _ = writeln!(o, "<rte><name>{}</name>", xml_escape(&r.plan.name));
+    for (i, p) in pts.iter().enumerate() {
+        let (lat, lon) = r.latlon(p);
+        let desc = match i.checked_sub(1).and_then(|k| r.plan.legs.get(k)) {
+            Some(lp) => match &lp.parts {
+                Ok(_) => format!(
+                    "end of leg {}: {:.1} kJ, {:.1} h",
+                    i,
+                    lp.energy_j().total / 1e3,
+                    lp.time_s() / 3600.0
+                ),
+                Err(why) => format!("end of leg {i}: infeasible ({why})"),
+            },
+            None => "start".to_string(),
+        };
+        let _ = writeln!(
+            o,
+            r#"<rtept lat="{lat:.7}" lon="{lon:.7}"><name>{}</name><desc>{}</desc></rtept>"#,
+            xml_escape(&names[i]),
+            xml_escape(&desc)
+        );
+    }
+    let _ = writeln!(o, "</rte>");
+    let _ = writeln!(o, "</gpx>");
     o
 }
 

@@ -6,8 +6,8 @@ pub mod current_map;
 pub mod figures;
 pub mod map;
 pub mod plot;
+pub mod png_text;
 pub mod report_html;
-pub mod route_map;
 pub mod simulation;
 
 use plotters::drawing::DrawingAreaErrorKind;

@@ -9,6 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::RenderError;
+use super::png_text::PngText;
 use crate::io::{IoError, write_atomic};
 
 /// How a series is drawn.
@@ -120,13 +121,16 @@ pub fn to_svg(d: &impl Drawing) -> Result<String, RenderError> {
     Ok(s)
 }
 
-/// The drawing as a PNG image (text in the embedded DejaVu Sans).
+/// The drawing as a PNG image (text in the embedded DejaVu Sans, set by
+/// [`PngText`] as the SVG sets it).
 pub fn to_png(d: &impl Drawing) -> Result<Vec<u8>, RenderError> {
     register_fonts();
     let size = d.size_px();
     let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        let backend = PngText::new(BitMapBackend::with_buffer(&mut buf, size))
+            .ok_or_else(|| RenderError::Draw("the embedded DejaVu font does not parse".into()))?;
+        let root = backend.into_drawing_area();
         d.render(&root)?;
         root.present().map_err(RenderError::draw)?;
     }

@@ -190,7 +190,10 @@ th { background: #f2f4f7; }
 td.l, th.l { text-align: left; }
 tr.infeasible td { background: #fff1f0; }
 table.summary td:first-child { text-align: left; font-weight: bold; }
-.wide { overflow-x: auto; }
+.wide { overflow-x: auto; max-width: 100%; }
+.warnings { background: #fff8e1; border: 1px solid #e0b000; border-radius: 4px; padding: 4px 14px; margin: 12px 0; }
+.warnings h2 { border: none; margin: 6px 0 0 0; font-size: 17px; }
+.warnings li { margin: 3px 0; }
 figure { margin: 0; }
 figure svg { max-width: 100%; height: auto; }
 figcaption, p.note { color: #555; font-size: 13px; margin-top: 4px; }
@@ -210,9 +213,15 @@ pub fn plan_report(r: &ReportInput) -> Result<String, RenderError> {
     let _ = writeln!(o, "<title>{}</title>", esc(&title));
     let _ = writeln!(o, "<style>{STYLE}</style>\n</head>\n<body>");
     summary(&mut o, r);
+    route_comparison(&mut o, j);
+    let caption = if r.map.overlays.tracks.is_empty() {
+        "Legs coloured by energy per km; arrows: the current averaged over each leg's planned dive; grey: land where the current grid has no water."
+    } else {
+        "The route's legs coloured by energy per km, the straight legs dashed, the fixed-depth least-time (GGS2-style) route in green; arrows: the current averaged over each leg's planned dive; grey: land; sand: water too shallow to dive."
+    };
     let _ = writeln!(
         o,
-        "<section id=\"map\">\n<h2>Map</h2>\n<figure>{}<figcaption>Legs coloured by energy per km; arrows: the current averaged over each leg's planned dive; grey: land where the current grid has no water.</figcaption></figure>\n</section>",
+        "<section id=\"map\">\n<h2>Map</h2>\n<figure>{}<figcaption>{caption}</figcaption></figure>\n</section>",
         inline_svg(&to_svg(r.map)?)
     );
     waypoint_table(&mut o, r);
@@ -262,6 +271,15 @@ fn summary(o: &mut String, r: &ReportInput) {
     );
     if let Some(why) = j["reason"].as_str() {
         let _ = writeln!(o, "<p class=\"reason\">{}</p>", esc(why));
+    }
+    // The plan's warnings first: a forecast that ends before the arrival,
+    // assumed units, defaulted vehicle values.
+    if let Some(ws) = j["warnings"].as_array().filter(|w| !w.is_empty()) {
+        o.push_str("<div class=\"warnings\" id=\"warnings\">\n<h2>Warnings</h2>\n<ul>\n");
+        for w in ws {
+            let _ = writeln!(o, "<li>{}</li>", esc(w.as_str().unwrap_or("")));
+        }
+        o.push_str("</ul>\n</div>\n");
     }
     o.push_str(
         "</header>\n<section id=\"summary\">\n<h2>Summary</h2>\n<table class=\"summary\">\n",
@@ -336,24 +354,26 @@ fn summary(o: &mut String, r: &ReportInput) {
 }
 
 /// Column headings of the leg table (units in them).
+/// Energy comes first among the numbers: on a narrow screen the table
+/// scrolls in its own box and what is cut off is the detail, not the energy.
 const LEG_COLUMNS: [&str; 17] = [
     "leg",
     "from",
     "to",
-    "length km",
-    "depth m",
-    "descent V m/s / γ °",
-    "ascent V m/s / γ °",
-    "pitch ° d/a",
-    "oil mL d/a",
-    "battery mm d/a",
-    "heading ° d/a",
-    "ground m/s",
+    "energy (kJ)",
+    "energy per km (kJ/km)",
+    "time (h)",
+    "length (km)",
+    "dive depth (m)",
+    "descent speed (m/s) / angle (°)",
+    "ascent speed (m/s) / angle (°)",
+    "pitch (°) d/a",
+    "oil (mL) d/a",
+    "battery (mm) d/a",
+    "heading (°) d/a",
+    "over ground (m/s)",
     "dives",
-    "time h",
     "depart – arrive",
-    "energy kJ",
-    "kJ/km",
 ];
 
 /// The waypoints: number, name, position.
@@ -412,12 +432,12 @@ fn leg_table(o: &mut String, j: &Value, names: &[String]) {
         if l["feasible"] != true {
             let _ = writeln!(
                 o,
-                "<tr class=\"infeasible\" data-leg=\"{n}\"><td>{n}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td class=\"l\" colspan=\"{}\">infeasible: {}</td></tr>",
+                "<tr class=\"infeasible\" data-leg=\"{n}\"><td>{n}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\" colspan=\"{}\">infeasible: {} (length {} km)</td></tr>",
                 esc(&from),
                 esc(&to),
-                scaled(&l["length_m"], 1e-3, 2),
-                LEG_COLUMNS.len() - 4,
-                esc(l["reason"].as_str().unwrap_or(""))
+                LEG_COLUMNS.len() - 3,
+                esc(l["reason"].as_str().unwrap_or("")),
+                scaled(&l["length_m"], 1e-3, 2)
             );
             continue;
         }
@@ -470,6 +490,9 @@ fn leg_row(
     let cells = [
         esc(from),
         esc(to),
+        scaled(&l["energy_j"], 1e-3, 1),
+        per_km,
+        scaled(&l["time_s"], 1.0 / 3600.0, 2),
         scaled(&l["length_m"], 1e-3, 2),
         f(&l["depth_m"], 0),
         phase(d),
@@ -480,14 +503,11 @@ fn leg_row(
         pair("heading_deg", 1.0, 0),
         f(&l["ground_speed_mps"], 3),
         dives,
-        scaled(&l["time_s"], 1.0 / 3600.0, 2),
         if times.0.is_empty() {
             String::new()
         } else {
             format!("{} – {}", esc(times.0), esc(times.1))
         },
-        scaled(&l["energy_j"], 1e-3, 1),
-        per_km,
     ];
     let _ = write!(
         o,
@@ -532,7 +552,7 @@ fn margins(o: &mut String, j: &Value) {
     }
     o.push_str("<section id=\"margins\">\n<h2>Margins kept</h2>\n<div class=\"wide\">\n<table class=\"margins\">\n<thead><tr><th>leg</th><th class=\"l\">phase</th>");
     for k in &keys {
-        let _ = write!(o, "<th>{}</th>", esc(k));
+        let _ = write!(o, "<th title=\"{}\">{}</th>", esc(k), esc(&readable(k)));
     }
     o.push_str("</tr></thead>\n<tbody>\n");
     for (n, phase, m) in &rows {
@@ -545,6 +565,91 @@ fn margins(o: &mut String, j: &Value) {
             let _ = write!(o, "<td>{}</td>", esc(&v));
         }
         o.push_str("</tr>\n");
+    }
+    o.push_str("</tbody>\n</table>\n</div>\n</section>\n");
+}
+
+/// A plan.json key as a column heading: words for the underscores, the
+/// unit suffix in parentheses, dotted parts joined by a colon
+/// (`ballast.oil_ml` reads "ballast: oil (mL)").
+pub fn readable(key: &str) -> String {
+    const UNITS: [(&str, &str); 12] = [
+        ("_percent", "%"),
+        ("_deg", "°"),
+        ("_mps", "m/s"),
+        ("_ml", "mL"),
+        ("_kg", "kg"),
+        ("_kj", "kJ"),
+        ("_j", "J"),
+        ("_km", "km"),
+        ("_mm", "mm"),
+        ("_m", "m"),
+        ("_s", "s"),
+        ("_n", "N"),
+    ];
+    key.split('.')
+        .map(|part| {
+            let (stem, unit) = UNITS
+                .iter()
+                .find_map(|(suf, u)| part.strip_suffix(suf).map(|s| (s, Some(*u))))
+                .unwrap_or((part, None));
+            let words = stem.replace('_', " ");
+            match unit {
+                Some(u) => format!("{words} ({u})"),
+                None => words,
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(": ")
+}
+
+/// The route's comparison, when the plan is a route's (`route` section):
+/// the straight legs and the fixed-depth least-time (GGS2-style) route,
+/// flown by the same leg cost, and what the route saves against each.
+fn route_comparison(o: &mut String, j: &Value) {
+    let r = &j["route"];
+    if !r.is_object() {
+        return;
+    }
+    let t = &j["total"];
+    let row = |name: &str, v: &Value, saving_e: &Value, saving_t: &Value| {
+        format!(
+            "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(name),
+            scaled(&v["energy_j"], 1e-3, 1),
+            scaled(&v["time_s"], 1.0 / 3600.0, 1),
+            scaled(&v["distance_m"], 1e-3, 1),
+            f(saving_e, 1),
+            f(saving_t, 1)
+        )
+    };
+    o.push_str("<section id=\"route\">\n<h2>Route against the straight legs</h2>\n<div class=\"wide\">\n<table class=\"route\">\n<thead><tr><th class=\"l\">flown</th><th>energy (kJ)</th><th>time (h)</th><th>distance (km)</th><th>route saves, energy (%)</th><th>route saves, time (%)</th></tr></thead>\n<tbody>\n");
+    o.push_str(&row("this route", t, &Value::Null, &Value::Null));
+    o.push_str(&row(
+        "straight legs",
+        &r["straight"],
+        &r["energy_saving_percent"],
+        &r["time_saving_percent"],
+    ));
+    let fd = &r["fixed_depth"];
+    if fd["energy_j"].is_number() || fd["time_s"].is_number() {
+        let name = format!(
+            "fixed-depth least-time route (GGS2-style, {} m at {} m/s)",
+            f(&fd["depth_m"], 0),
+            f(&fd["speed_mps"], 2)
+        );
+        o.push_str(&row(
+            &name,
+            fd,
+            &fd["energy_saving_percent"],
+            &fd["time_saving_percent"],
+        ));
+    } else if let Some(why) = fd["reason"].as_str() {
+        let _ = writeln!(
+            o,
+            "<tr><td class=\"l\">fixed-depth least-time route (GGS2-style)</td><td class=\"l\" colspan=\"5\">none: {}</td></tr>",
+            esc(why)
+        );
     }
     o.push_str("</tbody>\n</table>\n</div>\n</section>\n");
 }

@@ -23,6 +23,7 @@ mod margins;
 mod model;
 mod netcdf;
 mod optimize;
+mod pictures;
 mod plan_doc;
 mod plan_output;
 mod route;

@@ -101,11 +101,19 @@ fn geojson_legs_are_cut_at_the_antimeridian_with_waypoints_as_points() {
     for (k, leg) in p["legs"].as_array().unwrap().iter().enumerate() {
         let props = &f[k]["properties"];
         assert_eq!(props["leg"], k + 1);
-        assert_eq!(props["energy_j"], leg["energy_j"]);
-        assert_eq!(props["depth_m"], leg["depth_m"]);
-        assert_eq!(props["descent_pitch_deg"], leg["descent"]["pitch_deg"]);
-        assert_eq!(props["ascent_oil_ml"], leg["ascent"]["oil_ml"]);
-        assert_eq!(props["descent_heading_deg"], leg["descent"]["heading_deg"]);
+        // Six significant digits (the GeoJSON's documented precision).
+        let close = |a: &Value, b: &Value| {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!((a - b).abs() <= 5e-6 * b.abs(), "{a} against {b}");
+        };
+        close(&props["energy_j"], &leg["energy_j"]);
+        close(&props["depth_m"], &leg["depth_m"]);
+        close(&props["descent_pitch_deg"], &leg["descent"]["pitch_deg"]);
+        close(&props["ascent_oil_ml"], &leg["ascent"]["oil_ml"]);
+        close(
+            &props["descent_heading_deg"],
+            &leg["descent"]["heading_deg"],
+        );
     }
     assert_eq!(f[0]["properties"]["from"], "Koro Sea");
     assert_eq!(f[0]["properties"]["to"], "Lau east");
@@ -163,7 +171,7 @@ fn kml_is_well_formed_with_a_placemark_per_leg_and_waypoint() {
         .and_then(|c| c.text())
         .unwrap();
     let depth = p["legs"][1]["depth_m"].as_f64().unwrap();
-    assert!(desc.contains("depth_m"), "{desc}");
+    assert!(desc.contains("Dive depth (m)"), "{desc}");
     assert!(desc.contains(&format!("{depth:.0}")), "{desc}");
     // Leg lines run waypoint to waypoint, lon,lat,alt.
     let coords = placemarks[0]
@@ -209,10 +217,11 @@ fn xy_missions_need_an_origin_for_geojson_and_kml() {
         (c[1].as_f64().unwrap(), c[0].as_f64().unwrap())
     };
     let (lat0, lon0) = pt(2);
+    // Coordinates to 1e-7 degree.
     assert!((lat0 + 33.9).abs() < 1e-12 && (lon0 - 151.3).abs() < 1e-12);
     let (lat1, lon1) = pt(3);
     let dlat = (10_000.0 / 6_371_000.0f64).to_degrees();
-    assert!((lat1 - (-33.9 + dlat)).abs() < 1e-9 && (lon1 - 151.3).abs() < 1e-9);
+    assert!((lat1 - (-33.9 + dlat)).abs() < 5.1e-8 && (lon1 - 151.3).abs() < 5.1e-8);
     let (_, lon2) = pt(4);
     assert!(lon2 > lon1, "east is east");
     // An origin on a lat/lon mission is refused.
@@ -401,11 +410,16 @@ fn html_report_is_self_contained_with_summary_map_legs_and_chart() {
     for (k, (row, leg)) in rows.iter().zip(legs).enumerate() {
         assert_eq!(row[0], format!("{}", k + 1));
         let e = leg["energy_j"].as_f64().unwrap() / 1e3;
-        assert_eq!(row[15], format!("{e:.1}"), "leg {}", k + 1);
+        // Energy first among the numbers, after leg, from and to.
+        assert_eq!(row[3], format!("{e:.1}"), "leg {}", k + 1);
         let depth = leg["depth_m"].as_f64().unwrap();
-        assert_eq!(row[4], format!("{depth:.0}"));
+        assert_eq!(row[7], format!("{depth:.0}"));
         let pitch = leg["descent"]["pitch_deg"].as_f64().unwrap();
-        assert!(row[7].starts_with(&format!("{pitch:.1} / ")), "{}", row[7]);
+        assert!(
+            row[10].starts_with(&format!("{pitch:.1} / ")),
+            "{}",
+            row[10]
+        );
     }
     let splits = legs.iter().filter(|l| l["split"] == true).count();
     let parts = doc
@@ -416,9 +430,9 @@ fn html_report_is_self_contained_with_summary_map_legs_and_chart() {
     // Arrival times: the last leg arrives at the plan's total time.
     let total_h = p["total"]["time_s"].as_f64().unwrap() / 3600.0;
     assert!(
-        rows.last().unwrap()[14].ends_with(&format!("+{total_h:.1} h")),
+        rows.last().unwrap()[16].ends_with(&format!("+{total_h:.1} h")),
         "{}",
-        rows.last().unwrap()[14]
+        rows.last().unwrap()[16]
     );
     let summary = by_tag("table")
         .find(|n| n.attribute("class") == Some("summary"))

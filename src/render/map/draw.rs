@@ -1,5 +1,6 @@
 //! Drawing the map: the field, the legs, the waypoints, the side panel, the legend and the scale bar.
 
+use super::overlay::{COMPARED, FLOOR, SHOAL, STRAIGHT};
 use super::{
     DrawnLeg, MARGIN_PX, PlanMap, Projection, SIDE_PX, TITLE_PX, TickFormat, WIDTH_PX, X_LABELS_PX,
     Y_LABELS_PX, energy_range, land_cells, nice_below, viridis,
@@ -8,6 +9,7 @@ use crate::plan::waypoints::{waypoint_label, waypoints};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub(super) type DrawResult<DB> =
     Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -105,8 +107,12 @@ impl PlanMap<'_> {
                 .into_iter()
                 .map(|(a, b)| Rectangle::new([proj.chart(a), proj.chart(b)], LAND.filled())),
         )?;
+        self.draw_walls(&mut chart)?;
+        self.draw_arrival_circles(&mut chart, &waypoints(self.plan), km_per_px)?;
         let scale = self.draw_arrows(&mut chart, legs, x, y, km_per_px)?;
         draw_legs(&mut chart, proj, legs, erange, km_per_px)?;
+        self.draw_tracks(&mut chart)?;
+        self.draw_leg_numbers(&mut chart, legs, km_per_px)?;
         self.draw_waypoints(&mut chart, km_per_px)?;
         draw_scale_bar(&mut chart, proj, x, y, km_per_px)?;
         Ok(scale)
@@ -172,6 +178,12 @@ impl PlanMap<'_> {
         let c = |p: (f64, f64)| proj.chart(p);
         for (i, p) in waypoints(self.plan).iter().enumerate() {
             let q = proj.km(p);
+            let named = self.names.get(i).is_some_and(|n| !n.trim().is_empty());
+            if !named && !self.label_unnamed {
+                // A turning point the route added: a small dot, no label.
+                chart.draw_series(std::iter::once(Circle::new(c(q), 3, BLACK.filled())))?;
+                continue;
+            }
             chart.draw_series(std::iter::once(Circle::new(c(q), 6, WHITE.filled())))?;
             chart.draw_series(std::iter::once(Circle::new(c(q), 6, BLACK.stroke_width(2))))?;
             let label = waypoint_label(self.names, i);
@@ -205,7 +217,14 @@ impl PlanMap<'_> {
         arrow_scale: Option<(f64, f64)>,
     ) -> DrawResult<DB> {
         let (_, h) = side.dim_in_pixel();
-        let bar_h = (h * 11 / 20).max(160).min(h);
+        // The colour bar gives way to the legend's entries (about 26 px a
+        // line), keeping at least 150 px.
+        let lines: usize = self.legend_entries().iter().map(|e| e.1.len()).sum();
+        let legend_px = 100 + 16 * lines as u32 + 10 * self.legend_entries().len() as u32;
+        let bar_h = (h * 11 / 20)
+            .min(h.saturating_sub(legend_px))
+            .max(150)
+            .min(h);
         let (bar_area, legend) = side.split_vertically(bar_h);
         if let Some((lo, hi)) = erange {
             let mut cb = ChartBuilder::on(&bar_area)
@@ -266,27 +285,120 @@ impl PlanMap<'_> {
             None => area.draw(&text("no current (still water)", x0, y))?,
         }
         y += 26;
-        if !land_cells(self.field, self.layout.proj).is_empty() {
-            area.draw(&Rectangle::new(
-                [(x0, y - 7), (x0 + 24, y + 7)],
-                LAND.filled(),
-            ))?;
-            area.draw(&text("land (no water in the", x0 + 32, y))?;
-            y += 16;
-            area.draw(&text("current grid)", x0 + 32, y))?;
-            y += 26;
-        }
-        if self.plan.legs.iter().any(|l| l.parts.is_err()) {
-            area.draw(&DashedPathElement::new(
-                vec![(x0, y), (x0 + 24, y)],
-                6,
-                4,
-                INFEASIBLE.stroke_width(3),
-            ))?;
-            area.draw(&text("infeasible leg", x0 + 32, y))?;
+        for (swatch, lines) in self.legend_entries() {
+            match swatch {
+                Swatch::Fill(colour) => area.draw(&Rectangle::new(
+                    [(x0, y - 7), (x0 + 24, y + 7)],
+                    colour.filled(),
+                ))?,
+                Swatch::Line(colour) => area.draw(&PathElement::new(
+                    vec![(x0, y), (x0 + 24, y)],
+                    colour.stroke_width(2),
+                ))?,
+                Swatch::Dashed(colour, w) => area.draw(&DashedPathElement::new(
+                    vec![(x0, y), (x0 + 24, y)],
+                    6,
+                    4,
+                    colour.stroke_width(w),
+                ))?,
+                Swatch::Ring => {
+                    area.draw(&Circle::new((x0 + 12, y), 7, BLACK.mix(0.08).filled()))?;
+                    area.draw(&Circle::new((x0 + 12, y), 7, BLACK.stroke_width(1)))?;
+                }
+                Swatch::Number => {
+                    area.draw(&Circle::new((x0 + 12, y), 7, BLACK.stroke_width(1)))?;
+                    area.draw(&Text::new(
+                        "1",
+                        (x0 + 12, y),
+                        TextStyle::from(("sans-serif", 11).into_font())
+                            .pos(Pos::new(HPos::Center, VPos::Center)),
+                    ))?;
+                }
+            }
+            for l in lines {
+                area.draw(&text(&l, x0 + 32, y))?;
+                y += 16;
+            }
+            y += 10;
         }
         Ok(())
     }
+
+    /// The legend's entries under the arrow key: a swatch and its lines.
+    pub(super) fn legend_entries(&self) -> Vec<(Swatch, Vec<String>)> {
+        let mut v: Vec<(Swatch, Vec<String>)> = Vec::new();
+        let wrap = |s: &str| wrap_words(s, 24);
+        if !land_cells(self.field, self.layout.proj).is_empty()
+            || !self.overlays.walls.land.is_empty()
+        {
+            v.push((
+                Swatch::Fill(LAND),
+                wrap("land (no water in the current grid)"),
+            ));
+        }
+        if !self.overlays.walls.floor.is_empty() {
+            v.push((
+                Swatch::Fill(FLOOR),
+                wrap(&format!(
+                    "floor above {:.0} m: the dive ends short of the deepest",
+                    self.overlays.walls.deepest_m
+                )),
+            ));
+        }
+        if !self.overlays.walls.shallow.is_empty() {
+            v.push((
+                Swatch::Fill(SHOAL),
+                wrap("too shallow to dive (the floor from the forecast)"),
+            ));
+        }
+        for t in &self.overlays.tracks {
+            let sw = if t.dashed {
+                Swatch::Dashed(STRAIGHT, 2)
+            } else {
+                Swatch::Line(COMPARED)
+            };
+            v.push((sw, wrap(&t.label)));
+        }
+        if self.plan.legs.iter().any(|l| l.parts.is_err()) {
+            v.push((Swatch::Dashed(INFEASIBLE, 3), wrap("infeasible leg")));
+        }
+        if self.radii_m.iter().any(|r| r.is_some_and(|r| r > 0.0)) {
+            v.push((Swatch::Ring, wrap("arrival circle (to scale)")));
+        }
+        v.push((Swatch::Number, wrap("leg number, as in the table")));
+        v
+    }
+}
+
+/// A legend entry's sample.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Swatch {
+    /// A filled box.
+    Fill(RGBColor),
+    /// A solid line.
+    Line(RGBColor),
+    /// A dashed line of a width, px.
+    Dashed(RGBColor, u32),
+    /// An arrival circle.
+    Ring,
+    /// A leg-number disc.
+    Number,
+}
+
+/// `s` broken at spaces into lines of at most `width` characters (a word
+/// longer than that on its own line).
+pub(super) fn wrap_words(s: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for w in s.split_whitespace() {
+        match lines.last_mut() {
+            Some(l) if l.chars().count() + 1 + w.chars().count() <= width => {
+                l.push(' ');
+                l.push_str(w);
+            }
+            _ => lines.push(w.to_string()),
+        }
+    }
+    lines
 }
 
 pub(super) type Chart2d<'a, DB> = ChartContext<

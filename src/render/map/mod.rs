@@ -21,6 +21,9 @@ use crate::plan::waypoints::waypoints;
 use crate::plan::{Plan, Position};
 
 mod draw;
+mod overlay;
+
+pub use overlay::{Overlays, Track, Walls};
 
 /// Canvas width, pixels.
 const WIDTH_PX: u32 = 1100;
@@ -52,6 +55,13 @@ pub struct PlanMap<'a> {
     pub field: &'a CurrentField,
     /// Title over the map.
     pub title: String,
+    /// Arrival radius per waypoint, m (`None`: none given); drawn to scale.
+    pub radii_m: Vec<Option<f64>>,
+    /// Whether waypoints without a name are labelled with their number
+    /// (`route` adds turning points that are better left unlabelled).
+    pub label_unnamed: bool,
+    /// Tracks and walls drawn beside the plan (none for `optimize`).
+    pub overlays: Overlays,
     layout: Layout,
 }
 
@@ -213,13 +223,33 @@ impl<'a> PlanMap<'a> {
     /// The map of `plan`, with `names` per waypoint and the current field.
     pub fn new(plan: &'a Plan, names: &'a [String], field: &'a CurrentField) -> Self {
         let layout = Layout::of(&waypoints(plan));
+        let radii_m = plan
+            .legs
+            .first()
+            .map(|l| l.leg.from.radius_m)
+            .into_iter()
+            .chain(plan.legs.iter().map(|l| l.leg.to.radius_m))
+            .collect();
         Self {
             plan,
             names,
             field,
             title: format!("{}: planned route", plan.name),
+            radii_m,
+            label_unnamed: true,
+            overlays: Overlays::default(),
             layout,
         }
+    }
+
+    /// The map with `overlays` drawn beside the plan; its box grows to
+    /// hold them.
+    pub fn with_overlays(mut self, overlays: Overlays) -> Self {
+        let mut pts = waypoints(self.plan);
+        pts.extend(overlays.positions());
+        self.layout = Layout::of(&pts);
+        self.overlays = overlays;
+        self
     }
 
     fn legs(&self) -> Vec<DrawnLeg> {
@@ -333,6 +363,40 @@ pub fn viridis(t: f64) -> RGBColor {
     let mix = |a: u8, b: u8| (f64::from(a) + w * (f64::from(b) - f64::from(a))).round() as u8;
     let (a, b) = (STOPS[k], STOPS[k + 1]);
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Each leg's colour on the map, (red, green, blue): its energy per km on
+/// the map's viridis scale (over the legs' range); `None` for an
+/// infeasible leg. The KML writer colours its legs with these.
+pub fn leg_colours(plan: &Plan) -> Vec<Option<(u8, u8, u8)>> {
+    let per_km: Vec<Option<f64>> = plan
+        .legs
+        .iter()
+        .map(|l| {
+            l.parts
+                .is_ok()
+                .then(|| l.energy_j().total / 1e3 / (l.leg.length_m / 1e3).max(1e-9))
+        })
+        .collect();
+    let legs: Vec<DrawnLeg> = per_km
+        .iter()
+        .map(|e| DrawnLeg {
+            pieces: vec![(Vec::new(), *e)],
+            depth_m: 0.0,
+        })
+        .collect();
+    let Some((lo, hi)) = energy_range(&legs) else {
+        return vec![None; plan.legs.len()];
+    };
+    per_km
+        .iter()
+        .map(|e| {
+            e.map(|e| {
+                let c = viridis((e - lo) / (hi - lo));
+                (c.0, c.1, c.2)
+            })
+        })
+        .collect()
 }
 
 /// A round number (1, 2 or 5 times a power of ten) at most `x`.

@@ -11,12 +11,12 @@ out=$(realpath -m "${2:-tests/data/golden/out}")
 mkdir -p "$out"
 for m in missions/*.json; do
   n=$(basename "$m" .json)
-  "$bin" optimize "$m" -q -o "$out/$n.optimize.json" --geojson "$out/$n.optimize.geojson" \
+  "$bin" optimize "$m" -o "$out/$n.optimize.json" --geojson "$out/$n.optimize.geojson" \
     --kml "$out/$n.optimize.kml" > "$out/$n.optimize.txt" || echo "exit $?" >> "$out/$n.optimize.txt"
 done
 "$bin" optimize missions/scs-transect.json -q --model depth-resolved -o "$out/scs-transect.depth-resolved.json" > /dev/null
 for n in netcdf-route counter-current-grid; do
-  "$bin" route "missions/$n.json" -q -o "$out/$n.route.json" --geojson "$out/$n.route.geojson" \
+  "$bin" route "missions/$n.json" -o "$out/$n.route.json" --geojson "$out/$n.route.geojson" \
     > "$out/$n.route.txt" || echo "exit $?" >> "$out/$n.route.txt"
 done
 # The maps and the report, as SVG and HTML (bytes, not pixels).

@@ -1,0 +1,225 @@
+//! What a map draws beside the plan's own legs: the tracks it is compared
+//! with (`route`'s straight legs and fixed-depth least-time route), land
+//! and water too shallow to dive sampled from the ocean, the waypoints'
+//! arrival circles and the legs' numbers.
+
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+use super::draw::{Chart2d, DrawResult, LAND};
+use super::{PlanMap, Projection};
+use crate::plan::Position;
+
+/// Water too shallow to dive: a pale sand.
+pub(super) const SHOAL: RGBColor = RGBColor(238, 222, 160);
+/// Water whose floor limits the dive: a pale blue.
+pub(super) const FLOOR: RGBColor = RGBColor(204, 226, 242);
+/// The straight legs: dark grey dashes, drawn over the route so they show
+/// where the two coincide.
+pub(super) const STRAIGHT: RGBColor = RGBColor(60, 60, 60);
+/// The fixed-depth least-time comparison route.
+pub(super) const COMPARED: RGBColor = RGBColor(0, 150, 110);
+
+/// A track drawn for comparison over the plan.
+#[derive(Debug, Clone)]
+pub struct Track {
+    /// Legend entry.
+    pub label: String,
+    /// Its waypoints, in the plan's frame.
+    pub points: Vec<Position>,
+    /// Dashed (the straight legs) or solid.
+    pub dashed: bool,
+}
+
+/// The cells where the glider cannot go, sampled from the ocean: their
+/// centres in the plan's frame and their size along the frame's two axes
+/// ((latitude, longitude) degrees, or (x_m, y_m) metres).
+#[derive(Debug, Clone, Default)]
+pub struct Walls {
+    /// Centres of land cells.
+    pub land: Vec<Position>,
+    /// Centres of cells shallower than the least dive plus the clearance.
+    pub shallow: Vec<Position>,
+    /// Centres of cells where the floor is above the deepest dive plus the
+    /// clearance (the glider dives there, less deep).
+    pub floor: Vec<Position>,
+    /// The deepest dive plus the clearance, m (the floor cells' bound).
+    pub deepest_m: f64,
+    /// Cell size along the frame's axes.
+    pub cell: (f64, f64),
+}
+
+/// What a map draws beside the plan; empty for `optimize`'s map.
+#[derive(Debug, Clone, Default)]
+pub struct Overlays {
+    /// Tracks compared with the plan: the first dashed grey, the others
+    /// solid green.
+    pub tracks: Vec<Track>,
+    /// Land and shoals.
+    pub walls: Walls,
+}
+
+impl Overlays {
+    /// Every position the map's box must hold: the tracks' waypoints and
+    /// the walls' cell corners.
+    pub(super) fn positions(&self) -> Vec<Position> {
+        let mut v: Vec<Position> = self
+            .tracks
+            .iter()
+            .flat_map(|t| t.points.iter().copied())
+            .collect();
+        v.extend(
+            self.walls
+                .land
+                .iter()
+                .chain(&self.walls.shallow)
+                .chain(&self.walls.floor)
+                .flat_map(|c| corners(c, self.walls.cell)),
+        );
+        v
+    }
+}
+
+/// The four corners of the cell centred on `c`.
+fn corners(c: &Position, cell: (f64, f64)) -> [Position; 4] {
+    let (a, b) = c.coords();
+    let (h0, h1) = (0.5 * cell.0, 0.5 * cell.1);
+    [(-h0, -h1), (-h0, h1), (h0, h1), (h0, -h1)].map(|(d0, d1)| match c {
+        Position::LatLon { .. } => Position::LatLon {
+            lat_deg: a + d0,
+            lon_deg: b + d1,
+        },
+        Position::Local { .. } => Position::Local {
+            x_m: a + d0,
+            y_m: b + d1,
+        },
+    })
+}
+
+/// A wall cell as a map rectangle, km.
+fn cell_rect(proj: Projection, c: &Position, cell: (f64, f64)) -> ((f64, f64), (f64, f64)) {
+    let k = corners(c, cell).map(|p| proj.km(&p));
+    let (x0, x1) = (k[0].0.min(k[2].0), k[0].0.max(k[2].0));
+    let (y0, y1) = (k[0].1.min(k[2].1), k[0].1.max(k[2].1));
+    ((x0, y0), (x1, y1))
+}
+
+impl PlanMap<'_> {
+    /// Land and shoal cells of the overlays, under everything else.
+    pub(super) fn draw_walls<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+    ) -> DrawResult<DB> {
+        let proj = self.layout.proj;
+        let w = &self.overlays.walls;
+        for (cells, colour) in [(&w.floor, FLOOR), (&w.land, LAND), (&w.shallow, SHOAL)] {
+            chart.draw_series(cells.iter().map(|c| {
+                let (a, b) = cell_rect(proj, c, w.cell);
+                Rectangle::new([proj.chart(a), proj.chart(b)], colour.filled())
+            }))?;
+        }
+        Ok(())
+    }
+
+    /// The comparison tracks, over the plan's legs: the straight legs as
+    /// dashes, so they show where the route follows them.
+    pub(super) fn draw_tracks<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+    ) -> DrawResult<DB> {
+        let proj = self.layout.proj;
+        // Solid ones first: the dashes stay on top.
+        for t in self.overlays.tracks.iter().filter(|t| !t.dashed) {
+            let pts: Vec<(f64, f64)> = t.points.iter().map(|p| proj.chart(proj.km(p))).collect();
+            chart.draw_series(std::iter::once(PathElement::new(
+                pts,
+                COMPARED.stroke_width(2),
+            )))?;
+        }
+        for t in self.overlays.tracks.iter().filter(|t| t.dashed) {
+            let pts: Vec<(f64, f64)> = t.points.iter().map(|p| proj.chart(proj.km(p))).collect();
+            chart.draw_series(std::iter::once(DashedPathElement::new(
+                pts,
+                7,
+                5,
+                STRAIGHT.stroke_width(2),
+            )))?;
+        }
+        Ok(())
+    }
+
+    /// Each waypoint's arrival circle (where the mission gives a radius),
+    /// drawn to scale, at least 4 px.
+    pub(super) fn draw_arrival_circles<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+        points: &[Position],
+        km_per_px: f64,
+    ) -> DrawResult<DB> {
+        let proj = self.layout.proj;
+        for (p, r) in points.iter().zip(&self.radii_m) {
+            let Some(r) = r.filter(|r| *r > 0.0 && r.is_finite()) else {
+                continue;
+            };
+            let px = (r / 1e3 / km_per_px).clamp(4.0, 4000.0).round() as u32;
+            let c = proj.chart(proj.km(p));
+            chart.draw_series(std::iter::once(Circle::new(
+                c,
+                px,
+                RGBColor(30, 30, 30).mix(0.08).filled(),
+            )))?;
+            chart.draw_series(std::iter::once(Circle::new(
+                c,
+                px,
+                RGBColor(30, 30, 30).stroke_width(1),
+            )))?;
+        }
+        Ok(())
+    }
+
+    /// Each leg's number (as the table counts them, from 1) in a white
+    /// disc at the middle of its longest piece (legs under 48 px skipped).
+    pub(super) fn draw_leg_numbers<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+        legs: &[super::DrawnLeg],
+        km_per_px: f64,
+    ) -> DrawResult<DB> {
+        let proj = self.layout.proj;
+        let font = ("sans-serif", 11).into_font().color(&BLACK);
+        for (k, leg) in legs.iter().enumerate() {
+            let Some(pts) = leg.pieces.iter().map(|p| &p.0).max_by_key(|p| p.len()) else {
+                continue;
+            };
+            let (Some(a), Some(b)) = (pts.first(), pts.last()) else {
+                continue;
+            };
+            // A leg shorter than three discs on the map is left unnumbered
+            // (its neighbours' numbers tell it).
+            if (b.0 - a.0).hypot(b.1 - a.1) < 48.0 * km_per_px {
+                continue;
+            }
+            let mid = pts.get(pts.len() / 2).copied().unwrap_or(*a);
+            // Two-point pieces: halfway along.
+            let m = if pts.len() == 2 {
+                (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1))
+            } else {
+                mid
+            };
+            let c = proj.chart(m);
+            let label = format!("{}", k + 1);
+            let r = if label.len() > 1 { 9 } else { 7 };
+            chart.draw_series(std::iter::once(Circle::new(c, r, WHITE.filled())))?;
+            chart.draw_series(std::iter::once(Circle::new(c, r, BLACK.stroke_width(1))))?;
+            chart.draw_series(std::iter::once(Text::new(
+                label,
+                c,
+                font.clone().pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                )),
+            )))?;
+        }
+        Ok(())
+    }
+}
