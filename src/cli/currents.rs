@@ -32,6 +32,9 @@ pub struct CurrentsArgs {
     /// Draw the map (.png or .svg).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Quiet: no "wrote" line (warnings still go to stderr).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs `currents`.
@@ -65,6 +68,7 @@ pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
     if a.output.is_none() && a.plot.is_none() {
         print_stdout(&csv)?;
     }
+    super::say_wrote(a.quiet, &[&a.output, &a.plot]);
     if let Some(t1) = c.past_last_time_s(&m) {
         eprintln!(
             "warning: {} is past the current's last time {}: the last step is shown",

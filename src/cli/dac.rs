@@ -29,6 +29,10 @@ pub struct DacArgs {
     /// Draw the DAC vectors along the track (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Quiet: no summary on stdout, no "wrote" line (errors and warnings
+    /// still go to stderr).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -150,7 +154,10 @@ pub fn run(a: &DacArgs) -> Result<(), CliError> {
         outs.put(id, &draw_bytes(&figure(&est), p)?)?;
     }
     outs.commit()?;
-    print_stdout(&out)?;
+    if !a.quiet {
+        print_stdout(&out)?;
+    }
+    super::say_wrote(a.quiet, &[&a.output, &a.plot]);
     Ok(())
 }
 
@@ -193,7 +200,7 @@ fn figure(est: &[super::dive_logs::Estimated]) -> Figure {
         Series {
             label: "DAC, Eqs. 81-87 (0.1 m/s = 1 km)".into(),
             points: arrows,
-            style: SeriesStyle::Line,
+            style: SeriesStyle::Arrows,
             color: 0,
         },
     ];
@@ -201,7 +208,7 @@ fn figure(est: &[super::dive_logs::Estimated]) -> Figure {
         series.push(Series {
             label: "glider's own DAC".into(),
             points: own,
-            style: SeriesStyle::Line,
+            style: SeriesStyle::Arrows,
             color: 1,
         });
     }
@@ -240,6 +247,7 @@ fn figure(est: &[super::dive_logs::Estimated]) -> Figure {
                 color: 4,
             },
         ],
+        equal_aspect: false,
     };
     Figure {
         title: "Depth-averaged current".into(),
@@ -251,6 +259,8 @@ fn figure(est: &[super::dive_logs::Estimated]) -> Figure {
                 x_label: "east (km)".into(),
                 y_label: "north (km)".into(),
                 series,
+                // True aspect: the currents point the way they flow.
+                equal_aspect: true,
             },
             comp,
         ],

@@ -278,9 +278,10 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         let s =
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?;
         print_stdout(&(s + "\n"))?;
-    } else {
+    } else if !a.quiet {
         print_stdout(&readable(&report))?;
     }
+    super::say_wrote(a.quiet, &[&a.output, &a.plot]);
     Ok(())
 }
 

@@ -69,7 +69,7 @@ pub struct SweepFlags {
     /// FILE.svg or FILE.png.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    /// No progress bar.
+    /// Quiet: no progress bar, no "wrote" line.
     #[arg(long, short)]
     pub quiet: bool,
     /// Which cycle model: the paper's (final speeds) or depth-resolved.
@@ -314,5 +314,6 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
         outs.put(id, &plot::draw_bytes(&sweep_figure(&grid, &points), path)?)?;
     }
     outs.commit()?;
+    super::say_wrote(a.flags.quiet, &[&a.flags.output, &a.flags.plot]);
     Ok(())
 }

@@ -30,6 +30,10 @@ pub struct ValidateArgs {
     /// Plot measured against modelled energy (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Quiet: no summary on stdout, no "wrote" line (errors and warnings
+    /// still go to stderr).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs `validate`.
@@ -157,12 +161,23 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
                         style: SeriesStyle::HollowPoints,
                         color: 1,
                     },
+                    // Room above the points for the legend, so it hides none.
+                    Series {
+                        label: String::new(),
+                        points: vec![(0.0, 1.4 * hi)],
+                        style: SeriesStyle::Room,
+                        color: 0,
+                    },
                 ],
+                equal_aspect: false,
             }],
         };
         outs.put(id, &draw_bytes(&fig, p)?)?;
     }
     outs.commit()?;
-    print_stdout(&out)?;
+    if !a.quiet {
+        print_stdout(&out)?;
+    }
+    super::say_wrote(a.quiet, &[&a.output, &a.plot]);
     Ok(())
 }

@@ -206,6 +206,7 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
             x_label: x_label.clone(),
             y_label: "energy per cycle (kJ)".into(),
             series,
+            equal_aspect: false,
         });
     }
     Figure {

@@ -29,6 +29,9 @@ pub enum SeriesStyle {
     /// Not drawn: points that only widen the axes' ranges (e.g. room for
     /// the legend).
     Room,
+    /// Arrows: each run of two points between NaN points is a tail and a
+    /// tip, drawn as a shaft with a filled head at the tip.
+    Arrows,
 }
 
 /// One series of (x, y) points.
@@ -55,6 +58,9 @@ pub struct Panel {
     pub y_label: String,
     /// The series.
     pub series: Vec<Series>,
+    /// One unit as long on both axes (a map in km): the ranges grow to
+    /// the plot area's shape, so directions read true.
+    pub equal_aspect: bool,
 }
 
 /// A figure: a title and panels laid out in `columns` columns.
@@ -263,19 +269,99 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     (pad(xs), pad(ys))
 }
 
+/// A tick label formatter for an axis spanning `span`: decimals for ticks
+/// about a tenth of the span apart, no "-0" (a negative zero reads "0"),
+/// and with `integer` only the whole-number ticks labelled.
+fn tick_format(span: f64, integer: bool) -> impl Fn(&f64) -> String {
+    let d = if span > 0.0 && span.is_finite() {
+        (-(span / 10.0).log10()).ceil().clamp(0.0, 6.0) as usize
+    } else {
+        1
+    };
+    move |v: &f64| {
+        if integer {
+            let r = v.round();
+            return if (v - r).abs() < 1e-9 {
+                format!("{}", r as i64)
+            } else {
+                String::new()
+            };
+        }
+        let s = format!("{v:.d$}");
+        if s.trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            "0".to_string()
+        } else {
+            s
+        }
+    }
+}
+
+/// The filled head of an arrow from `tail` to `tip` (data units), 9 px
+/// long and 6 px wide at most half the arrow; `per_px` the data units per
+/// pixel on x and y. `None` for an arrow too short to show.
+fn arrow_head(tail: (f64, f64), tip: (f64, f64), per_px: (f64, f64)) -> Option<Vec<(f64, f64)>> {
+    // In pixels, so the head keeps its shape on unequal axes.
+    let (dx, dy) = ((tip.0 - tail.0) / per_px.0, (tip.1 - tail.1) / per_px.1);
+    let len = dx.hypot(dy);
+    if !(len > 1.0) {
+        return None;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let h = 9.0f64.min(0.5 * len);
+    let w = 0.35 * h;
+    let back = (-h * ux, -h * uy);
+    let side = (-uy * w, ux * w);
+    let at = |bx: f64, by: f64| (tip.0 + bx * per_px.0, tip.1 + by * per_px.1);
+    Some(vec![
+        tip,
+        at(back.0 + side.0, back.1 + side.1),
+        at(back.0 - side.0, back.1 - side.1),
+    ])
+}
+
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let ((x0, x1), (y0, y1)) = bounds(panel);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(panel);
+    let build = |x: (f64, f64), y: (f64, f64)| {
+        ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x.0..x.1, y.0..y.1)
+    };
+    if panel.equal_aspect {
+        // Widen the narrow axis about its centre to the plot area's shape.
+        let (w, h) = build((x0, x1), (y0, y1))?.plotting_area().dim_in_pixel();
+        let per_px = ((x1 - x0) / f64::from(w.max(1))).max((y1 - y0) / f64::from(h.max(1)));
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let (hw, hh) = (0.5 * per_px * f64::from(w), 0.5 * per_px * f64::from(h));
+        (x0, x1, y0, y1) = (cx - hw, cx + hw, cy - hh, cy + hh);
+    }
+    let mut chart = build((x0, x1), (y0, y1))?;
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let per_px = (
+        (x1 - x0) / f64::from(pw.max(1)),
+        (y1 - y0) / f64::from(ph.max(1)),
+    );
+    // Whole-number x values (dive numbers) get whole-number ticks only.
+    let integer_x = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| p.0.is_finite())
+        .all(|p| p.0.fract() == 0.0);
+    let xf = tick_format(x1 - x0, integer_x);
+    let yf = tick_format(y1 - y0, false);
     chart
         .configure_mesh()
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
         .label_style(("sans-serif", 13))
@@ -308,6 +394,26 @@ fn draw_panel<DB: DrawingBackend>(
                 }
             }
             SeriesStyle::Room => {}
+            SeriesStyle::Arrows => {
+                let mut first = true;
+                for run in pts.split(|p| !(p.0.is_finite() && p.1.is_finite())) {
+                    let [tail, tip] = run else { continue };
+                    let a = chart.draw_series(std::iter::once(PathElement::new(
+                        vec![*tail, *tip],
+                        c.stroke_width(2),
+                    )))?;
+                    if first && !s.label.is_empty() {
+                        a.label(s.label.as_str()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
+                        any_label = true;
+                        first = false;
+                    }
+                    if let Some(head) = arrow_head(*tail, *tip, per_px) {
+                        chart.draw_series(std::iter::once(Polygon::new(head, c.filled())))?;
+                    }
+                }
+            }
             SeriesStyle::Filled => {
                 // Opaque (the grid lines stay under it): the colour 45 %
                 // over white.
@@ -393,6 +499,7 @@ mod tests {
                             color: 6,
                         },
                     ],
+                    equal_aspect: false,
                 },
                 Panel::default(),
             ],

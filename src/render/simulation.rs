@@ -34,6 +34,7 @@ pub fn figure(sim: &Simulation, title: &str) -> Figure {
         x_label: "time (min)".into(),
         y_label: y.into(),
         series: vec![s],
+        equal_aspect: false,
     };
     Figure {
         title: title.into(),

@@ -147,11 +147,31 @@ impl MissionSpec {
     }
 }
 
+/// Whether `text` is a plan.json rather than a mission: an object with a
+/// plan's `legs`, `total` and `status` and no `waypoints`.
+fn is_plan(text: &str) -> bool {
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Ok(serde_json::Value::Object(o)) => {
+            ["legs", "total", "status"]
+                .iter()
+                .all(|k| o.contains_key(*k))
+                && !o.contains_key("waypoints")
+        }
+        _ => false,
+    }
+}
+
 /// Parses and checks mission text; `base` resolves relative paths.
 pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<MissionSpec, IoError> {
     let text = json::strip_bom(text);
-    let m: MissionFile = json::parse_explained(text, file)?;
     let cx = Cx { file, text };
+    if is_plan(text) {
+        return Err(cx.bad(
+            "legs",
+            "this is a plan (the plan.json `optimize` or `route` writes), not a mission: give the mission file it was planned from; `export` reads plans".into(),
+        ));
+    }
+    let m: MissionFile = json::parse_explained(text, file)?;
     check_ranges(&cx, &m)?;
     let mut files = Vec::new();
     let vehicle = read_vehicle(&cx, &m, base, &mut files)?;
