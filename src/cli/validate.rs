@@ -34,6 +34,10 @@ pub struct ValidateArgs {
     /// used of how many, and why each other one was skipped) instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Quiet: no summary on stdout, no "wrote" line (errors and warnings
+    /// still go to stderr).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs `validate`.
@@ -178,13 +182,24 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
                         style: SeriesStyle::HollowPoints,
                         color: 1,
                     },
+                    // Room above the points for the legend, so it hides none.
+                    Series {
+                        label: String::new(),
+                        points: vec![(0.0, 1.4 * hi)],
+                        style: SeriesStyle::Room,
+                        color: 0,
+                    },
                 ],
+                equal_aspect: false,
             }],
         };
         outs.put(id, &draw_bytes(&fig, p)?)?;
     }
     outs.commit()?;
-    print_stdout(&out)?;
+    if !a.quiet {
+        print_stdout(&out)?;
+    }
+    super::say_wrote(a.quiet, &[&a.output, &a.plot]);
     if 2 * v.dives.len() < total {
         return Err(CliError::Infeasible(format!(
             "validated {} of {total} dives (fewer than half): the MAPE does not describe these logs",

@@ -149,8 +149,17 @@ fn table_names_each_legs_binding_constraint_and_km_per_day() {
     let legs: Vec<&str> = t.lines().filter(|l| l.contains('→')).collect();
     assert_eq!(legs.len(), 4);
     for l in legs {
+        assert!(l.contains(" 5.25"), "5 h dive + 900 s surface: {l}");
+    }
+    let held: Vec<&str> = t
+        .lines()
+        .skip_while(|l| *l != "binding:")
+        .skip(1)
+        .take_while(|l| l.starts_with("  leg "))
+        .collect();
+    assert_eq!(held.len(), 4, "{t}");
+    for l in held {
         assert!(l.contains("dive time"), "{l}");
-        assert!(l.contains(" 5.25 "), "5 h dive + 900 s surface: {l}");
     }
 }
 

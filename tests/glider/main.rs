@@ -25,6 +25,7 @@ mod model;
 mod netcdf;
 mod optimize;
 mod own_energy;
+mod pictures;
 mod plan_doc;
 mod plan_output;
 mod replan;
