@@ -130,7 +130,7 @@ pub fn measured_pace(
     left: &[PackLeft],
     n: usize,
 ) -> Option<Pace> {
-    let k = surfacings.len().checked_sub(n.max(1) + 1).unwrap_or(0);
+    let k = surfacings.len().saturating_sub(n.max(1) + 1);
     let window = &surfacings[k..];
     let (first, last) = (window.first()?, window.last()?);
     let span_s = last.0.time_s - first.0.time_s;

@@ -142,7 +142,8 @@ fn device_records_at_their_packs_volts_add_up_to_the_counters() {
     // SG249 has one pack in use ($AH0_10V 0): every device at $24V_AH's
     // volts; the device records then account for the counters' energy.
     let d = shared_data().join("seaglider-sg249/nc");
-    let set = glider_plan::io::logs::read_logs(&[d.clone()], &Default::default()).unwrap();
+    let set =
+        glider_plan::io::logs::read_logs(std::slice::from_ref(&d), &Default::default()).unwrap();
     for dive in set.dives.iter().filter(|d| d.id >= 13) {
         let e = dive.energy.unwrap().energy_j;
         let dev: f64 = dive
