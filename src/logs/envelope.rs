@@ -98,7 +98,8 @@ pub fn seaglider_envelope(
     if !took.is_empty() {
         notes.push(format!("envelope from {file}: {}", took.join(", ")));
     }
-    for (name, set) in [
+    // One line for every bound the log could not give (issue 20's grouping).
+    let defaulted: Vec<String> = [
         (
             "speed_mps",
             e.speed_mps.is_some() && p.speed_limits_mps.is_none(),
@@ -106,12 +107,16 @@ pub fn seaglider_envelope(
         ("pitch_deg", e.pitch_deg.is_some()),
         ("min_vertical_speed_mps", e.min_vertical_speed_mps.is_some()),
         ("gamma_deg min", e.gamma_deg.is_some()),
-    ] {
-        if set {
-            notes.push(format!(
-                "envelope.{name}: defaulted (built-in seaglider; the log has no such parameter, docs/envelope.md)"
-            ));
-        }
+    ]
+    .into_iter()
+    .filter(|(_, set)| *set)
+    .map(|(name, _)| format!("envelope.{name}"))
+    .collect();
+    if !defaulted.is_empty() {
+        notes.push(format!(
+            "envelope bounds defaulted (built-in seaglider; the log has no such parameter, docs/envelope.md): {}",
+            defaulted.join(", ")
+        ));
     }
     if let Some(([lo, hi, c], cnv)) = p.pitch_ad {
         notes.push(format!(

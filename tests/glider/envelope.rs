@@ -79,7 +79,10 @@ fn from_seaglider_fills_the_envelope_and_caps_ballast_at_max_buoy() {
         err.contains("$SPEED_LIMITS") && err.contains("$MAX_BUOY"),
         "{err}"
     );
-    assert!(err.contains("envelope.pitch_deg: defaulted"), "{err}");
+    assert!(
+        err.contains("envelope bounds defaulted") && err.contains("envelope.pitch_deg"),
+        "{err}"
+    );
 }
 
 /// The Norwegian Sea mission's plan, as plan.json.

@@ -970,7 +970,6 @@ fn the_example_forecast_mission_plans_with_times() {
         out.to_str().unwrap(),
         "--geojson",
         geo.to_str().unwrap(),
-        "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("times (UTC):"));

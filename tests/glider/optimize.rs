@@ -262,7 +262,6 @@ fn optimize_writes_plan_and_geojson() {
         plan.to_str().unwrap(),
         "--geojson",
         geo.to_str().unwrap(),
-        "--quiet",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stdout(&o).contains("total:"));

@@ -106,9 +106,16 @@ fn the_warnings_are_grouped_and_a_nc_in_place_of_the_m_is_named() {
         text.contains("abs_compress = 0.00000418 (line 19)"),
         "{text}"
     );
-    // One line per source, not one per value.
-    let warnings = text.lines().filter(|l| l.starts_with("warning:")).count();
-    assert!(warnings <= 6, "{warnings}: {text}");
+    // One line per source, not one per value: the constants' sources, then
+    // the envelope's (issue 21: what it took, what it defaulted, what it
+    // read and did not use, the ballast cap).
+    let warnings: Vec<&str> = text.lines().filter(|l| l.starts_with("warning:")).collect();
+    let constants = warnings
+        .iter()
+        .filter(|l| !l.contains("envelope") && !l.contains('$'))
+        .count();
+    assert!(constants <= 6, "{constants}: {text}");
+    assert!(warnings.len() <= 11, "{}: {text}", warnings.len());
     assert_eq!(
         text.lines()
             .filter(|l| l.starts_with("warning: defaulted"))

@@ -558,7 +558,6 @@ fn route_cli_writes_a_plan_with_the_saving_identical_for_any_thread_count() {
                 geo.to_str().unwrap(),
                 "--plot",
                 map.to_str().unwrap(),
-                "--quiet",
             ],
             threads,
         );
@@ -927,16 +926,15 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
     assert!((pct - 100.0 * (fe - e) / fe).abs() < 1e-9, "{pct}");
     assert!(f["legs"].as_u64().unwrap() > v["legs"].as_array().unwrap().len() as u64);
     // The island north of the line is in the map's box: drawn as land
-    // cells (light grey polygons), and named in the legend.
+    // cells (the map's land colour, as optimize's map draws it), and named
+    // in the legend.
     let svg = std::fs::read_to_string(&map).unwrap();
-    let land = svg
-        .matches(r##"<polygon opacity="1" fill="#C2C2C2""##)
-        .count();
+    let land = svg.matches(r##"fill="#C4C1B8""##).count();
     assert!(land > 50, "{land} land cells");
-    assert!(svg.contains(">\nland\n</text>"), "no legend entry");
+    assert!(svg.contains(">\nland"), "no legend entry");
     // The GGS2-style route it is compared with is drawn too.
     assert!(
-        svg.contains("fixed-depth least-time route (GGS2-style, 1000 m)"),
+        svg.contains("GGS2-style") && svg.contains("fixed-depth least-time"),
         "no fixed-depth route on the map"
     );
     // A field with no land draws none.
@@ -951,7 +949,11 @@ fn route_cli_on_the_netcdf_forecast_saves_energy_and_maps_the_land() {
         "2",
     );
     assert!(o.status.success(), "{}", crate::common::stderr(&o));
-    assert!(!std::fs::read_to_string(&map).unwrap().contains("<polygon"));
+    assert!(
+        !std::fs::read_to_string(&map)
+            .unwrap()
+            .contains(r##"fill="#C4C1B8""##)
+    );
 }
 
 /// The cost table's error against the leg optimiser it stands in for
