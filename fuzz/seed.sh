@@ -39,6 +39,8 @@ printf '%s\n' '{"speed_mps":0.3,"gamma_deg":30,"depth_m":500,"speed_ascent_mps":
 # bathymetry comes from examples/nc_to_classic.rs.
 mkdir -p $c/netcdf_currents $c/netcdf_bathymetry $c/basestation_nc $c/slocum_dbd
 cp tests/data/netcdf/*.nc $c/netcdf_currents/
+# A small NetCDF-3 classic current file (fuzz/seeds/make_classic.py made it).
+cp fuzz/seeds/currents-classic.nc $c/netcdf_currents/
 rm -f $c/netcdf_bathymetry/gebco.nc3
 cargo run -q --example nc_to_classic -- --gebco $c/netcdf_bathymetry/gebco.nc3
 # The current files too: their `depth` and fill values, and HDF5 to parse.

@@ -876,3 +876,37 @@ fn routed_longitudes_across_the_seam_are_wrapped_in_every_output() {
         assert!((last - end).abs() < 1e-9, "{route:?}: {last}");
     }
 }
+
+/// A NetCDF-3 classic current file whose header says a zero-length record
+/// dimension while the slab asks for three steps (fuzz/netcdf_currents,
+/// kept in fuzz/regressions): the reader gave no values and the slab was
+/// indexed past them (exit 101). Now refused, naming the variable.
+#[test]
+fn a_classic_file_whose_dimensions_disagree_with_its_data_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let f = repo().join("fuzz/regressions/netcdf_currents/classic-dims-disagree-with-data.nc");
+    let mission = d.path().join("m.json");
+    let text = serde_json::to_string(&json!({
+        "name": "classic, corrupt",
+        "vehicle": "petrel-ii",
+        "start_time": "2025-12-23T06:00:00Z",
+        "current": {"netcdf": {"path": f}},
+        "waypoints": [{"lat": 60.1, "lon": 4.1}, {"lat": 60.45, "lon": 4.35}]
+    }))
+    .unwrap();
+    std::fs::write(&mission, text).unwrap();
+    refused_by(
+        "optimize",
+        &mission,
+        &["reading `uo`", "do not match its data"],
+    );
+    // The seed it was mutated from reads and plans.
+    let seed = repo().join("fuzz/seeds/currents-classic.nc");
+    let good = d.path().join("good.json");
+    let text = std::fs::read_to_string(&mission)
+        .unwrap()
+        .replace(f.to_str().unwrap(), seed.to_str().unwrap());
+    std::fs::write(&good, text).unwrap();
+    let o = run(&["optimize", good.to_str().unwrap(), "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

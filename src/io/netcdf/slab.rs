@@ -59,6 +59,26 @@ pub fn read_slab(
             .map_err(|e| format!("reading `{}`: {e}", var.name()))?;
         let shape = arr.shape().to_vec();
         let vals: Vec<f64> = arr.iter().copied().collect();
+        // A file whose dimension lengths disagree with its data (a cut or
+        // corrupt header) can give fewer values than the slab asked for:
+        // refused, never indexed past (found by fuzz/netcdf_currents).
+        let asked: Vec<usize> = dims
+            .iter()
+            .map(|d| match d.role {
+                Role::Time => nt,
+                Role::Depth => nz,
+                Role::Lat => lat_run.1 - lat_run.0,
+                Role::Lon => e - s,
+                Role::Single => 1,
+            })
+            .collect();
+        if shape != asked || vals.len() != asked.iter().product::<usize>() {
+            return Err(format!(
+                "reading `{}`: the file gave {} values in shape {shape:?} for a slab of shape {asked:?}: its dimensions do not match its data",
+                var.name(),
+                vals.len()
+            ));
+        }
         // Strides of the read array in its own (file) dimension order.
         let mut strides = vec![1usize; shape.len()];
         for k in (0..shape.len().saturating_sub(1)).rev() {
