@@ -366,6 +366,18 @@ pub fn declare_inputs(outs: &mut crate::io::write::Outputs, paths: &[std::path::
     }
 }
 
+/// The flag that names where a plan's side file goes (optimize and route).
+fn plan_file_flag(kind: crate::app::optimize::PlanFile) -> &'static str {
+    use crate::app::optimize::PlanFile;
+    match kind {
+        PlanFile::Geojson => "--geojson",
+        PlanFile::Kml => "--kml",
+        PlanFile::Gpx => "--gpx",
+        PlanFile::Plot => "--plot",
+        PlanFile::Report => "--report",
+    }
+}
+
 /// The one line a command that wrote files says on stderr, unless
 /// `quiet`: "wrote plan.json, map.png" (stdout, `-`, is not named).
 pub fn say_wrote(quiet: bool, files: &[&Option<std::path::PathBuf>]) {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::{CliError, ModelKind, print_stdout, say_wrote};
-use crate::app::optimize::{PlanFile, PlanFiles, mission_model, plan_document, plan_files};
+use crate::app::optimize::{PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
 use crate::cli::table::plan_table;
 use crate::io::write::{OutputId, Outputs};
@@ -146,14 +146,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     };
     let mut files = vec![("--output", text.as_bytes().to_vec())];
     for (kind, bytes) in plan_files(&want, &loaded, &plan, &json)? {
-        let flag = match kind {
-            PlanFile::Geojson => "--geojson",
-            PlanFile::Kml => "--kml",
-            PlanFile::Gpx => "--gpx",
-            PlanFile::Plot => "--plot",
-            PlanFile::Report => "--report",
-        };
-        files.push((flag, bytes));
+        files.push((super::plan_file_flag(kind), bytes));
     }
     for (flag, bytes) in files {
         if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use super::{CliError, ModelKind, print_stdout, say_wrote};
-use crate::app::optimize::{PlanFile, PlanFiles};
+use crate::app::optimize::PlanFiles;
 use crate::app::route::{RouteRequest, route, route_files, saving};
 use crate::app::{load_mission, status_result};
 use crate::cli::table::plan_table;
@@ -142,14 +142,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     };
     let mut files = vec![("--output", text.as_bytes().to_vec())];
     for (kind, bytes) in route_files(&want, &r, &loaded, &json)? {
-        let flag = match kind {
-            PlanFile::Geojson => "--geojson",
-            PlanFile::Kml => "--kml",
-            PlanFile::Gpx => "--gpx",
-            PlanFile::Plot => "--plot",
-            PlanFile::Report => "--report",
-        };
-        files.push((flag, bytes));
+        files.push((super::plan_file_flag(kind), bytes));
     }
     for (flag, bytes) in files {
         if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
