@@ -9,7 +9,7 @@ use super::{CliError, ModelKind, print_stdout, say_wrote};
 use crate::app::optimize::{PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
 use crate::cli::table::plan_table;
-use crate::io::write::{OutputId, Outputs};
+use crate::io::write::Outputs;
 use crate::plan::WaterUse;
 use crate::render::plot::check_figure_path;
 
@@ -102,19 +102,17 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     for f in &loaded.files {
         outs.input(f);
     }
-    let mut ids: Vec<(&str, OutputId)> = Vec::new();
-    for (flag, p) in [
-        ("--output", &a.output),
-        ("--geojson", &a.geojson),
-        ("--kml", &a.kml),
-        ("--gpx", &a.gpx),
-        ("--plot", &a.plot),
-        ("--report", &a.report),
-    ] {
-        if let Some(id) = outs.reserve_opt(flag, p.as_deref())? {
-            ids.push((flag, id));
-        }
-    }
+    let ids = super::reserve_plan_outputs(
+        &mut outs,
+        [
+            ("--output", &a.output),
+            ("--geojson", &a.geojson),
+            ("--kml", &a.kml),
+            ("--gpx", &a.gpx),
+            ("--plot", &a.plot),
+            ("--report", &a.report),
+        ],
+    )?;
     let model = mission_model(&loaded, a.model.into(), &a.mission.display().to_string())?;
     let n = loaded.mission.legs.len() as u64;
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {

@@ -97,19 +97,17 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     for f in &loaded.files {
         outs.input(f);
     }
-    let mut ids = Vec::new();
-    for (flag, p) in [
-        ("--output", &a.output),
-        ("--geojson", &a.geojson),
-        ("--kml", &a.kml),
-        ("--gpx", &a.gpx),
-        ("--plot", &a.plot),
-        ("--report", &a.report),
-    ] {
-        if let Some(id) = outs.reserve_opt(flag, p.as_deref())? {
-            ids.push((flag, id));
-        }
-    }
+    let ids = super::reserve_plan_outputs(
+        &mut outs,
+        [
+            ("--output", &a.output),
+            ("--geojson", &a.geojson),
+            ("--kml", &a.kml),
+            ("--gpx", &a.gpx),
+            ("--plot", &a.plot),
+            ("--report", &a.report),
+        ],
+    )?;
     let file = a.mission.display().to_string();
     let req = RouteRequest {
         model: a.model.into(),
