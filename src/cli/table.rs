@@ -53,6 +53,7 @@ fn plan_totals(o: &mut String, plan: &Plan) {
     );
     let what = match plan.objective {
         crate::plan::Objective::TimeWithBattery(_) => "time",
+        crate::plan::Objective::EnergyPlusTime(_) => "energy + value of time",
         _ => "energy",
     };
     match (plan.baseline_energy_j, plan.baseline_time_s) {
@@ -330,7 +331,12 @@ fn binding_lines(o: &mut String, plan: &Plan) {
     for lp in &plan.legs {
         let Ok(parts) = &lp.parts else { continue };
         for (k, p) in parts.iter().enumerate() {
-            let b = crate::plan::binding_constraints(&p.flight, &plan.margins, lp.leg.depth_cap_m);
+            let mut b =
+                crate::plan::binding_constraints(&p.flight, &plan.margins, lp.leg.depth_cap_m);
+            if let Some(o) = crate::plan::objective_binding(plan.objective, &lp.leg, &p.flight) {
+                b.retain(|n| *n != "none");
+                b.insert(0, o);
+            }
             if b.is_empty() {
                 continue;
             }

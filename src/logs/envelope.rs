@@ -28,6 +28,9 @@ pub struct PilotParams {
     /// `$PITCH_MIN`, `$PITCH_MAX`, `$C_PITCH`: the battery's A/D travel and
     /// its level-flight position, counts; `$PITCH_CNV`, cm per count.
     pub pitch_ad: Option<([f64; 3], f64)>,
+    /// `$PITCH_GAIN`: the pitch the glider takes per cm of battery moved
+    /// from `$C_PITCH`, degrees per cm.
+    pub pitch_gain_deg_per_cm: Option<f64>,
     /// `$ROLL_DEG`: the roll it turns with, degrees.
     pub roll_deg: Option<f64>,
     /// `$AH0_24V`, `$AH0_10V`: the packs' capacities, Ah.
@@ -118,12 +121,8 @@ pub fn seaglider_envelope(
             defaulted.join(", ")
         ));
     }
-    if let Some(([lo, hi, c], cnv)) = p.pitch_ad {
-        notes.push(format!(
-            "$PITCH_MIN/$PITCH_MAX/$C_PITCH/$PITCH_CNV: battery travel {:.1} to {:.1} mm about level flight; not used (the vehicle's r_p1 limits are about the model's origin)",
-            (lo - c) * cnv * 10.0,
-            (hi - c) * cnv * 10.0
-        ));
+    if let Some(n) = pitch_from_travel(p, &mut e) {
+        notes.push(n);
     }
     if let Some(r) = p.roll_deg {
         notes.push(format!(
@@ -148,6 +147,53 @@ pub fn seaglider_envelope(
         ));
     }
     (e, notes)
+}
+
+/// The pitch the battery's travel allows, (nose down, nose up), degrees:
+/// `$PITCH_GAIN` deg/cm times the travel from `$C_PITCH` to `$PITCH_MIN`
+/// and to `$PITCH_MAX` (A/D counts x `$PITCH_CNV` cm/count). The
+/// Seaglider's own flight control holds pitch = gain x shift about level
+/// flight (its pilot's guide); `None` when a parameter is missing or not
+/// physical (a gain or scale <= 0, `$C_PITCH` outside the travel).
+pub fn pitch_limits_deg(p: &PilotParams) -> Option<(f64, f64)> {
+    let ([lo, hi, c], cnv) = p.pitch_ad?;
+    let gain = p.pitch_gain_deg_per_cm?;
+    let ok = [lo, hi, c, cnv, gain].iter().all(|v| v.is_finite())
+        && gain > 0.0
+        && cnv > 0.0
+        && lo < c
+        && c < hi;
+    ok.then(|| (gain * (c - lo) * cnv, gain * (hi - c) * cnv))
+}
+
+/// Tightens `e.pitch_deg` to the pitch the battery's travel allows (the
+/// smaller of nose down and nose up: the envelope bounds |pitch| in both
+/// phases) when that is under its max; the note says what was done.
+fn pitch_from_travel(p: &PilotParams, e: &mut Envelope) -> Option<String> {
+    let ([lo, hi, c], cnv) = p.pitch_ad?;
+    let travel = format!(
+        "$PITCH_MIN/$PITCH_MAX/$C_PITCH/$PITCH_CNV: battery travel {:.1} to {:.1} mm about level flight",
+        (lo - c) * cnv * 10.0,
+        (hi - c) * cnv * 10.0
+    );
+    let Some((down, up)) = pitch_limits_deg(p) else {
+        return Some(format!(
+            "{travel}; no pitch bound from it (no physical $PITCH_GAIN, or $C_PITCH outside the travel)"
+        ));
+    };
+    let gain = p.pitch_gain_deg_per_cm.unwrap_or(0.0);
+    let most = down.min(up);
+    let [min, max] = e.pitch_deg.unwrap_or([0.0, 90.0]);
+    if most < max {
+        e.pitch_deg = Some([min.min(most), most]);
+        Some(format!(
+            "envelope.pitch_deg max {most:.1} deg: {travel} x $PITCH_GAIN {gain} deg/cm gives {down:.1} deg nose down, {up:.1} deg nose up"
+        ))
+    } else {
+        Some(format!(
+            "{travel} x $PITCH_GAIN {gain} deg/cm allows {down:.1} deg nose down and {up:.1} deg nose up, past envelope.pitch_deg max {max} deg: not binding"
+        ))
+    }
 }
 
 /// Caps the vehicle's ballast range at what `$MAX_BUOY` allows: `cc` of
@@ -190,6 +236,59 @@ mod tests {
         assert_eq!(e.abort_depth_m, Some(1020.0));
         assert!(e.validate().is_ok());
         assert!(notes[0].contains("$SPEED_LIMITS"), "{notes:?}");
+    }
+
+    #[test]
+    fn sg561s_battery_travel_allows_more_pitch_than_any_glide() {
+        // p5610009.log: $PITCH_MIN 271, $PITCH_MAX 3942, $C_PITCH 2700,
+        // $PITCH_CNV 0.003125763 cm/count, $PITCH_GAIN 36 deg/cm.
+        let p = PilotParams {
+            pitch_ad: Some(([271.0, 3942.0, 2700.0], 0.003125763)),
+            pitch_gain_deg_per_cm: Some(36.0),
+            ..PilotParams::default()
+        };
+        let (down, up) = pitch_limits_deg(&p).unwrap();
+        // 2429 counts = 7.593 cm forward, 1242 counts = 3.882 cm aft.
+        assert!((down - 36.0 * 2429.0 * 0.003125763).abs() < 1e-9, "{down}");
+        assert!((up - 36.0 * 1242.0 * 0.003125763).abs() < 1e-9, "{up}");
+        let d = Envelope {
+            pitch_deg: Some([10.0, 45.0]),
+            ..Envelope::default()
+        };
+        let (e, notes) = seaglider_envelope(&p, &d, "p5610009.log");
+        assert_eq!(e.pitch_deg, Some([10.0, 45.0]));
+        assert!(notes.iter().any(|n| n.contains("not binding")), "{notes:?}");
+    }
+
+    #[test]
+    fn a_short_battery_travel_caps_the_pitch() {
+        // 300 counts aft at 0.003125763 cm/count and 30 deg/cm: 28.1 deg.
+        let p = PilotParams {
+            pitch_ad: Some(([271.0, 3000.0, 2700.0], 0.003125763)),
+            pitch_gain_deg_per_cm: Some(30.0),
+            ..PilotParams::default()
+        };
+        let d = Envelope {
+            pitch_deg: Some([10.0, 45.0]),
+            ..Envelope::default()
+        };
+        let (e, notes) = seaglider_envelope(&p, &d, "x.log");
+        let [lo, hi] = e.pitch_deg.unwrap();
+        assert_eq!(lo, 10.0);
+        assert!((hi - 30.0 * 300.0 * 0.003125763).abs() < 1e-9, "{hi}");
+        assert!(
+            notes
+                .iter()
+                .any(|n| n.contains("envelope.pitch_deg max 28.1")),
+            "{notes:?}"
+        );
+        // No gain: reported, not converted.
+        let q = PilotParams {
+            pitch_gain_deg_per_cm: None,
+            ..p
+        };
+        let (e, _) = seaglider_envelope(&q, &d, "x.log");
+        assert_eq!(e.pitch_deg, Some([10.0, 45.0]));
     }
 
     #[test]

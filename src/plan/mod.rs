@@ -15,6 +15,7 @@ pub mod envelope;
 pub mod geometry;
 pub mod leg;
 pub mod mission;
+pub mod objective;
 pub mod route;
 pub mod search;
 pub mod simplex;
@@ -31,6 +32,7 @@ pub use leg::{Leg, LegFlight, LegInfeasibility, WaypointTag, fly_leg};
 pub use mission::{
     MIN_LEG_LENGTH_M, Mission, MissionError, MissionInput, RouteMode, WaterArea, WaterUse, Waypoint,
 };
+pub use objective::{made_good_mps, objective_binding};
 pub use search::{LegProblem, SearchBounds, SearchSettings, optimize_leg};
 
 /// What a mission asks for.
@@ -42,6 +44,13 @@ pub enum Objective {
     EnergyWithDeadline(f64),
     /// Least time with at most this much energy, J.
     TimeWithBattery(f64),
+    /// Least energy with every leg made good at no less than this speed
+    /// over ground, m/s (surface time included; a mission's
+    /// `min_km_per_day` / 86.4).
+    EnergyAtMinMadeGood(f64),
+    /// Least energy + this value of time x time on every leg, W (J per s;
+    /// a mission's `value_of_time_j_per_h` / 3600).
+    EnergyPlusTime(f64),
 }
 
 /// How the plan came out.
@@ -182,13 +191,19 @@ impl Plan {
     pub fn saving_percent(&self) -> Option<f64> {
         let (b, v) = match self.objective {
             Objective::TimeWithBattery(_) => (self.baseline_time_s?, self.time_s?),
+            Objective::EnergyPlusTime(w) => (
+                self.baseline_energy_j? + w * self.baseline_time_s?,
+                self.energy_j? + w * self.time_s?,
+            ),
             _ => (self.baseline_energy_j?, self.energy_j?),
         };
         (self.status != PlanStatus::Infeasible && b > 0.0).then(|| 100.0 * (b - v) / b)
     }
 }
 
-fn leg_problem<'a, M: CycleModel + ?Sized>(
+/// One leg's search problem at a price of time, W, in the mission's box
+/// capped for the leg.
+pub(crate) fn leg_problem<'a, M: CycleModel + ?Sized>(
     model: &'a M,
     mission: &Mission,
     leg: &'a Leg,
@@ -320,8 +335,13 @@ pub fn plan_mission<M: CycleModel + ?Sized>(
     let timed = mission.legs.iter().any(Leg::depends_on_time);
     // A budget in a current that changes in time is met by a price of time
     // on legs planned in order (below), not by traced curves.
+    let value_w;
     let prices: &[f64] = match mission.objective {
-        Objective::Energy => &[0.0],
+        Objective::Energy | Objective::EnergyAtMinMadeGood(_) => &[0.0],
+        Objective::EnergyPlusTime(v) => {
+            value_w = [v];
+            &value_w
+        }
         _ if timed => &[0.0],
         _ => allocate::TIME_PRICES_W,
     };
@@ -358,7 +378,14 @@ pub fn plan_mission<M: CycleModel + ?Sized>(
     let mut warnings = Vec::new();
     if status == PlanStatus::Optimal {
         let budget = match mission.objective {
-            Objective::Energy => None,
+            Objective::Energy | Objective::EnergyPlusTime(_) => None,
+            Objective::EnergyAtMinMadeGood(min_mps) => {
+                reason = objective::meet_min_speed(model, mission, &mut legs, min_mps, settings);
+                if reason.is_some() {
+                    status = PlanStatus::Infeasible;
+                }
+                None
+            }
             Objective::EnergyWithDeadline(d) => Some(Budget::Deadline(d)),
             Objective::TimeWithBattery(b) => Some(Budget::Battery(b)),
         };

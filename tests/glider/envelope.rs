@@ -24,6 +24,14 @@ fn sg561_envelope_is_read_from_its_own_nc() {
     assert_eq!(p.d_tgt_m, Some(900.0));
     assert_eq!(p.d_abort_m, Some(1020.0));
     assert_eq!(p.capacity_ah[0], Some(350.0));
+    // $PITCH_GAIN 36 deg/cm: the travel allows 273.3 deg nose down
+    // (2429 counts x 0.003125763 cm) and 139.8 deg nose up (1242 counts).
+    assert_eq!(p.pitch_gain_deg_per_cm, Some(36.0));
+    let (down, up) = glider_plan::logs::envelope::pitch_limits_deg(&p).unwrap();
+    assert!(
+        (down - 273.33).abs() < 0.01 && (up - 139.76).abs() < 0.01,
+        "{down} {up}"
+    );
     // The .log and the .nc carry the same parameters.
     let log = read_pilot_params(&shared_data().join("seaglider-sg561/p5610009.log")).unwrap();
     assert_eq!(log, p);
@@ -47,6 +55,12 @@ fn sg249_envelope_is_read_from_its_own_nc() {
     let (t, m) = (p.t_dive_min.unwrap(), p.t_mission_min.unwrap());
     assert!(t > 60.0 && t <= m, "T_DIVE {t}, T_MISSION {m}");
     assert!(p.glide_slope_deg.is_some() && p.max_buoy_cc.is_some());
+    // $PITCH_GAIN 16 deg/cm (sg249_dives.csv's log_PITCH_GAIN) about
+    // $C_PITCH 2350.
+    assert_eq!(p.pitch_gain_deg_per_cm, Some(16.0));
+    let (down, up) = glider_plan::logs::envelope::pitch_limits_deg(&p).unwrap();
+    eprintln!("SG249 pitch travel {:?}: {down} {up}", p.pitch_ad);
+    assert!(down > 0.0 && up > 0.0);
 }
 
 #[test]
@@ -290,4 +304,57 @@ fn every_envelope_number_has_a_physical_range() {
     let open = glider_plan::model::ranges::unbounded_numbers::<Envelope>();
     assert!(open.is_empty(), "{open:?}");
     assert!(Path::new(&repo().join("docs/envelope.md")).exists());
+}
+
+/// Every decoded comet dbd file (`slocum-comet/raw`).
+fn comet_dbd() -> Vec<glider_plan::io::logs::dbd::DbdFile> {
+    let raw = shared_data().join("slocum-comet/raw");
+    let mut paths: Vec<_> = std::fs::read_dir(&raw)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "dbd"))
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| glider_plan::io::logs::dbd::DbdFile::read(p, std::slice::from_ref(&raw)).unwrap())
+        .collect()
+}
+
+#[test]
+fn comet_envelope_is_read_from_its_own_dbd_files() {
+    use glider_plan::io::logs::slocum::{envelope_sensors, slocum_envelope_from_dbd};
+    let files = comet_dbd();
+    let refs: Vec<_> = files.iter().collect();
+    let d = Vehicle::builtin("slocum-g2").unwrap().envelope;
+    let r = slocum_envelope_from_dbd(&refs, &d, "comet dbd");
+    assert!(r.envelope.validate().is_ok());
+    // comet dived to a commanded 40 m (c_dive_target_depth, every one of
+    // its 19 values) in ~42 m of water; it aborts past 102 m
+    // (f_max_working_depth); its pump moves 233 cc (x_ballast_pumped_max).
+    assert_eq!(r.envelope.max_dive_depth_m, Some(40.0));
+    assert_eq!(r.envelope.abort_depth_m, Some(102.0));
+    assert_eq!(r.ballast_max_cc, Some(233.0));
+    let fields: Vec<&str> = r.sources.iter().map(|s| s.field).collect();
+    assert_eq!(fields, ["max_dive_depth_m", "abort_depth_m"]);
+    // Its battery's 1.425 in of travel at -1.2565 rad/in about 0.055 in
+    // pitches 98.6 and 106.6 deg at the ends: past the 35 deg default (the
+    // linear calibration holds near level; the end stops never bind).
+    let (a, b) =
+        glider_plan::logs::slocum_envelope::slocum_pitch_limits_deg(&envelope_sensors(&refs))
+            .unwrap();
+    assert!(
+        (a - 98.63).abs() < 0.01 && (b - 106.55).abs() < 0.01,
+        "{a} {b}"
+    );
+    assert_eq!(r.envelope.pitch_deg, d.pitch_deg);
+    let notes = r.notes.join("\n");
+    assert!(
+        notes.contains("not binding") && notes.contains("24.6 to 24.6 deg"),
+        "{notes}"
+    );
+    assert!(
+        notes.contains("defaulted") && notes.contains("envelope.gamma_deg"),
+        "{notes}"
+    );
 }

@@ -23,6 +23,7 @@ mod maps_report;
 mod margins;
 mod model;
 mod netcdf;
+mod objectives;
 mod optimize;
 mod own_energy;
 mod pictures;

@@ -58,6 +58,7 @@ const LOG_LINES_USED: &[&str] = &[
     "PITCH_MIN",
     "PITCH_MAX",
     "C_PITCH",
+    "PITCH_GAIN",
     "ROLL_DEG",
     "AH0_24V",
     "AH0_10V",

@@ -46,6 +46,7 @@ pub(crate) fn pilot_params(lf: &LogFile) -> Result<PilotParams, IoError> {
         d_tgt_m: lf.scalar("D_TGT")?,
         d_abort_m: lf.scalar("D_ABORT")?,
         pitch_ad: pitch,
+        pitch_gain_deg_per_cm: lf.scalar("PITCH_GAIN")?,
         roll_deg: lf.scalar("ROLL_DEG")?,
         capacity_ah: [lf.scalar("AH0_24V")?, lf.scalar("AH0_10V")?],
         min_volts: [lf.scalar("MINV_24V")?, lf.scalar("MINV_10V")?],

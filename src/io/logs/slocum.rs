@@ -285,3 +285,43 @@ pub fn dives(segments: &[Segment]) -> Result<DiveSet, IoError> {
     }
     Ok(out)
 }
+
+/// Every update of [`crate::logs::slocum_envelope::ENVELOPE_SENSORS`]
+/// over `files`, in the order given, each with its unit as the first file
+/// carrying it gives it (sensors no file carries are left out).
+pub fn envelope_sensors(
+    files: &[&super::dbd::DbdFile],
+) -> Vec<crate::logs::slocum_envelope::SensorValues> {
+    use crate::logs::slocum_envelope::{ENVELOPE_SENSORS, SensorValues};
+    let mut out: Vec<SensorValues> = Vec::new();
+    for f in files {
+        let cols = f.columns(ENVELOPE_SENSORS);
+        for (k, name) in ENVELOPE_SENSORS.iter().enumerate() {
+            let Some(i) = f.sensor_index(name) else {
+                continue;
+            };
+            let values = cols.iter().filter_map(|r| r[k]).filter(|v| v.is_finite());
+            match out.iter_mut().find(|s| s.name == *name) {
+                Some(s) => s.values.extend(values),
+                None => out.push(SensorValues {
+                    name: (*name).to_string(),
+                    unit: f.sensors[i].unit.clone(),
+                    values: values.collect(),
+                }),
+            }
+        }
+    }
+    out
+}
+
+/// The envelope a Slocum's decoded dbd/ebd files give, the rest from
+/// `defaults` (for `vehicle from-slocum`; `file` names the logs in the
+/// notes): [`crate::logs::slocum_envelope::slocum_envelope`] over
+/// [`envelope_sensors`].
+pub fn slocum_envelope_from_dbd(
+    files: &[&super::dbd::DbdFile],
+    defaults: &crate::model::Envelope,
+    file: &str,
+) -> crate::logs::slocum_envelope::SlocumEnvelope {
+    crate::logs::slocum_envelope::slocum_envelope(&envelope_sensors(files), defaults, file)
+}

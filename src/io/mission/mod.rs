@@ -305,6 +305,18 @@ pub struct ObjectiveSpec {
     #[serde(default)]
     #[schemars(range(min = 1.0, max = 1e11))]
     pub battery_j: Option<f64>,
+    /// With "energy": least energy with every leg made good at no less
+    /// than this many km per day (surface time included). 200 km/day is
+    /// 2.3 m/s over ground, past any glider.
+    #[serde(default)]
+    #[schemars(range(min = 0.1, max = 200.0))]
+    pub min_km_per_day: Option<f64>,
+    /// With "energy": what an hour of the mission is worth, J; each leg
+    /// minimises energy + this x time. 1e6 J/h is 278 W, over a hundred
+    /// times a glider's hotel load.
+    #[serde(default)]
+    #[schemars(range(min = 0.0, max = 1e6))]
+    pub value_of_time_j_per_h: Option<f64>,
 }
 impl Default for ObjectiveSpec {
     fn default() -> Self {
@@ -312,6 +324,8 @@ impl Default for ObjectiveSpec {
             minimize: Minimize::Energy,
             deadline_h: None,
             battery_j: None,
+            min_km_per_day: None,
+            value_of_time_j_per_h: None,
         }
     }
 }

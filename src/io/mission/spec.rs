@@ -516,40 +516,70 @@ fn read_origin(
     }
 }
 
-/// The objective: least energy (within a deadline), or least time on a battery.
+/// The objective: least energy (within a deadline, at a least km/day made
+/// good, or with a value of time), or least time on a battery. One
+/// schedule at a time: each field is refused, by name, beside another.
 fn read_objective(cx: &Cx, m: &MissionFile) -> Result<Objective, IoError> {
     let o = &m.objective;
-    match (o.minimize, o.deadline_h, o.battery_j) {
-        (Minimize::Energy, None, None) => Ok(Objective::Energy),
-        (Minimize::Energy, Some(h), None) => {
-            if !(h.is_finite() && h > 0.0) {
-                return Err(cx.bad(
-                    "objective.deadline_h",
-                    format!("must be a positive number of hours, got {h}"),
-                ));
-            }
-            Ok(Objective::EnergyWithDeadline(h * 3600.0))
+    let given: Vec<(&str, f64)> = [
+        ("objective.deadline_h", o.deadline_h),
+        ("objective.battery_j", o.battery_j),
+        ("objective.min_km_per_day", o.min_km_per_day),
+        ("objective.value_of_time_j_per_h", o.value_of_time_j_per_h),
+    ]
+    .into_iter()
+    .filter_map(|(p, v)| v.map(|v| (p, v)))
+    .collect();
+    if let [(first, _), (second, _), ..] = given[..] {
+        return Err(cx.bad(
+            second,
+            format!("give one of deadline_h, battery_j, min_km_per_day and value_of_time_j_per_h, not {second} beside {first}"),
+        ));
+    }
+    // The schema's ranges were checked first; these say what a number means.
+    let positive = |p: &str, v: f64, what: &str| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(cx.bad(p, format!("must be a positive {what}, got {v}")))
         }
-        (Minimize::Time, None, Some(bj)) => {
-            if !(bj.is_finite() && bj > 0.0) {
-                return Err(cx.bad(
-                    "objective.battery_j",
-                    format!("must be a positive energy, got {bj}"),
-                ));
-            }
-            Ok(Objective::TimeWithBattery(bj))
-        }
-        (Minimize::Time, _, None) => Err(cx.bad(
-            "objective.battery_j",
-            "minimize \"time\" needs battery_j".into(),
+    };
+    match (o.minimize, given.first().copied()) {
+        (Minimize::Energy, None) => Ok(Objective::Energy),
+        (Minimize::Energy, Some(("objective.deadline_h", h))) => Ok(Objective::EnergyWithDeadline(
+            positive("objective.deadline_h", h, "number of hours")? * 3600.0,
         )),
-        (Minimize::Energy, _, Some(_)) => Err(cx.bad(
+        (Minimize::Energy, Some(("objective.min_km_per_day", k))) => {
+            Ok(Objective::EnergyAtMinMadeGood(
+                positive("objective.min_km_per_day", k, "distance per day")? * 1e3 / 86_400.0,
+            ))
+        }
+        (Minimize::Energy, Some(("objective.value_of_time_j_per_h", v))) => {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(cx.bad(
+                    "objective.value_of_time_j_per_h",
+                    format!("must be an energy per hour >= 0, got {v}"),
+                ));
+            }
+            Ok(Objective::EnergyPlusTime(v / 3600.0))
+        }
+        (Minimize::Energy, Some(_)) => Err(cx.bad(
             "objective.battery_j",
             "battery_j goes with minimize \"time\"".into(),
         )),
-        (Minimize::Time, Some(_), Some(_)) => Err(cx.bad(
-            "objective.deadline_h",
-            "deadline_h goes with minimize \"energy\"".into(),
+        (Minimize::Time, Some(("objective.battery_j", bj))) => Ok(Objective::TimeWithBattery(
+            positive("objective.battery_j", bj, "energy")?,
+        )),
+        (Minimize::Time, None) => Err(cx.bad(
+            "objective.battery_j",
+            "minimize \"time\" needs battery_j".into(),
+        )),
+        (Minimize::Time, Some((p, _))) => Err(cx.bad(
+            p,
+            format!(
+                "{} goes with minimize \"energy\"",
+                p.trim_start_matches("objective.")
+            ),
         )),
     }
 }
