@@ -59,7 +59,6 @@ fn sg249_envelope_is_read_from_its_own_nc() {
     // $C_PITCH 2350.
     assert_eq!(p.pitch_gain_deg_per_cm, Some(16.0));
     let (down, up) = glider_plan::logs::envelope::pitch_limits_deg(&p).unwrap();
-    eprintln!("SG249 pitch travel {:?}: {down} {up}", p.pitch_ad);
     assert!(down > 0.0 && up > 0.0);
 }
 
