@@ -163,7 +163,7 @@ pub fn pitch_limits_deg(p: &PilotParams) -> Option<(f64, f64)> {
         && cnv > 0.0
         && lo < c
         && c < hi;
-    ok.then(|| (gain * (c - lo) * cnv, gain * (hi - c) * cnv))
+    ok.then_some((gain * (c - lo) * cnv, gain * (hi - c) * cnv))
 }
 
 /// Tightens `e.pitch_deg` to the pitch the battery's travel allows (the

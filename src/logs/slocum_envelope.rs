@@ -73,17 +73,18 @@ fn last(sensors: &[SensorValues], name: &str) -> Option<f64> {
 }
 
 /// The pitch the battery's travel allows, (battery forward, aft),
-/// degrees: the pitch calibration battpos = pitch / `f_pitch_battpos_cal_m`
-/// + `f_pitch_battpos_cal_b` (in; rad/in and in, as its units say), that
-/// is pitch = m (battpos - b), at `+-x_battpos_max`. `None`
-/// when a sensor is missing, not physical, or both ends pitch the same way.
+/// degrees: the pitch calibration battpos = pitch / m plus b, with m
+/// `f_pitch_battpos_cal_m` (rad/in) and b `f_pitch_battpos_cal_b` (in, as
+/// its units say), that is pitch = m (battpos - b), at `+-x_battpos_max`.
+/// `None` when a sensor is missing, not physical, or both ends pitch the
+/// same way.
 pub fn slocum_pitch_limits_deg(sensors: &[SensorValues]) -> Option<(f64, f64)> {
     let x = last(sensors, "x_battpos_max")?;
     let m = last(sensors, "f_pitch_battpos_cal_m")?;
     let b = last(sensors, "f_pitch_battpos_cal_b").unwrap_or(0.0);
     let (p, q) = (m * (x - b), m * (-x - b));
     let ok = x > 0.0 && m != 0.0 && p.is_finite() && q.is_finite() && p * q < 0.0;
-    ok.then(|| (p.abs().to_degrees(), q.abs().to_degrees()))
+    ok.then_some((p.abs().to_degrees(), q.abs().to_degrees()))
 }
 
 /// The envelope a Slocum's sensors give, the rest from `defaults` (the

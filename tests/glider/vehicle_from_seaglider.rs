@@ -59,7 +59,7 @@ fn sg561_constants_reproduce_the_seaglider_file_and_plan() {
         );
     }
     // The ballast is the log's $MAX_BUOY 150 cc at rho0 (the VBD range
-    // alone gives the built-in's 0.42 kg; docs/envelope.md).
+    // alone gives 0.42 kg; the built-in carries the same cap; docs/envelope.md).
     assert!((f(&a, "/limits/ballast_max_kg") - 150e-6 * 1028.025).abs() < 1e-12);
     let mass = f(&a, "/mass/stationary_mass_kg") + f(&a, "/mass/moving_mass_kg");
     assert!((mass - 53.959).abs() < 1e-12);
