@@ -6,12 +6,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::dive_logs::{LogArgs, angle_line, flown, logs_error, skipped_lines};
+use super::dive_logs::{LogArgs, angle_line, extended, flown, logs_error, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
 use crate::io::write::Outputs;
 use crate::logs::calibrate::{FitDive, FitSource};
-use crate::logs::{CalibrationOptions, calibrate};
+use crate::logs::{CalibrationOptions, CalibrationReport, calibrate};
 
 /// Flags of `calibrate`.
 #[derive(Debug, Clone, Args)]
@@ -48,6 +48,11 @@ pub struct CalibrateArgs {
     /// the vehicle written is that fit.
     #[arg(long, value_name = "N", conflicts_with = "folds")]
     pub train_dives: Option<usize>,
+    /// Print the report as JSON (how many dives were used of how many and
+    /// why each other one was skipped, each coefficient with its bounds and
+    /// whether they bind, the hold-out) instead of the text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
@@ -80,6 +85,9 @@ fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
 }
 
 /// Runs `calibrate`.
+// Long because: the accounting of every dive read, the report (text or
+// JSON) and the written vehicle come from the one calibration, in order,
+// before the exit code is decided.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let start = load_vehicle(&a.vehicle, None)?;
     let mut outs = Outputs::new();
@@ -99,9 +107,16 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     };
     let (est, skipped) = a.logs.estimate(Some(&start))?;
     let fl = flown(&est);
+    let (modelled, reach) = extended(&start, &fl)?;
     let mut out = String::new();
     out.push_str(&skipped_lines(&skipped));
     out.push_str(&angle_line(&est));
+    if let Some(w) = &reach {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    // Every dive read is used or skipped with its reason.
+    let mut skips: Vec<(u32, String)> =
+        skipped.iter().map(|s| (s.dive, s.reason.clone())).collect();
     let mut dives = Vec::new();
     for (e, f) in est.iter().zip(fl) {
         match f {
@@ -113,36 +128,103 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
                     pitch_move_gamma_deg: g,
                 });
             }
-            Err(why) => {
-                let _ = writeln!(out, "dive {}: not used: {why}", e.dive.id);
-            }
+            Err(why) => skips.push((e.dive.id, why.to_string())),
         }
     }
-    let r = calibrate(&start, &dives, &opts).map_err(logs_error)?;
-    for (id, why) in &r.skipped {
-        let _ = writeln!(out, "dive {id}: not used: {why}");
-    }
+    let read = dives.len() + skips.len();
+    let r = match calibrate(&modelled, &dives, &opts) {
+        Ok(r) => r,
+        Err(crate::logs::LogsError::NoData(m)) => {
+            out.push_str(&skip_lines(&skips));
+            print_stdout(&out)?;
+            return Err(CliError::Infeasible(format!(
+                "{m} (of {read} dives read): nothing written"
+            )));
+        }
+        Err(e) => return Err(logs_error(e)),
+    };
+    let used = dives.len() - r.skipped.len();
+    skips.extend(r.skipped.iter().map(|(id, why)| (*id, why.to_string())));
+    skips.sort_by_key(|s| s.0);
+    out.push_str(&skip_lines(&skips));
     let _ = writeln!(
         out,
-        "{}: fitted on dives {:?}: {}",
-        start.name, r.dives, r.status
+        "used {used} of {read} dives ({} skipped, each with its reason)",
+        skips.len()
     );
+    out.push_str(&report_text(&start.name, &r));
+    let too_few = 2 * used < read;
+    if !r.status.is_solved() || too_few {
+        if a.json {
+            out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;
+        }
+        print_stdout(&out)?;
+        return Err(CliError::Infeasible(if too_few {
+            format!("calibrated on {used} of {read} dives (fewer than half): nothing written")
+        } else {
+            format!("calibration {}: nothing written", r.status)
+        }));
+    }
+    for w in &r.warnings {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    let mut v = r.vehicle.clone();
+    // The written vehicle keeps its own density profile: the extension
+    // past it was for modelling these dives only.
+    v.environment = start.environment.clone();
+    // The fitted vehicle is the logs' glider, not the starting one.
+    v.name = format!("{} (calibrated)", logs_name(&a.logs.logs));
+    v.description = format!(
+        "Starting vehicle: {}. {} Energy coefficients calibrated by glider-plan calibrate on dives {:?} of {} (held-out MAPE {:.2} %, {}).",
+        start.name,
+        v.description,
+        r.dives,
+        logs_name(&a.logs.logs),
+        r.held_out_mape_pct,
+        r.hold_out
+    )
+    .trim()
+    .to_string();
+    let json = serde_json::to_string_pretty(&v).map_err(|e| CliError::Output(e.to_string()))?;
+    outs.put(out_vehicle, (json + "\n").as_bytes())?;
+    outs.commit()?;
+    if a.json {
+        out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;
+    } else {
+        let _ = writeln!(out, "wrote {}", a.output.display());
+    }
+    print_stdout(&out)?;
+    Ok(())
+}
+
+/// One line per skipped dive.
+fn skip_lines(skips: &[(u32, String)]) -> String {
+    skips
+        .iter()
+        .map(|(id, why)| format!("dive {id}: not used: {why}\n"))
+        .collect()
+}
+
+/// The fitted coefficients, the powers beside the records, the held-out
+/// predictions and the MAPEs, as text.
+fn report_text(start: &str, r: &CalibrationReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{start}: fitted on dives {:?}: {}", r.dives, r.status);
     let _ = writeln!(
         out,
-        "  {:<40} {:>12} {:>12}  from",
-        "coefficient", "start", "fitted"
+        "  {:<40} {:>12} {:>12}  {:<15} {:<26} binds",
+        "coefficient", "start", "fitted", "from", "bounds from"
     );
     for p in &r.params {
         let _ = writeln!(
             out,
-            "  {:<40} {:>12.5e} {:>12.5e}  {}",
+            "  {:<40} {:>12.5e} {:>12.5e}  {:<15} {:<26} {}",
             p.path,
             p.prior,
             p.fitted,
-            match p.source {
-                FitSource::Devices => "device records",
-                FitSource::Totals => "dive totals",
-            }
+            source_name(p.source),
+            p.bound_source.to_string(),
+            p.binds().unwrap_or("-")
         );
     }
     if !r.record_powers.is_empty() {
@@ -180,36 +262,73 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         "MAPE: start vehicle {:.2} %, fitted (in sample) {:.2} %, fitted on held-out dives {:.2} % ({})",
         r.prior_mape_pct, r.fitted_mape_pct, r.held_out_mape_pct, r.held_out_status
     );
-    if !r.status.is_solved() {
-        print_stdout(&out)?;
-        return Err(CliError::Infeasible(format!(
-            "calibration {}: nothing written",
-            r.status
-        )));
+    out
+}
+
+fn source_name(s: FitSource) -> &'static str {
+    match s {
+        FitSource::Devices => "device records",
+        FitSource::Totals => "dive totals",
     }
-    for w in &r.warnings {
-        let _ = writeln!(out, "warning: {w}");
-    }
-    let mut v = r.vehicle.clone();
-    // The fitted vehicle is the logs' glider, not the starting one.
-    v.name = format!("{} (calibrated)", logs_name(&a.logs.logs));
-    v.description = format!(
-        "Starting vehicle: {}. {} Energy coefficients calibrated by glider-plan calibrate on dives {:?} of {} (held-out MAPE {:.2} %, {}).",
-        start.name,
-        v.description,
-        r.dives,
-        logs_name(&a.logs.logs),
-        r.held_out_mape_pct,
-        r.hold_out
-    )
-    .trim()
-    .to_string();
-    let json = serde_json::to_string_pretty(&v).map_err(|e| CliError::Output(e.to_string()))?;
-    outs.put(out_vehicle, (json + "\n").as_bytes())?;
-    outs.commit()?;
-    let _ = writeln!(out, "wrote {}", a.output.display());
-    print_stdout(&out)?;
-    Ok(())
+}
+
+/// The `--json` report: the accounting, the coefficients with their
+/// bounds and which bind, the powers beside the records, the hold-out.
+fn json_report(
+    start: &str,
+    r: &CalibrationReport,
+    used: usize,
+    read: usize,
+    skips: &[(u32, String)],
+    extrapolated: Option<&str>,
+) -> Result<String, CliError> {
+    let num = |x: f64| {
+        if x.is_finite() {
+            serde_json::json!(x)
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    let doc = serde_json::json!({
+        "vehicle": start,
+        "status": r.status.to_string(),
+        "dives_read": read,
+        "dives_used": used,
+        "skipped": skips
+            .iter()
+            .map(|(d, why)| serde_json::json!({"dive": d, "reason": why}))
+            .collect::<Vec<_>>(),
+        "extrapolated": extrapolated,
+        "fitted_on": r.dives,
+        "hold_out": r.hold_out,
+        "params": r.params.iter().map(|p| serde_json::json!({
+            "path": p.path,
+            "start": p.prior,
+            "fitted": p.fitted,
+            "from": source_name(p.source),
+            "bounds": [num(p.bounds.0), num(p.bounds.1)],
+            "bounds_from": p.bound_source.to_string(),
+            "binds": p.binds(),
+        })).collect::<Vec<_>>(),
+        "record_powers": r.record_powers.iter().map(|p| serde_json::json!({
+            "path": p.path,
+            "fitted_w": p.fitted_w,
+            "records_w": p.records_w,
+        })).collect::<Vec<_>>(),
+        "held_out": r.held_out.iter().map(|h| serde_json::json!({
+            "dive": h.dive,
+            "measured_j": h.measured_j,
+            "start_j": h.prior_j,
+            "fitted_j": h.predicted_j,
+        })).collect::<Vec<_>>(),
+        "mape_start_pct": num(r.prior_mape_pct),
+        "mape_fitted_pct": num(r.fitted_mape_pct),
+        "mape_held_out_pct": num(r.held_out_mape_pct),
+        "warnings": r.warnings,
+    });
+    serde_json::to_string_pretty(&doc)
+        .map(|s| s + "\n")
+        .map_err(|e| CliError::Output(e.to_string()))
 }
 
 /// A name for the logs: the first path's file or folder name.

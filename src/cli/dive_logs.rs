@@ -182,3 +182,15 @@ pub fn angle_line(est: &[Estimated]) -> String {
 pub fn skipped_lines(skipped: &[Skipped]) -> String {
     skipped.iter().map(|s| format!("{s}\n")).collect()
 }
+
+/// The vehicle to model the flown dives with: `v`, or `v` continued a few
+/// metres past its density range or rating for the dives just past them,
+/// with the warning saying so ([`crate::logs::validate::extend_to_dives`]).
+pub fn extended(
+    v: &Vehicle,
+    fl: &[Result<FlownDive, DiveSkip>],
+) -> Result<(Vehicle, Option<String>), CliError> {
+    let ok: Vec<&FlownDive> = fl.iter().filter_map(|f| f.as_ref().ok()).collect();
+    crate::logs::validate::extend_to_dives(v, &ok)
+        .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))
+}

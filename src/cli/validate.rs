@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::dive_logs::{LogArgs, angle_line, flown, skipped_lines};
+use super::dive_logs::{LogArgs, angle_line, extended, flown, skipped_lines};
 use super::{CliError, print_stdout};
 use crate::io::load_vehicle;
 use crate::io::write::Outputs;
@@ -53,9 +53,10 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
     let vehicle = load_vehicle(&a.vehicle, None)?;
-    let ecm = Ecm::new(&vehicle).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
     let (est, skipped) = a.logs.estimate(Some(&vehicle))?;
     let fl = flown(&est);
+    let (modelled, reach) = extended(&vehicle, &fl)?;
+    let ecm = Ecm::new(&modelled).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
     let pairs: Vec<_> = est.iter().map(|e| &e.dive).zip(fl).collect();
     let v = validate_dives(&ecm, &pairs);
     let mut csv = String::from(
@@ -96,6 +97,9 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     out.push_str(&skipped_lines(&skipped));
     out.push_str(&angle_line(&est));
+    if let Some(w) = &reach {
+        let _ = writeln!(out, "warning: {w}");
+    }
     for (id, why) in &v.skipped {
         let _ = writeln!(out, "dive {id}: not validated: {why}");
     }
@@ -117,7 +121,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     skips.sort_by_key(|s| s.0);
     let total = v.dives.len() + skips.len();
     if a.json {
-        out = json_report(&vehicle.name, &v, &skips)?;
+        out = json_report(&vehicle.name, &v, &skips, reach.as_deref())?;
     }
     if v.dives.is_empty() {
         print_stdout(&out)?;
@@ -214,6 +218,7 @@ fn json_report(
     vehicle: &str,
     v: &crate::logs::ValidationSummary,
     skips: &[(u32, String)],
+    extrapolated: Option<&str>,
 ) -> Result<String, CliError> {
     let dives: Vec<_> = v
         .dives
@@ -258,6 +263,7 @@ fn json_report(
             .iter()
             .map(|(d, r)| serde_json::json!({"dive": d, "reason": r}))
             .collect::<Vec<_>>(),
+        "extrapolated": extrapolated,
         "mape_dac_pct": num(v.mape_water_pct()),
         "mape_no_dac_pct": num(v.mape_ground_pct()),
         "dives": dives,

@@ -4,7 +4,10 @@
 //! out) and once with the ground speed as V_r (the paper's "without DAC").
 
 use super::{DeviceRole, Dive, DiveSkip, FlownDive};
-use crate::model::{CycleConditions, CycleSetting, Ecm, EnergyBreakdown, PhaseSetting};
+use crate::model::ocean::DensityModel;
+use crate::model::{
+    CycleConditions, CycleSetting, Ecm, EnergyBreakdown, ModelError, PhaseSetting, Vehicle,
+};
 
 /// Which speed the model is given as V_r.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -186,4 +189,72 @@ pub fn validate_dives(
         }
     }
     out
+}
+
+/// A dive may go this far past the depth a vehicle's density model (or
+/// rating) holds to and still be modelled, extrapolated, m: the larger of
+/// this and [`EXTRAPOLATE_FRACTION`] of that depth.
+pub const EXTRAPOLATE_MIN_M: f64 = 20.0;
+/// The fraction of the modelled depth range a dive may go past it.
+pub const EXTRAPOLATE_FRACTION: f64 = 0.02;
+
+/// The vehicle to model flown dives with: where some dives' cycle depths
+/// go past the deepest depth `vehicle`'s density model holds to (a table's
+/// last row, a fit's stated range) by at most the tolerance (the larger of
+/// [`EXTRAPOLATE_MIN_M`] and [`EXTRAPOLATE_FRACTION`] of that depth), the
+/// density is continued on its deepest gradient (a table gets one row more;
+/// a fit's range is widened, the fit continued), with a warning naming
+/// them. Dives further past are left to be skipped with their reason. (The
+/// rated depth skips no flown dive.) The vehicle unchanged and `None` when
+/// no dive needs it.
+pub fn extend_to_dives(
+    vehicle: &Vehicle,
+    dives: &[&FlownDive],
+) -> Result<(Vehicle, Option<String>), ModelError> {
+    vehicle.validate()?;
+    let range_m = vehicle.environment.density.valid_depth_m();
+    let tol_m = EXTRAPOLATE_MIN_M.max(EXTRAPOLATE_FRACTION * range_m);
+    let mut ids = Vec::new();
+    let mut deepest_m = range_m;
+    for d in dives {
+        let z = d.cycles.iter().map(|c| c.depth_m).fold(0.0, f64::max);
+        if z > range_m && z <= range_m + tol_m {
+            ids.push(d.id.to_string());
+            deepest_m = deepest_m.max(z);
+        }
+    }
+    if ids.is_empty() {
+        return Ok((vehicle.clone(), None));
+    }
+    let mut v = vehicle.clone();
+    let density = &mut v.environment.density;
+    if density.max_depth_m() < deepest_m {
+        match density {
+            DensityModel::Table(t) => {
+                let n = t.depth_m.len();
+                let (z1, r1) = (t.depth_m[n - 1], t.density_kg_per_m3[n - 1]);
+                let slope = if n >= 2 {
+                    (r1 - t.density_kg_per_m3[n - 2]) / (z1 - t.depth_m[n - 2])
+                } else {
+                    0.0
+                };
+                t.depth_m.push(deepest_m);
+                t.density_kg_per_m3.push(r1 + slope * (deepest_m - z1));
+            }
+            DensityModel::Polynomial(p) => p.max_depth_m = Some(deepest_m),
+        }
+    }
+    // The extension must itself be a valid vehicle (a fit continued out of
+    // seawater is not): else the dives stay past the range, and are skipped.
+    if Ecm::new(&v).is_err() {
+        return Ok((vehicle.clone(), None));
+    }
+    let warning = format!(
+        "dive(s) {} reach {:.1} m, past the {range_m:.1} m the density profile of {} holds to by at most {tol_m:.0} m (the tolerance: the larger of {EXTRAPOLATE_MIN_M} m and {} % of that depth): modelled with the density continued on its deepest gradient, not skipped",
+        ids.join(", "),
+        deepest_m,
+        vehicle.name,
+        EXTRAPOLATE_FRACTION * 100.0
+    );
+    Ok((v, Some(warning)))
 }

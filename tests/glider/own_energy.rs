@@ -196,3 +196,268 @@ fn active_commented_and_labelled_assignments() {
     let e = c.active_number("bad").unwrap_err().to_string();
     assert!(e.contains("c.m:6") && e.contains("bad"), "{e}");
 }
+
+/// `vehicle from-seaglider` into `dir/name`; returns the vehicle's JSON.
+fn make_vehicle(args: &[&str], dir: &std::path::Path, name: &str) -> serde_json::Value {
+    let out = dir.join(name);
+    let mut a = vec!["vehicle", "from-seaglider"];
+    a.extend_from_slice(args);
+    a.extend_from_slice(&["--output", out.to_str().unwrap()]);
+    let o = run(&a);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    json(&std::fs::read_to_string(out).unwrap())
+}
+
+/// SG249's own vehicle with its density table cut after `last_m`.
+fn sg249_cut_at(dir: &std::path::Path, last_m: f64) -> std::path::PathBuf {
+    let nc = shared_data().join("seaglider-sg249/nc/p2490015.nc");
+    let mut v = make_vehicle(&["--log", nc.to_str().unwrap()], dir, "full.json");
+    let t = &mut v["environment"]["density"]["table"];
+    let keep: Vec<usize> = t["depth_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, z)| z.as_f64().unwrap() <= last_m)
+        .map(|(i, _)| i)
+        .collect();
+    for k in ["depth_m", "density_kg_per_m3"] {
+        let col: Vec<serde_json::Value> = keep.iter().map(|&i| t[k][i].clone()).collect();
+        t[k] = col.into();
+    }
+    let p = dir.join(format!("cut{last_m}.json"));
+    std::fs::write(&p, serde_json::to_string(&v).unwrap()).unwrap();
+    p
+}
+
+#[test]
+fn dives_a_few_metres_past_the_density_profile_are_extrapolated_not_skipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let logs = shared_data().join("seaglider-sg249/nc");
+    let logs = logs.to_str().unwrap();
+    // The table ends at 974.6 m; dives 12-15 fly to 987-989 m: within the
+    // 20 m tolerance, modelled on the deepest gradient, with a warning.
+    let v = sg249_cut_at(dir.path(), 975.0);
+    let o = run(&["validate", logs, "--vehicle", v.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let j = json(&stdout(&o));
+    assert_eq!(
+        (j["dives_read"].clone(), j["dives_used"].clone()),
+        (6.into(), 5.into())
+    );
+    let w = j["extrapolated"].as_str().unwrap();
+    assert!(w.contains("12, 13, 14, 15") && w.contains("20 m"), "{w}");
+    // The gradient continued is SG249's own: the MAPE is that of the whole
+    // table (14.20 %) to 0.05 %.
+    assert!((f(&j, "mape_dac_pct") - 14.20).abs() < 0.05, "{j}");
+    // The text says it too.
+    let o = run(&["validate", logs, "--vehicle", v.to_str().unwrap()]);
+    assert!(
+        stdout(&o).contains("warning: dive(s) 12, 13, 14, 15 reach"),
+        "{}",
+        stdout(&o)
+    );
+    // Cut at 955 m the dives are 33 m past: skipped, each with its reason,
+    // and 1 of 6 used exits 3.
+    let v = sg249_cut_at(dir.path(), 960.0);
+    let o = run(&["validate", logs, "--vehicle", v.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(3), "{}{}", stdout(&o), stderr(&o));
+    let j = json(&stdout(&o));
+    assert_eq!(j["dives_used"], 1);
+    let skipped = j["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 5);
+    assert!(
+        skipped[1]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("beyond the 955.3 m"),
+        "{j}"
+    );
+}
+
+/// `calibrate --json` on `logs` with `vehicle` and `extra` flags.
+fn calibrate_json(
+    logs: &str,
+    vehicle: &std::path::Path,
+    extra: &[&str],
+) -> (i32, serde_json::Value) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c.json");
+    let mut a = vec![
+        "calibrate",
+        logs,
+        "--vehicle",
+        vehicle.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ];
+    a.extend_from_slice(extra);
+    let o = run(&a);
+    (o.status.code().unwrap(), json(&stdout(&o)))
+}
+
+#[test]
+fn calibrate_accounts_for_every_dive_and_extrapolates_like_validate() {
+    let dir = tempfile::tempdir().unwrap();
+    let logs = shared_data().join("seaglider-sg249/nc");
+    let v = sg249_cut_at(dir.path(), 975.0);
+    let (code, j) = calibrate_json(logs.to_str().unwrap(), &v, &["--train-dives", "3"]);
+    assert_eq!(code, 0, "{j}");
+    assert_eq!(
+        (j["dives_read"].clone(), j["dives_used"].clone()),
+        (6.into(), 5.into())
+    );
+    assert_eq!(j["skipped"][0]["dive"], 10);
+    assert!(
+        j["skipped"][0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("measured"),
+        "{j}"
+    );
+    assert!(
+        j["extrapolated"]
+            .as_str()
+            .unwrap()
+            .contains("12, 13, 14, 15"),
+        "{j}"
+    );
+    // 33 m past: 4 dives skipped, 1 used of 6: fewer than 2 to fit, exit 3.
+    let v = sg249_cut_at(dir.path(), 960.0);
+    let o = run(&[
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--vehicle",
+        v.to_str().unwrap(),
+        "-o",
+        dir.path().join("n.json").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("dive 13: not used"), "{}", stdout(&o));
+    assert!(!dir.path().join("n.json").exists());
+}
+
+/// Every power the device records give stays within 20 % of them; the
+/// report names the bounds and which bind.
+fn assert_within_records(j: &serde_json::Value) {
+    let rp = j["record_powers"].as_array().unwrap();
+    assert!(!rp.is_empty(), "{j}");
+    for p in rp {
+        let (fw, rw) = (f(p, "fitted_w"), f(p, "records_w"));
+        assert!(
+            fw >= 0.8 * rw * (1.0 - 1e-9) && fw <= 1.2 * rw * (1.0 + 1e-9),
+            "{p}"
+        );
+        let param = j["params"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|q| q["path"] == p["path"])
+            .unwrap();
+        assert!(
+            param["bounds_from"]
+                .as_str()
+                .unwrap()
+                .contains("device records"),
+            "{param}"
+        );
+    }
+}
+
+#[test]
+fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is_measured() {
+    let dir = tempfile::tempdir().unwrap();
+    // SG249: fitted on dives 11-13, predicting 14-15.
+    let nc = shared_data().join("seaglider-sg249/nc/p2490015.nc");
+    make_vehicle(&["--log", nc.to_str().unwrap()], dir.path(), "249.json");
+    let logs = shared_data().join("seaglider-sg249/nc");
+    let (code, j) = calibrate_json(
+        logs.to_str().unwrap(),
+        &dir.path().join("249.json"),
+        &["--train-dives", "3"],
+    );
+    assert_eq!(code, 0, "{j}");
+    assert_within_records(&j);
+    // The control power binds at the records' +20 % (the dives want more).
+    let control = j["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|q| q["path"] == "power.control_power_w")
+        .unwrap();
+    assert_eq!(control["binds"], "upper", "{control}");
+    // Measured: 6.60 % on the two later dives (5 % is not reached; the
+    // unbounded fit reached 3.8 % with the comms power far past its records).
+    let h = f(&j, "mape_held_out_pct");
+    assert!(h < 7.0, "{h}");
+    // --bound says otherwise: its bound, not the records', and named so.
+    let (code, j) = calibrate_json(
+        logs.to_str().unwrap(),
+        &dir.path().join("249.json"),
+        &["--train-dives", "3", "--bound", "power.control_power_w=0:5"],
+    );
+    assert_eq!(code, 0, "{j}");
+    let control = j["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|q| q["path"] == "power.control_power_w")
+        .unwrap();
+    assert_eq!(control["bounds_from"], "--bound", "{control}");
+    assert_eq!(control["bounds"][1], 5.0, "{control}");
+    // SG561: fitted on dives 3-6 (97-608 m), predicting 7-9 (603-901 m).
+    let d = shared_data().join("seaglider-sg561");
+    make_vehicle(
+        &[
+            d.join("sg_calib_constants.m").to_str().unwrap(),
+            "--log",
+            d.join("nc/p5610009.nc").to_str().unwrap(),
+        ],
+        dir.path(),
+        "561.json",
+    );
+    let (code, j) = calibrate_json(
+        d.join("nc").to_str().unwrap(),
+        &dir.path().join("561.json"),
+        &["--train-dives", "4"],
+    );
+    assert_eq!(code, 0, "{j}");
+    assert_within_records(&j);
+    // Measured: 13.20 % (23.20 % before the bands, with the control power
+    // at 3.5 times its records); 5 % is not reached.
+    let h = f(&j, "mape_held_out_pct");
+    assert!(h < 14.0, "{h}");
+}
+
+#[test]
+fn two_packs_energy_per_pack_matches_the_ah_counters() {
+    // tests/data/seaglider-twopack (make.py): both packs in use; over dive 2
+    // the 24 V pack's counter advanced 0.088333 Ah (the motors' secs x mA)
+    // and the 10 V pack's 0.034933 Ah (electronics, sensors, radio).
+    let d = shared_data().join("seaglider-twopack");
+    let p = glider_plan::io::logs::seaglider::read_pack_counters(&d.join("p9990002.nc")).unwrap();
+    assert!(p.two_packs);
+    assert_eq!(p.high, Some((23.8, 1.088333)));
+    assert_eq!(p.low, Some((10.4, 0.534933)));
+    let set =
+        glider_plan::io::logs::read_logs(std::slice::from_ref(&d), &Default::default()).unwrap();
+    let dive = set.dives.iter().find(|d| d.id == 2).unwrap();
+    let (ah24, ah10) = (0.088333 * 3600.0, 0.034933 * 3600.0);
+    // The dive's energy is both packs' counters at their own volts.
+    let e = dive.energy.unwrap().energy_j;
+    assert!((e - (ah24 * 23.8 + ah10 * 10.4)).abs() < 1.0, "{e}");
+    // Per pack, the device records at that pack's volts give its counter's energy.
+    use glider_plan::logs::DeviceRole::*;
+    let (mut motors, mut rest) = (0.0, 0.0);
+    for u in &dive.devices.as_ref().unwrap().devices {
+        match u.role {
+            Pump | Pitch | Roll | Valve => motors += u.energy_j,
+            _ => rest += u.energy_j,
+        }
+    }
+    assert!(rel(motors, ah24 * 23.8) < 1e-4, "{motors} {}", ah24 * 23.8);
+    assert!(rel(rest, ah10 * 10.4) < 1e-4, "{rest} {}", ah10 * 10.4);
+    // All at the 24 V pack's volts, the electronics would be 2.3 times theirs.
+    assert!(rel(motors + rest, ah24 * 23.8 + ah10 * 23.8) > 0.1);
+}

@@ -3,7 +3,7 @@
 
 use super::{
     Bounds, CalibrationOptions, FitDive, FitSource, FitStatus, Lsq, MIN_PUMP_DEPTH_M, Param,
-    sensor_device,
+    record_bands, sensor_device,
 };
 use crate::logs::LogsError;
 use crate::logs::validate::{SpeedMode, measured_energy_j, model_energy_j};
@@ -294,6 +294,13 @@ pub(super) fn fit(
     bounds: &Bounds,
     opts: &CalibrationOptions,
 ) -> Result<Fit, LogsError> {
+    // Within the band of the device records of the dives fitted on (not
+    // of the held-out ones).
+    let bounds = &if opts.use_devices {
+        bounds.with_records(record_bands(start, dives))
+    } else {
+        bounds.clone()
+    };
     let mut f = Fitting {
         v: start.clone(),
         bounds,

@@ -1,7 +1,7 @@
 //! One bounded, weighted least-squares problem as a clarabel QP, and the
 //! bounds the user sets on it.
 
-use super::{CalibrationOptions, FitStatus, Param};
+use super::{BoundSource, CalibrationOptions, FitStatus, Param};
 use crate::logs::LogsError;
 use crate::model::Vehicle;
 use clarabel::algebra::CscMatrix;
@@ -145,15 +145,38 @@ impl Lsq {
     }
 }
 
-pub(super) struct Bounds(Vec<(Param, f64, f64)>);
+/// The bounds of a fit: the user's (`--bound`), else the band around the
+/// device records' power, else the defaults.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Bounds {
+    user: Vec<(Param, f64, f64)>,
+    records: Vec<(Param, f64, f64)>,
+}
 
 impl Bounds {
     pub(super) fn of(&self, p: Param) -> (f64, f64) {
-        self.0
-            .iter()
-            .find(|b| b.0 == p)
-            .map(|b| (b.1, b.2))
-            .unwrap_or_else(|| p.default_bounds())
+        self.with_source(p).0
+    }
+
+    /// The bounds of `p` and where they come from.
+    pub(super) fn with_source(&self, p: Param) -> ((f64, f64), BoundSource) {
+        let find = |v: &[(Param, f64, f64)]| v.iter().find(|b| b.0 == p).map(|b| (b.1, b.2));
+        if let Some(b) = find(&self.user) {
+            (b, BoundSource::User)
+        } else if let Some(b) = find(&self.records) {
+            (b, BoundSource::Records)
+        } else {
+            (p.default_bounds(), BoundSource::Default)
+        }
+    }
+
+    /// These bounds with `band` (the device records' power times 1 -/+ the
+    /// band fraction) on the powers the user did not bound.
+    pub(super) fn with_records(&self, band: Vec<(Param, f64, f64)>) -> Bounds {
+        Bounds {
+            user: self.user.clone(),
+            records: band,
+        }
     }
 }
 
@@ -188,5 +211,8 @@ pub(super) fn parse_bounds(v: &Vehicle, opts: &CalibrationOptions) -> Result<Bou
         }
         out.push((*p, lo.max(dlo), hi.min(dhi)));
     }
-    Ok(Bounds(out))
+    Ok(Bounds {
+        user: out,
+        records: Vec::new(),
+    })
 }

@@ -209,6 +209,34 @@ impl Default for CalibrationOptions {
     }
 }
 
+/// How far a fitted power may stray from what the device records say of
+/// it (their energy over their on-time), as a fraction: the fit keeps it
+/// within records x (1 -/+ this) unless `--bound` says otherwise.
+pub const RECORD_POWER_BAND: f64 = 0.2;
+
+/// Where a coefficient's bounds came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundSource {
+    /// The defaults (powers and flows not negative).
+    Default,
+    /// The user's `--bound`.
+    User,
+    /// The band [`RECORD_POWER_BAND`] around the device records' power.
+    Records,
+}
+
+impl std::fmt::Display for BoundSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BoundSource::Default => write!(f, "default"),
+            BoundSource::User => write!(f, "--bound"),
+            BoundSource::Records => {
+                write!(f, "device records +/- {:.0} %", 100.0 * RECORD_POWER_BAND)
+            }
+        }
+    }
+}
+
 /// Where a fitted value came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FitSource {
@@ -231,6 +259,23 @@ pub struct FittedParam {
     pub bounds: (f64, f64),
     /// What it was fitted to.
     pub source: FitSource,
+    /// Where the bounds came from.
+    pub bound_source: BoundSource,
+}
+
+impl FittedParam {
+    /// `Some("lower")` or `Some("upper")` when the fitted value sits on that
+    /// (finite) bound: the bound, not the dives, decided it.
+    pub fn binds(&self) -> Option<&'static str> {
+        let tol = 1e-6 * self.fitted.abs().max(self.bounds.0.abs()).max(1e-12);
+        if self.bounds.0.is_finite() && self.fitted <= self.bounds.0 + tol {
+            Some("lower")
+        } else if self.bounds.1.is_finite() && self.fitted >= self.bounds.1 - tol {
+            Some("upper")
+        } else {
+            None
+        }
+    }
 }
 
 /// A held-out prediction.
@@ -317,14 +362,40 @@ fn record_power(
 
 /// The control, comms and sensor powers of `v` beside the records'.
 fn record_powers(v: &Vehicle, dives: &[&FitDive]) -> Vec<RecordPower> {
+    record_params(v, dives)
+        .into_iter()
+        .map(|(p, records_w)| RecordPower {
+            path: p.path(),
+            fitted_w: p.get(v),
+            records_w,
+        })
+        .collect()
+}
+
+/// The bounds the device records put on the powers: records x (1 -/+
+/// [`RECORD_POWER_BAND`]).
+pub(super) fn record_bands(v: &Vehicle, dives: &[&FitDive]) -> Vec<(Param, f64, f64)> {
+    record_params(v, dives)
+        .into_iter()
+        .map(|(p, w)| {
+            (
+                p,
+                w * (1.0 - RECORD_POWER_BAND),
+                w * (1.0 + RECORD_POWER_BAND),
+            )
+        })
+        .collect()
+}
+
+/// The control, comms and sensor powers the device records give, W.
+fn record_params(v: &Vehicle, dives: &[&FitDive]) -> Vec<(Param, f64)> {
     let mut out = Vec::new();
     let mut push = |p: Param, w: Option<f64>| {
-        if let Some(records_w) = w {
-            out.push(RecordPower {
-                path: p.path(),
-                fitted_w: p.get(v),
-                records_w,
-            });
+        if let Some(records_w) = w
+            && records_w.is_finite()
+            && records_w > 0.0
+        {
+            out.push((p, records_w));
         }
     };
     push(
@@ -337,12 +408,15 @@ fn record_powers(v: &Vehicle, dives: &[&FitDive]) -> Vec<RecordPower> {
     );
     for i in 0..v.sensors.len() {
         let name = v.sensors[i].name.to_ascii_lowercase();
+        // A continuous sensor's power is the vehicle's mean over the whole
+        // dive (that is how the model costs it), so its records are too.
+        let continuous = v.sensors[i].sample_depth_interval_m == 0.0;
         push(
             Param::SensorPower(i),
             record_power(
                 dives,
                 |u| u.role == DeviceRole::Sensor && sensor_matches(&name, &u.name),
-                false,
+                continuous,
             ),
         );
     }
@@ -549,9 +623,18 @@ pub fn calibrate(
         }
     }
     if used.len() < 2 {
+        let why: Vec<String> = skipped
+            .iter()
+            .map(|(id, e)| format!("dive {id}: {e}"))
+            .collect();
         return Err(LogsError::NoData(format!(
-            "calibration needs at least 2 dives with measured energy the model can fly, got {}",
-            used.len()
+            "calibration needs at least 2 dives with measured energy the model can fly, got {}{}",
+            used.len(),
+            if why.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", why.join("; "))
+            }
         )));
     }
     // Chronological order: by the start fix.
@@ -583,15 +666,25 @@ pub fn calibrate(
             Some(100.0 * (e? - m) / m)
         })))
     };
+    // The bounds the final fit had.
+    let final_bounds = if opts.use_devices {
+        bounds.with_records(record_bands(start, &fitted_on))
+    } else {
+        bounds.clone()
+    };
     let params = final_fit
         .sources
         .iter()
-        .map(|(p, s)| FittedParam {
-            path: p.path(),
-            prior: p.get(start),
-            fitted: p.get(&vehicle),
-            bounds: bounds.of(*p),
-            source: *s,
+        .map(|(p, s)| {
+            let (b, src) = final_bounds.with_source(*p);
+            FittedParam {
+                path: p.path(),
+                prior: p.get(start),
+                fitted: p.get(&vehicle),
+                bounds: b,
+                source: *s,
+                bound_source: src,
+            }
         })
         .collect();
     Ok(CalibrationReport {
