@@ -317,7 +317,32 @@ fn measured_energy_less_roll_is_what_validate_compares() {
 fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     let dir = tempfile::tempdir().unwrap();
     let fitted = dir.path().join("fitted.json");
+    // Within 20 % of SG249's device records, SG561's hydrodynamics (the
+    // built-in vehicle) cannot be hidden in the control and comms powers:
+    // both bind, and the hold-out shows it (46.7 %).
     let o = calibrate_run(&data("seaglider-sg249"), &fitted, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        (number_after(&out, "fitted on held-out dives") - 46.72).abs() < 1.0,
+        "{out}"
+    );
+    assert!(
+        out.lines()
+            .any(|l| l.contains("power.comms_power_w") && l.trim_end().ends_with("upper")),
+        "{out}"
+    );
+    // `--bound` lifting the records' bands: the fit of before (5.77 %).
+    let o = calibrate_run(
+        &data("seaglider-sg249"),
+        &fitted,
+        &[
+            "--bound",
+            "power.control_power_w=0:",
+            "--bound",
+            "power.comms_power_w=0:",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     let held = number_after(&out, "fitted on held-out dives");

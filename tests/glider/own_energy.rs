@@ -334,7 +334,16 @@ fn calibrate_accounts_for_every_dive_and_extrapolates_like_validate() {
         dir.path().join("n.json").to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(3), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("dive 13: not used"), "{}", stdout(&o));
+    // Each skipped dive with its reason, in the error.
+    let e = stderr(&o);
+    assert!(
+        e.contains("dive 13: cycle 1") && e.contains("beyond the 955.3 m"),
+        "{e}"
+    );
+    assert!(
+        e.contains("dive 10: no measured energy") && e.contains("of 6 dives read"),
+        "{e}"
+    );
     assert!(!dir.path().join("n.json").exists());
 }
 
