@@ -10,6 +10,7 @@ pub mod export;
 pub mod mission;
 pub mod optimize;
 pub mod replan;
+pub mod replay;
 pub mod route;
 
 pub use error::{AppError, status_result};

@@ -12,6 +12,7 @@ pub mod evaluate;
 pub mod export;
 pub mod optimize;
 pub mod replan;
+pub mod replay;
 pub mod route;
 pub mod schema;
 pub mod shell;
@@ -68,6 +69,11 @@ pub enum Command {
     /// Modelled against measured energy of real dives, with and without DAC.
     #[command(after_help = exit_help(EXIT_LOGS))]
     Validate(validate::ValidateArgs),
+    /// A real deployment against the planner: per dive (fix to fix, its
+    /// measured DAC as the current) the energy the glider used, the model's
+    /// for the pilot's settings and the plan's in the same envelope.
+    #[command(after_help = exit_help(EXIT_LOGS))]
+    Replay(replay::ReplayArgs),
     /// Fit a vehicle's energy coefficients to real dives (writes a vehicle file).
     #[command(after_help = exit_help(EXIT_CALIBRATE))]
     Calibrate(calibrate::CalibrateArgs),
@@ -292,6 +298,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Simulate(a) => simulate::run(&a),
         Command::Dac(a) => dac::run(&a),
         Command::Validate(a) => validate::run(&a),
+        Command::Replay(a) => replay::run(&a),
         Command::Calibrate(a) => calibrate::run(&a),
         Command::Vehicle(a) => vehicle::run(&a),
         Command::Sweep(a) => sweep::run(&a),

@@ -11,6 +11,7 @@ pub mod envelope;
 pub mod flown;
 pub mod geo;
 pub mod own_vehicle;
+pub mod replay;
 pub mod validate;
 
 pub use calibrate::{CalibrationOptions, CalibrationReport, FitStatus, calibrate};

@@ -7,6 +7,7 @@ pub mod figures;
 pub mod map;
 pub mod plot;
 pub mod png_text;
+pub mod replay;
 pub mod report_html;
 pub mod simulation;
 
