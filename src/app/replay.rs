@@ -68,14 +68,21 @@ fn pilot_log(source: &str) -> Option<PathBuf> {
     (ends(last, "nc") || ends(last, "log")).then(|| PathBuf::from(last))
 }
 
-/// An envelope file: the JSON of a vehicle's `envelope`, checked.
-fn read_envelope(path: &Path) -> Result<Envelope, AppError> {
+/// An envelope file (the JSON of a vehicle's `envelope`) tightening
+/// `vehicle`'s, checked as a vehicle file's envelope is: a bad field is
+/// named with the file and line.
+fn read_envelope(path: &Path, vehicle: &Vehicle) -> Result<Envelope, AppError> {
     let file = path.display().to_string();
     let text = read_text(path, MAX_JSON_BYTES)?;
     let e: Envelope = parse_explained(&text, &file)?;
-    e.validate()
-        .map_err(|m| IoError::invalid(&file, &text, m.path(), m.message()))?;
-    Ok(e)
+    let mut v = vehicle.clone();
+    v.envelope = vehicle.envelope.tightened_by(&e);
+    v.validate().map_err(|m| {
+        // The file is the `envelope` object itself.
+        let field = m.path().strip_prefix("envelope.").unwrap_or(m.path());
+        IoError::invalid(&file, &text, field, m.message())
+    })?;
+    Ok(v.envelope)
 }
 
 /// Replays the dives of `req`: estimates each one's DAC, flies it in the
@@ -87,12 +94,12 @@ pub fn replay_deployment(req: &ReplayRequest) -> Result<ReplayReport, AppError> 
     let mut notes = Vec::new();
     let file_envelope = match &req.envelope {
         EnvelopeChoice::File(p) => {
-            let e = read_envelope(p)?;
+            let e = read_envelope(p, &req.vehicle)?;
             notes.push(format!(
                 "envelope: {} tightening the vehicle's",
                 p.display()
             ));
-            Some(req.vehicle.envelope.tightened_by(&e))
+            Some(e)
         }
         EnvelopeChoice::Vehicle => {
             notes.push(format!("envelope: the vehicle's ({})", req.vehicle.name));

@@ -29,6 +29,7 @@ mod pictures;
 mod plan_doc;
 mod plan_output;
 mod replan;
+mod replay;
 mod route;
 mod slocum_g2;
 mod slocum_raw;
