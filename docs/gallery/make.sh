@@ -17,6 +17,7 @@ g route missions/netcdf-route.json --plot "$out/route-map.png" --report "$tmp/ro
 g currents missions/netcdf-route.json --plot "$out/currents.png"
 g dac tests/data/seaglider-sg561 --vehicle vehicles/seaglider.json --plot "$out/dac.png"
 g validate tests/data/seaglider-sg561 --vehicle vehicles/seaglider.json --plot "$out/validate.png"
+g replay tests/data/slocum-comet/raw --vehicle slocum-g2 --plot "$out/replay.png"
 g sweep --depth 200:1000:200 --gamma 15:45:5 --speed 0.198:0.766:0.008 -o "$tmp/fig8.csv" --plot "$out/sweep-figure8.png"
 g sweep --ground-speed 0.2 --current-north -0.5:0.1:0.01 --gamma 15:45:5 --depth 200:1000:200 -o "$tmp/fig9.csv" --plot "$out/sweep-figure9.png"
 g simulate --speed 0.35 --gamma 25 --depth 500 --cycles 2 --output "$tmp/run.csv" --plot "$out/simulate.png"
