@@ -12,6 +12,7 @@ pub mod flown;
 pub mod geo;
 pub mod own_vehicle;
 pub mod slocum_envelope;
+pub mod replay;
 pub mod validate;
 
 pub use calibrate::{CalibrationOptions, CalibrationReport, FitStatus, calibrate};
