@@ -55,9 +55,19 @@ pub struct Currents {
 /// Samples the mission's water at the field's own grid nodes (a 25 x 25
 /// lattice over the route's box for fields that are not gridded).
 pub fn currents(m: &LoadedMission, req: &CurrentsRequest) -> Result<Currents, AppError> {
+    currents_at_nodes_of(m, m, req)
+}
+
+/// [`currents`] of `m`'s water at the nodes `nodes_of`'s water would be
+/// sampled at (a corrected field at the raw forecast's nodes).
+pub fn currents_at_nodes_of(
+    m: &LoadedMission,
+    nodes_of: &LoadedMission,
+    req: &CurrentsRequest,
+) -> Result<Currents, AppError> {
     let depth_m = req.depth_for(m)?;
     let (time_s, clock) = moment(req.time.as_deref(), m)?;
-    let (ax0, ax1) = lattice(m);
+    let (ax0, ax1) = lattice(nodes_of);
     let nodes: Vec<Node> = ax0
         .iter()
         .flat_map(|&a0| ax1.iter().map(move |&a1| (a0, a1)))
@@ -93,6 +103,16 @@ impl Currents {
     /// The map, drawn as `path`'s extension says: true aspect, arrows,
     /// speed colour, land grey, the route and its named waypoints.
     pub fn map(&self, m: &LoadedMission, path: &Path) -> Result<Vec<u8>, AppError> {
+        Ok(dac_map_bytes(&self.dac_map(m), path)?)
+    }
+
+    /// Each node's DAC, (east, north) m/s, row-major like the map's cells.
+    pub fn dac_cells(&self) -> Vec<Option<(f64, f64)>> {
+        self.nodes.iter().map(|n| n.cell.dac_mps).collect()
+    }
+
+    /// The map's content (see [`Currents::map`]).
+    pub fn dac_map(&self, m: &LoadedMission) -> DacMap {
         let (ax0, ax1) = &self.axes;
         let (xs, ys): (Vec<f64>, Vec<f64>) = if self.geographic {
             (ax1.clone(), ax0.clone())
@@ -114,7 +134,7 @@ impl Currents {
             String::new()
         };
         let depth_m = self.depth_m;
-        let map = DacMap {
+        DacMap {
             title: format!(
                 "{}: depth-averaged current 0-{depth_m:.0} m{at}",
                 m.mission.name
@@ -126,8 +146,7 @@ impl Currents {
             route,
             waypoints,
             bar_label: format!("DAC speed 0-{depth_m:.0} m, m/s"),
-        };
-        Ok(dac_map_bytes(&map, path)?)
+        }
     }
 
     /// The field's last time, s since 1970 UTC, when the moment shown is

@@ -64,8 +64,19 @@ pub fn parse_mission(
 /// The mission of a checked spec: its water over the area `use_` needs,
 /// then its legs.
 pub fn build(spec: MissionSpec, use_: WaterUse) -> Result<LoadedMission, IoError> {
+    build_with(spec, use_, |_| Ok(()))
+}
+
+/// [`build`], with `edit` given the water as read before the legs are
+/// built in it (`replan` corrects the current there).
+pub fn build_with(
+    spec: MissionSpec,
+    use_: WaterUse,
+    edit: impl FnOnce(&mut crate::current::Ocean) -> Result<(), IoError>,
+) -> Result<LoadedMission, IoError> {
     let area = WaterArea::of(&spec.positions(), use_, spec.route);
-    let water = spec.read_water(&area)?;
+    let mut water = spec.read_water(&area)?;
+    edit(&mut water.ocean)?;
     let mission = Mission::build(spec.mission_input(water.ocean)).map_err(|e| spec.explain(e))?;
     spec.check_built(&mission)?;
     let MissionSpec {

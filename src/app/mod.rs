@@ -3,6 +3,7 @@
 //! printing. Each sits on the readers and writers (`io`) and the planner
 //! (`plan`); the CLI (`cli`) only parses flags, calls these and prints.
 
+pub mod correct;
 pub mod currents;
 pub mod diff;
 mod error;
@@ -11,6 +12,7 @@ pub mod mission;
 pub mod optimize;
 pub mod replan;
 pub mod route;
+pub mod watch;
 
 pub use error::{AppError, status_result};
 pub use mission::{LoadedMission, load_mission, parse_mission};

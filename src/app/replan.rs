@@ -54,6 +54,9 @@ pub struct ReplanRequest {
     /// A plan.json an earlier re-plan wrote: a dive older than its start is
     /// refused.
     pub previous: Option<PathBuf>,
+    /// Whether the forecast is corrected by the dives' measured currents
+    /// (as the mission's `correct_with_logs` says; `false` keeps it raw).
+    pub correct: bool,
 }
 
 /// A re-planned mission.
@@ -256,7 +259,15 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
     } else {
         WaterUse::Track
     };
-    let mut loaded = crate::app::mission::build(spec, use_)?;
+    let dives: Vec<&crate::logs::Dive> = all.iter().map(|s| &s.dive).collect();
+    let (mut loaded, current_correction) = super::correct::build_corrected(
+        spec,
+        use_,
+        &dives,
+        req.correct,
+        fix.time_s,
+        &mut warnings,
+    )?;
     loaded.warnings.extend(warnings.iter().cloned());
     let file = req.mission.display().to_string();
     let (plan, mut doc) = if routed {
@@ -288,6 +299,7 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
     let at_measured = measured.as_ref().map(at);
     let at_plan = planned.as_ref().map(at);
     doc.replanned_from = Some(ReplannedFromDoc {
+        current_correction,
         dive: newest.dive.id,
         file: newest.file.display().to_string(),
         fix: FixDoc {
@@ -400,6 +412,15 @@ pub fn summary_line(r: &Replanned) -> String {
             l.left_ah,
             l.left_j / 1e6
         );
+    }
+    if let Some(c) = r.doc.replanned_from.as_ref().map(|f| &f.current_correction) {
+        s += &match &c.not_applied {
+            None => format!(
+                "; current corrected by {} dives (L {} km, T {} d)",
+                c.dives_used, c.length_km, c.time_days
+            ),
+            Some(why) => format!("; current not corrected: {why}"),
+        };
     }
     s.push('\n');
     if let Some(e) = &r.at_plan {

@@ -32,6 +32,12 @@ pub struct CurrentsArgs {
     /// Draw the map (.png or .svg).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// A folder of the glider's dive logs: the field shown is the forecast
+    /// corrected by their measured currents (as `replan` does, at the
+    /// newest surfacing unless --time says), and the map adds the raw
+    /// forecast's arrows (grey) and each dive's measured DAC (orange).
+    #[arg(long, value_name = "DIR")]
+    pub logs: Option<PathBuf>,
     /// Quiet: no "wrote" line (warnings still go to stderr).
     #[arg(long, short)]
     pub quiet: bool,
@@ -54,15 +60,38 @@ pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
     for f in &m.files {
         outs.input(f);
     }
+    if let Some(dir) = &a.logs {
+        super::declare_inputs(&mut outs, std::slice::from_ref(dir));
+    }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
-    let c = currents(&m, &req)?;
+    let (c, drawing) = match &a.logs {
+        Some(dir) => {
+            let k = crate::app::correct::corrected_currents(&m, dir, &req)?;
+            for w in &k.warnings {
+                eprintln!("warning: {w}");
+            }
+            match &k.doc.not_applied {
+                None => eprintln!(
+                    "currents: corrected by {} dives (L {} km, T {} d)",
+                    k.doc.dives_used, k.doc.length_km, k.doc.time_days
+                ),
+                Some(why) => eprintln!("warning: currents: not corrected: {why}"),
+            }
+            (k.corrected, Some(k.drawing))
+        }
+        None => (currents(&m, &req)?, None),
+    };
     let csv = c.csv();
     if let Some(id) = out_csv {
         outs.put(id, csv.as_bytes())?;
     }
     if let (Some(id), Some(p)) = (out_plot, &a.plot) {
-        outs.put(id, &c.map(&m, p)?)?;
+        let bytes = match &drawing {
+            Some(d) => crate::render::plot::encode(d, p)?,
+            None => c.map(&m, p)?,
+        };
+        outs.put(id, &bytes)?;
     }
     outs.commit()?;
     if a.output.is_none() && a.plot.is_none() {

@@ -54,6 +54,15 @@ pub struct ReplanArgs {
     /// Which cycle model costs the legs.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
+    /// Re-plan each time a new dive lands in the logs folder (plan and
+    /// exports rewritten atomically, one summary line per surfacing) until
+    /// SIGINT or SIGTERM.
+    #[arg(long)]
+    pub watch: bool,
+    /// Plan in the forecast as it is, not corrected by the dives' measured
+    /// currents (the mission's `correct_with_logs`).
+    #[arg(long)]
+    pub raw_forecast: bool,
 }
 
 /// `--dives` in 1..=10000.
@@ -66,7 +75,7 @@ fn check_dives(n: usize) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Runs `replan`.
+/// Runs `replan` (once, or at every surfacing with `--watch`).
 pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
     let reserve = check_range("--reserve", a.reserve, 0.0, 0.9)?;
     check_dives(a.dives)?;
@@ -76,7 +85,46 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
         reserve_fraction: reserve,
         dives_measured: a.dives,
         model: a.model.into(),
+        previous: None,
+        correct: !a.raw_forecast,
+    };
+    if !a.watch {
+        let (r, text) = replan_once(a, &req)?;
+        print_stdout(&text)?;
+        return Ok(status_result(r.plan.status, r.plan.reason.as_deref())?);
+    }
+    if a.json {
+        return Err(CliError::BadInput(
+            "--watch prints one summary line per surfacing: give --output for the plan JSON, not --json".into(),
+        ));
+    }
+    // One line per surfacing: a change that brings no new dive (half a
+    // pair, a file touched) re-plans, but says nothing new.
+    let mut last: Option<(u32, PathBuf)> = None;
+    app::watch::watch(&a.logs, || match replan_once(a, &req) {
+        Ok((r, text)) => {
+            let key = (r.newest.dive.id, r.newest.file.clone());
+            if last.as_ref() != Some(&key) {
+                let first = text.lines().next().unwrap_or_default();
+                let _ = print_stdout(&format!("{first}; {}", plan_line(&r.plan)));
+                last = Some(key);
+            }
+        }
+        Err(e) => eprintln!("error: {e}"),
+    })?;
+    eprintln!("replan: watch stopped");
+    Ok(())
+}
+
+/// One re-plan: the plan and exports written (all or none), and the text
+/// to print.
+fn replan_once(
+    a: &ReplanArgs,
+    req: &ReplanRequest,
+) -> Result<(crate::app::replan::Replanned, String), CliError> {
+    let req = ReplanRequest {
         previous: a.output.clone().filter(|p| p.is_file()),
+        ..req.clone()
     };
     let say = |m: &str| {
         if !a.quiet {
@@ -84,6 +132,7 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
         }
     };
     let r = replan(&req, &say)?;
+
     for w in &r.loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
@@ -150,12 +199,12 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
         outs.put(id, body.as_bytes())?;
     }
     outs.commit()?;
-    if a.json {
-        print_stdout(&text)?;
+    let shown = if a.json {
+        text
     } else {
-        print_stdout(&(summary_line(&r) + &plan_line(&r.plan) + &notes))?;
-    }
-    Ok(status_result(r.plan.status, r.plan.reason.as_deref())?)
+        summary_line(&r) + &plan_line(&r.plan) + &notes
+    };
+    Ok((r, shown))
 }
 
 /// The plan's totals in one line.

@@ -13,7 +13,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::{Current, CurrentError, invalid};
+use super::{
+    Current, CurrentError, CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame, invalid,
+};
 
 /// Mean Earth radius, m (distances between dives are km: a sphere is
 /// far within the scales' own uncertainty).
@@ -150,6 +152,128 @@ impl DacCorrection {
     }
 }
 
+/// Most nodes per axis of the grid a field without one is corrected on.
+const MAX_NODES_PER_AXIS: usize = 200;
+
+/// A box in latitude and longitude, degrees: ((south, north), (west, east)).
+pub type LatLonBox = ((f64, f64), (f64, f64));
+
+impl DepthProfile {
+    /// The profile with `by` added at every depth (its depth average moves
+    /// by `by` at every dive depth).
+    fn shifted(&self, by: Current) -> DepthProfile {
+        let add = |v: &[f64], d: f64| v.iter().map(|x| x + d).collect::<Vec<f64>>();
+        let (n, e) = (
+            add(&self.north_mps, by.north_mps),
+            add(&self.east_mps, by.east_mps),
+        );
+        let cum = |v: &[f64], d: f64| -> Vec<f64> {
+            v.iter()
+                .zip(&self.depth_m)
+                .map(|(c, z)| c + d * z)
+                .collect()
+        };
+        DepthProfile {
+            cum_north: cum(&self.cum_north, by.north_mps),
+            cum_east: cum(&self.cum_east, by.east_mps),
+            depth_m: self.depth_m.clone(),
+            north_mps: n,
+            east_mps: e,
+        }
+    }
+}
+
+impl DacCorrection {
+    /// `field` with the correction added: a lat/lon grid node by node (land
+    /// left alone), a series step by step at each step's own time, and a
+    /// field with no grid (uniform, profile) on a lat/lon grid made over
+    /// `cover` padded by four length scales (where the correction has
+    /// fallen below 0.04 % of a misfit), nodes a quarter length scale apart
+    /// (at most 200 per axis). A steady field is corrected as at `time_s`
+    /// (the re-plan's start): it says the current does not change, so its
+    /// correction persists. `None` for a grid in x_m/y_m (the dives are
+    /// lat/lon).
+    pub fn apply(
+        &self,
+        field: &CurrentField,
+        time_s: f64,
+        cover: LatLonBox,
+    ) -> Option<CurrentField> {
+        match field {
+            CurrentField::Grid(g) => self.on_grid(g, time_s).map(CurrentField::Grid),
+            CurrentField::Uniform(_) | CurrentField::Profile(_) => {
+                let g = self.cover_grid(field, cover)?;
+                self.on_grid(&g, time_s).map(CurrentField::Grid)
+            }
+            CurrentField::Series(s) => {
+                let steps = s
+                    .times_s()
+                    .iter()
+                    .zip(s.steps())
+                    .map(|(t, f)| self.apply(f, *t, cover))
+                    .collect::<Option<Vec<_>>>()?;
+                FieldSeries::new(s.times_s().to_vec(), steps, "current")
+                    .ok()
+                    .map(CurrentField::Series)
+            }
+        }
+    }
+
+    fn on_grid(&self, g: &CurrentGrid, time_s: f64) -> Option<CurrentGrid> {
+        if g.frame != Frame::LatLon {
+            return None;
+        }
+        let n1 = g.axis1.len();
+        let nodes = g
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                if g.is_land(k) {
+                    p.clone()
+                } else {
+                    p.shifted(self.at(g.axis0[k / n1], g.axis1[k % n1], time_s))
+                }
+            })
+            .collect();
+        Some(CurrentGrid { nodes, ..g.clone() })
+    }
+
+    /// A uniform or profile field as a lat/lon grid over `cover`.
+    fn cover_grid(&self, field: &CurrentField, cover: LatLonBox) -> Option<CurrentGrid> {
+        let profile = match field {
+            CurrentField::Uniform(c) => {
+                DepthProfile::new(vec![0.0], vec![c.north_mps], vec![c.east_mps], "current").ok()?
+            }
+            CurrentField::Profile(p) => p.clone(),
+            _ => return None,
+        };
+        let ((s, n), (w, e)) = cover;
+        if ![s, n, w, e].iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let pad_lat = (4.0 * self.scales.length_m / EARTH_RADIUS_M).to_degrees();
+        let (s, n) = ((s - pad_lat).max(-89.0), (n + pad_lat).min(89.0));
+        let cos = s.abs().max(n.abs()).to_radians().cos();
+        let (w, e) = (w - pad_lat / cos, e + pad_lat / cos);
+        let step_lat = (0.25 * self.scales.length_m / EARTH_RADIUS_M).to_degrees();
+        let axis = |a: f64, b: f64, step: f64| {
+            let k = (((b - a) / step).ceil() as usize).clamp(1, MAX_NODES_PER_AXIS - 1);
+            (0..=k)
+                .map(|i| a + (b - a) * i as f64 / k as f64)
+                .collect::<Vec<f64>>()
+        };
+        let (axis0, axis1) = (axis(s, n, step_lat), axis(w, e, step_lat / cos));
+        Some(CurrentGrid {
+            frame: Frame::LatLon,
+            nodes: vec![profile; axis0.len() * axis1.len()],
+            axis0,
+            axis1,
+            land: Vec::new(),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,5 +366,42 @@ mod tests {
         let at = c.at(70.0 + (20_000.0 / EARTH_RADIUS_M).to_degrees(), 8.0, 0.0);
         assert!((at.north_mps - 0.1 * (-0.5f64).exp()).abs() < 1e-12);
         assert!(DacCorrection::new(vec![m], OiScales { length_m: 0.0, ..s }).is_err());
+    }
+
+    #[test]
+    fn apply_adds_the_correction_to_a_uniform_field_on_a_grid() {
+        let m = Misfit {
+            lat_deg: 70.0,
+            lon_deg: 8.0,
+            time_s: 0.0,
+            misfit: Current {
+                north_mps: 0.11,
+                east_mps: 0.0,
+            },
+        };
+        let c = DacCorrection::new(vec![m], OiScales::default()).unwrap();
+        let f = CurrentField::Uniform(Current {
+            north_mps: 0.2,
+            east_mps: -0.1,
+        });
+        let g = c.apply(&f, 0.0, ((70.0, 70.0), (8.0, 8.0))).unwrap();
+        // At a node (the box's corner lies on the grid at its own place
+        // plus the 4 L pad: 70 N is then a node), 0.2 + 0.1 north.
+        let at = g.dac_at(70.0, 8.0, 100.0, 0.0).unwrap();
+        assert!((at.east_mps + 0.1).abs() < 1e-12);
+        assert!((at.north_mps - 0.3).abs() < 2e-3, "{at:?}");
+        // Four length scales off the forecast is all but left as it was.
+        let far = (80_000.0 / EARTH_RADIUS_M).to_degrees();
+        let at = g.dac_at(70.0 - far * 0.999, 8.0, 100.0, 0.0).unwrap();
+        assert!((at.north_mps - 0.2).abs() < 1e-4, "{at:?}");
+        // A grid in x_m/y_m is not corrected.
+        let local = CurrentGrid {
+            frame: Frame::Local,
+            ..c.cover_grid(&f, ((70.0, 70.0), (8.0, 8.0))).unwrap()
+        };
+        assert!(
+            c.apply(&CurrentField::Grid(local), 0.0, ((0.0, 0.0), (0.0, 0.0)))
+                .is_none()
+        );
     }
 }

@@ -10,6 +10,7 @@ pub mod dac;
 pub mod envelope;
 pub mod flown;
 pub mod geo;
+pub mod misfit;
 pub mod own_vehicle;
 pub mod validate;
 

@@ -77,6 +77,16 @@ fn nice_ceiling(v: f64) -> f64 {
         .unwrap_or(10.0 * p)
 }
 
+/// The colour bar's top: a nice ceiling of the fastest cell, m/s.
+fn speed_top(m: &DacMap) -> f64 {
+    nice_ceiling(
+        m.cells
+            .iter()
+            .filter_map(|c| c.dac_mps.map(|(a, b)| a.hypot(b)))
+            .fold(0.0, f64::max),
+    )
+}
+
 /// Cell edges of node `k` on an axis: midpoints to its neighbours.
 fn edges(ax: &[f64], k: usize) -> (f64, f64) {
     let n = ax.len();
@@ -165,19 +175,58 @@ fn render<DB: DrawingBackend>(
 ) -> Result<(), RenderError> {
     let e = RenderError::draw::<DB::ErrorType>;
     root.fill(&WHITE).map_err(e)?;
-    let (top, body) = root.split_vertically(40);
+    let (top, body) = root.split_vertically(TITLE_PX);
     top.titled(&m.title, ("sans-serif", 17).into_font())
         .map_err(e)?;
     let (main, bar) = body.split_horizontally(w + 110);
-    let vmax = nice_ceiling(
-        m.cells
-            .iter()
-            .filter_map(|c| c.dac_mps.map(|(a, b)| a.hypot(b)))
-            .fold(0.0, f64::max),
-    );
+    let vmax = speed_top(m);
     draw_main(m, &main, xr, yr, vmax).map_err(e)?;
     draw_bar(&bar, vmax, &m.bar_label).map_err(e)?;
     Ok(())
+}
+
+/// The map's chart on its area (what an overlay draws on, in the same
+/// coordinates).
+pub(super) type MapChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The title band's height, px.
+const TITLE_PX: u32 = 40;
+
+/// Where [`render`] puts the map's plot on the canvas `root`: its area
+/// (build the chart on it with [`map_chart`]), ranges and colour-bar top,
+/// for an overlay drawn in the same coordinates.
+pub(super) type MapFrame<DB> = (DrawingArea<DB, Shift>, (f64, f64), (f64, f64), f64);
+
+/// The [`MapFrame`] of `m` on `root`.
+pub(super) fn map_frame<DB: DrawingBackend>(
+    m: &DacMap,
+    root: &DrawingArea<DB, Shift>,
+) -> MapFrame<DB> {
+    let (xr, yr, w, _) = layout(m);
+    let (_, body) = root.split_vertically(TITLE_PX);
+    let (main, _) = body.split_horizontally(w + 110);
+    let vmax = speed_top(m);
+    (main, xr, yr, vmax)
+}
+
+/// The map's chart on its plot area.
+pub(super) fn map_chart<'a, DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Result<MapChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    ChartBuilder::on(area)
+        .margin_top(10)
+        .margin_bottom(10)
+        .margin_left(10)
+        .margin_right(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
 }
 
 fn draw_main<DB: DrawingBackend>(
@@ -192,14 +241,7 @@ fn draw_main<DB: DrawingBackend>(
     } else {
         ("east, km", "north, km")
     };
-    let mut chart = ChartBuilder::on(area)
-        .margin_top(10)
-        .margin_bottom(10)
-        .margin_left(10)
-        .margin_right(20)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    let mut chart = map_chart(area, xr, yr)?;
     chart
         .configure_mesh()
         .disable_mesh()

@@ -3,6 +3,7 @@
 //! the plan outputs) and is never used by it.
 
 pub mod current_map;
+pub mod dive_overlay;
 pub mod figures;
 pub mod map;
 pub mod plot;

@@ -366,3 +366,256 @@ fn basestation_nc_gives_the_same_start_and_battery() {
     // The basestation's final GPS is the .log's $GPS.
     assert!(d < 1.0, "{d} m");
 }
+
+/// A grid file over the Norwegian Sea mission (69.8..70.5 N, 8..10.2 E)
+/// of `f(lat, lon)` = (north, east), m/s.
+fn grid_file(path: &Path, f: impl Fn(f64, f64) -> (f64, f64)) {
+    let lat: Vec<f64> = (0..=14).map(|i| 69.8 + 0.05 * i as f64).collect();
+    let lon: Vec<f64> = (0..=22).map(|j| 8.0 + 0.1 * j as f64).collect();
+    let layer = |k: usize| -> Vec<Vec<f64>> {
+        lat.iter()
+            .map(|&a| {
+                lon.iter()
+                    .map(|&o| {
+                        let c = f(a, o);
+                        if k == 0 { c.0 } else { c.1 }
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let v =
+        serde_json::json!({"lat": lat, "lon": lon, "north_mps": layer(0), "east_mps": layer(1)});
+    std::fs::write(path, v.to_string()).unwrap();
+}
+
+/// The energy of `plan`'s settings flown on `truth`'s legs (the same
+/// geometry, the true current), J.
+fn energy_in(
+    plan: &glider_plan::plan::Plan,
+    truth: &glider_plan::app::LoadedMission,
+    model: &glider_plan::model::AnyCycleModel,
+) -> f64 {
+    let mut e = 0.0;
+    for (p, leg) in plan.legs.iter().zip(&truth.mission.legs) {
+        for part in p.parts.as_ref().unwrap() {
+            let f = glider_plan::plan::leg::fly_leg(
+                model,
+                leg,
+                &part.flight.setting,
+                &truth.mission.cond,
+            )
+            .unwrap();
+            e += part.fraction * f.energy_j.total;
+        }
+    }
+    e
+}
+
+/// On a forecast that is the truth plus a smooth bias, the forecast
+/// corrected by SG561's dives 6-8 plans legs that cost less in the truth
+/// than the plan made in the raw forecast. The truth is SG561's own mean
+/// DAC over those dives (-0.168, -0.030) m/s (the `dac` command's
+/// dead-reckoned estimates), so each dive measures it to within 4 cm/s.
+#[test]
+fn corrected_forecast_plans_cheaper_legs_in_the_truth() {
+    use glider_plan::app::replan::{ReplanRequest, replan};
+    let dir = tempfile::tempdir().unwrap();
+    let logs = dir.path().join("logs");
+    std::fs::create_dir(&logs).unwrap();
+    for id in [6, 7, 8] {
+        copy_dive(id, &logs);
+    }
+    let truth = |_: f64, _: f64| (-0.168, -0.030);
+    // The bias: about 0.15 m/s north-east, turning over ~100 km.
+    let bias = |lat: f64, lon: f64| {
+        (
+            0.12 + 0.03 * ((lat - 70.0) * 10.0).sin(),
+            0.10 + 0.02 * ((lon - 9.0) * 3.0).cos(),
+        )
+    };
+    grid_file(&dir.path().join("truth.json"), truth);
+    grid_file(&dir.path().join("forecast.json"), |a, o| {
+        let (t, b) = (truth(a, o), bias(a, o));
+        (t.0 + b.0, t.1 + b.1)
+    });
+    let base = std::fs::read_to_string(mission(dir.path(), r#"{"minimize": "energy"}"#)).unwrap();
+    let with = |grid: &str| {
+        let p = dir.path().join(format!("m-{grid}"));
+        let t = base.replace(
+            r#"{"uniform": {"north_mps": 0.04, "east_mps": 0.08}}"#,
+            &format!(r#"{{"grid": {{"file": "{grid}"}}}}"#),
+        );
+        assert!(t.contains(grid));
+        std::fs::write(&p, t).unwrap();
+        p
+    };
+    let req = |m: PathBuf, correct: bool| ReplanRequest {
+        mission: m,
+        logs: logs.clone(),
+        reserve_fraction: 0.1,
+        dives_measured: 5,
+        model: glider_plan::model::CycleModelKind::Paper,
+        previous: None,
+        correct,
+    };
+    let quiet = |_: &str| {};
+    let corrected = replan(&req(with("forecast.json"), true), &quiet).unwrap();
+    let raw = replan(&req(with("forecast.json"), false), &quiet).unwrap();
+    let truth_m = replan(&req(with("truth.json"), false), &quiet).unwrap();
+    let c = &corrected
+        .doc
+        .replanned_from
+        .as_ref()
+        .unwrap()
+        .current_correction;
+    assert!(c.applied && c.dives_used == 3, "{c:?}");
+    assert_eq!((c.length_km, c.time_days), (20.0, 2.0));
+    let r = &raw.doc.replanned_from.as_ref().unwrap().current_correction;
+    assert!(!r.applied && r.not_applied.is_some());
+    assert_eq!(corrected.plan.legs.len(), 4);
+    let model = glider_plan::app::optimize::mission_model(
+        &truth_m.loaded,
+        glider_plan::model::CycleModelKind::Paper,
+        "truth",
+    )
+    .unwrap();
+    let (e_raw, e_corr) = (
+        energy_in(&raw.plan, &truth_m.loaded, &model),
+        energy_in(&corrected.plan, &truth_m.loaded, &model),
+    );
+    let e_best = energy_in(&truth_m.plan, &truth_m.loaded, &model);
+    eprintln!("in the truth: raw {e_raw} J, corrected {e_corr} J, truth's own plan {e_best} J");
+    assert!(e_corr < e_raw, "corrected {e_corr} J, raw {e_raw} J");
+    // No plan beats the one made in the truth itself.
+    assert!(e_best <= e_corr * (1.0 + 1e-9));
+}
+
+/// The plan.json at `out` once it says it was re-planned from dive `id`:
+/// waits on the file (a bounded loop, 240 s at most: generous on a loaded
+/// machine, never a measure of speed).
+fn plan_from_dive(out: &Path, id: u32, child: &mut std::process::Child) -> Value {
+    for _ in 0..2400 {
+        if let Ok(t) = std::fs::read_to_string(out)
+            && let Ok(doc) = serde_json::from_str::<Value>(&t)
+            && doc["replanned_from"]["dive"] == id
+        {
+            return doc;
+        }
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the watch ended before dive {id}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    panic!("no re-plan from dive {id} in 240 s");
+}
+
+/// `replan --watch` on SG561's dives landing one at a time (each file
+/// renamed into the folder, as a whole): every re-plan starts at that
+/// dive's fix and time, drops the waypoints reached, carries the battery
+/// from the counters, rewrites the export, and SIGTERM stops it cleanly
+/// with one summary line per surfacing.
+#[test]
+fn watch_replans_at_each_surfacing_and_stops_on_sigterm() {
+    let dir = tempfile::tempdir().unwrap();
+    let logs = dir.path().join("logs");
+    let staging = dir.path().join("staging");
+    let exp = dir.path().join("export");
+    std::fs::create_dir(&logs).unwrap();
+    std::fs::create_dir(&staging).unwrap();
+    let m = mission(dir.path(), r#"{"minimize": "energy"}"#);
+    let out = dir.path().join("plan.json");
+    let land = |id: u32| {
+        copy_dive(id, &staging);
+        for ext in ["eng", "log"] {
+            let name = format!("p56100{id:02}.{ext}");
+            std::fs::rename(staging.join(&name), logs.join(&name)).unwrap();
+        }
+    };
+    land(DIVES[0].0);
+    let err_file = std::fs::File::create(dir.path().join("stderr")).unwrap();
+    let mut child = std::process::Command::new(super::common::bin())
+        .args([
+            "replan",
+            m.to_str().unwrap(),
+            "--logs",
+            logs.to_str().unwrap(),
+            "--watch",
+            "--quiet",
+            "--output",
+            out.to_str().unwrap(),
+            "--export",
+            exp.to_str().unwrap(),
+            "--format",
+            "seaglider",
+        ])
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(err_file)
+        .spawn()
+        .unwrap();
+    for (i, &(id, lat, lon, time, used)) in DIVES.iter().enumerate() {
+        if i > 0 {
+            land(id);
+        }
+        let doc = plan_from_dive(&out, id, &mut child);
+        let from = &doc["replanned_from"];
+        assert_eq!(from["time"], time);
+        assert_eq!(doc["start_time"], time);
+        let f = &from["fix"];
+        let d = metres(
+            f["lat_deg"].as_f64().unwrap(),
+            f["lon_deg"].as_f64().unwrap(),
+            lat,
+            lon,
+        );
+        assert!(d < 1.0, "dive {id}: {d} m from the fix");
+        let start = &doc["legs"][0]["from"];
+        let d = metres(
+            start["lat"].as_f64().unwrap(),
+            start["lon"].as_f64().unwrap(),
+            lat,
+            lon,
+        );
+        assert!(d < 1.0, "dive {id}: first leg starts {d} m from the fix");
+        assert_eq!(from["packs"][0]["used_ah"].as_f64().unwrap(), used);
+        let reached = from["reached"].as_array().unwrap().len();
+        assert_eq!(reached, usize::from(id == 9), "dive {id}");
+        assert_eq!(doc["legs"].as_array().unwrap().len(), 4 - reached);
+    }
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let mut status = None;
+    for _ in 0..2400 {
+        status = child.try_wait().unwrap();
+        if status.is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let status = status.expect("the watch stops within 240 s of SIGTERM");
+    let err = std::fs::read_to_string(dir.path().join("stderr")).unwrap();
+    assert_eq!(status.code(), Some(0), "{err}");
+    assert!(err.contains("watch stopped"), "{err}");
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut text).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), DIVES.len(), "{text}");
+    for (l, &(id, ..)) in lines.iter().zip(&DIVES) {
+        assert!(l.starts_with(&format!("replan: dive {id} ")), "{l}");
+        assert!(l.contains("; plan: "), "{l}");
+    }
+    // The export is there; no temporary is left behind.
+    let targets = std::fs::read_to_string(exp.join("targets")).unwrap();
+    assert!(targets.contains("surfacing lat="), "{targets}");
+    for d in [&exp, &logs, &dir.path().to_path_buf()] {
+        for e in std::fs::read_dir(d).unwrap() {
+            let n = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!n.contains(".tmp-"), "{n} left in {}", d.display());
+        }
+    }
+}

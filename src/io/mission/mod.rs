@@ -59,6 +59,10 @@ pub struct MissionFile {
     /// The current field; still water when absent.
     #[serde(default)]
     pub current: Option<CurrentSpec>,
+    /// How `replan` corrects the forecast with the glider's own measured
+    /// currents (on by default; docs/replanning.md).
+    #[serde(default)]
+    pub correct_with_logs: CorrectWithLogs,
     /// Vertical current V_f3, m/s, positive down. Default 0.
     #[serde(default)]
     #[schemars(range(min = -1.0, max = 1.0))]
@@ -98,6 +102,63 @@ pub struct MissionFile {
     /// pair of consecutive waypoints; "free" only from the first to the last.
     #[serde(default)]
     pub route: RouteMode,
+}
+
+/// How `replan` corrects the current with the dives' measured DACs
+/// (optimal interpolation, `current::correct`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CorrectWithLogs {
+    /// Whether `replan` corrects the current. Default true.
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// Gaussian length scale L, km. Default 20.
+    #[serde(default = "d_length_km")]
+    #[schemars(range(min = 1.0, max = 500.0))]
+    pub length_km: f64,
+    /// Gaussian time scale T, days. Default 2.
+    #[serde(default = "d_time_days")]
+    #[schemars(range(min = 0.05, max = 60.0))]
+    pub time_days: f64,
+    /// Observation noise over the misfit field's variance. Default 0.1.
+    #[serde(default = "d_noise_ratio")]
+    #[schemars(range(min = 0.001, max = 10.0))]
+    pub noise_ratio: f64,
+}
+
+fn yes() -> bool {
+    true
+}
+fn d_length_km() -> f64 {
+    crate::current::correct::OiScales::default().length_m / 1000.0
+}
+fn d_time_days() -> f64 {
+    crate::current::correct::OiScales::default().time_s / 86_400.0
+}
+fn d_noise_ratio() -> f64 {
+    crate::current::correct::OiScales::default().noise_ratio
+}
+
+impl Default for CorrectWithLogs {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            length_km: d_length_km(),
+            time_days: d_time_days(),
+            noise_ratio: d_noise_ratio(),
+        }
+    }
+}
+
+impl CorrectWithLogs {
+    /// The interpolation's scales, SI.
+    pub fn scales(&self) -> crate::current::correct::OiScales {
+        crate::current::correct::OiScales {
+            length_m: self.length_km * 1000.0,
+            time_s: self.time_days * 86_400.0,
+            noise_ratio: self.noise_ratio,
+        }
+    }
 }
 
 /// A bathymetry file.

@@ -58,6 +58,8 @@ pub struct MissionSpec {
     /// The other files read so far (the vehicle file), so that no output
     /// overwrites them.
     pub files: Vec<PathBuf>,
+    /// How `replan` corrects the current with the dives' measured DACs.
+    pub correct_with_logs: super::CorrectWithLogs,
     /// The current as written (read by [`MissionSpec::read_water`]).
     pub(super) current: Option<CurrentSpec>,
     /// The bathymetry as written.
@@ -252,6 +254,7 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         altitude_m,
         warnings,
         files,
+        correct_with_logs: m.correct_with_logs,
         current: m.current,
         bathymetry: m.bathymetry,
         text: text.to_string(),

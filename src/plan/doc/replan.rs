@@ -8,6 +8,8 @@ use serde::{Deserialize, Serialize};
 /// Where a re-plan started: the newest dive of the logs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ReplannedFromDoc {
+    /// The forecast corrected by the dives' measured currents.
+    pub current_correction: CurrentCorrectionDoc,
     /// The dive's number.
     pub dive: u32,
     /// The file it was read from.
@@ -22,6 +24,25 @@ pub struct ReplannedFromDoc {
     pub reserve_fraction: f64,
     /// The fix's time, RFC 3339 UTC (the plan's start).
     pub time: String,
+}
+
+/// The forecast corrected by the glider's own currents: optimal
+/// interpolation of the recent dives' misfits (measured DAC less the
+/// forecast's) with a Gaussian covariance of scales L and T.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct CurrentCorrectionDoc {
+    /// Whether the correction was applied to the forecast.
+    pub applied: bool,
+    /// Dives whose misfit went into it.
+    pub dives_used: usize,
+    /// Length scale L, km.
+    pub length_km: f64,
+    /// Observation noise over the misfit field's variance.
+    pub noise_ratio: f64,
+    /// Why it was not applied (`null` when it was).
+    pub not_applied: Option<String>,
+    /// Time scale T, days.
+    pub time_days: f64,
 }
 
 /// A GPS fix.
