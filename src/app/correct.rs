@@ -94,6 +94,22 @@ pub fn correct_ocean(
     (doc, dacs)
 }
 
+/// The box around the lat/lon `positions` and the dives' start fixes.
+fn cover_of(positions: impl Iterator<Item = Position>, dives: &[&Dive]) -> LatLonBox {
+    bounding_box(
+        positions
+            .filter_map(|p| match p {
+                Position::LatLon { lat_deg, lon_deg } => Some((lat_deg, lon_deg)),
+                Position::Local { .. } => None,
+            })
+            .chain(
+                dives
+                    .iter()
+                    .map(|d| (d.start_fix.lat_deg, d.start_fix.lon_deg)),
+            ),
+    )
+}
+
 /// The box around lat/lon points, degrees.
 pub fn bounding_box(points: impl IntoIterator<Item = (f64, f64)>) -> LatLonBox {
     let mut b = (
@@ -120,19 +136,7 @@ pub fn build_corrected(
 ) -> Result<(LoadedMission, CurrentCorrectionDoc), AppError> {
     let mut settings = spec.correct_with_logs;
     settings.enabled &= correct;
-    let cover = bounding_box(
-        spec.waypoints
-            .iter()
-            .filter_map(|w| match w.position {
-                Position::LatLon { lat_deg, lon_deg } => Some((lat_deg, lon_deg)),
-                Position::Local { .. } => None,
-            })
-            .chain(
-                dives
-                    .iter()
-                    .map(|d| (d.start_fix.lat_deg, d.start_fix.lon_deg)),
-            ),
-    );
+    let cover = cover_of(spec.waypoints.iter().map(|w| w.position), dives);
     let vehicle = spec.vehicle.clone();
     let mut doc = None;
     let loaded = super::mission::build_with(spec, use_, |ocean| {
@@ -189,21 +193,7 @@ pub fn corrected_currents(
     };
     let raw = currents(m, &req)?;
     let dives: Vec<&Dive> = all.iter().map(|s| &s.dive).collect();
-    let cover = bounding_box(
-        m.mission
-            .legs
-            .iter()
-            .flat_map(|l| [l.start, l.end])
-            .filter_map(|p| match p {
-                Position::LatLon { lat_deg, lon_deg } => Some((lat_deg, lon_deg)),
-                Position::Local { .. } => None,
-            })
-            .chain(
-                dives
-                    .iter()
-                    .map(|d| (d.start_fix.lat_deg, d.start_fix.lon_deg)),
-            ),
-    );
+    let cover = cover_of(m.mission.legs.iter().flat_map(|l| [l.start, l.end]), &dives);
     let mut warnings = Vec::new();
     let mut ocean = (*m.mission.ocean).clone();
     let (doc, dacs) = correct_ocean(

@@ -346,9 +346,9 @@ mod tests {
         assert!(far.north_mps.abs() < 1e-12 && far.east_mps.abs() < 1e-12);
     }
 
-    #[test]
-    fn one_observation_by_hand() {
-        let m = Misfit {
+    /// One dive at 70 N 8 E at time 0, misfit (0.11, -0.11) m/s.
+    fn hand_misfit() -> Misfit {
+        Misfit {
             lat_deg: 70.0,
             lon_deg: 8.0,
             time_s: 0.0,
@@ -356,7 +356,12 @@ mod tests {
                 north_mps: 0.11,
                 east_mps: -0.11,
             },
-        };
+        }
+    }
+
+    #[test]
+    fn one_observation_by_hand() {
+        let m = hand_misfit();
         let s = OiScales::default();
         let c = DacCorrection::new(vec![m], s).unwrap();
         // At the dive: 0.11 / (1 + 0.1) = 0.1.
@@ -370,14 +375,13 @@ mod tests {
 
     #[test]
     fn apply_adds_the_correction_to_a_uniform_field_on_a_grid() {
+        // The same dive as `one_observation_by_hand`, its misfit north only.
         let m = Misfit {
-            lat_deg: 70.0,
-            lon_deg: 8.0,
-            time_s: 0.0,
             misfit: Current {
                 north_mps: 0.11,
                 east_mps: 0.0,
             },
+            ..hand_misfit()
         };
         let c = DacCorrection::new(vec![m], OiScales::default()).unwrap();
         let f = CurrentField::Uniform(Current {

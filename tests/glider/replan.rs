@@ -619,3 +619,47 @@ fn watch_replans_at_each_surfacing_and_stops_on_sigterm() {
         }
     }
 }
+
+/// `currents --logs`: the mission's uniform forecast (0.08 E, 0.04 N)
+/// corrected by SG561's eight dives at its 25 x 25 nodes; the map is drawn.
+#[test]
+fn currents_with_logs_shows_the_corrected_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = mission(dir.path(), r#"{"minimize": "energy"}"#);
+    let (csv, png) = (dir.path().join("c.csv"), dir.path().join("c.png"));
+    let o = run(&[
+        "currents",
+        m.to_str().unwrap(),
+        "--logs",
+        sg561().to_str().unwrap(),
+        "--output",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("corrected by 8 dives (L 20 km, T 2 d)"),
+        "{}",
+        stderr(&o)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 625);
+    // The newest surfacing's moment, and a correction of up to 0.29 m/s
+    // (toward SG561's southward DACs of -0.1 to -0.2 m/s north).
+    assert!(rows.iter().all(|r| r[2] == "2016-05-05T11:44:35Z"));
+    let off = rows
+        .iter()
+        .map(|r| {
+            let (e, n): (f64, f64) = (r[3].parse().unwrap(), r[4].parse().unwrap());
+            (e - 0.08).hypot(n - 0.04)
+        })
+        .fold(0.0, f64::max);
+    assert!(off > 0.2 && off < 0.35, "{off}");
+    assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+}
