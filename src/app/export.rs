@@ -179,3 +179,37 @@ pub fn export_text(
         vehicle,
     })
 }
+
+/// Leg `leg` (numbered from 1) of the plan.json at `plan_path`, checked as
+/// [`export_plan`] checks it (against `vehicle`): the settings
+/// `simulate --plan` flies. Refused, naming the file, when the plan has no
+/// such leg or the leg joins other waypoints than `names` (the mission's
+/// leg, start and end names; an empty name matches any).
+pub fn plan_leg(
+    plan_path: &Path,
+    leg: usize,
+    vehicle: &Vehicle,
+    names: (&str, &str),
+) -> Result<export::ExportLeg, AppError> {
+    let file = plan_path.display().to_string();
+    let text = crate::io::json::read_text(plan_path, crate::io::json::MAX_JSON_BYTES)?;
+    let plan = export::read_plan_for(&text, &file, Some(vehicle))?;
+    let n = plan.legs.len();
+    let Some(l) = leg.checked_sub(1).and_then(|i| plan.legs.get(i)) else {
+        return Err(AppError::Argument {
+            flag: "--leg".into(),
+            message: format!("{leg}: {file} has legs 1 to {n}"),
+        });
+    };
+    let same = |a: &str, b: &str| a.is_empty() || b.is_empty() || a == b;
+    if !(same(&l.from.0, names.0) && same(&l.to.0, names.1)) {
+        return Err(AppError::Argument {
+            flag: "--plan".into(),
+            message: format!(
+                "{file}: leg {leg} runs {} to {}, but the mission's leg {leg} runs {} to {}: a plan of another mission?",
+                l.from.0, l.to.0, names.0, names.1
+            ),
+        });
+    }
+    Ok(l.clone())
+}

@@ -10,14 +10,24 @@ use crate::model::{CycleConditions, CycleSetting, PhaseSetting};
 #[derive(Debug, Clone, Args)]
 pub struct CycleArgs {
     /// Speed through the water V_r, m/s (both phases unless --speed-ascent).
-    #[arg(long, value_name = "MPS", allow_negative_numbers = true)]
-    pub speed: f64,
+    #[arg(
+        long,
+        value_name = "MPS",
+        allow_negative_numbers = true,
+        required = true
+    )]
+    pub speed: Option<f64>,
     /// Glide angle |gamma|, degrees (both phases unless --gamma-ascent).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-    pub gamma: f64,
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        required = true
+    )]
+    pub gamma: Option<f64>,
     /// Dive depth z, m.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
-    pub depth: f64,
+    #[arg(long, value_name = "M", allow_negative_numbers = true, required = true)]
+    pub depth: Option<f64>,
     /// Ascent speed V_r2, m/s.
     #[arg(long, value_name = "MPS", allow_negative_numbers = true)]
     pub speed_ascent: Option<f64>,
@@ -56,9 +66,13 @@ pub struct CycleArgs {
 impl CycleArgs {
     /// The cycle setting and conditions these flags describe, range-checked.
     pub fn setting(&self) -> Result<(CycleSetting, CycleConditions), CliError> {
-        let speed = check_range("--speed", self.speed, 1e-6, 10.0)?;
-        let gamma = check_range("--gamma", self.gamma, 1e-6, 89.999)?;
-        let depth = check_range("--depth", self.depth, 1e-3, 12_000.0)?;
+        // Clap requires the three (simulate --plan fills them from plan.json).
+        let given = |flag: &str, v: Option<f64>| {
+            v.ok_or_else(|| CliError::BadInput(format!("{flag} is required")))
+        };
+        let speed = check_range("--speed", given("--speed", self.speed)?, 1e-6, 10.0)?;
+        let gamma = check_range("--gamma", given("--gamma", self.gamma)?, 1e-6, 89.999)?;
+        let depth = check_range("--depth", given("--depth", self.depth)?, 1e-3, 12_000.0)?;
         let speed2 = match self.speed_ascent {
             Some(v) => check_range("--speed-ascent", v, 1e-6, 10.0)?,
             None => speed,

@@ -39,7 +39,7 @@ pub struct CurrentsArgs {
 
 /// Runs `currents`.
 pub fn run(a: &CurrentsArgs) -> Result<(), CliError> {
-    let m = load_mission(&a.mission, crate::plan::WaterUse::Track)?;
+    let m = load_mission(&a.mission, crate::plan::WaterUse::Route)?;
     let req = CurrentsRequest {
         depth_m: a.depth,
         time: a.time.clone(),

@@ -248,11 +248,13 @@ fn figure(est: &[super::dive_logs::Estimated]) -> Figure {
             },
         ],
         equal_aspect: false,
+        y_down: false,
     };
     Figure {
         title: "Depth-averaged current".into(),
         columns: 2,
         panel_px: (640, 520),
+        shared_legend: false,
         panels: vec![
             Panel {
                 title: "DAC along the track".into(),
@@ -261,6 +263,7 @@ fn figure(est: &[super::dive_logs::Estimated]) -> Figure {
                 series,
                 // True aspect: the currents point the way they flow.
                 equal_aspect: true,
+                y_down: false,
             },
             comp,
         ],

@@ -2,13 +2,14 @@
 
 use std::fmt::Write as _;
 use std::io::IsTerminal as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 
 use super::args::CycleArgs;
 use super::{CliError, check_range, print_stdout};
-use crate::app::load_mission;
+use crate::app::export::plan_leg;
+use crate::app::{LoadedMission, load_mission};
 use crate::current::LocalCurrent;
 use crate::io::load_vehicle;
 use crate::io::simulation::{SimulationReport, write_csv_to};
@@ -30,6 +31,12 @@ pub enum IntegratorKind {
 
 /// Flags of `simulate`.
 #[derive(Debug, Clone, Args)]
+// --plan gives the settings instead of --speed, --gamma and --depth.
+#[command(
+    mut_arg("speed", |a| a.required(false).required_unless_present("plan")),
+    mut_arg("gamma", |a| a.required(false).required_unless_present("plan")),
+    mut_arg("depth", |a| a.required(false).required_unless_present("plan"))
+)]
 pub struct SimulateArgs {
     /// The requested cycle (its ECM settings are flown open loop).
     #[command(flatten)]
@@ -126,6 +133,33 @@ pub struct SimulateArgs {
     /// With --mission: which leg, numbered from 1 as in the plan table and plan.json.
     #[arg(long, value_name = "N", default_value_t = 1, requires = "mission")]
     pub leg: usize,
+    /// With --mission: fly leg --leg as this plan.json (from `optimize
+    /// --plan`) plans it, its speeds, angles and depth, instead of
+    /// --speed, --gamma and --depth.
+    #[arg(
+        long,
+        value_name = "PLAN.json",
+        requires = "mission",
+        conflicts_with_all = ["speed", "gamma", "depth", "speed_ascent", "gamma_ascent"]
+    )]
+    pub plan: Option<PathBuf>,
+}
+
+/// The cycle flags with leg `--leg`'s settings from `--plan` filled in.
+fn cycle_of_plan(a: &SimulateArgs, plan: &Path, m: &LoadedMission) -> Result<CycleArgs, CliError> {
+    let names = &m.mission.waypoint_names;
+    let name = |k: usize| names.get(k).map_or("", String::as_str);
+    let i = a.leg.saturating_sub(1);
+    let l = plan_leg(plan, a.leg, &m.vehicle, (name(i), name(i + 1)))?;
+    let [down, up] = l.phases;
+    Ok(CycleArgs {
+        speed: Some(down.speed_mps),
+        gamma: Some(down.gamma_abs_deg),
+        depth: Some(l.depth_m),
+        speed_ascent: Some(up.speed_mps),
+        gamma_ascent: Some(up.gamma_abs_deg),
+        ..a.cycle.clone()
+    })
 }
 
 /// A leg's current (at its first segment) as the simulator meets it: the
@@ -162,7 +196,15 @@ impl DepthCurrent for LegCurrent {
 
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
-    let (setting, conditions) = a.cycle.setting()?;
+    let loaded = match &a.mission {
+        Some(p) => Some(load_mission(p, crate::plan::WaterUse::Track)?),
+        None => None,
+    };
+    let cycle = match (&a.plan, &loaded) {
+        (Some(plan), Some(m)) => cycle_of_plan(a, plan, m)?,
+        _ => a.cycle.clone(),
+    };
+    let (setting, conditions) = cycle.setting()?;
     let north = check_range("--current-north", a.current_north, -5.0, 5.0)?;
     let east = check_range("--current-east", a.current_east, -5.0, 5.0)?;
     let roll = check_range("--roll", a.roll, -90.0, 90.0)?;
@@ -177,17 +219,16 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     let interval = check_range("--sample-interval", a.sample_interval, 0.01, 3600.0)?;
     check_output_names(a)?;
     let mut outs = Outputs::new();
-    if let Some(m) = &a.mission {
-        outs.input(m);
+    for p in a.mission.iter().chain(&a.plan) {
+        outs.input(p);
     }
     outs.input(std::path::Path::new(&a.cycle.vehicle));
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
     let mut conditions = conditions;
     let mut heading_rad = heading.to_radians();
-    let (vehicle, density, leg_current) = match &a.mission {
-        None => (load_vehicle(&a.cycle.vehicle, None)?, None, None),
-        Some(path) => {
+    let (vehicle, density, leg_current) = match (&a.mission, loaded) {
+        (Some(path), Some(m)) => {
             let uniform_given = north != 0.0 || east != 0.0 || a.cycle.current_down != 0.0;
             let surface_given = a.cycle.t_add != 0.0 || a.cycle.t_com != 0.0;
             if uniform_given || surface_given || a.cycle.vehicle != "petrel-ii" {
@@ -195,7 +236,6 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
                     "--mission gives the vehicle, currents and surface times: drop --vehicle, --current-*, --t-add and --t-com".into(),
                 ));
             }
-            let m = load_mission(path, crate::plan::WaterUse::Track)?;
             for w in &m.warnings {
                 eprintln!("warning: {}: {w}", path.display());
             }
@@ -228,6 +268,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
                 }),
             )
         }
+        _ => (load_vehicle(&a.cycle.vehicle, None)?, None, None),
     };
     let sim = Simulator::new(&vehicle, density)
         .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;

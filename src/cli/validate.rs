@@ -155,6 +155,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
             title: format!("{}: measured and modelled energy per dive", vehicle.name),
             columns: 1,
             panel_px: (720, 540),
+            shared_legend: true,
             panels: vec![Panel {
                 title: format!(
                     "MAPE with DAC {:.1} %, without {:.1} %",
@@ -182,15 +183,9 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
                         style: SeriesStyle::HollowPoints,
                         color: 1,
                     },
-                    // Room above the points for the legend, so it hides none.
-                    Series {
-                        label: String::new(),
-                        points: vec![(0.0, 1.4 * hi)],
-                        style: SeriesStyle::Room,
-                        color: 0,
-                    },
                 ],
                 equal_aspect: false,
+                y_down: false,
             }],
         };
         outs.put(id, &draw_bytes(&fig, p)?)?;

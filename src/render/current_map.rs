@@ -1,6 +1,6 @@
 //! The currents map: depth-averaged current over a mission's box, in true
 //! aspect (equal km per axis unit at the box's centre), speed as colour,
-//! arrows, land grey, the route and its named waypoints, a colour bar with
+//! arrows with a length key, land grey, the route and its named waypoints, a colour bar with
 //! units. SVG or PNG by the file's extension, written atomically.
 
 use std::path::Path;
@@ -151,8 +151,8 @@ impl Drawing for DacMap {
         ((w + 110 + 170).max(title_px), h + 40 + 70)
     }
     fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
-        let (xr, yr, w, _) = layout(self);
-        render(self, root, xr, yr, w)
+        let (xr, yr, w, h) = layout(self);
+        render(self, root, xr, yr, (w, h))
     }
 }
 
@@ -161,7 +161,7 @@ fn render<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     xr: (f64, f64),
     yr: (f64, f64),
-    w: u32,
+    (w, h): (u32, u32),
 ) -> Result<(), RenderError> {
     let e = RenderError::draw::<DB::ErrorType>;
     root.fill(&WHITE).map_err(e)?;
@@ -175,8 +175,10 @@ fn render<DB: DrawingBackend>(
             .filter_map(|c| c.dac_mps.map(|(a, b)| a.hypot(b)))
             .fold(0.0, f64::max),
     );
-    draw_main(m, &main, xr, yr, vmax).map_err(e)?;
-    draw_bar(&bar, vmax, &m.bar_label).map_err(e)?;
+    let arrow_len = draw_main(m, &main, xr, yr, vmax).map_err(e)?;
+    // The arrow key: how long `vmax` is drawn, in pixels of the plot area.
+    let key_px = arrow_len * f64::from(h) / (yr.1 - yr.0);
+    draw_bar(&bar, vmax, &m.bar_label, key_px).map_err(e)?;
     Ok(())
 }
 
@@ -186,7 +188,7 @@ fn draw_main<DB: DrawingBackend>(
     xr: (f64, f64),
     yr: (f64, f64),
     vmax: f64,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+) -> Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
     let (xd, yd) = if m.geographic {
         ("longitude, degrees east", "latitude, degrees north")
     } else {
@@ -222,7 +224,7 @@ fn draw_main<DB: DrawingBackend>(
         };
         Some(Rectangle::new([(xa, ya), (xb, yb)], colour.filled()))
     }))?;
-    draw_arrows(m, &mut chart, vmax)?;
+    let arrow_len = draw_arrows(m, &mut chart, vmax)?;
     let red = RGBColor(213, 40, 40);
     chart.draw_series(LineSeries::new(m.route.clone(), red.stroke_width(3)))?;
     for (x, y, name) in &m.waypoints {
@@ -238,11 +240,13 @@ fn draw_main<DB: DrawingBackend>(
             ))?;
         }
     }
-    Ok(())
+    Ok(arrow_len)
 }
 
 /// Arrows on a subset of nodes (at most about 22 along the longer axis),
-/// the longest `vmax` drawn 0.9 of the spacing between arrows.
+/// the longest `vmax` drawn 0.9 of the spacing between arrows, each
+/// centred on its node so that none reaches past the grid's edge cells.
+/// Returns the length `vmax` is drawn, in y units.
 fn draw_arrows<DB: DrawingBackend>(
     m: &DacMap,
     chart: &mut ChartContext<
@@ -251,7 +255,7 @@ fn draw_arrows<DB: DrawingBackend>(
         Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
     >,
     vmax: f64,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+) -> Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
     let (nx, ny) = (m.xs.len(), m.ys.len());
     let stride = (nx.max(ny) / 22).max(1);
     let kx = if m.geographic {
@@ -282,8 +286,9 @@ fn draw_arrows<DB: DrawingBackend>(
             let (x, y) = (m.xs[j], m.ys[i]);
             // In km-like units, then back to x units.
             let (ux, uy) = (e / vmax * len, n / vmax * len);
-            let tip = (x + ux / kx, y + uy);
-            lines.push(vec![(x, y), tip]);
+            let tail = (x - 0.5 * ux / kx, y - 0.5 * uy);
+            let tip = (x + 0.5 * ux / kx, y + 0.5 * uy);
+            lines.push(vec![tail, tip]);
             // Head: two strokes at +-25 degrees back from the tip.
             let h = 0.35 * ux.hypot(uy);
             let ang = uy.atan2(ux);
@@ -298,17 +303,49 @@ fn draw_arrows<DB: DrawingBackend>(
             .into_iter()
             .map(|l| PathElement::new(l, BLACK.stroke_width(1))),
     )?;
-    Ok(())
+    Ok(len)
 }
 
 fn draw_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     vmax: f64,
     label: &str,
+    key_px: f64,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    // The arrow key under the bar: the largest of vmax, vmax/2, vmax/5
+    // drawn at most 120 px long, at the map's scale.
+    let key = [1.0, 0.5, 0.2, 0.1]
+        .into_iter()
+        .map(|f| f * vmax)
+        .find(|v| v / vmax * key_px <= 120.0)
+        .unwrap_or(0.1 * vmax);
+    let px = (key / vmax * key_px).round() as i32;
+    let (_, ah) = area.dim_in_pixel();
+    let (x0, y) = (14, ah as i32 - 62);
+    let tip = (x0 + px, y);
+    // The map's head: two strokes 0.35 of the arrow long, 2.7 rad off it.
+    let h = 0.35 * f64::from(px);
+    let (back, side) = (
+        (-h * 2.7f64.cos()).round() as i32,
+        (h * 2.7f64.sin()).round() as i32,
+    );
+    for l in [
+        vec![(x0, y), tip],
+        vec![tip, (tip.0 - back, y - side)],
+        vec![tip, (tip.0 - back, y + side)],
+    ] {
+        area.draw(&PathElement::new(l, BLACK.stroke_width(1)))?;
+    }
+    let font = ("sans-serif", 13).into_font().color(&BLACK);
+    area.draw(&Text::new(
+        format!("{} m/s", (key * 1e6).round() / 1e6),
+        (x0, y + 10),
+        font.clone(),
+    ))?;
+    area.draw(&Text::new("arrow: current", (x0, y + 28), font))?;
     let mut chart = ChartBuilder::on(area)
         .margin_top(10)
-        .margin_bottom(60)
+        .margin_bottom(100)
         .margin_left(10)
         .margin_right(10)
         .y_label_area_size(0)

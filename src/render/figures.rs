@@ -1,6 +1,7 @@
 //! Sweep figures: energy per cycle against V_r (the paper's Figure 8) or
 //! against the north current V_f1 at a fixed ground speed (Figure 9), one
-//! panel per depth, one line per |gamma|. Infeasible points are drawn
+//! panel per depth, one line per |gamma|, one legend for all panels (in the
+//! grid's empty cell or beside it). Infeasible points are drawn
 //! hollow, not dropped; points without any energy (no steady glide, or a
 //! phase that never ends) are named in the legend.
 
@@ -176,23 +177,6 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
                 color: c,
             });
         }
-        // Headroom above the curves for the legend (upper right): a
-        // one-point line draws nothing but widens the y range.
-        let finite = series
-            .iter()
-            .flat_map(|s| &s.points)
-            .filter(|p| p.1.is_finite());
-        let (lo, hi, x0) = finite.fold((f64::MAX, f64::MIN, f64::MAX), |(lo, hi, x0), p| {
-            (lo.min(p.1), hi.max(p.1), x0.min(p.0))
-        });
-        if hi > lo {
-            series.push(Series {
-                label: String::new(),
-                points: vec![(x0, hi + 0.45 * (hi - lo))],
-                style: SeriesStyle::Line,
-                color: 6,
-            });
-        }
         if any_hollow {
             series.push(Series {
                 label: "hollow: infeasible (limit broken)".into(),
@@ -207,12 +191,14 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
             y_label: "energy per cycle (kJ)".into(),
             series,
             equal_aspect: false,
+            y_down: false,
         });
     }
     Figure {
         title,
         columns: panels.len().clamp(1, 3),
         panel_px: (620, 440),
+        shared_legend: true,
         panels,
     }
 }

@@ -61,6 +61,9 @@ pub struct Panel {
     /// One unit as long on both axes (a map in km): the ranges grow to
     /// the plot area's shape, so directions read true.
     pub equal_aspect: bool,
+    /// The y axis grows downward (depth positive down): larger y values
+    /// are drawn lower.
+    pub y_down: bool,
 }
 
 /// A figure: a title and panels laid out in `columns` columns.
@@ -74,7 +77,15 @@ pub struct Figure {
     pub columns: usize,
     /// Size of one panel in pixels (width, height); (0, 0) means (640, 420).
     pub panel_px: (u32, u32),
+    /// One legend for all panels, outside every plot area: in the grid's
+    /// first empty cell, else in a column of [`LEGEND_PX`] to the right
+    /// (panels then draw none of their own).
+    pub shared_legend: bool,
 }
+
+/// Width of the legend column a figure with a shared legend and no empty
+/// grid cell gains on its right, pixels.
+pub const LEGEND_PX: u32 = 300;
 
 /// Colour of palette entry `i` (a colour-blind-safe set, cycled).
 pub fn palette(i: usize) -> RGBColor {
@@ -206,12 +217,30 @@ impl Figure {
         let title_px = if self.title.is_empty() { 0 } else { 40 };
         (cols, rows, title_px, panel)
     }
+
+    /// Whether the shared legend needs a column of its own (no empty cell).
+    fn legend_column(&self) -> bool {
+        let (cols, rows, _, _) = self.grid();
+        self.shared_legend && (cols * rows) as usize <= self.panels.len()
+    }
+
+    /// The legend entries of all panels, each label once, in order.
+    pub fn legend_entries(&self) -> Vec<&Series> {
+        let mut out: Vec<&Series> = Vec::new();
+        for s in self.panels.iter().flat_map(|p| &p.series) {
+            if !s.label.is_empty() && !out.iter().any(|o| o.label == s.label) {
+                out.push(s);
+            }
+        }
+        out
+    }
 }
 
 impl Drawing for Figure {
     fn size_px(&self) -> (u32, u32) {
         let (cols, rows, title_px, (pw, ph)) = self.grid();
-        (pw * cols, ph * rows + title_px)
+        let legend = if self.legend_column() { LEGEND_PX } else { 0 };
+        (pw * cols + legend, ph * rows + title_px)
     }
     fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
         let (cols, rows, title_px, _) = self.grid();
@@ -236,9 +265,70 @@ fn render<DB: DrawingBackend>(
     } else {
         root.clone()
     };
-    let areas = body.split_evenly((rows, cols));
+    let (grid, side) = if fig.legend_column() {
+        let (w, _) = body.dim_in_pixel();
+        let (g, side) = body.split_horizontally(w.saturating_sub(LEGEND_PX));
+        (g, Some(side))
+    } else {
+        (body, None)
+    };
+    let areas = grid.split_evenly((rows, cols));
     for (panel, area) in fig.panels.iter().zip(areas.iter()) {
-        draw_panel(panel, area).map_err(e)?;
+        draw_panel(panel, area, !fig.shared_legend).map_err(e)?;
+    }
+    if fig.shared_legend {
+        let area = side.as_ref().or(areas.get(fig.panels.len()));
+        if let Some(area) = area {
+            draw_legend(&fig.legend_entries(), area).map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+/// A legend box of `entries` at the top left of `area` (outside any plot).
+fn draw_legend<DB: DrawingBackend>(
+    entries: &[&Series],
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let (x0, y0, row) = (16, 56, 22);
+    let font = ("sans-serif", 14).into_font().color(&BLACK);
+    let widest = entries
+        .iter()
+        .map(|s| area.estimate_text_size(&s.label, &font).map(|(w, _)| w))
+        .try_fold(0u32, |m, w| w.map(|w| m.max(w)))?;
+    let bottom = y0 + row * entries.len() as i32 + 6;
+    area.draw(&Rectangle::new(
+        [(x0 - 8, y0 - 10), (x0 + 40 + widest as i32, bottom)],
+        BLACK.mix(0.4),
+    ))?;
+    for (k, s) in entries.iter().enumerate() {
+        let (x, y) = (x0, y0 + row * k as i32 + 4);
+        let c = palette(s.color);
+        match s.style {
+            SeriesStyle::Points => area.draw(&Circle::new((x + 10, y), 4, c.filled()))?,
+            SeriesStyle::HollowPoints => {
+                area.draw(&Circle::new((x + 10, y), 4, c.stroke_width(1)))?
+            }
+            SeriesStyle::Filled => area.draw(&Rectangle::new(
+                [(x, y - 5), (x + 20, y + 5)],
+                c.mix(0.45).filled(),
+            ))?,
+            SeriesStyle::LinePoints => {
+                area.draw(&PathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    c.stroke_width(2),
+                ))?;
+                area.draw(&Circle::new((x + 10, y), 3, c.filled()))?;
+            }
+            _ => area.draw(&PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                c.stroke_width(2),
+            ))?,
+        }
+        area.draw(&Text::new(s.label.as_str(), (x + 30, y - 8), font.clone()))?;
     }
     Ok(())
 }
@@ -325,7 +415,22 @@ fn arrow_head(tail: (f64, f64), tip: (f64, f64), per_px: (f64, f64)) -> Option<V
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
+    own_legend: bool,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    // Depth down: drawn as -y, labelled as y.
+    let flipped;
+    let panel = if panel.y_down {
+        let mut p = panel.clone();
+        for s in &mut p.series {
+            for pt in &mut s.points {
+                pt.1 = -pt.1;
+            }
+        }
+        flipped = p;
+        &flipped
+    } else {
+        panel
+    };
     let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(panel);
     let build = |x: (f64, f64), y: (f64, f64)| {
         ChartBuilder::on(area)
@@ -357,7 +462,9 @@ fn draw_panel<DB: DrawingBackend>(
         .filter(|p| p.0.is_finite())
         .all(|p| p.0.fract() == 0.0);
     let xf = tick_format(x1 - x0, integer_x);
-    let yf = tick_format(y1 - y0, false);
+    let y_tick = tick_format(y1 - y0, false);
+    let sign = if panel.y_down { -1.0 } else { 1.0 };
+    let yf = move |v: &f64| y_tick(&(sign * v));
     chart
         .configure_mesh()
         .x_label_formatter(&xf)
@@ -369,7 +476,15 @@ fn draw_panel<DB: DrawingBackend>(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     let mut any_label = false;
+    let labels = |s: &Series| {
+        if own_legend {
+            s.label.clone()
+        } else {
+            String::new()
+        }
+    };
     for s in &panel.series {
+        let label = labels(s);
         let c = palette(s.color);
         let pts: Vec<(f64, f64)> = s.points.clone();
         match s.style {
@@ -381,8 +496,8 @@ fn draw_panel<DB: DrawingBackend>(
                         continue;
                     }
                     let a = chart.draw_series(LineSeries::new(run.to_vec(), c.stroke_width(2)))?;
-                    if first && !s.label.is_empty() {
-                        a.label(s.label.as_str()).legend(move |(x, y)| {
+                    if first && !label.is_empty() {
+                        a.label(label.as_str()).legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                         });
                         any_label = true;
@@ -402,8 +517,8 @@ fn draw_panel<DB: DrawingBackend>(
                         vec![*tail, *tip],
                         c.stroke_width(2),
                     )))?;
-                    if first && !s.label.is_empty() {
-                        a.label(s.label.as_str()).legend(move |(x, y)| {
+                    if first && !label.is_empty() {
+                        a.label(label.as_str()).legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                         });
                         any_label = true;
@@ -425,8 +540,8 @@ fn draw_panel<DB: DrawingBackend>(
                         continue;
                     }
                     let a = chart.draw_series(std::iter::once(Polygon::new(run.to_vec(), fill)))?;
-                    if first && !s.label.is_empty() {
-                        a.label(s.label.as_str()).legend(move |(x, y)| {
+                    if first && !label.is_empty() {
+                        a.label(label.as_str()).legend(move |(x, y)| {
                             Rectangle::new([(x, y - 5), (x + 20, y + 5)], fill)
                         });
                         any_label = true;
@@ -446,8 +561,8 @@ fn draw_panel<DB: DrawingBackend>(
                         Circle::new(p, 3, c.filled())
                     }
                 }))?;
-                if !s.label.is_empty() {
-                    a.label(s.label.as_str()).legend(move |(x, y)| {
+                if !label.is_empty() {
+                    a.label(label.as_str()).legend(move |(x, y)| {
                         if hollow {
                             Circle::new((x + 10, y), 4, c.stroke_width(1))
                         } else {
@@ -480,6 +595,7 @@ mod tests {
             title: "Test figure".into(),
             columns: 2,
             panel_px: (320, 240),
+            shared_legend: false,
             panels: vec![
                 Panel {
                     title: "a".into(),
@@ -500,6 +616,7 @@ mod tests {
                         },
                     ],
                     equal_aspect: false,
+                    y_down: false,
                 },
                 Panel::default(),
             ],

@@ -35,13 +35,18 @@ pub fn figure(sim: &Simulation, title: &str) -> Figure {
         y_label: y.into(),
         series: vec![s],
         equal_aspect: false,
+        y_down: false,
     };
     Figure {
         title: title.into(),
         columns: 1,
         panel_px: (900, 300),
+        shared_legend: false,
         panels: vec![
-            panel("Depth", "minus depth (m)", series(&|s| -s.state[2], "")),
+            Panel {
+                y_down: true,
+                ..panel("Depth", "depth (m)", series(&|s| s.state[2], ""))
+            },
             panel(
                 "Speed through the water",
                 "V_r (m/s)",
