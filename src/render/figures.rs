@@ -197,7 +197,7 @@ pub fn sweep_figure(grid: &Grid, points: &[PlotPoint]) -> Figure {
     Figure {
         title,
         columns: panels.len().clamp(1, 3),
-        panel_px: (620, 440),
+        panel_px: (560, 400),
         shared_legend: true,
         panels,
     }
