@@ -95,6 +95,7 @@ pub fn route(
     // The loader's warnings (assumed units, a start past the forecast)
     // first, as `optimize` puts them.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
+    plan.warnings.extend(routed.warnings.iter().cloned());
     say("route: a fixed-depth least-time (GGS2-style) route for comparison");
     let fixed_route = fixed_depth_route(&problem, loaded, &straight, &st);
     let fixed = match &fixed_route {
@@ -274,17 +275,12 @@ fn route_doc(
     // Which forecast the route was searched in: the files, the box and
     // the time steps read, as `optimize` states it.
     doc.current_source = Some(loaded.current_source_doc()?);
-    let waypoints: Vec<RouteWaypointDoc> = routed
-        .mission
-        .legs
-        .iter()
-        .map(|l| l.start)
-        .chain(routed.mission.legs.last().map(|l| l.end))
+    let (names, _) = routed_tags(routed);
+    let waypoints: Vec<RouteWaypointDoc> = track(&routed.mission.legs)
+        .into_iter()
         .zip(&routed.waypoint_of)
-        .map(|(p, of)| {
-            let name = of
-                .and_then(|k| loaded.mission.waypoint_names.get(k))
-                .filter(|n| !n.is_empty());
+        .zip(names)
+        .map(|((p, of), name)| {
             let (lat, lon, x_m, y_m) = match p {
                 Position::LatLon { lat_deg, lon_deg } => (Some(lat_deg), Some(lon_deg), None, None),
                 Position::Local { x_m, y_m } => (None, None, Some(x_m), Some(y_m)),
@@ -293,7 +289,7 @@ fn route_doc(
                 lat,
                 lon,
                 mission_waypoint: *of,
-                name: name.cloned(),
+                name: Some(name),
                 x_m,
                 y_m,
             }
@@ -370,7 +366,7 @@ pub fn route_files(
     loaded: &LoadedMission,
     json: &serde_json::Value,
 ) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
-    let (names, radii) = routed_names(r, loaded);
+    let (names, radii) = routed_tags(&r.routed);
     let map = route_plan_map(r, loaded, &names, radii);
     map_files(want, loaded, &map, json)
 }
@@ -504,29 +500,17 @@ fn track(legs: &[crate::plan::Leg]) -> Vec<Position> {
     pts
 }
 
-/// The names of the route's waypoints: the mission's where a routed
-/// waypoint is one of its waypoints, "" for the turning points the route
-/// added; and their arrival radii, m, as the mission gives them.
-fn routed_names(r: &Routed, loaded: &LoadedMission) -> (Vec<String>, Vec<Option<f64>>) {
-    let m = &loaded.mission;
-    // The mission's radius per waypoint: the first leg's start, then each end.
-    let radii: Vec<Option<f64>> = m
-        .legs
-        .first()
-        .map(|l| l.from.radius_m)
+/// The names of the route's waypoints and their arrival radii, m, as
+/// routing tagged its legs: the mission's names and radii, the turning
+/// points named from the waypoint before them (`West+1`), every radius at
+/// most half of the leg after it.
+fn routed_tags(r: &RoutedMission) -> (Vec<String>, Vec<Option<f64>>) {
+    let legs = &r.mission.legs;
+    legs.first()
+        .map(|l| &l.from)
         .into_iter()
-        .chain(m.legs.iter().map(|l| l.to.radius_m))
-        .collect();
-    r.routed
-        .waypoint_of
-        .iter()
-        .map(|of| match of {
-            Some(k) => (
-                m.waypoint_names.get(*k).cloned().unwrap_or_default(),
-                radii.get(*k).copied().flatten(),
-            ),
-            None => (String::new(), None),
-        })
+        .chain(legs.iter().map(|l| &l.to))
+        .map(|t| (t.name.clone(), t.radius_m))
         .unzip()
 }
 

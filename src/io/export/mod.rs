@@ -477,13 +477,21 @@ pub fn glider_names(names: &[String]) -> Vec<String> {
 }
 
 /// The waypoints of a plan in order: the first leg's start, then each
-/// leg's end, as (name, lat, lon, radius m).
+/// leg's end, as (name, lat, lon, radius m); each radius at most half of
+/// the leg after it.
 pub fn route(plan: &ExportPlan) -> Vec<(String, f64, f64, f64)> {
     let mut raw = Vec::with_capacity(plan.legs.len() + 1);
     let first = &plan.legs[0];
     raw.push((first.from.clone(), arrival_radius_m(first)));
-    for l in &plan.legs {
-        raw.push((l.to.clone(), arrival_radius_m(l)));
+    for (k, l) in plan.legs.iter().enumerate() {
+        // No radius past half of the leg after it: a glider counting a
+        // turning point reached sooner would cut the corner it turns.
+        let r = arrival_radius_m(l);
+        let r = plan
+            .legs
+            .get(k + 1)
+            .map_or(r, |next| r.min(0.5 * next.length_m));
+        raw.push((l.to.clone(), r));
     }
     let names = glider_names(&raw.iter().map(|r| r.0.0.clone()).collect::<Vec<_>>());
     raw.into_iter()

@@ -24,6 +24,7 @@ pub mod compare;
 pub mod cost;
 pub mod field;
 pub mod lattice;
+pub mod names;
 pub mod search;
 pub mod smooth;
 pub mod synthetic;
@@ -354,6 +355,9 @@ pub struct RoutedMission {
     pub settings: Vec<Result<CycleSetting, String>>,
     /// Departure time of each routed leg, s since the mission's start.
     pub depart_s: Vec<f64>,
+    /// What routing changed that the pilot should know (an arrival radius
+    /// lowered to half of the leg after it).
+    pub warnings: Vec<String>,
 }
 
 /// A longitude in [-180, 180), degrees; unchanged (to the bit) when it
@@ -469,12 +473,17 @@ pub fn route_mission<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             + r.route.values.last().map_or(0.0, |v| v.time_s);
         routed.push(r);
     }
+    let tags: Vec<_> = (0..=m.legs.len())
+        .map(|i| names::mission_tag(&m.legs, i))
+        .collect();
+    let warnings = names::tag_routed(&mut legs, &waypoint_of, &tags);
     Ok(RoutedMission {
         mission: Mission { legs, ..m.clone() },
         pairs: routed,
         waypoint_of,
         settings,
         depart_s,
+        warnings,
     })
 }
 
@@ -532,6 +541,7 @@ pub fn fly_waypoints<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         waypoint_of: (0..waypoints.len()).map(Some).collect(),
         settings,
         depart_s,
+        warnings: Vec::new(),
     })
 }
 
