@@ -86,6 +86,7 @@ fn big_mission() -> Mission {
         route: Default::default(),
         origin: Default::default(),
         waypoint_names: Default::default(),
+        zones: Default::default(),
     }
 }
 

@@ -2,7 +2,7 @@
 //! nodes, 16 headings) in a depth-varying field that changes in time
 //! (daily grids over 10 days), routed end to end on two threads; and the
 //! parts: the node currents and cost table, the A* search alone, one edge
-//! of the cost table.
+//! of the cost table; and 72 h of reachability from the start.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_plan::current::{CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame};
@@ -94,6 +94,7 @@ fn mission(f: &CurrentField) -> Mission {
         route: Default::default(),
         origin: Default::default(),
         waypoint_names: Default::default(),
+        zones: Default::default(),
     }
 }
 
@@ -178,6 +179,11 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("dijkstra_201x201_one_core", |bch| {
         bch.iter(|| one.install(|| search(&graph, &cost, s, t, 0.0, false).unwrap().cost))
+    });
+    // Where the glider can be within 72 h (the least-energy labels of
+    // every node, the front's times): the search to no goal.
+    g.bench_function("reach_72h_201x201_one_core", |bch| {
+        bch.iter(|| one.install(|| reach::reach(&graph, &cost, s, 0.0, 72.0 * 3600.0).expanded))
     });
     g.bench_function("route_201x201_time_varying_2_threads", |bch| {
         bch.iter(|| two.install(|| route_mission(&p, true, &st).unwrap().mission.legs.len()))

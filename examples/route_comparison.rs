@@ -48,6 +48,7 @@ fn mission(s: &Synthetic) -> Mission {
         route: Default::default(),
         origin: Default::default(),
         waypoint_names: Default::default(),
+        zones: Default::default(),
     }
 }
 

@@ -40,6 +40,13 @@ pub fn plan_document(
     model: &AnyCycleModel,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Plan, PlanDoc), AppError> {
+    // A straight leg through a no-go zone is no plan to fly: refused
+    // (exit 3, a result with its reason), nothing planned or written.
+    if let Some(why) =
+        crate::plan::zones::straight_leg_crossing(&loaded.mission.legs, &loaded.mission.zones)
+    {
+        return Err(AppError::NoRoute(why));
+    }
     let mut plan = plan_mission(model, &loaded.mission, &SearchSettings::default(), progress)
         .map_err(|e| AppError::Allocation(e.to_string()))?;
     // The loader's warnings (assumed units, a start past the forecast) first.
@@ -89,8 +96,23 @@ pub fn plan_files(
     json: &serde_json::Value,
 ) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
     let names = &loaded.mission.waypoint_names;
-    let map = PlanMap::new(plan, names, &loaded.mission.ocean.field);
+    let mut map = PlanMap::new(plan, names, &loaded.mission.ocean.field);
+    if !loaded.mission.zones.is_empty() {
+        map = map.with_overlays(crate::render::map::Overlays {
+            zones: map_zones(&loaded.mission),
+            ..Default::default()
+        });
+    }
     map_files(want, loaded, &map, json)
+}
+
+/// The mission's no-go zones as its maps draw them.
+pub fn map_zones(m: &crate::plan::Mission) -> Vec<crate::render::map::MapZone> {
+    let latlon = m
+        .legs
+        .first()
+        .is_some_and(|l| matches!(l.start, crate::plan::Position::LatLon { .. }));
+    m.zones.outlines(latlon)
 }
 
 /// [`plan_files`] of the plan a map draws (its plan, its waypoint names):
@@ -109,7 +131,8 @@ pub fn map_files(
                 file: want.mission_file.clone(),
                 message: e.to_string(),
             })?
-            .with_leg_colours(leg_colours(plan));
+            .with_leg_colours(leg_colours(plan))
+            .with_zones(&map.overlays.zones);
         if want.geojson {
             let g = serde_json::to_string_pretty(&route_geojson(&route)).map_err(|e| {
                 AppError::Output {

@@ -14,8 +14,8 @@ use crate::plan::doc::{
 };
 use crate::plan::route::{
     FixedDepthGlider, MARGIN_FRACTION, RouteError, RouteField, RouteObjective, RouteProblem,
-    RouteSettings, RoutedMission, fixed_depth_time_route, fly_straight, fly_waypoints, plan_routed,
-    route_mission,
+    RouteSettings, RoutedMission, fixed_depth_time_route_avoiding, fly_straight, fly_waypoints,
+    plan_routed, route_mission,
 };
 use crate::plan::{Objective, Plan, Position, RouteMode, SearchSettings, plan_mission};
 use crate::render::map::{Overlays, PlanMap, Track, Walls};
@@ -96,6 +96,13 @@ pub fn route(
     // first, as `optimize` puts them.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
     plan.warnings.extend(routed.warnings.iter().cloned());
+    if let Some(why) =
+        crate::plan::zones::straight_leg_crossing(&loaded.mission.legs, &loaded.mission.zones)
+    {
+        plan.warnings.push(format!(
+            "the straight legs are compared for reference only: {why}"
+        ));
+    }
     say("route: a fixed-depth least-time (GGS2-style) route for comparison");
     let fixed_route = fixed_depth_route(&problem, loaded, &straight, &st);
     let fixed = match &fixed_route {
@@ -241,8 +248,9 @@ fn fixed_depth_route(
     let mut waypoints = vec![first.start];
     let mut caps = Vec::new();
     for (from, to, cap, t) in pairs {
-        let path = fixed_depth_time_route(problem.field, from, to, &glider, t, st)
-            .map_err(|e| e.to_string())?;
+        let path =
+            fixed_depth_time_route_avoiding(problem.field, from, to, &glider, t, st, &m.zones)
+                .map_err(|e| e.to_string())?;
         // The lattice's end nodes stand for the exact waypoints.
         let inner = &path[1..path.len().saturating_sub(1).max(1)];
         waypoints.extend_from_slice(inner);
@@ -551,13 +559,17 @@ pub fn route_plan_map<'a>(
             dashed: false,
         });
     }
-    let mut map =
-        PlanMap::new(&r.plan, names, &m.ocean.field).with_overlays(Overlays { tracks, walls });
+    let mut map = PlanMap::new(&r.plan, names, &m.ocean.field).with_overlays(Overlays {
+        tracks,
+        walls,
+        zones: super::optimize::map_zones(m),
+    });
     map.title = format!(
         "{}: route (energy per km), straight legs, GGS2-style",
         m.name
     );
     map.radii_m = radii;
     map.label_unnamed = false;
+    map.unlabelled = r.routed.waypoint_of.iter().map(Option::is_none).collect();
     map
 }

@@ -11,6 +11,7 @@ use serde_json::{Value, json};
 use crate::plan::doc::main_part;
 use crate::plan::geometry::{interpolate, local_to_latlon};
 use crate::plan::waypoints::{waypoint_label, waypoints};
+use crate::plan::zones::ZoneOutline as MapZone;
 use crate::plan::{Leg, LegPlan, Plan, Position};
 
 /// Longest step between the points of a leg's polyline, m.
@@ -29,6 +30,8 @@ pub struct RouteGeo<'a> {
     /// Per leg, the colour of its KML line as (red, green, blue) (the
     /// map's energy-per-km colour); empty: one green for every feasible leg.
     pub leg_rgb: Vec<Option<(u8, u8, u8)>>,
+    /// No-go zones, written after the legs and waypoints.
+    pub zones: &'a [MapZone],
 }
 
 /// Why a route cannot be placed on the globe.
@@ -60,6 +63,7 @@ impl<'a> RouteGeo<'a> {
             names,
             origin,
             leg_rgb: Vec::new(),
+            zones: &[],
         })
     }
 
@@ -67,6 +71,24 @@ impl<'a> RouteGeo<'a> {
     pub fn with_leg_colours(mut self, rgb: Vec<Option<(u8, u8, u8)>>) -> Self {
         self.leg_rgb = rgb;
         self
+    }
+
+    /// The route with the no-go zones it keeps out of.
+    pub fn with_zones(mut self, zones: &'a [MapZone]) -> Self {
+        self.zones = zones;
+        self
+    }
+
+    /// Each zone's polygons as (lat, lon) rings.
+    fn zone_rings(&self, z: &MapZone) -> Vec<Vec<Vec<(f64, f64)>>> {
+        z.polygons
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .map(|r| r.iter().map(|q| self.latlon(q)).collect())
+                    .collect()
+            })
+            .collect()
     }
 
     /// (lat, lon) of a position, lon in [-180, 180).
@@ -274,6 +296,22 @@ fn route_geojson_exact(r: &RouteGeo) -> Value {
             "properties": {"waypoint": i + 1, "name": names[i]},
         }));
     }
+    for z in r.zones {
+        let polys: Vec<Vec<Vec<[f64; 2]>>> = r
+            .zone_rings(z)
+            .into_iter()
+            .map(|p| {
+                p.into_iter()
+                    .map(|ring| ring.into_iter().map(|(lat, lon)| [lon, lat]).collect())
+                    .collect()
+            })
+            .collect();
+        features.push(json!({
+            "type": "Feature",
+            "geometry": {"type": "MultiPolygon", "coordinates": polys},
+            "properties": {"no_go_zone": z.name, "buffer_m": z.buffer_m},
+        }));
+    }
     json!({
         "type": "FeatureCollection",
         "name": r.plan.name,
@@ -449,15 +487,48 @@ pub fn route_kml(r: &RouteGeo) -> String {
         );
     }
     let _ = writeln!(o, "</Folder>");
+    if !r.zones.is_empty() {
+        let _ = writeln!(o, "<Folder><name>No-go zones</name>");
+        for z in r.zones {
+            let _ = writeln!(
+                o,
+                "<Placemark><name>{}</name><description>no-go zone, {:.0} m buffer</description><Style><LineStyle><color>ff1e1ec8</color><width>2</width></LineStyle><PolyStyle><color>401e1ec8</color></PolyStyle></Style><MultiGeometry>",
+                xml_escape(&z.name),
+                z.buffer_m
+            );
+            for poly in r.zone_rings(z) {
+                let _ = write!(o, "<Polygon>");
+                for (k, ring) in poly.iter().enumerate() {
+                    let c: Vec<String> = ring
+                        .iter()
+                        .map(|(lat, lon)| format!("{lon:.7},{lat:.7},0"))
+                        .collect();
+                    let tag = if k == 0 {
+                        "outerBoundaryIs"
+                    } else {
+                        "innerBoundaryIs"
+                    };
+                    let _ = write!(
+                        o,
+                        "<{tag}><LinearRing><coordinates>{}</coordinates></LinearRing></{tag}>",
+                        c.join(" ")
+                    );
+                }
+                let _ = writeln!(o, "</Polygon>");
+            }
+            let _ = writeln!(o, "</MultiGeometry></Placemark>");
+        }
+        let _ = writeln!(o, "</Folder>");
+    }
     let _ = writeln!(o, "</Document>");
     let _ = writeln!(o, "</kml>");
     o
 }
 
 /// The route as GPX 1.1 (chart plotters, OpenCPN, handheld GPS): the
-/// waypoints as `wpt`, and one `rte` through them whose points carry the
+/// waypoints as `wpt`, one `rte` through them whose points carry the
 /// names and, from the second on, the leg that ends there (number,
-/// energy, time) in `desc`. Coordinates to 1e-7 degree, longitudes in
+/// energy, time) in `desc`, and one `trk` along the legs' great circles. Coordinates to 1e-7 degree, longitudes in
 /// [-180, 180).
 pub fn route_gpx(r: &RouteGeo) -> String {
     let names = r.waypoint_names();
@@ -504,6 +575,17 @@ pub fn route_gpx(r: &RouteGeo) -> String {
         );
     }
     let _ = writeln!(o, "</rte>");
+    // The track: each leg along its great circle (points every 10 km at
+    // most), for plotters that draw a route's legs as rhumb lines.
+    let _ = writeln!(o, "<trk><name>{}</name><trkseg>", xml_escape(&r.plan.name));
+    for (k, lp) in r.plan.legs.iter().enumerate() {
+        let t = r.track(&lp.leg);
+        // Each leg after the first starts where the one before ended.
+        for (lat, lon) in t.iter().skip(usize::from(k > 0)) {
+            let _ = writeln!(o, r#"<trkpt lat="{lat:.7}" lon="{lon:.7}"/>"#);
+        }
+    }
+    let _ = writeln!(o, "</trkseg></trk>");
     let _ = writeln!(o, "</gpx>");
     o
 }

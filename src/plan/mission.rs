@@ -87,6 +87,9 @@ pub struct Mission {
     /// The waypoints' names, in order (`WP<i>` where the mission gives
     /// none; may be empty for missions built by hand).
     pub waypoint_names: Vec<String>,
+    /// No-go zones a route keeps out of (with their buffers); shared like
+    /// the ocean.
+    pub zones: Arc<super::Zones>,
 }
 
 /// What a mission is made of before its legs are built.
@@ -117,6 +120,8 @@ pub struct MissionInput {
     pub route: RouteMode,
     /// The local frame's origin (lat, lon), degrees.
     pub origin: Option<(f64, f64)>,
+    /// No-go zones, checked.
+    pub zones: super::Zones,
 }
 
 /// Why a mission's legs cannot be built.
@@ -164,6 +169,7 @@ impl Mission {
             ocean,
             route,
             origin,
+            zones,
         } = input;
         let mut legs = Vec::with_capacity(waypoints.len().saturating_sub(1));
         let mut leg_caps_m = Vec::with_capacity(legs.capacity());
@@ -211,6 +217,7 @@ impl Mission {
             route,
             origin,
             waypoint_names: waypoints.into_iter().map(|w| w.name).collect(),
+            zones: Arc::new(zones),
         })
     }
 }

@@ -19,6 +19,7 @@ pub mod route;
 pub mod search;
 pub mod simplex;
 pub mod waypoints;
+pub mod zones;
 
 use rayon::prelude::*;
 
@@ -32,6 +33,7 @@ pub use mission::{
     MIN_LEG_LENGTH_M, Mission, MissionError, MissionInput, RouteMode, WaterArea, WaterUse, Waypoint,
 };
 pub use search::{LegProblem, SearchBounds, SearchSettings, optimize_leg};
+pub use zones::{Zone, ZoneError, Zones};
 
 /// What a mission asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]

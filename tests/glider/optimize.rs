@@ -465,6 +465,7 @@ fn small_mission(objective: Objective) -> Mission {
         route: Default::default(),
         origin: Default::default(),
         waypoint_names: Default::default(),
+        zones: Default::default(),
     }
 }
 

@@ -50,6 +50,7 @@ fn mission(s: &Synthetic, max_depth_m: f64) -> Mission {
         route: Default::default(),
         origin: Default::default(),
         waypoint_names: Default::default(),
+        zones: Default::default(),
     }
 }
 

@@ -15,10 +15,12 @@ use super::{IoError, json};
 use crate::model::{DensityModel, Margins, Vehicle};
 pub use crate::plan::RouteMode;
 
+mod avoid;
 mod grid;
 pub mod spec;
 pub mod water;
 
+pub use avoid::{AvoidSpec, CornerSpec};
 pub use grid::{load_grid, parse_grid};
 pub use spec::{MissionSpec, parse_mission_spec};
 pub use water::MissionWater;
@@ -98,6 +100,11 @@ pub struct MissionFile {
     /// pair of consecutive waypoints; "free" only from the first to the last.
     #[serde(default)]
     pub route: RouteMode,
+    /// No-go zones a route keeps out of, each with a buffer (GeoJSON
+    /// files or inline polygons); `optimize` refuses a straight leg that
+    /// crosses one.
+    #[serde(default)]
+    pub avoid: Vec<AvoidSpec>,
 }
 
 /// A bathymetry file.

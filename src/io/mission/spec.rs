@@ -53,6 +53,8 @@ pub struct MissionSpec {
     pub route: RouteMode,
     /// Least height a dive keeps above the sea floor, m.
     pub altitude_m: f64,
+    /// No-go zones (`avoid`), checked against the waypoints.
+    pub zones: crate::plan::Zones,
     /// Values that are legal but look like a slip, each with a "did you mean".
     pub warnings: Vec<String>,
     /// The other files read so far (the vehicle file), so that no output
@@ -115,6 +117,7 @@ impl MissionSpec {
             ocean,
             route: self.route,
             origin: self.origin,
+            zones: self.zones.clone(),
         }
     }
 
@@ -217,6 +220,7 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         ));
     }
     let origin = read_origin(&cx, m.origin.as_ref(), latlon)?;
+    let zones = super::avoid::read_avoid(&cx, &m.avoid, base, &waypoints, &mut files)?;
     m.margins
         .validate(&vehicle.limits)
         .map_err(|e| cx.bad(&format!("margins.{}", e.path()), e.message().to_string()))?;
@@ -250,6 +254,7 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         origin,
         route: m.route,
         altitude_m,
+        zones,
         warnings,
         files,
         current: m.current,

@@ -38,6 +38,20 @@ pub fn fixed_depth_time_route<F: RouteField + ?Sized>(
     t0_s: f64,
     st: &RouteSettings,
 ) -> Result<Vec<Position>, RouteError> {
+    fixed_depth_time_route_avoiding(field, from, to, glider, t0_s, st, &Default::default())
+}
+
+/// [`fixed_depth_time_route`] kept out of no-go zones (their edges walls,
+/// as for glider-plan's own route).
+pub fn fixed_depth_time_route_avoiding<F: RouteField + ?Sized>(
+    field: &F,
+    from: Position,
+    to: Position,
+    glider: &FixedDepthGlider,
+    t0_s: f64,
+    st: &RouteSettings,
+    zones: &std::sync::Arc<crate::plan::Zones>,
+) -> Result<Vec<Position>, RouteError> {
     let (dist_m, _) = length_and_bearing(&from, &to);
     let res = st
         .resolution_m
@@ -52,7 +66,8 @@ pub fn fixed_depth_time_route<F: RouteField + ?Sized>(
         depth,
         (glider.least_depth_m, glider.depth_m),
         st.altitude_m,
-    );
+    )
+    .with_zones(zones.clone());
     let currents = NodeCurrents::new(field, &graph.lattice, &graph.water, &[glider.depth_m])?;
     let cost = FixedDepthTimeCost {
         currents: &currents,

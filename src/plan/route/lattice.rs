@@ -3,10 +3,13 @@
 //! a glider may make between nodes (16 or 32 headings), and which nodes and
 //! moves are water deep enough to dive in.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
 use super::RouteError;
 use crate::current::Frame;
+use crate::plan::Zones;
 use crate::plan::geometry::{EARTH_RADIUS_M, Position, interpolate, length_and_bearing};
 
 /// The 16 moves: the 8 neighbours and the 8 knight moves (headings every
@@ -353,6 +356,8 @@ pub struct RouteGraph {
     depth_m: (f64, f64),
     /// Clearance kept above the sea floor, m.
     altitude_m: f64,
+    /// No-go zones: walls for the edges and the smoothed legs.
+    zones: Arc<Zones>,
 }
 
 impl RouteGraph {
@@ -390,6 +395,7 @@ impl RouteGraph {
             geometry,
             depth_m,
             altitude_m,
+            zones: Arc::default(),
         };
         let caps: Vec<f32> = (0..g.lattice.len())
             .into_par_iter()
@@ -408,6 +414,34 @@ impl RouteGraph {
             .collect();
         g.edge_cap_m = caps;
         g
+    }
+
+    /// The graph with every edge that enters a zone of `zones` or its
+    /// buffer a wall, as land is; smoothing's shortcuts keep out too.
+    pub fn with_zones(mut self, zones: Arc<Zones>) -> Self {
+        if zones.is_empty() {
+            return self;
+        }
+        let nm = self.lattice.moves.len();
+        let blocked: Vec<bool> = (0..self.edge_cap_m.len())
+            .into_par_iter()
+            .map(|e| {
+                let (n, m) = (e / nm, e % nm);
+                !self.edge_cap_m[e].is_nan()
+                    && self.lattice.neighbour(n, m).is_some_and(|nb| {
+                        zones
+                            .blocking(&self.lattice.position(n), &self.lattice.position(nb))
+                            .is_some()
+                    })
+            })
+            .collect();
+        for (c, b) in self.edge_cap_m.iter_mut().zip(blocked) {
+            if b {
+                *c = f32::NAN;
+            }
+        }
+        self.zones = zones;
+        self
     }
 
     /// The deepest dive allowed on the edge from `n` by move `m`, m, or
@@ -457,6 +491,9 @@ impl RouteGraph {
         for k in 0..=n {
             let p = interpolate(a, b, k as f64 / n as f64);
             shallowest = shallowest.min(self.cell_floor(self.lattice.frac_index(&p))?);
+        }
+        if self.zones.blocking(a, b).is_some() {
+            return None;
         }
         self.cap_for(shallowest)
     }

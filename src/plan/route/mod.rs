@@ -25,11 +25,12 @@ pub mod cost;
 pub mod field;
 pub mod lattice;
 pub mod names;
+pub mod reach;
 pub mod search;
 pub mod smooth;
 pub mod synthetic;
 
-pub use compare::{FixedDepthGlider, fixed_depth_time_route};
+pub use compare::{FixedDepthGlider, fixed_depth_time_route, fixed_depth_time_route_avoiding};
 pub use cost::{
     CostTable, EdgeCost, EdgeQuery, EdgeValue, FixedDepthTimeCost, LegCost, RouteObjective,
     TableCost,
@@ -279,7 +280,8 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             length_and_bearing(&a, &lattice.make_position(c0, c1)).0,
         )
     };
-    let graph = RouteGraph::new(lattice, depth, bounds.depth_m, st.altitude_m);
+    let graph =
+        RouteGraph::new(lattice, depth, bounds.depth_m, st.altitude_m).with_zones(m.zones.clone());
     let lat = &graph.lattice;
     let (s, g) = (
         lat.node_at(&from).unwrap_or(0),
@@ -310,7 +312,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         currents: &currents,
     };
     let path = search(&graph, &cost, s, g, t0_s, st.astar).ok_or_else(|| {
-        no_route("land, shallow water or currents stronger than the glider cut the goal off".into())
+        no_route("land, shallow water, no-go zones or currents stronger than the glider cut the goal off".into())
     })?;
     let real = LegCost {
         model: p.model,

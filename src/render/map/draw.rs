@@ -108,6 +108,7 @@ impl PlanMap<'_> {
                 .map(|(a, b)| Rectangle::new([proj.chart(a), proj.chart(b)], LAND.filled())),
         )?;
         self.draw_walls(&mut chart)?;
+        self.draw_zones(&mut chart)?;
         self.draw_arrival_circles(&mut chart, &waypoints(self.plan), km_per_px)?;
         let scale = self.draw_arrows(&mut chart, legs, x, y, km_per_px)?;
         draw_legs(&mut chart, proj, legs, erange, km_per_px)?;
@@ -179,7 +180,7 @@ impl PlanMap<'_> {
         for (i, p) in waypoints(self.plan).iter().enumerate() {
             let q = proj.km(p);
             let named = self.names.get(i).is_some_and(|n| !n.trim().is_empty());
-            if !named && !self.label_unnamed {
+            if (!named && !self.label_unnamed) || self.unlabelled.get(i) == Some(&true) {
                 // A turning point the route added: a small dot, no label.
                 chart.draw_series(std::iter::once(Circle::new(c(q), 3, BLACK.filled())))?;
                 continue;
@@ -349,6 +350,15 @@ impl PlanMap<'_> {
             v.push((
                 Swatch::Fill(SHOAL),
                 wrap("too shallow to dive (the floor from the forecast)"),
+            ));
+        }
+        for z in &self.overlays.zones {
+            v.push((
+                Swatch::Fill(super::overlay::ZONE),
+                wrap(&format!(
+                    "no-go zone {} ({:.0} m buffer)",
+                    z.name, z.buffer_m
+                )),
             ));
         }
         for t in &self.overlays.tracks {

@@ -23,7 +23,7 @@ use crate::plan::{Plan, Position};
 mod draw;
 mod overlay;
 
-pub use overlay::{Overlays, Track, Walls};
+pub use overlay::{MapZone, Overlays, Track, Walls};
 
 /// Canvas width, pixels.
 const WIDTH_PX: u32 = 1100;
@@ -60,6 +60,10 @@ pub struct PlanMap<'a> {
     /// Whether waypoints without a name are labelled with their number
     /// (`route` adds turning points that are better left unlabelled).
     pub label_unnamed: bool,
+    /// Per waypoint: drawn as a small dot without its label (the turning
+    /// points a route added, named in the files but crowding the map);
+    /// empty: none.
+    pub unlabelled: Vec<bool>,
     /// Tracks and walls drawn beside the plan (none for `optimize`).
     pub overlays: Overlays,
     layout: Layout,
@@ -237,6 +241,7 @@ impl<'a> PlanMap<'a> {
             title: format!("{}: planned route", plan.name),
             radii_m,
             label_unnamed: true,
+            unlabelled: Vec::new(),
             overlays: Overlays::default(),
             layout,
         }

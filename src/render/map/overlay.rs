@@ -19,6 +19,11 @@ pub(super) const FLOOR: RGBColor = RGBColor(204, 226, 242);
 pub(super) const STRAIGHT: RGBColor = RGBColor(60, 60, 60);
 /// The fixed-depth least-time comparison route.
 pub(super) const COMPARED: RGBColor = RGBColor(0, 150, 110);
+/// No-go zones: red outlines over a pale red fill.
+pub(super) const ZONE: RGBColor = RGBColor(200, 30, 30);
+
+/// A no-go zone as a map draws it (the plan's outline of it).
+pub type MapZone = crate::plan::zones::ZoneOutline;
 
 /// A track drawn for comparison over the plan.
 #[derive(Debug, Clone)]
@@ -57,6 +62,9 @@ pub struct Overlays {
     pub tracks: Vec<Track>,
     /// Land and shoals.
     pub walls: Walls,
+    /// No-go zones (not counted in the map's box: a zone may be a
+    /// nation's waters; what falls outside the box is clipped).
+    pub zones: Vec<MapZone>,
 }
 
 impl Overlays {
@@ -117,6 +125,35 @@ impl PlanMap<'_> {
                 let (a, b) = cell_rect(proj, c, w.cell);
                 Rectangle::new([proj.chart(a), proj.chart(b)], colour.filled())
             }))?;
+        }
+        Ok(())
+    }
+
+    /// The no-go zones: each outside ring filled pale red (holes
+    /// outlined, not cut out), every ring outlined in red.
+    pub(super) fn draw_zones<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+    ) -> DrawResult<DB> {
+        let proj = self.layout.proj;
+        let pts = |r: &[Position]| -> Vec<(f64, f64)> {
+            r.iter().map(|p| proj.chart(proj.km(p))).collect()
+        };
+        for z in &self.overlays.zones {
+            for poly in &z.polygons {
+                if let Some(outer) = poly.first() {
+                    chart.draw_series(std::iter::once(Polygon::new(
+                        pts(outer),
+                        ZONE.mix(0.18).filled(),
+                    )))?;
+                }
+                for ring in poly {
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        pts(ring),
+                        ZONE.stroke_width(2),
+                    )))?;
+                }
+            }
         }
         Ok(())
     }
