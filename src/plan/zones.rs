@@ -25,6 +25,11 @@ pub const MAX_BUFFER_M: f64 = 500_000.0;
 /// straight line in the zone's plane stands for the great circle).
 const PIECE_M: f64 = 5_000.0;
 
+/// A point (a, b) in a frame or a plane.
+pub type Xy = (f64, f64);
+/// A polygon's rings: the first the outside, the rest holes.
+pub type Rings = Vec<Vec<Xy>>;
+
 /// One no-go zone as the mission gives it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Zone {
@@ -438,7 +443,8 @@ fn check_rings(z: &Zone, latlon: bool) -> Result<(), ZoneError> {
         }
         // No two edges of the polygon's rings may cross, except
         // neighbours on one ring at their shared vertex.
-        let edges: Vec<(usize, usize, (f64, f64), (f64, f64))> = poly
+        // (ring, edge, start, end).
+        let edges: Vec<(usize, usize, Xy, Xy)> = poly
             .iter()
             .enumerate()
             .flat_map(|(ri, r)| {

@@ -16,7 +16,7 @@ fn zermelo_uniform_s(d: (f64, f64), w: (f64, f64), v: f64) -> f64 {
     let dw = d.0 * w.0 + d.1 * w.1;
     let dd = d.0 * d.0 + d.1 * d.1;
     let a = v * v - (w.0 * w.0 + w.1 * w.1);
-    (dw + (dw * dw + a * dd).sqrt()) / a
+    (-dw + (dw * dw + a * dd).sqrt()) / a
 }
 
 #[test]

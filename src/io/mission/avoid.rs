@@ -11,7 +11,7 @@ use serde_json::Value;
 
 use super::spec::Cx;
 use crate::io::{IoError, json};
-use crate::plan::zones::looks_swapped;
+use crate::plan::zones::{Rings, looks_swapped};
 use crate::plan::{Position, Waypoint, Zone, Zones};
 
 /// Largest GeoJSON file read, bytes.
@@ -259,7 +259,7 @@ fn json_join(a: &str, b: &str) -> String {
 
 /// A Polygon's or MultiPolygon's rings as (lat, lon) (GeoJSON holds
 /// [lon, lat, ...]).
-fn polygons(g: &Value, path: &str) -> Result<Vec<Vec<Vec<(f64, f64)>>>, (String, String)> {
+fn polygons(g: &Value, path: &str) -> Result<Vec<Rings>, (String, String)> {
     let kind = g.get("type").and_then(Value::as_str).unwrap_or("");
     let cpath = json_join(path, "coordinates");
     let coords = g
@@ -279,7 +279,7 @@ fn polygons(g: &Value, path: &str) -> Result<Vec<Vec<Vec<(f64, f64)>>>, (String,
             })
             .collect()
     };
-    let polygon = |p: &Value| -> Result<Vec<Vec<(f64, f64)>>, (String, String)> {
+    let polygon = |p: &Value| -> Result<Rings, (String, String)> {
         p.as_array()
             .ok_or(bad("a polygon is an array of rings"))?
             .iter()

@@ -59,17 +59,16 @@ pub fn tag_routed(legs: &mut [Leg], of: &[Option<usize>], tags: &[WaypointTag]) 
         }
     }
     let mut warnings = Vec::new();
-    for k in 0..names.len() {
-        let Some(next) = legs.get(k) else { break };
+    for (tag, next) in names.iter_mut().zip(legs.iter()) {
         let half = 0.5 * next.length_m;
-        if let Some(r) = names[k].radius_m
+        if let Some(r) = tag.radius_m
             && r > half
         {
             warnings.push(format!(
                 "waypoint {}: its arrival radius {r:.0} m is more than half of the {:.0} m leg after it; lowered to {half:.0} m so the glider cannot skip the turn",
-                names[k].name, next.length_m
+                tag.name, next.length_m
             ));
-            names[k].radius_m = Some(half);
+            tag.radius_m = Some(half);
         }
     }
     for (k, leg) in legs.iter_mut().enumerate() {

@@ -5,11 +5,9 @@
 //! (exact for the time objective on FIFO edges), so the front is the
 //! search's own, not a new solver.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
-use super::cost::{EdgeCost, EdgeQuery};
+use super::cost::EdgeCost;
 use super::lattice::RouteGraph;
+use super::search::labels;
 
 /// Every node's least-cost label from one start.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,26 +22,6 @@ pub struct Reach {
     pub expanded: usize,
 }
 
-#[derive(PartialEq)]
-struct Open {
-    cost: f64,
-    node: usize,
-}
-impl Eq for Open {}
-impl Ord for Open {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // Min-heap on cost, then on the node id: a fixed order on ties.
-        o.cost
-            .total_cmp(&self.cost)
-            .then_with(|| o.node.cmp(&self.node))
-    }
-}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
 /// Labels every node reachable from `start` (left at `t0_s`) by
 /// `t0_s + horizon_s`: Dijkstra on `cost` (time or energy), nodes whose
 /// arrival passes the horizon kept but not expanded.
@@ -54,65 +32,24 @@ pub fn reach<C: EdgeCost + ?Sized>(
     t0_s: f64,
     horizon_s: f64,
 ) -> Reach {
-    let lat = &g.lattice;
-    let n = lat.len();
-    let mut best = vec![f64::INFINITY; n];
-    let mut arrive = vec![f64::INFINITY; n];
-    let mut energy = vec![f64::INFINITY; n];
-    let mut closed = vec![false; n];
-    let mut heap = BinaryHeap::new();
-    best[start] = 0.0;
-    arrive[start] = t0_s;
-    energy[start] = 0.0;
-    heap.push(Open {
-        cost: 0.0,
-        node: start,
-    });
     let end_s = t0_s + horizon_s;
-    let mut expanded = 0;
-    while let Some(Open { node, .. }) = heap.pop() {
-        if closed[node] {
-            continue;
-        }
-        closed[node] = true;
-        if arrive[node] > end_s {
-            continue;
-        }
-        expanded += 1;
-        let from_pos = lat.position(node);
-        for m in 0..lat.moves.len() {
-            let (Some(cap), Some(nb)) = (g.edge_cap_m(node, m), lat.neighbour(node, m)) else {
-                continue;
-            };
-            if closed[nb] {
-                continue;
-            }
-            let (length_m, bearing_rad) = g.edge_geometry(node, m);
-            let q = EdgeQuery {
-                from: node,
-                to: nb,
-                from_pos,
-                to_pos: lat.position(nb),
-                length_m,
-                bearing_rad,
-                depth_cap_m: cap,
-                depart_s: arrive[node],
-            };
-            let Some(v) = cost.cost(&q) else {
-                continue;
-            };
-            let c = best[node] + v.cost;
-            if c < best[nb] {
-                best[nb] = c;
-                arrive[nb] = arrive[node] + v.time_s;
-                energy[nb] = energy[node] + v.energy_j;
-                heap.push(Open { cost: c, node: nb });
-            }
-        }
-    }
+    let l = labels(g, cost, start, t0_s, &|_| 0.0, &|_, t| {
+        (t > end_s).then_some(false)
+    });
+    let reached = |v: &f64, c: &f64| if c.is_finite() { *v } else { f64::INFINITY };
     Reach {
-        arrive_s: arrive,
-        energy_j: energy,
-        expanded,
+        arrive_s: l
+            .arrive_s
+            .iter()
+            .zip(&l.cost)
+            .map(|(v, c)| reached(v, c))
+            .collect(),
+        energy_j: l
+            .energy_j
+            .iter()
+            .zip(&l.cost)
+            .map(|(v, c)| reached(v, c))
+            .collect(),
+        expanded: l.expanded,
     }
 }

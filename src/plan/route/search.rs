@@ -60,53 +60,60 @@ impl PartialOrd for Open {
     }
 }
 
-/// Searches from node `start` (left at `t0_s`) to node `goal`; `astar`
-/// uses the cost's lower bound as heuristic, otherwise plain Dijkstra.
-/// `None` when walls or infeasible edges cut the goal off.
-pub fn search<C: EdgeCost + ?Sized>(
+/// Every node's label after a search: least cost, its arrival time and
+/// energy, the node it came from.
+pub(super) struct Labels {
+    pub(super) cost: Vec<f64>,
+    pub(super) arrive_s: Vec<f64>,
+    pub(super) energy_j: Vec<f64>,
+    pub(super) parent: Vec<usize>,
+    pub(super) expanded: usize,
+    pub(super) edges_costed: usize,
+}
+
+/// Time-dependent label-setting search from `start` (left at `t0_s`) on
+/// cost plus heuristic `h`: `stop(node, arrive_s)` is asked of each node
+/// as it is closed: `Some(true)` ends the search (the goal), `Some(false)`
+/// keeps the node's label but does not expand it (past a horizon), `None`
+/// expands it. Unreached nodes keep an infinite cost and a NaN arrival.
+pub(super) fn labels<C: EdgeCost + ?Sized>(
     g: &RouteGraph,
     cost: &C,
     start: usize,
-    goal: usize,
     t0_s: f64,
-    astar: bool,
-) -> Option<LatticePath> {
+    h: &dyn Fn(usize) -> f64,
+    stop: &dyn Fn(usize, f64) -> Option<bool>,
+) -> Labels {
     let lat = &g.lattice;
     let n = lat.len();
-    let lambda = if astar {
-        cost.lower_bound_per_m().max(0.0)
-    } else {
-        0.0
+    let mut l = Labels {
+        cost: vec![f64::INFINITY; n],
+        arrive_s: vec![f64::NAN; n],
+        energy_j: vec![0.0f64; n],
+        parent: vec![usize::MAX; n],
+        expanded: 0,
+        edges_costed: 0,
     };
-    let goal_pos = lat.position(goal);
-    let h = |v: usize| {
-        if lambda > 0.0 {
-            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
-        } else {
-            0.0
-        }
-    };
-    let mut g_cost = vec![f64::INFINITY; n];
-    let mut arrive = vec![f64::NAN; n];
-    let mut energy = vec![0.0f64; n];
-    let mut parent = vec![usize::MAX; n];
     let mut closed = vec![false; n];
     let mut heap = BinaryHeap::new();
-    g_cost[start] = 0.0;
-    arrive[start] = t0_s;
+    l.cost[start] = 0.0;
+    l.arrive_s[start] = t0_s;
     heap.push(Open {
         f: h(start),
         node: start,
     });
-    let (mut expanded, mut edges_costed) = (0usize, 0usize);
     while let Some(Open { node, .. }) = heap.pop() {
         if closed[node] {
             continue;
         }
         closed[node] = true;
-        expanded += 1;
-        if node == goal {
-            break;
+        match stop(node, l.arrive_s[node]) {
+            Some(true) => {
+                l.expanded += 1;
+                break;
+            }
+            Some(false) => continue,
+            None => l.expanded += 1,
         }
         let from_pos = lat.position(node);
         for m in 0..lat.moves.len() {
@@ -120,7 +127,7 @@ pub fn search<C: EdgeCost + ?Sized>(
                 continue;
             }
             let (length_m, bearing_rad) = g.edge_geometry(node, m);
-            edges_costed += 1;
+            l.edges_costed += 1;
             let q = EdgeQuery {
                 from: node,
                 to: nb,
@@ -129,17 +136,17 @@ pub fn search<C: EdgeCost + ?Sized>(
                 length_m,
                 bearing_rad,
                 depth_cap_m: cap,
-                depart_s: arrive[node],
+                depart_s: l.arrive_s[node],
             };
             let Some(v) = cost.cost(&q) else {
                 continue;
             };
-            let ng = g_cost[node] + v.cost;
-            if ng < g_cost[nb] {
-                g_cost[nb] = ng;
-                arrive[nb] = arrive[node] + v.time_s;
-                energy[nb] = energy[node] + v.energy_j;
-                parent[nb] = node;
+            let ng = l.cost[node] + v.cost;
+            if ng < l.cost[nb] {
+                l.cost[nb] = ng;
+                l.arrive_s[nb] = l.arrive_s[node] + v.time_s;
+                l.energy_j[nb] = l.energy_j[node] + v.energy_j;
+                l.parent[nb] = node;
                 heap.push(Open {
                     f: ng + h(nb),
                     node: nb,
@@ -147,26 +154,57 @@ pub fn search<C: EdgeCost + ?Sized>(
             }
         }
     }
-    if !g_cost[goal].is_finite() {
+    l
+}
+
+/// Searches from node `start` (left at `t0_s`) to node `goal`; `astar`
+/// uses the cost's lower bound as heuristic, otherwise plain Dijkstra.
+/// `None` when walls or infeasible edges cut the goal off.
+pub fn search<C: EdgeCost + ?Sized>(
+    g: &RouteGraph,
+    cost: &C,
+    start: usize,
+    goal: usize,
+    t0_s: f64,
+    astar: bool,
+) -> Option<LatticePath> {
+    let lat = &g.lattice;
+    let lambda = if astar {
+        cost.lower_bound_per_m().max(0.0)
+    } else {
+        0.0
+    };
+    let goal_pos = lat.position(goal);
+    let h = |v: usize| {
+        if lambda > 0.0 {
+            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
+        } else {
+            0.0
+        }
+    };
+    let l = labels(g, cost, start, t0_s, &h, &|node, _| {
+        (node == goal).then_some(true)
+    });
+    if !l.cost[goal].is_finite() {
         return None;
     }
     let mut nodes = vec![goal];
     while let Some(&last) = nodes.last() {
-        let p = parent[last];
+        let p = l.parent[last];
         if p == usize::MAX {
             break;
         }
         nodes.push(p);
     }
     nodes.reverse();
-    let arrive_s: Vec<f64> = nodes.iter().map(|&v| arrive[v]).collect();
+    let arrive_s: Vec<f64> = nodes.iter().map(|&v| l.arrive_s[v]).collect();
     Some(LatticePath {
-        cost: g_cost[goal],
-        energy_j: energy[goal],
-        time_s: arrive[goal] - t0_s,
+        cost: l.cost[goal],
+        energy_j: l.energy_j[goal],
+        time_s: l.arrive_s[goal] - t0_s,
         arrive_s,
         nodes,
-        expanded,
-        edges_costed,
+        expanded: l.expanded,
+        edges_costed: l.edges_costed,
     })
 }
