@@ -20,6 +20,7 @@ pub mod route;
 pub mod search;
 pub mod simplex;
 pub mod waypoints;
+pub mod zones;
 
 use rayon::prelude::*;
 
@@ -34,6 +35,7 @@ pub use mission::{
 };
 pub use objective::{made_good_mps, objective_binding};
 pub use search::{LegProblem, SearchBounds, SearchSettings, optimize_leg};
+pub use zones::{Zone, ZoneError, Zones};
 
 /// What a mission asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]

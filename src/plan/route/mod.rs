@@ -24,11 +24,13 @@ pub mod compare;
 pub mod cost;
 pub mod field;
 pub mod lattice;
+pub mod names;
+pub mod reach;
 pub mod search;
 pub mod smooth;
 pub mod synthetic;
 
-pub use compare::{FixedDepthGlider, fixed_depth_time_route};
+pub use compare::{FixedDepthGlider, fixed_depth_time_route, fixed_depth_time_route_avoiding};
 pub use cost::{
     CostTable, EdgeCost, EdgeQuery, EdgeValue, FixedDepthTimeCost, LegCost, RouteObjective,
     TableCost,
@@ -278,7 +280,8 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             length_and_bearing(&a, &lattice.make_position(c0, c1)).0,
         )
     };
-    let graph = RouteGraph::new(lattice, depth, bounds.depth_m, st.altitude_m);
+    let graph =
+        RouteGraph::new(lattice, depth, bounds.depth_m, st.altitude_m).with_zones(m.zones.clone());
     let lat = &graph.lattice;
     let (s, g) = (
         lat.node_at(&from).unwrap_or(0),
@@ -309,7 +312,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         currents: &currents,
     };
     let path = search(&graph, &cost, s, g, t0_s, st.astar).ok_or_else(|| {
-        no_route("land, shallow water or currents stronger than the glider cut the goal off".into())
+        no_route("land, shallow water, no-go zones or currents stronger than the glider cut the goal off".into())
     })?;
     let real = LegCost {
         model: p.model,
@@ -354,6 +357,9 @@ pub struct RoutedMission {
     pub settings: Vec<Result<CycleSetting, String>>,
     /// Departure time of each routed leg, s since the mission's start.
     pub depart_s: Vec<f64>,
+    /// What routing changed that the pilot should know (an arrival radius
+    /// lowered to half of the leg after it).
+    pub warnings: Vec<String>,
 }
 
 /// A longitude in [-180, 180), degrees; unchanged (to the bit) when it
@@ -469,12 +475,17 @@ pub fn route_mission<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             + r.route.values.last().map_or(0.0, |v| v.time_s);
         routed.push(r);
     }
+    let tags: Vec<_> = (0..=m.legs.len())
+        .map(|i| names::mission_tag(&m.legs, i))
+        .collect();
+    let warnings = names::tag_routed(&mut legs, &waypoint_of, &tags);
     Ok(RoutedMission {
         mission: Mission { legs, ..m.clone() },
         pairs: routed,
         waypoint_of,
         settings,
         depart_s,
+        warnings,
     })
 }
 
@@ -532,6 +543,7 @@ pub fn fly_waypoints<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         waypoint_of: (0..waypoints.len()).map(Some).collect(),
         settings,
         depart_s,
+        warnings: Vec::new(),
     })
 }
 
