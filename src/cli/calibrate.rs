@@ -282,13 +282,7 @@ fn json_report(
     skips: &[(u32, String)],
     extrapolated: Option<&str>,
 ) -> Result<String, CliError> {
-    let num = |x: f64| {
-        if x.is_finite() {
-            serde_json::json!(x)
-        } else {
-            serde_json::Value::Null
-        }
-    };
+    let num = super::dive_logs::json_num;
     let doc = serde_json::json!({
         "vehicle": start,
         "status": r.status.to_string(),

@@ -194,3 +194,13 @@ pub fn extended(
     crate::logs::validate::extend_to_dives(v, &ok)
         .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))
 }
+
+/// A number for a JSON report: `null` where it is not finite (a MAPE over
+/// no dive).
+pub fn json_num(x: f64) -> serde_json::Value {
+    if x.is_finite() {
+        serde_json::json!(x)
+    } else {
+        serde_json::Value::Null
+    }
+}

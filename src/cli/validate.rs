@@ -248,13 +248,7 @@ fn json_report(
             })
         })
         .collect();
-    let num = |x: f64| {
-        if x.is_finite() {
-            serde_json::json!(x)
-        } else {
-            serde_json::Value::Null
-        }
-    };
+    let num = super::dive_logs::json_num;
     let doc = serde_json::json!({
         "vehicle": vehicle,
         "dives_used": v.dives.len(),

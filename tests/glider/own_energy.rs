@@ -31,6 +31,21 @@ fn vehicle_and_validate(args: &[&str], logs: &str) -> (String, serde_json::Value
     (made, json(&stdout(&o)))
 }
 
+/// A `--json` report's accounting: dives read and used, the first skipped
+/// dive and a word of its reason.
+fn assert_accounting(j: &serde_json::Value, read: u64, used: u64, first: u64, why: &str) {
+    assert_eq!(
+        (j["dives_read"].as_u64(), j["dives_used"].as_u64()),
+        (Some(read), Some(used)),
+        "{j}"
+    );
+    assert_eq!(j["skipped"][0]["dive"], first, "{j}");
+    assert!(
+        j["skipped"][0]["reason"].as_str().unwrap().contains(why),
+        "{j}"
+    );
+}
+
 fn f(v: &serde_json::Value, k: &str) -> f64 {
     v[k].as_f64().unwrap_or_else(|| panic!("{k}: {v}"))
 }
@@ -48,16 +63,7 @@ fn sg249_from_its_own_nc_alone_predicts_its_dives() {
     assert!(with < 14.45, "{with} {v}");
     assert!(with < without, "{with} {without}");
     // Six dives read, five with measured energy; the first has no counter difference.
-    assert_eq!(v["dives_read"], 6);
-    assert_eq!(v["dives_used"], 5);
-    assert_eq!(v["skipped"][0]["dive"], 10);
-    assert!(
-        v["skipped"][0]["reason"]
-            .as_str()
-            .unwrap()
-            .contains("previous dive"),
-        "{v}"
-    );
+    assert_accounting(&v, 6, 5, 10, "previous dive");
 }
 
 #[test]
@@ -304,18 +310,7 @@ fn calibrate_accounts_for_every_dive_and_extrapolates_like_validate() {
     let v = sg249_cut_at(dir.path(), 975.0);
     let (code, j) = calibrate_json(logs.to_str().unwrap(), &v, &["--train-dives", "3"]);
     assert_eq!(code, 0, "{j}");
-    assert_eq!(
-        (j["dives_read"].clone(), j["dives_used"].clone()),
-        (6.into(), 5.into())
-    );
-    assert_eq!(j["skipped"][0]["dive"], 10);
-    assert!(
-        j["skipped"][0]["reason"]
-            .as_str()
-            .unwrap()
-            .contains("measured"),
-        "{j}"
-    );
+    assert_accounting(&j, 6, 5, 10, "measured");
     assert!(
         j["extrapolated"]
             .as_str()
@@ -347,6 +342,16 @@ fn calibrate_accounts_for_every_dive_and_extrapolates_like_validate() {
     assert!(!dir.path().join("n.json").exists());
 }
 
+/// The coefficient at `path` in a `calibrate --json` report.
+fn param<'a>(j: &'a serde_json::Value, path: &str) -> &'a serde_json::Value {
+    j["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|q| q["path"] == path)
+        .unwrap_or_else(|| panic!("{path}: {j}"))
+}
+
 /// Every power the device records give stays within 20 % of them; the
 /// report names the bounds and which bind.
 fn assert_within_records(j: &serde_json::Value) {
@@ -358,12 +363,7 @@ fn assert_within_records(j: &serde_json::Value) {
             fw >= 0.8 * rw * (1.0 - 1e-9) && fw <= 1.2 * rw * (1.0 + 1e-9),
             "{p}"
         );
-        let param = j["params"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|q| q["path"] == p["path"])
-            .unwrap();
+        let param = param(j, p["path"].as_str().unwrap());
         assert!(
             param["bounds_from"]
                 .as_str()
@@ -389,17 +389,12 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     assert_eq!(code, 0, "{j}");
     assert_within_records(&j);
     // The control power binds at the records' +20 % (the dives want more).
-    let control = j["params"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|q| q["path"] == "power.control_power_w")
-        .unwrap();
+    let control = param(&j, "power.control_power_w");
     assert_eq!(control["binds"], "upper", "{control}");
     // Measured: 6.60 % on the two later dives (5 % is not reached; the
     // unbounded fit reached 3.8 % with the comms power far past its records).
     let h = f(&j, "mape_held_out_pct");
-    assert!(h < 7.0, "{h}");
+    assert!((h - 6.60).abs() < 0.01, "{h}");
     // --bound says otherwise: its bound, not the records', and named so.
     let (code, j) = calibrate_json(
         logs.to_str().unwrap(),
@@ -407,12 +402,7 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
         &["--train-dives", "3", "--bound", "power.control_power_w=0:5"],
     );
     assert_eq!(code, 0, "{j}");
-    let control = j["params"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|q| q["path"] == "power.control_power_w")
-        .unwrap();
+    let control = param(&j, "power.control_power_w");
     assert_eq!(control["bounds_from"], "--bound", "{control}");
     assert_eq!(control["bounds"][1], 5.0, "{control}");
     // SG561: fitted on dives 3-6 (97-608 m), predicting 7-9 (603-901 m).
@@ -436,7 +426,7 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     // Measured: 13.20 % (23.20 % before the bands, with the control power
     // at 3.5 times its records); 5 % is not reached.
     let h = f(&j, "mape_held_out_pct");
-    assert!(h < 14.0, "{h}");
+    assert!((h - 13.20).abs() < 0.01, "{h}");
 }
 
 #[test]
