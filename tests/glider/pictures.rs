@@ -302,3 +302,246 @@ fn the_table_fits_100_columns_unless_wide_and_quiet_prints_nothing() {
     assert!(q.stdout.is_empty() && q.stderr.is_empty(), "{}", stderr(&q));
     assert!(p.exists());
 }
+
+/// The text elements of an SVG whose content is `label`: their x, px.
+fn svg_text_x(svg: &str, label: &str) -> Vec<f64> {
+    parse(svg)
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.text() == Some(label))
+        .filter_map(|n| n.attribute("x").and_then(|x| x.parse().ok()))
+        .collect()
+}
+
+/// Decodes a PNG file: (width, height, RGB pixels).
+fn png(path: &Path) -> image::RgbImage {
+    image::load_from_memory(&std::fs::read(path).unwrap())
+        .expect("a PNG that decodes")
+        .to_rgb8()
+}
+
+#[test]
+fn validate_figure_keeps_its_legend_beside_the_plot_in_png_and_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let sg = repo().join("tests/data/seaglider-sg561");
+    let v = repo().join("vehicles/seaglider.json");
+    for ext in ["png", "svg"] {
+        let f = dir.path().join(format!("v.{ext}"));
+        let o = run(&[
+            "validate",
+            s(&sg),
+            "--vehicle",
+            s(&v),
+            "--plot",
+            s(&f),
+            "-q",
+        ]);
+        assert!(f.exists(), "{}", stderr(&o));
+    }
+    // The 720 x 540 panel, the title's 40 px, and the 300 px legend column.
+    let img = png(&dir.path().join("v.png"));
+    assert_eq!(img.dimensions(), (1020, 580));
+    let svg = std::fs::read_to_string(dir.path().join("v.svg")).unwrap();
+    assert!(svg.contains("width=\"1020\"") && svg.contains("height=\"580\""));
+    // Every legend label starts right of the panel, where no point is.
+    for label in [
+        "model = measured",
+        "with DAC (V_r through the water)",
+        "without DAC (ground speed)",
+    ] {
+        let xs = svg_text_x(&svg, label);
+        assert_eq!(xs.len(), 1, "{label} once");
+        assert!(xs[0] > 720.0, "{label} at x {}", xs[0]);
+    }
+    // The PNG draws the legend there too: the filled blue point of "with
+    // DAC" (palette 0) in the column, and no white-only column.
+    let blue = (720..1020)
+        .flat_map(|x| (0..580).map(move |y| (x, y)))
+        .filter(|&(x, y)| img.get_pixel(x, y).0 == [0, 114, 178])
+        .count();
+    assert!(blue > 10, "{blue} legend pixels");
+}
+
+#[test]
+fn sweep_figure_has_one_legend_in_the_empty_cell_and_no_negative_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("f9.svg");
+    let o = run(&[
+        "sweep",
+        "--ground-speed",
+        "0.2",
+        "--current-north",
+        "-0.5:0.1:0.01",
+        "--gamma",
+        "15:45:5",
+        "--depth",
+        "200:1000:200",
+        "-o",
+        s(&dir.path().join("f9.csv")),
+        "--plot",
+        s(&f),
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&f).unwrap();
+    // Three 560 px columns and no legend column: the legend sits in the
+    // sixth cell (right of x = 1120, below the first row at 40 + 400).
+    assert!(svg.contains("width=\"1680\""), "{}", &svg[..200]);
+    let xs = svg_text_x(&svg, "|γ| = 20°");
+    assert_eq!(xs.len(), 1, "one legend");
+    assert!(xs[0] > 1120.0, "{xs:?}");
+    let doc = parse(&svg);
+    let ticks: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .collect();
+    assert!(
+        ticks.contains(&"0") && ticks.contains(&"-0.50"),
+        "{ticks:?}"
+    );
+    assert!(
+        ticks
+            .iter()
+            .all(|t| !(t.starts_with('-') && t.parse::<f64>() == Ok(0.0))),
+        "a negative zero tick"
+    );
+    let png_path = dir.path().join("f9.png");
+    let o = run(&[
+        "sweep",
+        "--depth",
+        "200:1000:200",
+        "--gamma",
+        "15:45:5",
+        "--speed",
+        "0.198:0.766:0.008",
+        "-o",
+        s(&dir.path().join("f8.csv")),
+        "--plot",
+        s(&png_path),
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(png(&png_path).dimensions(), (1680, 840));
+    let bytes = std::fs::metadata(&png_path).unwrap().len();
+    assert!(bytes < 200_000, "{bytes} bytes");
+}
+
+#[test]
+fn simulate_draws_depth_positive_down() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("s.svg");
+    let o = run(&[
+        "simulate",
+        "--speed",
+        "0.35",
+        "--gamma",
+        "25",
+        "--depth",
+        "500",
+        "--plot",
+        s(&f),
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&f).unwrap();
+    let doc = parse(&svg);
+    let y_of = |label: &str| -> f64 {
+        doc.descendants()
+            .find(|n| n.has_tag_name("text") && n.text() == Some(label))
+            .and_then(|n| n.attribute("y"))
+            .and_then(|y| y.parse().ok())
+            .unwrap_or_else(|| panic!("tick {label}"))
+    };
+    assert!(svg.contains(">depth (m)<") && !svg.contains("minus depth"));
+    assert!(!svg.contains(">-500<") && !svg.contains(">-250<"));
+    // 500 m is drawn below 100 m, in the depth panel (the top 340 px).
+    let (y100, y500) = (y_of("100"), y_of("500"));
+    assert!(y500 > y100 && y500 < 340.0, "{y100} {y500}");
+}
+
+#[test]
+fn currents_map_covers_the_routed_box_with_an_arrow_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, map) = (dir.path().join("c.csv"), dir.path().join("c.svg"));
+    let o = run(&[
+        "currents",
+        &mission("netcdf-route"),
+        "-o",
+        s(&csv),
+        "--plot",
+        s(&map),
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lats: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let lo = lats.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = lats.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // The routed detour reaches 35.86 N and its GGS2-style rival 35.83 N
+    // (docs/routing.md); the map read for the route's box spans both.
+    assert!(lo < 35.8 && hi > 36.3, "{lo} {hi}");
+    let svg = std::fs::read_to_string(&map).unwrap();
+    assert!(svg.contains(">arrow: current<"));
+    assert!(svg.contains(" m/s<"), "the key's speed");
+    assert!(svg.contains(">West<") && svg.contains(">East<"));
+}
+
+#[test]
+fn simulate_flies_the_planned_settings_of_a_leg() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = mission("norwegian-sea-seaglider");
+    let plan = dir.path().join("p.json");
+    let o = run(&["optimize", &m, "-q", "-o", s(&plan)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let p: Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    let o = run(&[
+        "simulate",
+        "--mission",
+        &m,
+        "--leg",
+        "2",
+        "--plan",
+        s(&plan),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    // The cycle flown is leg 2's: its depth, speeds and |gamma| as planned.
+    let (leg, flown) = (&p["legs"][1], &r["plan"]);
+    let f = |v: &Value| v.as_f64().unwrap();
+    assert_eq!(f(&flown["depth_m"]), f(&leg["depth_m"]));
+    for ph in ["descent", "ascent"] {
+        assert_eq!(f(&flown[ph]["speed_mps"]), f(&leg[ph]["speed_mps"]), "{ph}");
+        let (a, b) = (f(&flown[ph]["gamma_deg"]), f(&leg[ph]["gamma_deg"]));
+        assert!((a.abs() - b.abs()).abs() < 1e-9, "{ph}: {a} vs {b}");
+    }
+    // The settings come from the plan: giving them too is refused, as is
+    // a leg the plan does not have.
+    let o = run(&[
+        "simulate",
+        "--mission",
+        &m,
+        "--plan",
+        s(&plan),
+        "--speed",
+        "0.3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = run(&[
+        "simulate",
+        "--mission",
+        &m,
+        "--leg",
+        "99",
+        "--plan",
+        s(&plan),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // Without --plan the three settings are still required.
+    let o = run(&["simulate", "--speed", "0.3"]);
+    assert_eq!(o.status.code(), Some(2));
+}
