@@ -303,12 +303,22 @@ fn the_table_fits_100_columns_unless_wide_and_quiet_prints_nothing() {
     assert!(p.exists());
 }
 
-/// The text elements of an SVG whose content is `label`: their x, px.
-fn svg_text_x(svg: &str, label: &str) -> Vec<f64> {
+/// The SVG's text elements: (text trimmed, x, y), px.
+fn svg_texts(svg: &str) -> Vec<(String, f64, f64)> {
+    let num = |n: &roxmltree::Node, a: &str| n.attribute(a).and_then(|v| v.parse().ok());
     parse(svg)
         .descendants()
-        .filter(|n| n.has_tag_name("text") && n.text() == Some(label))
-        .filter_map(|n| n.attribute("x").and_then(|x| x.parse().ok()))
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| Some((n.text()?.trim().to_string(), num(&n, "x")?, num(&n, "y")?)))
+        .collect()
+}
+
+/// The x, px, of the SVG's text elements that read `label`.
+fn svg_text_x(svg: &str, label: &str) -> Vec<f64> {
+    svg_texts(svg)
+        .into_iter()
+        .filter(|t| t.0 == label)
+        .map(|t| t.1)
         .collect()
 }
 
@@ -389,12 +399,8 @@ fn sweep_figure_has_one_legend_in_the_empty_cell_and_no_negative_zero() {
     let xs = svg_text_x(&svg, "|γ| = 20°");
     assert_eq!(xs.len(), 1, "one legend");
     assert!(xs[0] > 1120.0, "{xs:?}");
-    let doc = parse(&svg);
-    let ticks: Vec<&str> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .filter_map(|n| n.text())
-        .collect();
+    let texts = svg_texts(&svg);
+    let ticks: Vec<&str> = texts.iter().map(|t| t.0.as_str()).collect();
     assert!(
         ticks.contains(&"0") && ticks.contains(&"-0.50"),
         "{ticks:?}"
@@ -444,16 +450,17 @@ fn simulate_draws_depth_positive_down() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let svg = std::fs::read_to_string(&f).unwrap();
-    let doc = parse(&svg);
+    let texts = svg_texts(&svg);
+    let has = |label: &str| texts.iter().any(|t| t.0 == label);
     let y_of = |label: &str| -> f64 {
-        doc.descendants()
-            .find(|n| n.has_tag_name("text") && n.text() == Some(label))
-            .and_then(|n| n.attribute("y"))
-            .and_then(|y| y.parse().ok())
+        texts
+            .iter()
+            .find(|t| t.0 == label)
+            .map(|t| t.2)
             .unwrap_or_else(|| panic!("tick {label}"))
     };
-    assert!(svg.contains(">depth (m)<") && !svg.contains("minus depth"));
-    assert!(!svg.contains(">-500<") && !svg.contains(">-250<"));
+    assert!(has("depth (m)") && !svg.contains("minus depth"));
+    assert!(!has("-500") && !has("-250"));
     // 500 m is drawn below 100 m, in the depth panel (the top 340 px).
     let (y100, y500) = (y_of("100"), y_of("500"));
     assert!(y500 > y100 && y500 < 340.0, "{y100} {y500}");
@@ -485,9 +492,14 @@ fn currents_map_covers_the_routed_box_with_an_arrow_key() {
     // (docs/routing.md); the map read for the route's box spans both.
     assert!(lo < 35.8 && hi > 36.3, "{lo} {hi}");
     let svg = std::fs::read_to_string(&map).unwrap();
-    assert!(svg.contains(">arrow: current<"));
-    assert!(svg.contains(" m/s<"), "the key's speed");
-    assert!(svg.contains(">West<") && svg.contains(">East<"));
+    let texts = svg_texts(&svg);
+    let has = |f: &dyn Fn(&str) -> bool| texts.iter().any(|t| f(&t.0));
+    assert!(has(&|t| t == "arrow: current"));
+    assert!(
+        has(&|t| t.ends_with(" m/s") && t.len() < 10),
+        "the key's speed"
+    );
+    assert!(has(&|t| t == "West") && has(&|t| t == "East"));
 }
 
 #[test]
