@@ -419,6 +419,7 @@ fn arrow_head(tail: (f64, f64), tip: (f64, f64), per_px: (f64, f64)) -> Option<V
     ])
 }
 
+// Long because: one arm per series style, each drawing and labelling it.
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,

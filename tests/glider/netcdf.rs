@@ -901,9 +901,10 @@ fn currents_writes_the_csv_and_a_map_of_the_forecast() {
         lines.next().unwrap(),
         "lat,lon,time,dac_east_mps,dac_north_mps,dac_speed_mps,water_depth_m"
     );
-    let m = load_mission(&mission, WaterUse::Track).unwrap();
+    // `currents` reads the water over the box a route search would.
+    let m = load_mission(&mission, WaterUse::Route).unwrap();
     let t = parse_rfc3339("2025-12-24T12:00:00Z").unwrap();
-    let (mut land, mut water) = (0, 0);
+    let (mut land, mut water, mut coast) = (0, 0, 0);
     for l in lines {
         let f: Vec<&str> = l.split(',').collect();
         assert_eq!(f[2], "2025-12-24T12:00:00Z");
@@ -922,7 +923,12 @@ fn currents_writes_the_csv_and_a_map_of_the_forecast() {
             }
             _ => 300.0,
         };
-        let c = m.mission.ocean.field.dac_at(lat, lon, cap, t).unwrap();
+        // Coast nodes over a known floor (more of them in the route's box)
+        // have no field DAC to compare with: counted, not compared.
+        let Some(c) = m.mission.ocean.field.dac_at(lat, lon, cap, t) else {
+            coast += 1;
+            continue;
+        };
         let e: f64 = f[3].parse().unwrap();
         let n: f64 = f[4].parse().unwrap();
         assert!(
@@ -930,7 +936,10 @@ fn currents_writes_the_csv_and_a_map_of_the_forecast() {
             "{l}"
         );
     }
-    assert!(land > 0 && water > 100, "{land} {water}");
+    assert!(
+        land > 0 && water > 100 && coast * 10 < water,
+        "{land} {water} {coast}"
+    );
     // A bad map name or a moment before the forecast: exit 2, nothing written.
     let svg = dir.path().join("map.gif");
     let o = run(&[
