@@ -50,9 +50,10 @@ fn uniform_current_fronts_are_circles_displaced_by_the_drift_within_one_cell() {
             let d = (x, y - 20_000.0);
             let exact = zermelo_uniform_s(d, w, v);
             let t = r.arrive_s[n];
-            // No lattice path beats the exact least time.
+            // No lattice path beats the exact least time (to rounding: a
+            // path along one lattice direction is exact, 1e-9 apart).
             assert!(
-                t >= exact - 1e-6,
+                t >= exact * (1.0 - 1e-6),
                 "node {d:?}: lattice {t} s < exact {exact} s"
             );
             // The front: the disc of radius v T round the start plus the
@@ -71,6 +72,7 @@ fn uniform_current_fronts_are_circles_displaced_by_the_drift_within_one_cell() {
                 assert!(from_centre <= v * horizon + 1e-6);
             }
         }
-        assert!(checked > 1000 && inside >= checked, "{checked} {inside}");
+        // pi (V T - cell)^2 / cell^2 nodes: 302 at 6 h, 909 at 10 h.
+        assert!(checked > 250 && inside >= checked, "{checked} {inside}");
     }
 }
