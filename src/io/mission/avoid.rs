@@ -26,15 +26,19 @@ const SWAP_FAR_M: f64 = 1_000_000.0;
 pub struct CornerSpec {
     /// Latitude, degrees north.
     #[serde(default)]
+    #[schemars(range(min = -90.0, max = 90.0))]
     pub lat: Option<f64>,
     /// Longitude, degrees east.
     #[serde(default)]
+    #[schemars(range(min = -180.0, max = 360.0))]
     pub lon: Option<f64>,
     /// Local north coordinate, m.
     #[serde(default)]
+    #[schemars(range(min = -super::MAX_LOCAL_M, max = super::MAX_LOCAL_M))]
     pub x_m: Option<f64>,
     /// Local east coordinate, m.
     #[serde(default)]
+    #[schemars(range(min = -super::MAX_LOCAL_M, max = super::MAX_LOCAL_M))]
     pub y_m: Option<f64>,
 }
 
