@@ -202,7 +202,11 @@ fn check(ecm: &Ecm, n: usize, seed: u64, wide: bool) -> (usize, usize) {
 /// density table (to 1200 m), and the Seaglider.
 pub(crate) fn models() -> [Ecm; 4] {
     let petrel = Vehicle::petrel_ii();
-    let seaglider = Vehicle::builtin("seaglider").unwrap();
+    // SG561 with its VBD range (0.42 kg), not the built-in's MAX_BUOY cap
+    // (0.1542 kg): under the cap only 3.5 % of the random grids are
+    // feasible, too few to exercise both sides of the boundary.
+    let mut seaglider = Vehicle::builtin("seaglider").unwrap();
+    seaglider.limits.ballast_max_kg = 0.42;
     let table = DensityModel::Table(DensityTable {
         depth_m: vec![0.0, 100.0, 400.0, 1200.0],
         density_kg_per_m3: vec![1021.0, 1024.5, 1027.0, 1031.0],
