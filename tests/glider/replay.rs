@@ -202,8 +202,15 @@ fn comet_replay_plans_below_the_pilots_settings_on_every_leg() {
         );
         let track = f(l, &["model", "on_track", "energy_j"]);
         assert!(f(l, &["plan", "energy_j"]) < track, "{l}");
-        assert!(f(l, &["pilot", "cycles"]) > 1.0, "{l}");
     }
+    // A segment is several yos (the first, 18 min, one).
+    assert!(legs.iter().all(|l| f(l, &["pilot", "cycles"]) >= 1.0));
+    assert!(
+        legs.iter()
+            .filter(|l| f(l, &["pilot", "cycles"]) > 1.0)
+            .count()
+            >= 5
+    );
     let t = &r["totals"];
     assert!(f(t, &["model_mape_pct"]) < 5.0, "{t}");
     assert!(f(t, &["saving_pct"]) > 30.0, "{t}");
