@@ -203,7 +203,7 @@ fn comet_replay_plans_below_the_pilots_settings_on_every_leg() {
         let track = f(l, &["model", "on_track", "energy_j"]);
         assert!(f(l, &["plan", "energy_j"]) < track, "{l}");
     }
-    // A segment is several yos (the first, 18 min, one).
+    // A segment is several yos (the first and the last, short, one each).
     assert!(legs.iter().all(|l| f(l, &["pilot", "cycles"]) >= 1.0));
     assert!(
         legs.iter()
