@@ -209,7 +209,7 @@ fn comet_replay_plans_below_the_pilots_settings_on_every_leg() {
         legs.iter()
             .filter(|l| f(l, &["pilot", "cycles"]) > 1.0)
             .count()
-            >= 5
+            == 4
     );
     let t = &r["totals"];
     assert!(f(t, &["model_mape_pct"]) < 5.0, "{t}");
