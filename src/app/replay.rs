@@ -281,7 +281,7 @@ impl ReplayReport {
         }
         let _ = writeln!(
             s,
-            "{:>5} {:>7} {:>6} {:>5} {:>6} | {:>9} {:>7} | {:>9} {:>7} {:>6} {:>9} | {:>9} {:>7} {:>5} {:>5} {:>6} | {:>7} {:<9} {}",
+            "{:>5} {:>7} {:>6} {:>5} {:>6} | {:>9} {:>7} | {:>9} {:>7} {:>6} {:>9} | {:>9} {:>7} {:>5} {:>5} {:>6} | {:>7} {:<9} binding",
             "dive",
             "km",
             "DAC",
@@ -300,7 +300,6 @@ impl ReplayReport {
             "z m",
             "save %",
             "shown",
-            "binding"
         );
         for l in &self.replay.legs {
             let dac = l.dac.north_mps.hypot(l.dac.east_mps);
