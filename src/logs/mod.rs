@@ -12,8 +12,8 @@ pub mod flown;
 pub mod geo;
 pub mod misfit;
 pub mod own_vehicle;
-pub mod slocum_envelope;
 pub mod replay;
+pub mod slocum_envelope;
 pub mod validate;
 
 pub use calibrate::{CalibrationOptions, CalibrationReport, FitStatus, calibrate};

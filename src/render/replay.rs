@@ -46,6 +46,8 @@ pub fn replay_figure(vehicle: &str, r: &Replay) -> Figure {
         title: format!("{vehicle}: energy per km made good"),
         columns: 1,
         panel_px: (960, 560),
+        // Beside the plot, so the legend never hides a leg's points.
+        shared_legend: true,
         panels: vec![Panel {
             title: subtitle,
             x_label: "distance made good from the first fix (km)".into(),
@@ -69,15 +71,16 @@ pub fn replay_figure(vehicle: &str, r: &Replay) -> Figure {
                     style: SeriesStyle::LinePoints,
                     color: 2,
                 },
-                // Room above the lines for the legend, and the axis from 0.
+                // The axis from 0, with a little room above the highest point.
                 Series {
                     label: String::new(),
-                    points: vec![(0.0, 0.0), (km, 1.45 * hi)],
+                    points: vec![(0.0, 0.0), (km, 1.05 * hi)],
                     style: SeriesStyle::Room,
                     color: 0,
                 },
             ],
             equal_aspect: false,
+            y_down: false,
         }],
     }
 }
