@@ -11,6 +11,7 @@ use super::export::ExportFormat;
 use super::{CliError, ModelKind, check_range, declare_inputs, print_stdout};
 use crate::app::diff::value_diff;
 use crate::app::export::export_text;
+use crate::app::optimize::{PlanFiles, plan_files};
 use crate::app::replan::{
     DEFAULT_DIVES_MEASURED, DEFAULT_RESERVE_FRACTION, ReplanRequest, deployment_endurance,
     endurance_line, replan, summary_line,
@@ -45,6 +46,13 @@ pub struct ReplanArgs {
     /// plan already there is refused.
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Draw the map of the re-plan (.svg or .png), as `optimize --plot`.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Write the re-plan's HTML report (warnings first, map, leg table), as
+    /// `optimize --report`.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
     /// Print the plan JSON on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -186,6 +194,24 @@ fn replan_once(
     declare_inputs(&mut outs, std::slice::from_ref(&a.logs));
     if let Some(id) = outs.reserve_opt("--output", a.output.as_deref())? {
         outs.put(id, text.as_bytes())?;
+    }
+    // The map and the report are those of `optimize`, of the re-plan.
+    let want = PlanFiles {
+        plot: a.plot.clone(),
+        report: a.report.clone(),
+        mission_file: a.mission.display().to_string(),
+        ..PlanFiles::default()
+    };
+    let pictures = [("--plot", &a.plot), ("--report", &a.report)];
+    if pictures.iter().any(|(_, p)| p.is_some()) {
+        let json = serde_json::to_value(&r.doc).map_err(|e| CliError::Output(e.to_string()))?;
+        for (kind, bytes) in plan_files(&want, &r.loaded, &r.plan, &json)? {
+            let flag = super::plan_file_flag(kind);
+            if let Some((_, Some(path))) = pictures.iter().find(|(f, _)| *f == flag) {
+                let id = outs.reserve(flag, path)?;
+                outs.put(id, &bytes)?;
+            }
+        }
     }
     if let Some(dir) = &a.export
         && !exports.is_empty()

@@ -345,12 +345,66 @@ fn summary(o: &mut String, r: &ReportInput) {
             );
         }
     }
+    for (k, v) in replanned_rows(&j["replanned_from"]) {
+        let _ = writeln!(o, "<tr><td>{}</td><td>{}</td></tr>", esc(k), esc(&v));
+    }
     let _ = writeln!(
         o,
         "<tr><td>mission file</td><td>{}</td></tr>\n</table>\n</section>",
         esc(r.mission_file)
     );
     let _ = r.plan;
+}
+
+/// The summary rows of a re-plan (`replanned_from`; none for a plan made
+/// before launch): the surfacing it starts at, the waypoints it dropped,
+/// each pack's battery, and whether the dives corrected the forecast.
+fn replanned_rows(r: &Value) -> Vec<(&'static str, String)> {
+    let Some(dive) = r["dive"].as_u64() else {
+        return Vec::new();
+    };
+    let num = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
+    let mut rows = vec![(
+        "re-planned from",
+        format!(
+            "dive {dive} ({}), {} at {:.5}°N {:.5}°E",
+            r["file"].as_str().unwrap_or("?"),
+            r["time"].as_str().unwrap_or("?"),
+            num(&r["fix"]["lat_deg"]),
+            num(&r["fix"]["lon_deg"]),
+        ),
+    )];
+    let reached: Vec<&str> = r["reached"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    if !reached.is_empty() {
+        rows.push(("waypoints reached", reached.join(", ")));
+    }
+    for p in r["packs"].as_array().into_iter().flatten() {
+        rows.push((
+            "battery",
+            format!(
+                "{}: used {:.3} of {:.0} Ah, {:.2} Ah left above the {:.0} % reserve",
+                p["pack"].as_str().unwrap_or("?"),
+                num(&p["used_ah"]),
+                num(&p["capacity_ah"]),
+                num(&p["left_ah"]),
+                100.0 * num(&r["reserve_fraction"]),
+            ),
+        ));
+    }
+    let c = &r["current_correction"];
+    if c["applied"] == true {
+        rows.push((
+            "forecast corrected",
+            format!(
+                "by {} dives' measured currents (L {} km, T {} d)",
+                c["dives_used"], c["length_km"], c["time_days"]
+            ),
+        ));
+    }
+    rows
 }
 
 /// Column headings of the leg table (units in them).

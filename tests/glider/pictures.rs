@@ -34,7 +34,7 @@ fn parse(text: &str) -> roxmltree::Document<'_> {
 /// The report's structure that keeps it inside 1280 px: every table of
 /// more than six columns sits in a `div.wide` (which scrolls by itself:
 /// `overflow-x: auto`), and the leg table's energy is its fourth column.
-fn check_report_fits(text: &str) {
+pub(crate) fn check_report_fits(text: &str) {
     assert!(
         text.contains(".wide { overflow-x: auto; max-width: 100%; }"),
         "the wide box scrolls"

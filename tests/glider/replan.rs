@@ -663,3 +663,89 @@ fn currents_with_logs_shows_the_corrected_field() {
     assert!(off > 0.2 && off < 0.35, "{off}");
     assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
 }
+
+/// `replan --report --plot`: the report of the re-plan is the one
+/// `optimize` writes (it fits 1280 px, energy first), with the re-plan's
+/// warnings in it; the map is a PNG; both are written with the plan.
+#[test]
+fn replan_writes_the_report_and_map_of_the_replan() {
+    let dir = tempfile::tempdir().unwrap();
+    let logs = dir.path().join("logs");
+    std::fs::create_dir(&logs).unwrap();
+    for &(id, ..) in &DIVES {
+        copy_dive(id, &logs);
+    }
+    let m = mission(dir.path(), r#"{"minimize": "energy"}"#);
+    let (plan, html, png) = (
+        dir.path().join("plan.json"),
+        dir.path().join("r.html"),
+        dir.path().join("map.png"),
+    );
+    let o = replan(
+        &m,
+        &logs,
+        &[
+            "--output",
+            plan.to_str().unwrap(),
+            "--report",
+            html.to_str().unwrap(),
+            "--plot",
+            png.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&html).unwrap();
+    super::pictures::check_report_fits(&text);
+    let html_doc = roxmltree::Document::parse_with_options(
+        &text,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // The report's leg table is the re-plan's: one row per leg of plan.json,
+    // the first from the surfacing.
+    let legs = doc["legs"].as_array().unwrap();
+    let rows = html_doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("legs"))
+        .expect("leg table")
+        .descendants()
+        .filter(|n| n.has_tag_name("tr"))
+        .count();
+    assert_eq!(rows, legs.len() + 1, "a header row and one per leg");
+    assert!(
+        text.contains("surfacing"),
+        "the first leg starts at the surfacing"
+    );
+    // The summary says where the re-plan starts, what it dropped and the
+    // battery (SG561 dive 9: M1 reached, 2.319 of 350 Ah used by its log).
+    let from = &doc["replanned_from"];
+    assert_eq!(from["dive"], 9);
+    assert!(
+        text.contains("<td>re-planned from</td><td>dive 9 ("),
+        "{text}"
+    );
+    assert!(text.contains("<td>waypoints reached</td><td>M1</td>"));
+    assert!(text.contains("24V: used 2.319 of 350 Ah"));
+    let warnings = doc["warnings"].as_array().unwrap();
+    // The report's warning box lists exactly the plan's warnings, in order.
+    // (SG561's re-plan warns of nothing: then there is no box at all; the
+    // box's text is tested on the forecast reports in pictures.rs.)
+    let shown: Vec<&str> = html_doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("warnings"))
+        .map(|b| {
+            b.descendants()
+                .filter(|n| n.has_tag_name("li"))
+                .map(|n| n.text().unwrap_or(""))
+                .collect()
+        })
+        .unwrap_or_default();
+    let want: Vec<&str> = warnings.iter().map(|w| w.as_str().unwrap()).collect();
+    assert_eq!(shown, want);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+}
