@@ -15,6 +15,7 @@ g optimize missions/norwegian-sea-seaglider.json --plot "$out/optimize-map.png" 
 g optimize missions/netcdf-forecast.json --plot "$out/optimize-forecast-map.png" --report "$tmp/forecast.html" || true
 g route missions/netcdf-route.json --plot "$out/route-map.png" --report "$tmp/route.html"
 g currents missions/netcdf-route.json --plot "$out/currents.png"
+g currents missions/norwegian-sea-seaglider.json --logs tests/data/seaglider-sg561 --plot "$out/currents-logs.png"
 g dac tests/data/seaglider-sg561 --vehicle vehicles/seaglider.json --plot "$out/dac.png"
 g validate tests/data/seaglider-sg561 --vehicle vehicles/seaglider.json --plot "$out/validate.png"
 g replay tests/data/slocum-comet/raw --vehicle slocum-g2 --plot "$out/replay.png"

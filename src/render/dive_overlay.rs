@@ -55,11 +55,26 @@ fn arrow(at: (f64, f64), c: (f64, f64), vmax: f64, len: f64, kx: f64) -> [Vec<(f
     [vec![at, tip], head(2.7), head(-2.7)]
 }
 
+impl OverlaidMap {
+    /// Height of the key's band below the map, px: a line per key entry.
+    fn key_band_px(&self) -> u32 {
+        match self.overlay.key.len() {
+            0 => 0,
+            n => 18 * n as u32 + 12,
+        }
+    }
+}
+
 impl Drawing for OverlaidMap {
     fn size_px(&self) -> (u32, u32) {
-        self.map.size_px()
+        let (w, h) = self.map.size_px();
+        (w, h + self.key_band_px())
     }
     fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
+        // The map at its own size (true aspect), the key in a band below it,
+        // so the key never covers a dive or the field.
+        let (root, band) = root.split_vertically(self.map.size_px().1);
+        let root = &root;
         self.map.render(root)?;
         let e = RenderError::draw::<DB::ErrorType>;
         let (area, xr, yr, vmax) = map_frame(&self.map, root);
@@ -117,25 +132,11 @@ impl Drawing for OverlaidMap {
                     .map(|&(at, _)| Circle::new(at, 3, orange.filled())),
             )
             .map_err(e)?;
+        band.fill(&WHITE).map_err(e)?;
         let key_style = ("sans-serif", 14).into_font().color(&BLACK);
-        let widest = self
-            .overlay
-            .key
-            .iter()
-            .map(|l| l.chars().count())
-            .max()
-            .unwrap_or(0);
-        if widest > 0 {
-            let bottom = 18 + 18 * self.overlay.key.len() as i32;
-            area.draw(&Rectangle::new(
-                [(94, 4), (104 + 8 * widest as i32, bottom)],
-                WHITE.mix(0.85).filled(),
-            ))
-            .map_err(e)?;
-        }
         for (k, line) in self.overlay.key.iter().enumerate() {
-            let y = 14 + 18 * k as i32;
-            area.draw(&Text::new(line.clone(), (100, y), key_style.clone()))
+            let y = 4 + 18 * k as i32;
+            band.draw(&Text::new(line.clone(), (100, y), key_style.clone()))
                 .map_err(e)?;
         }
         Ok(())
