@@ -28,18 +28,25 @@ pub fn replay_figure(vehicle: &str, r: &Replay) -> Figure {
         }
     }
     let subtitle = match r.totals() {
-        Some(t) => format!(
-            "{} legs, {:.1} km; plan {:+.1} % of the model's energy ({}: model MAPE {:.1} %)",
-            t.legs,
-            t.length_m / 1e3,
-            -t.saving_pct(),
-            if t.saving_shown() {
-                "shown"
+        Some(t) => {
+            let s = t.saving_pct();
+            let verdict = if s >= 0.0 {
+                format!("the plan saves {s:.1} % of the model's energy")
             } else {
-                "not shown"
-            },
-            t.model_mape_pct,
-        ),
+                format!("the plan costs {:.1} % more", -s)
+            };
+            format!(
+                "{} legs, {:.1} km: {verdict} ({}; model MAPE {:.1} %)",
+                t.legs,
+                t.length_m / 1e3,
+                if t.saving_shown() {
+                    "shown"
+                } else {
+                    "not shown"
+                },
+                t.model_mape_pct,
+            )
+        }
         None => "no leg could be planned".into(),
     };
     Figure {
