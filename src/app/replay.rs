@@ -462,6 +462,17 @@ impl ReplayReport {
         })
     }
 
+    /// The HTML report (`--report`): notes, totals, the figure, the legs.
+    pub fn report_html(&self) -> Result<String, AppError> {
+        let fig = crate::render::replay::replay_figure(&self.vehicle, &self.replay);
+        crate::render::replay_report::replay_report(&self.json(), &fig).map_err(|e| {
+            AppError::Output {
+                file: "the replay report".into(),
+                message: e.to_string(),
+            }
+        })
+    }
+
     /// The figure (`--plot`), encoded as `path`'s extension says.
     pub fn plot(&self, path: &Path) -> Result<Vec<u8>, AppError> {
         let fig = crate::render::replay::replay_figure(&self.vehicle, &self.replay);

@@ -32,6 +32,10 @@ pub struct ReplayArgs {
     /// deployment (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// Write a self-contained HTML report (notes, totals and the verdict on
+    /// the saving, the figure, the leg table).
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
     /// Print the result as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -58,6 +62,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
+    let out_report = outs.reserve_opt("--report", a.report.as_deref())?;
     let vehicle = load_vehicle(&a.vehicle, None)?;
     let angle = a.logs.angle_source(Some(&vehicle))?;
     let dives = a.logs.read()?;
@@ -91,10 +96,13 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     if let (Some(id), Some(p)) = (out_plot, &a.plot) {
         outs.put(id, &report.plot(p)?)?;
     }
+    if let Some(id) = out_report {
+        outs.put(id, report.report_html()?.as_bytes())?;
+    }
     outs.commit()?;
     if !a.quiet {
         print_stdout(&text)?;
     }
-    super::say_wrote(a.quiet, &[&a.output, &a.plot]);
+    super::say_wrote(a.quiet, &[&a.output, &a.plot, &a.report]);
     Ok(())
 }

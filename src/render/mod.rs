@@ -9,6 +9,7 @@ pub mod map;
 pub mod plot;
 pub mod png_text;
 pub mod replay;
+pub mod replay_report;
 pub mod report_html;
 pub mod simulation;
 

@@ -176,7 +176,7 @@ fn place(v: &Value) -> String {
     }
 }
 
-const STYLE: &str = "
+pub(super) const STYLE: &str = "
 body { font-family: 'DejaVu Sans', Verdana, Arial, sans-serif; margin: 24px auto; max-width: 1320px; color: #1a1a1a; padding: 0 16px; }
 h1 { font-size: 26px; margin: 0 0 4px 0; }
 h2 { font-size: 19px; margin: 28px 0 8px 0; border-bottom: 1px solid #ccc; padding-bottom: 4px; }

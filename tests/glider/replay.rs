@@ -288,3 +288,78 @@ fn bad_replay_inputs_exit_2_naming_them() {
     assert!(stderr(&o).contains("speed_mps"), "{}", stderr(&o));
     assert!(!csv.exists());
 }
+
+/// `replay --report`: the notes (skipped dives) first, the totals as
+/// `--json` gives them, one row per leg with energy first, and the leg
+/// table inside a box that scrolls by itself (so the page fits 1280 px).
+#[test]
+fn replay_report_shows_the_notes_totals_and_legs_of_the_json() {
+    let d = shared_data().join("slocum-comet/raw");
+    let r = replay_json(&[d.to_str().unwrap(), "--vehicle", "slocum-g2"]);
+    let dir = tempfile::tempdir().unwrap();
+    let html = dir.path().join("replay.html");
+    let o = run(&[
+        "replay",
+        d.to_str().unwrap(),
+        "--vehicle",
+        "slocum-g2",
+        "--report",
+        html.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&html).unwrap();
+    let doc = roxmltree::Document::parse_with_options(
+        &text,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    )
+    .expect("well-formed XHTML");
+    let notes: Vec<&str> = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("warnings"))
+        .expect("the notes box")
+        .descendants()
+        .filter(|n| n.has_tag_name("li"))
+        .filter_map(|n| n.text())
+        .collect();
+    for s in r["skipped"].as_array().unwrap() {
+        let want = format!(
+            "dive {} skipped: {}",
+            s["dive"],
+            s["reason"].as_str().unwrap()
+        );
+        assert!(notes.contains(&want.as_str()), "{want:?} not in {notes:?}");
+    }
+    let measured_kj = f(&r, &["totals", "measured_j"]) / 1e3;
+    assert!(
+        text.contains(&format!("<td>{measured_kj:.1} kJ</td>")),
+        "total measured"
+    );
+    let legs = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("legs"))
+        .expect("leg table");
+    assert_eq!(
+        legs.parent_element().and_then(|p| p.attribute("class")),
+        Some("wide"),
+        "the leg table scrolls in its own box"
+    );
+    let rows: Vec<_> = legs
+        .descendants()
+        .filter(|n| n.has_tag_name("tr"))
+        .collect();
+    assert_eq!(rows.len(), r["legs"].as_array().unwrap().len() + 1);
+    let heads: Vec<&str> = rows[0].children().filter_map(|c| c.text()).collect();
+    assert_eq!(
+        &heads[..4],
+        ["dive", "measured (kJ)", "model (kJ)", "plan (kJ)"]
+    );
+    // The first leg's measured energy, as the JSON has it.
+    let first: Vec<&str> = rows[1].children().filter_map(|c| c.text()).collect();
+    let want = f(&r["legs"][0], &["measured", "energy_j"]) / 1e3;
+    assert_eq!(first[1], format!("{want:.2}"));
+    assert!(text.contains("<svg"), "the figure is drawn in");
+}
