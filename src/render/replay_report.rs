@@ -17,6 +17,18 @@ fn num(v: &Value, k: f64, d: usize) -> String {
         .map_or("-".to_string(), |x| format!("{:.*}", d, x * k))
 }
 
+/// The strings of a JSON array, joined by "; " (none: empty).
+fn joined(v: &Value) -> String {
+    v.as_array()
+        .map(|b| {
+            b.iter()
+                .filter_map(Value::as_str)
+                .collect::<Vec<_>>()
+                .join("; ")
+        })
+        .unwrap_or_default()
+}
+
 /// The report of `json` (what `replay --json` prints) with `figure` drawn in.
 pub fn replay_report(json: &Value, figure: &Figure) -> Result<String, RenderError> {
     let mut o = String::new();
@@ -161,26 +173,10 @@ fn legs(o: &mut String, legs: &[Value]) {
                     num(&p["descent"]["gamma_deg"], 1.0, 1)
                 ),
                 num(&p["depth_m"], 1.0, 0),
-                esc(&p["binding"]
-                    .as_array()
-                    .map(|b| {
-                        b.iter()
-                            .filter_map(Value::as_str)
-                            .collect::<Vec<_>>()
-                            .join("; ")
-                    })
-                    .unwrap_or_default()),
+                esc(&joined(&p["binding"])),
             ]
         };
-        let outside = l["pilot"]["outside_limits"]
-            .as_array()
-            .map(|b| {
-                b.iter()
-                    .filter_map(Value::as_str)
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            })
-            .unwrap_or_default();
+        let outside = joined(&l["pilot"]["outside_limits"]);
         let saving = match l["saving_shown"].as_bool() {
             Some(false) => format!("{} (not shown)", num(&l["saving_pct"], 1.0, 1)),
             _ => num(&l["saving_pct"], 1.0, 1),

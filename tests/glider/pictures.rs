@@ -20,7 +20,7 @@ fn mission(name: &str) -> String {
         .to_string()
 }
 
-fn parse(text: &str) -> roxmltree::Document<'_> {
+pub(crate) fn parse(text: &str) -> roxmltree::Document<'_> {
     roxmltree::Document::parse_with_options(
         text,
         roxmltree::ParsingOptions {

@@ -697,14 +697,7 @@ fn replan_writes_the_report_and_map_of_the_replan() {
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
     let text = std::fs::read_to_string(&html).unwrap();
     super::pictures::check_report_fits(&text);
-    let html_doc = roxmltree::Document::parse_with_options(
-        &text,
-        roxmltree::ParsingOptions {
-            allow_dtd: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let html_doc = super::pictures::parse(&text);
     // The report's leg table is the re-plan's: one row per leg of plan.json,
     // the first from the surfacing.
     let legs = doc["legs"].as_array().unwrap();

@@ -309,14 +309,7 @@ fn replay_report_shows_the_notes_totals_and_legs_of_the_json() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = std::fs::read_to_string(&html).unwrap();
-    let doc = roxmltree::Document::parse_with_options(
-        &text,
-        roxmltree::ParsingOptions {
-            allow_dtd: true,
-            ..Default::default()
-        },
-    )
-    .expect("well-formed XHTML");
+    let doc = super::pictures::parse(&text);
     let notes: Vec<&str> = doc
         .descendants()
         .find(|n| n.attribute("id") == Some("warnings"))
