@@ -11,13 +11,16 @@
 //! linear in time between them, holding the first and last step outside.
 //! Fields without a time axis answer the same at every moment. The sea
 //! floor ([`SeaFloor`]) says how deep the water is and where the land is;
-//! an [`Ocean`] holds a mission's field and floor as one value.
+//! an [`Ocean`] holds a mission's field and floor as one value; an
+//! [`Ensemble`] holds several oceans (forecast members) with weights.
 
 pub mod correct;
+pub mod ensemble;
 mod floor;
 mod ocean;
 mod series;
 
+pub use ensemble::{Ensemble, EnsembleError, Member};
 pub use floor::{SeaFloor, Water};
 pub use ocean::Ocean;
 pub use series::FieldSeries;

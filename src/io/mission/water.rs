@@ -7,15 +7,19 @@ use std::path::{Path, PathBuf};
 
 use super::spec::MissionSpec;
 use super::{BathymetrySpec, CurrentSpec, NetcdfSpec, load_grid};
-use crate::current::{Current, CurrentField, DepthProfile, Frame, Ocean, SeaFloor};
+use crate::current::{Current, CurrentField, DepthProfile, Ensemble, Frame, Ocean, SeaFloor};
 use crate::io::{IoError, netcdf};
 use crate::plan::WaterArea;
 
 /// A mission's water and where it came from.
 #[derive(Debug, Clone)]
 pub struct MissionWater {
-    /// The field, the floor and the clearance.
+    /// The field, the floor and the clearance; for an ensemble source,
+    /// the members' weighted mean ([`Ensemble::mean_ocean`]).
     pub ocean: Ocean,
+    /// The members, when the current is an ensemble (a list of sources or
+    /// a NetCDF file with a member dimension); `None` for one source.
+    pub ensemble: Option<Ensemble>,
     /// What the current (and bathymetry) were read from, for plan.json.
     pub source: serde_json::Value,
     /// What the readers say (assumed units, a start past the forecast).
@@ -63,6 +67,7 @@ impl MissionSpec {
                 altitude_m: self.altitude_m,
             },
             source: serde_json::json!({ "kind": current_kind(&self.current) }),
+            ensemble: None,
             warnings: Vec::new(),
             files: Vec::new(),
         };
