@@ -32,6 +32,31 @@ pub struct LoadedMission {
     /// The other files the mission read (its vehicle and grid files), so
     /// that no output overwrites them.
     pub files: Vec<PathBuf>,
+    /// With an ensemble current: its members, each with the mission's
+    /// legs built in its own ocean (`mission.ocean` is their mean).
+    pub ensemble: Option<LoadedEnsemble>,
+}
+
+/// An ensemble mission's members as the planner asks them.
+#[derive(Debug, Clone)]
+pub struct LoadedEnsemble {
+    /// The members (names, weights, oceans).
+    pub members: crate::current::Ensemble,
+    /// The mission in each member's ocean, in member order.
+    pub missions: Vec<Mission>,
+    /// What the plan asks of the members.
+    pub goal: crate::plan::ensemble::RobustGoal,
+}
+
+impl LoadedEnsemble {
+    /// The members' names, in order.
+    pub fn names(&self) -> Vec<String> {
+        self.members
+            .members()
+            .iter()
+            .map(|m| m.name.clone())
+            .collect()
+    }
 }
 
 impl LoadedMission {
@@ -77,6 +102,10 @@ pub fn build_with(
     let area = WaterArea::of(&spec.positions(), use_, spec.route);
     let mut water = spec.read_water(&area)?;
     edit(&mut water.ocean)?;
+    let ensemble = match water.ensemble.take() {
+        Some(members) => Some(member_missions(&spec, members)?),
+        None => None,
+    };
     let mission = Mission::build(spec.mission_input(water.ocean)).map_err(|e| spec.explain(e))?;
     spec.check_built(&mission)?;
     let MissionSpec {
@@ -97,5 +126,42 @@ pub fn build_with(
         current_source: water.source,
         warnings,
         files,
+        ensemble,
+    })
+}
+
+/// The mission's legs built in each member's ocean; a member that does
+/// not cover them is an error naming it.
+fn member_missions(
+    spec: &MissionSpec,
+    members: crate::current::Ensemble,
+) -> Result<LoadedEnsemble, IoError> {
+    let missions = members
+        .members()
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
+            Mission::build(spec.mission_input((*m.ocean).clone())).map_err(|e| {
+                match spec.explain(e) {
+                    IoError::Invalid {
+                        file,
+                        line,
+                        message,
+                        ..
+                    } => IoError::Invalid {
+                        file,
+                        line,
+                        path: format!("current.ensemble[{k}]"),
+                        message: format!("current.ensemble[{k}] ({}): {message}", m.name),
+                    },
+                    other => other,
+                }
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(LoadedEnsemble {
+        goal: spec.goal.unwrap_or_default(),
+        members,
+        missions,
     })
 }

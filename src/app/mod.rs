@@ -6,6 +6,7 @@
 pub mod correct;
 pub mod currents;
 pub mod diff;
+pub mod ensemble;
 mod error;
 pub mod export;
 pub mod mission;

@@ -51,8 +51,20 @@ pub fn plan_document(
         .map_err(|e| AppError::Allocation(e.to_string()))?;
     // The loader's warnings (assumed units, a start past the forecast) first.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
+    let mut ensemble_doc = None;
+    if loaded.ensemble.is_some() {
+        // Against the members: the mean field's plan is one candidate.
+        let mut cands = super::ensemble::optimize_candidates(model, loaded, plan)?;
+        for c in cands.iter_mut().skip(1) {
+            super::ensemble::with_loader_warnings(loaded, &mut c.plan);
+        }
+        let (chosen, d) = super::ensemble::choose_candidate(model, loaded, cands)?;
+        plan = chosen.plan;
+        ensemble_doc = Some(d);
+    }
     let mut doc = plan_doc(&plan, &loaded.vehicle.name, model.kind().name());
     doc.current_source = Some(loaded.current_source_doc()?);
+    doc.ensemble = ensemble_doc;
     Ok((plan, doc))
 }
 

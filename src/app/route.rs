@@ -103,13 +103,33 @@ pub fn route(
             "the straight legs are compared for reference only: {why}"
         ));
     }
+    let (mut plan, mut routed) = (plan, routed);
+    let mut ensemble_doc = None;
+    if loaded.ensemble.is_some() {
+        say("route: flying candidate routes in every member of the ensemble");
+        let mean = super::ensemble::Candidate {
+            label: "the mean field's route".into(),
+            plan,
+            extra: routed,
+        };
+        let straight_c = super::ensemble::Candidate {
+            label: "the straight legs".into(),
+            plan: straight_plan.clone(),
+            extra: straight.clone(),
+        };
+        let cands = super::ensemble::route_candidates(&model, loaded, &st, free, mean, straight_c)?;
+        let (chosen, d) = super::ensemble::choose_candidate(&model, loaded, cands)?;
+        (plan, routed) = (chosen.plan, chosen.extra);
+        ensemble_doc = Some(d);
+    }
     say("route: a fixed-depth least-time (GGS2-style) route for comparison");
     let fixed_route = fixed_depth_route(&problem, loaded, &straight, &st);
     let fixed = match &fixed_route {
         Ok((r, glider)) => Ok((plan_of(&model, loaded, r, &st)?, *glider)),
         Err(e) => Err(e.clone()),
     };
-    let doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, req, &model)?;
+    let mut doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, req, &model)?;
+    doc.ensemble = ensemble_doc;
     Ok(Routed {
         plan,
         straight: straight_plan,
@@ -171,12 +191,12 @@ fn plans(
 
 /// Whether plans are allocated by `plan_mission` (a deadline or a battery
 /// with the energy objective) rather than flown at the leg cost's settings.
-fn allocates(loaded: &LoadedMission, st: &RouteSettings) -> bool {
+pub(super) fn allocates(loaded: &LoadedMission, st: &RouteSettings) -> bool {
     !matches!(loaded.mission.objective, Objective::Energy) && st.objective == RouteObjective::Energy
 }
 
 /// One routed mission's plan, as [`plans`] makes it.
-fn plan_of(
+pub(super) fn plan_of(
     model: &AnyCycleModel,
     loaded: &LoadedMission,
     r: &RoutedMission,

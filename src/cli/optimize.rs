@@ -155,7 +155,10 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     if a.json {
         print_stdout(&text)?;
     } else if !a.quiet {
-        print_stdout(&plan_table(&plan, &loaded.vehicle.name, a.wide))?;
+        let ens = doc.ensemble.as_ref().map(|e| e.table_lines());
+        print_stdout(
+            &(plan_table(&plan, &loaded.vehicle.name, a.wide) + &ens.unwrap_or_default()),
+        )?;
     }
     say_wrote(
         a.quiet,

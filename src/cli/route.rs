@@ -154,7 +154,12 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         print_stdout(
             &(plan_table(&r.plan, &loaded.vehicle.name, a.wide)
                 + &summary(&r.plan, &r.straight, &r.routed)
-                + &fixed_summary(&r.plan, &r.fixed)),
+                + &fixed_summary(&r.plan, &r.fixed)
+                + &r.doc
+                    .ensemble
+                    .as_ref()
+                    .map(|e| e.table_lines())
+                    .unwrap_or_default()),
         )?;
     }
     say_wrote(

@@ -11,6 +11,7 @@
 pub mod allocate;
 pub mod clock;
 pub mod doc;
+pub mod ensemble;
 pub mod envelope;
 pub mod geometry;
 pub mod leg;

@@ -16,6 +16,7 @@ use crate::model::{DensityModel, Margins, Vehicle};
 pub use crate::plan::RouteMode;
 
 mod avoid;
+mod ensemble;
 mod grid;
 pub mod spec;
 pub mod water;
@@ -291,7 +292,29 @@ pub enum CurrentSpec {
     },
     /// A CF NetCDF forecast or reanalysis (CMEMS, HYCOM, ...).
     Netcdf(NetcdfSpec),
+    /// Several sources planned against together (the members of an
+    /// ensemble forecast, or several models side by side):
+    /// `{"ensemble": [SOURCE, ...], "weights": [...]}`.
+    #[serde(untagged)]
+    Ensemble(EnsembleSpec),
 }
+
+/// An ensemble of current sources (docs/mission-format.md).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EnsembleSpec {
+    /// The members, each any single current source (not an ensemble);
+    /// at least one, at most [`MAX_MEMBERS`].
+    #[schemars(length(min = 1, max = 1000))]
+    pub ensemble: Vec<CurrentSpec>,
+    /// Each member's weight (> 0; scaled to sum to 1). Default: equal.
+    #[serde(default)]
+    #[schemars(inner(range(min = 1e-12, max = 1e12)))]
+    pub weights: Option<Vec<f64>>,
+}
+
+/// Most members an ensemble may have.
+pub const MAX_MEMBERS: usize = 1000;
 
 /// A NetCDF current: one file, or a forecast split along time.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -385,6 +408,25 @@ pub struct ObjectiveSpec {
     #[serde(default)]
     #[schemars(range(min = 0.0, max = 1e6))]
     pub value_of_time_j_per_h: Option<f64>,
+    /// With an ensemble current: what the plan minimises over the
+    /// members' energies. Default "mean".
+    #[serde(default)]
+    pub robust: Option<crate::plan::ensemble::Robust>,
+    /// With `robust: "cvar"`: the level, the mean of the worst
+    /// (1 - alpha) of the members by weight. Default 0.9.
+    #[serde(default)]
+    #[schemars(range(min = 0.5, max = 0.99))]
+    pub alpha: Option<f64>,
+    /// With an ensemble current and a deadline: the least share of the
+    /// members (by weight) the plan must arrive in.
+    #[serde(default)]
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub p_arrive_min: Option<f64>,
+    /// With an ensemble current and a battery: the least share of the
+    /// members (by weight) the plan must keep within the battery in.
+    #[serde(default)]
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub p_reserve_min: Option<f64>,
 }
 impl Default for ObjectiveSpec {
     fn default() -> Self {
@@ -394,6 +436,10 @@ impl Default for ObjectiveSpec {
             battery_j: None,
             min_km_per_day: None,
             value_of_time_j_per_h: None,
+            robust: None,
+            alpha: None,
+            p_arrive_min: None,
+            p_reserve_min: None,
         }
     }
 }

@@ -62,6 +62,8 @@ pub struct MissionSpec {
     pub files: Vec<PathBuf>,
     /// How `replan` corrects the current with the dives' measured DACs.
     pub correct_with_logs: super::CorrectWithLogs,
+    /// What an ensemble plan asks of the members (`None`: one source).
+    pub goal: Option<crate::plan::ensemble::RobustGoal>,
     /// The current as written (read by [`MissionSpec::read_water`]).
     pub(super) current: Option<CurrentSpec>,
     /// The bathymetry as written.
@@ -227,6 +229,7 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         .validate(&vehicle.limits)
         .map_err(|e| cx.bad(&format!("margins.{}", e.path()), e.message().to_string()))?;
     let objective = read_objective(&cx, &m)?;
+    let goal = super::ensemble::read_goal(&cx, &m)?;
     let baseline = match &m.baseline {
         Some(bs) => read_baseline(&cx, bs)?,
         None => CycleSetting::symmetric(DEFAULT_BASELINE.0, DEFAULT_BASELINE.1, b.depth_m[1]),
@@ -260,6 +263,7 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         warnings,
         files,
         correct_with_logs: m.correct_with_logs,
+        goal,
         current: m.current,
         bathymetry: m.bathymetry,
         text: text.to_string(),

@@ -33,7 +33,13 @@ impl MissionSpec {
     /// Reads the mission's current and sea floor over `area` (NetCDF files
     /// read only there, and only over the mission's time window).
     pub fn read_water(&self, area: &WaterArea) -> Result<MissionWater, IoError> {
-        let mut water = self.read_current(area)?;
+        let (mut water, mut members) = match &self.current {
+            Some(CurrentSpec::Ensemble(e)) => {
+                let (w, m) = self.read_ensemble(e, area)?;
+                (w, Some(m))
+            }
+            c => (self.read_current(c.as_ref(), area)?, None),
+        };
         if let Some(BathymetrySpec::Netcdf { path, variable }) = &self.bathymetry {
             let cx = self.cx();
             if !self.latlon() {
@@ -52,13 +58,24 @@ impl MissionSpec {
             let (f, src) = netcdf::read_bathymetry(&req)
                 .map_err(|e| cx.bad("bathymetry.netcdf.path", e.to_string()))?;
             water.source["bathymetry"] = src;
+            // A bathymetry file is every member's floor.
+            for m in members.iter_mut().flatten() {
+                m.2.floor = Some(f.clone());
+            }
             water.ocean.floor = Some(f);
+        }
+        if let Some(members) = members {
+            self.set_ensemble(&mut water, members)?;
         }
         Ok(water)
     }
 
     /// The current field, with the NetCDF file's own sea floor.
-    fn read_current(&self, area: &WaterArea) -> Result<MissionWater, IoError> {
+    pub(super) fn read_current(
+        &self,
+        current: Option<&CurrentSpec>,
+        area: &WaterArea,
+    ) -> Result<MissionWater, IoError> {
         let cx = self.cx();
         let mut water = MissionWater {
             ocean: Ocean {
@@ -66,12 +83,12 @@ impl MissionSpec {
                 floor: None,
                 altitude_m: self.altitude_m,
             },
-            source: serde_json::json!({ "kind": current_kind(&self.current) }),
+            source: serde_json::json!({ "kind": current_kind(current) }),
             ensemble: None,
             warnings: Vec::new(),
             files: Vec::new(),
         };
-        water.ocean.field = match &self.current {
+        water.ocean.field = match current {
             None => CurrentField::Uniform(Current::default()),
             Some(CurrentSpec::Uniform {
                 north_mps,
@@ -143,19 +160,27 @@ impl MissionSpec {
                 water.warnings.extend(r.warnings);
                 r.field
             }
+            Some(CurrentSpec::Ensemble(_)) => {
+                return Err(cx.bad(
+                    "current.ensemble",
+                    "an ensemble's member cannot be an ensemble: list all the members in one"
+                        .into(),
+                ));
+            }
         };
         Ok(water)
     }
 }
 
 /// The name of a current's form, for plan.json's `current_source`.
-fn current_kind(c: &Option<CurrentSpec>) -> &'static str {
+fn current_kind(c: Option<&CurrentSpec>) -> &'static str {
     match c {
         None => "still",
         Some(CurrentSpec::Uniform { .. }) => "uniform",
         Some(CurrentSpec::Profile { .. }) => "profile",
         Some(CurrentSpec::Grid { .. }) => "grid",
         Some(CurrentSpec::Netcdf(_)) => "netcdf",
+        Some(CurrentSpec::Ensemble(_)) => "ensemble",
     }
 }
 

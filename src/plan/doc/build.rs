@@ -257,6 +257,7 @@ pub fn plan_doc(plan: &Plan, vehicle: &str, model: &str) -> PlanDoc {
         },
         current_source: None,
         endurance: None,
+        ensemble: None,
         legs: plan.legs.iter().map(|lp| leg_doc(plan, lp)).collect(),
         margins: margins_doc(&plan.margins),
         model: model.to_string(),

@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::PlanStatus;
 
 pub mod build;
+pub mod ensemble;
 pub mod replan;
 
 pub use build::{
@@ -61,6 +62,10 @@ pub struct PlanDoc {
     /// How long the battery lasts to the reserve: written by `replan`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub endurance: Option<replan::EnduranceDoc>,
+    /// The plan flown in every member of an ensemble current: written by
+    /// `optimize` and `route` with an ensemble source.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ensemble: Option<ensemble::EnsembleDoc>,
     /// The legs in order.
     pub legs: Vec<LegDoc>,
     /// The margins the plan asked for.
@@ -435,6 +440,8 @@ pub enum CurrentKind {
     Grid,
     /// A NetCDF forecast.
     Netcdf,
+    /// Several sources planned against together (`members`).
+    Ensemble,
 }
 
 /// What the current (and bathymetry) were read from. Every kind has
@@ -453,6 +460,12 @@ pub struct CurrentSource {
     pub files: Option<Vec<String>>,
     /// The kind of current.
     pub kind: CurrentKind,
+    /// An ensemble's members' sources, in member order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub members: Option<Vec<CurrentSource>>,
+    /// An ensemble's members' names (the file's name, or `member <k>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub names: Option<Vec<String>>,
     /// How many time steps were read (NetCDF).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_steps: Option<usize>,
@@ -468,6 +481,9 @@ pub struct CurrentSource {
     /// How many velocity values were read (NetCDF).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub values_read: Option<usize>,
+    /// An ensemble's members' weights, normalised to sum to 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<f64>>,
 }
 
 /// The box of a NetCDF forecast read.
