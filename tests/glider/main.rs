@@ -8,6 +8,7 @@ mod cli_simulate;
 mod common;
 mod docs;
 mod dynamics;
+mod ensemble;
 mod envelope;
 mod exit_codes;
 mod export;

@@ -201,7 +201,10 @@ pub(super) fn read_goal(
         ("objective.p_arrive_min", o.p_arrive_min.is_some()),
         ("objective.p_reserve_min", o.p_reserve_min.is_some()),
     ];
-    if !matches!(m.current, Some(CurrentSpec::Ensemble(_))) {
+    if !matches!(
+        m.current,
+        Some(super::CurrentEntry(CurrentSpec::Ensemble(_)))
+    ) {
         return match given.iter().find(|g| g.1) {
             Some((p, _)) => Err(cx.bad(
                 p,

@@ -61,7 +61,8 @@ pub struct MissionFile {
     pub symmetric: bool,
     /// The current field; still water when absent.
     #[serde(default)]
-    pub current: Option<CurrentSpec>,
+    #[schemars(with = "Option<CurrentSchema>")]
+    pub current: Option<CurrentEntry>,
     /// How `replan` corrects the forecast with the glider's own measured
     /// currents (on by default; docs/replanning.md).
     #[serde(default)]
@@ -295,8 +296,101 @@ pub enum CurrentSpec {
     /// Several sources planned against together (the members of an
     /// ensemble forecast, or several models side by side):
     /// `{"ensemble": [SOURCE, ...], "weights": [...]}`.
-    #[serde(untagged)]
+    #[serde(skip)]
     Ensemble(EnsembleSpec),
+}
+
+/// Only for the schema: what `current` may hold.
+#[derive(JsonSchema)]
+#[serde(untagged)]
+#[allow(dead_code)]
+enum CurrentSchema {
+    /// One source.
+    One(CurrentSpec),
+    /// An ensemble of sources.
+    Ensemble(EnsembleSpec),
+}
+
+/// A mission's `current` as read: one source (`{"uniform": ...}`, ...)
+/// or an ensemble (`{"ensemble": [...], "weights": [...]}`), told apart
+/// by the first key so that every error keeps its full path
+/// (`current.uniform.north_mps`, `current.ensemble[2].netcdf.path`).
+#[derive(Debug, Clone)]
+pub struct CurrentEntry(pub CurrentSpec);
+
+impl<'de> Deserialize<'de> for CurrentEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(EntryVisitor)
+    }
+}
+
+/// Reads a `current` object by its first key.
+struct EntryVisitor;
+
+impl<'de> serde::de::Visitor<'de> for EntryVisitor {
+    type Value = CurrentEntry;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(
+            "an object {\"uniform\": ...}, {\"profile\": ...}, {\"grid\": ...}, {\"netcdf\": ...} or {\"ensemble\": [...]}",
+        )
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<CurrentEntry, A::Error> {
+        use serde::de::Error as _;
+        use serde::de::value::MapAccessDeserializer;
+        let Some(first) = map.next_key::<String>()? else {
+            return Err(A::Error::custom(
+                "an empty object is no current: give one of uniform, profile, grid, netcdf or ensemble",
+            ));
+        };
+        let ensemble = first == "ensemble" || first == "weights";
+        let rest = MapAccessDeserializer::new(Prefixed {
+            first: Some(first),
+            inner: &mut map,
+        });
+        let spec = if ensemble {
+            CurrentSpec::Ensemble(EnsembleSpec::deserialize(rest)?)
+        } else {
+            CurrentSpec::deserialize(rest)?
+        };
+        if !ensemble && let Some(k) = map.next_key::<String>()? {
+            return Err(A::Error::custom(format!(
+                "one form per current: `{k}` beside another"
+            )));
+        }
+        Ok(CurrentEntry(spec))
+    }
+}
+
+/// A map whose first key was read already, handed back first.
+struct Prefixed<'a, A> {
+    first: Option<String>,
+    inner: &'a mut A,
+}
+
+impl<'de, A: serde::de::MapAccess<'de>> serde::de::MapAccess<'de> for Prefixed<'_, A> {
+    type Error = A::Error;
+
+    fn next_key_seed<K: serde::de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, A::Error> {
+        use serde::de::IntoDeserializer;
+        match self.first.take() {
+            Some(k) => seed
+                .deserialize(IntoDeserializer::<A::Error>::into_deserializer(k))
+                .map(Some),
+            None => self.inner.next_key_seed(seed),
+        }
+    }
+
+    fn next_value_seed<V: serde::de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: V,
+    ) -> Result<V::Value, A::Error> {
+        self.inner.next_value_seed(seed)
+    }
 }
 
 /// An ensemble of current sources (docs/mission-format.md).

@@ -264,7 +264,7 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         files,
         correct_with_logs: m.correct_with_logs,
         goal,
-        current: m.current,
+        current: m.current.map(|c| c.0),
         bathymetry: m.bathymetry,
         text: text.to_string(),
     })
