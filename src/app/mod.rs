@@ -10,6 +10,7 @@ mod error;
 pub mod export;
 pub mod mission;
 pub mod optimize;
+pub mod reach;
 pub mod replan;
 pub mod replay;
 pub mod route;

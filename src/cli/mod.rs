@@ -13,6 +13,7 @@ pub mod export;
 pub mod optimize;
 pub mod replan;
 pub mod replay;
+pub mod reach;
 pub mod route;
 pub mod schema;
 pub mod shell;
@@ -44,6 +45,10 @@ pub enum Command {
     /// path, not only the straight legs, as a plan with the saving stated.
     #[command(after_help = exit_help(EXIT_ROUTE))]
     Route(route::RouteArgs),
+    /// Where the glider can be by each time (isochrones from a waypoint),
+    /// or with --to from where it can reach a point by a time (pickup).
+    #[command(after_help = exit_help(EXIT_REACH))]
+    Reach(reach::ReachArgs),
     /// Re-plan a mission at sea from the newest dive in a folder of logs:
     /// its fix and time as the start, reached waypoints dropped, the battery
     /// left from the dive's own counters; with the endurance to the reserve.
@@ -163,6 +168,11 @@ const EXIT_ROUTE: &[(Outcome, &str)] = &[
         "no route through the field, or the routed plan infeasible, late or short \
          (a plan found is written, with its status and reason)",
     ),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_REACH: &[(Outcome, &str)] = &[
+    (Done, "the fronts computed and the files written"),
+    (BadInput, "bad input (nothing written)"),
     (Output, OUTPUT_FAILED),
 ];
 const EXIT_EXPORT: &[(Outcome, &str)] = &[
@@ -291,6 +301,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Evaluate(a) => evaluate::run(&a),
         Command::Optimize(a) => optimize::run(&a),
         Command::Route(a) => route::run(&a),
+        Command::Reach(a) => reach::run(&a),
         Command::Replan(a) => replan::run(&a),
         Command::Endurance(a) => replan::run_endurance(&a),
         Command::Export(a) => export::run(&a),

@@ -6,6 +6,7 @@ pub mod export;
 pub mod json;
 pub mod logs;
 pub mod mission;
+pub mod reach_out;
 pub mod netcdf;
 pub mod route_out;
 pub mod rows;

@@ -23,6 +23,7 @@
 pub mod compare;
 pub mod cost;
 pub mod field;
+pub mod isochrone;
 pub mod lattice;
 pub mod names;
 pub mod reach;
@@ -218,7 +219,7 @@ impl<'a, M: CycleModel + ?Sized> RouteProblem<'a, M, Ocean> {
 }
 
 /// The default node spacing for a field and a distance, m.
-fn default_resolution_m<F: RouteField + ?Sized>(field: &F, from: &Position, dist_m: f64) -> f64 {
+pub fn default_resolution_m<F: RouteField + ?Sized>(field: &F, from: &Position, dist_m: f64) -> f64 {
     let fallback = (dist_m / 40.0).max(1000.0);
     match (field.spacing(), from) {
         (Some((s0, s1)), Position::LatLon { lat_deg, .. }) => {

@@ -43,9 +43,9 @@ pub struct LatticePath {
 }
 
 #[derive(PartialEq)]
-struct Open {
-    f: f64,
-    node: usize,
+pub(super) struct Open {
+    pub(super) f: f64,
+    pub(super) node: usize,
 }
 impl Eq for Open {}
 impl Ord for Open {

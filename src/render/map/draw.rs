@@ -109,6 +109,7 @@ impl PlanMap<'_> {
         )?;
         self.draw_walls(&mut chart)?;
         self.draw_zones(&mut chart)?;
+        self.draw_isochrones(&mut chart)?;
         self.draw_arrival_circles(&mut chart, &waypoints(self.plan), km_per_px)?;
         let scale = self.draw_arrows(&mut chart, legs, x, y, km_per_px)?;
         draw_legs(&mut chart, proj, legs, erange, km_per_px)?;
@@ -375,7 +376,13 @@ impl PlanMap<'_> {
         if self.radii_m.iter().any(|r| r.is_some_and(|r| r > 0.0)) {
             v.push((Swatch::Ring, wrap("arrival circle (to scale)")));
         }
-        v.push((Swatch::Number, wrap("leg number, as in the table")));
+        for (k, iso) in self.isochrones.iter().enumerate() {
+            let c = super::overlay::isochrone_colour(k, self.isochrones.len());
+            v.push((Swatch::Line(c), wrap(&iso.label)));
+        }
+        if !self.plan.legs.is_empty() {
+            v.push((Swatch::Number, wrap("leg number, as in the table")));
+        }
         v
     }
 }

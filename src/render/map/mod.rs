@@ -23,7 +23,7 @@ use crate::plan::{Plan, Position};
 mod draw;
 mod overlay;
 
-pub use overlay::{MapZone, Overlays, Track, Walls};
+pub use overlay::{MapZone, Overlays, Track, Walls, isochrone_colour};
 
 /// Canvas width, pixels.
 const WIDTH_PX: u32 = 1100;
@@ -66,7 +66,25 @@ pub struct PlanMap<'a> {
     pub unlabelled: Vec<bool>,
     /// Tracks and walls drawn beside the plan (none for `optimize`).
     pub overlays: Overlays,
+    /// Isochrones drawn over the map (`reach`), innermost first; empty:
+    /// none.
+    pub isochrones: Vec<MapIsochrone>,
+    /// Points marked and labelled (`reach`'s start or target).
+    pub marks: Vec<(Position, String)>,
+    /// The dive depth the current arrows show where the plan has no legs
+    /// (`reach`'s map), m.
+    pub arrow_depth_m: f64,
     layout: Layout,
+}
+
+/// One isochrone on the map: its legend label and its polygons (each the
+/// outside ring, then the holes) in the plan's frame.
+#[derive(Debug, Clone)]
+pub struct MapIsochrone {
+    /// Legend entry ("24 h").
+    pub label: String,
+    /// Polygons, each a list of rings.
+    pub polygons: Vec<Vec<Vec<Position>>>,
 }
 
 /// How map coordinates (km east, km north of the centre) relate to the
@@ -243,8 +261,32 @@ impl<'a> PlanMap<'a> {
             label_unnamed: true,
             unlabelled: Vec::new(),
             overlays: Overlays::default(),
+            isochrones: Vec::new(),
+            marks: Vec::new(),
+            arrow_depth_m: 0.0,
             layout,
         }
+    }
+
+    /// The map with isochrones and marked points drawn over it; its box
+    /// grows to hold them.
+    pub fn with_isochrones(
+        mut self,
+        isochrones: Vec<MapIsochrone>,
+        marks: Vec<(Position, String)>,
+    ) -> Self {
+        let mut pts = waypoints(self.plan);
+        pts.extend(self.overlays.positions());
+        pts.extend(
+            isochrones
+                .iter()
+                .flat_map(|i| i.polygons.iter().flatten().flatten().copied()),
+        );
+        pts.extend(marks.iter().map(|m| m.0));
+        self.layout = Layout::of(&pts);
+        self.isochrones = isochrones;
+        self.marks = marks;
+        self
     }
 
     /// The map with `overlays` drawn beside the plan; its box grows to
@@ -496,7 +538,7 @@ impl PlanMap<'_> {
                 let depth = route
                     .iter()
                     .min_by(|a, b| dist2(a.0, s).total_cmp(&dist2(b.0, s)))
-                    .map_or(0.0, |r| r.1);
+                    .map_or(self.arrow_depth_m, |r| r.1);
                 let (a0, a1) = proj.frame(s.0, s.1);
                 let c = lookup(self.field, proj, a0, a1)?.dac(depth);
                 Some((s, (c.east_mps, c.north_mps)))

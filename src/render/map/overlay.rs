@@ -22,6 +22,26 @@ pub(super) const COMPARED: RGBColor = RGBColor(0, 150, 110);
 /// No-go zones: red outlines over a pale red fill.
 pub(super) const ZONE: RGBColor = RGBColor(200, 30, 30);
 
+/// The colour of isochrone `k` of `n` (earliest dark blue, latest orange),
+/// apart from the energy colours, land and zones.
+pub fn isochrone_colour(k: usize, n: usize) -> RGBColor {
+    const STOPS: [RGBColor; 4] = [
+        RGBColor(33, 64, 154),
+        RGBColor(0, 140, 160),
+        RGBColor(110, 160, 40),
+        RGBColor(230, 120, 20),
+    ];
+    if n <= 1 {
+        return STOPS[0];
+    }
+    let t = k as f64 / (n - 1) as f64 * (STOPS.len() - 1) as f64;
+    let i = (t.floor() as usize).min(STOPS.len() - 2);
+    let f = t - i as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// A no-go zone as a map draws it (the plan's outline of it).
 pub type MapZone = crate::plan::zones::ZoneOutline;
 
@@ -154,6 +174,57 @@ impl PlanMap<'_> {
                     )))?;
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// The isochrones (`reach`): each polygon's outside ring filled faintly
+    /// and every ring outlined in the isochrone's colour.
+    pub(super) fn draw_isochrones<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+    ) -> DrawResult<DB> {
+        let proj = self.layout.proj;
+        let pts = |r: &[Position]| -> Vec<(f64, f64)> {
+            r.iter().map(|p| proj.chart(proj.km(p))).collect()
+        };
+        let n = self.isochrones.len();
+        // Outermost first, so the inner fills show over the outer ones.
+        for (k, iso) in self.isochrones.iter().enumerate().rev() {
+            let colour = isochrone_colour(k, n);
+            for poly in &iso.polygons {
+                if let Some(outer) = poly.first() {
+                    chart.draw_series(std::iter::once(Polygon::new(
+                        pts(outer),
+                        colour.mix(0.10).filled(),
+                    )))?;
+                }
+            }
+        }
+        for (k, iso) in self.isochrones.iter().enumerate() {
+            let colour = isochrone_colour(k, n);
+            for ring in iso.polygons.iter().flatten() {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    pts(ring),
+                    colour.stroke_width(3),
+                )))?;
+            }
+        }
+        for (p, label) in &self.marks {
+            let c = proj.chart(proj.km(p));
+            chart.draw_series(std::iter::once(Circle::new(c, 7, WHITE.filled())))?;
+            chart.draw_series(std::iter::once(Circle::new(c, 7, BLACK.stroke_width(2))))?;
+            chart.draw_series(std::iter::once(Circle::new(c, 3, BLACK.filled())))?;
+            chart.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (c.0, c.1),
+                ("sans-serif", 15).into_font().color(&BLACK).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Bottom,
+                    ),
+                ),
+            )))?;
         }
         Ok(())
     }
