@@ -14,6 +14,8 @@ g() { "$bin" "$@" -q; }
 g optimize missions/norwegian-sea-seaglider.json --plot "$out/optimize-map.png" --report "$tmp/optimize.html"
 g optimize missions/netcdf-forecast.json --plot "$out/optimize-forecast-map.png" --report "$tmp/forecast.html" || true
 g route missions/netcdf-route.json --plot "$out/route-map.png" --report "$tmp/route.html"
+g reach missions/netcdf-route.json --hours 12,24,36 --plot "$out/reach.png"
+g reach missions/netcdf-route.json --to East --hours 12,24,36 --plot "$out/reach-back.png"
 g currents missions/netcdf-route.json --plot "$out/currents.png"
 g currents missions/norwegian-sea-seaglider.json --logs tests/data/seaglider-sg561 --plot "$out/currents-logs.png"
 g dac tests/data/seaglider-sg561 --vehicle vehicles/seaglider.json --plot "$out/dac.png"

@@ -169,16 +169,19 @@ fn waypoints(loaded: &LoadedMission) -> Vec<(String, Position)> {
 /// and the mission's waypoints.
 fn waypoint(loaded: &LoadedMission, flag: &str, name: &str) -> Result<Position, AppError> {
     let w = waypoints(loaded);
-    w.iter().find(|(n, _)| n == name).map(|w| w.1).ok_or_else(|| {
-        let names: Vec<&str> = w.iter().map(|w| w.0.as_str()).collect();
-        arg(
-            flag,
-            format!(
-                "{name}: no such waypoint; the mission's are {}",
-                names.join(", ")
-            ),
-        )
-    })
+    w.iter()
+        .find(|(n, _)| n == name)
+        .map(|w| w.1)
+        .ok_or_else(|| {
+            let names: Vec<&str> = w.iter().map(|w| w.0.as_str()).collect();
+            arg(
+                flag,
+                format!(
+                    "{name}: no such waypoint; the mission's are {}",
+                    names.join(", ")
+                ),
+            )
+        })
 }
 
 /// `--to`: a waypoint's name, or two numbers `A,B` (lat,lon, or x_m,y_m
@@ -219,7 +222,7 @@ fn lattice(
 ) -> Result<Lattice, AppError> {
     let m = &loaded.mission;
     let field = &*m.ocean;
-    let margin_m = (m.bounds.speed_mps.1 + SIZING_CURRENT_MPS) * max_h * 3600.0;
+    let margin_m = margin_m(m, max_h);
     let res_m = match req.resolution_km {
         Some(k) if k.is_finite() && (0.01..=1000.0).contains(&k) => k * 1e3,
         Some(k) => {
@@ -236,8 +239,8 @@ fn lattice(
             format!("{}: the lattice has 16 or 32 headings", req.headings),
         ));
     }
-    Lattice::between(point, point, res_m, margin_m, req.headings, field.extent()).map_err(
-        |e| match e {
+    Lattice::between(point, point, res_m, margin_m, req.headings, field.extent()).map_err(|e| {
+        match e {
             RouteError::Lattice(msg) if msg.contains("outside the current field") => {
                 let (a, b) = point.coords();
                 arg(
@@ -252,8 +255,8 @@ fn lattice(
                 file: req.mission_file.clone(),
                 message: format!("{e} (set --resolution-km)"),
             },
-        },
-    )
+        }
+    })
 }
 
 /// Runs `reach` on a loaded mission (read with
@@ -352,12 +355,11 @@ pub fn reach_mission(
     };
     say("reach: sampling the currents and tabulating the edge cost");
     let levels = depth_levels(&bounds, &st.table_grid);
-    let currents = NodeCurrents::new(field, lat, &graph.water, &levels).map_err(|e| {
-        AppError::Mission {
+    let currents =
+        NodeCurrents::new(field, lat, &graph.water, &levels).map_err(|e| AppError::Mission {
             file: req.mission_file.clone(),
             message: e.to_string(),
-        }
-    })?;
+        })?;
     let table = CostTable::new(
         &model,
         &m.cond,
@@ -381,7 +383,13 @@ pub fn reach_mission(
         let t = r
             .depart_s
             .iter()
-            .map(|d| if d.is_nan() { f64::INFINITY } else { arrive - d })
+            .map(|d| {
+                if d.is_nan() {
+                    f64::INFINITY
+                } else {
+                    arrive - d
+                }
+            })
             .collect();
         (t, r.energy_j, r.expanded)
     } else {
@@ -396,9 +404,9 @@ pub fn reach_mission(
     let mut warnings = loaded.warnings.clone();
     for f in fronts.iter().filter(|f| f.at_edge) {
         warnings.push(format!(
-            "the {} h set reaches the edge of the lattice (the field's extent, or {:.0} km round the point): it may be larger than shown",
+            "the {} h set reaches the edge of the searched area (where the current field ends, or {:.0} km round the point): it may be larger than shown",
             f.hours,
-            lat_extent_km(lat)
+            margin_km(m, max_h)
         ));
     }
     if let Some(&last) = field.time_steps_s().last() {
@@ -453,11 +461,15 @@ pub fn reach_mission(
     })
 }
 
-/// Half the lattice's longer side, km (how far it reaches round the point).
-fn lat_extent_km(lat: &Lattice) -> f64 {
-    let a = lat.position(0);
-    let b = lat.position(lat.len() - 1);
-    0.5 * length_and_bearing(&a, &b).0 / 1e3 / std::f64::consts::SQRT_2
+/// How far the lattice reaches round the point for horizons up to `max_h`
+/// hours, m: (top speed + [`SIZING_CURRENT_MPS`]) x the horizon.
+fn margin_m(m: &crate::plan::Mission, max_h: f64) -> f64 {
+    (m.bounds.speed_mps.1 + SIZING_CURRENT_MPS) * max_h * 3600.0
+}
+
+/// [`margin_m`] in km.
+fn margin_km(m: &crate::plan::Mission, max_h: f64) -> f64 {
+    margin_m(m, max_h) / 1e3
 }
 
 /// The front `hours` h out: its polygons and figures.
@@ -476,17 +488,15 @@ fn front(g: &RouteGraph, point: &Position, time_s: &[f64], energy_j: &[f64], hou
         let (i, j) = lat.ij(n);
         at_edge |= i == 0 || j == 0 || i + 1 == lat.rows || j + 1 == lat.cols;
         farthest = farthest.max(length_and_bearing(point, &lat.position(n)).0);
-        let outside = [(1i32, 0i32), (-1, 0), (0, 1), (0, -1)].iter().any(|&(di, dj)| {
-            let (a, b) = (i as i64 + di as i64, j as i64 + dj as i64);
-            a >= 0
-                && b >= 0
-                && (a as usize) < lat.rows
-                && (b as usize) < lat.cols
-                && {
+        let outside = [(1i32, 0i32), (-1, 0), (0, 1), (0, -1)]
+            .iter()
+            .any(|&(di, dj)| {
+                let (a, b) = (i as i64 + di as i64, j as i64 + dj as i64);
+                a >= 0 && b >= 0 && (a as usize) < lat.rows && (b as usize) < lat.cols && {
                     let k = lat.index(a as usize, b as usize);
                     g.water[k] && !(time_s[k] <= limit)
                 }
-        });
+            });
         if outside {
             let e = energy_j[n];
             range = Some(range.map_or((e, e), |(lo, hi)| (lo.min(e), hi.max(e))));
@@ -614,7 +624,11 @@ pub fn reach_geojson_text(r: &Reached, loaded: &LoadedMission) -> Result<String,
         let polys: Vec<Vec<Vec<(f64, f64)>>> = z
             .polygons
             .iter()
-            .map(|p| p.iter().map(|ring| ring.iter().map(|q| q.coords()).collect()).collect())
+            .map(|p| {
+                p.iter()
+                    .map(|ring| ring.iter().map(|q| q.coords()).collect())
+                    .collect()
+            })
             .collect();
         zones.push((z.name.clone(), z.buffer_m, conv(&polys)?));
     }
@@ -638,14 +652,18 @@ pub fn reach_map<'a>(r: &'a Reached, loaded: &'a LoadedMission) -> PlanMap<'a> {
         .iter()
         .map(|f| MapIsochrone {
             label: if r.backward {
-                format!("{} h before arrival", f.hours)
+                format!("{} h or less to {}", f.hours, r.point_name)
             } else {
                 format!("{} h", f.hours)
             },
             polygons: f
                 .polygons
                 .iter()
-                .map(|p| p.iter().map(|ring| ring.iter().map(to_pos).collect()).collect())
+                .map(|p| {
+                    p.iter()
+                        .map(|ring| ring.iter().map(to_pos).collect())
+                        .collect()
+                })
                 .collect(),
         })
         .collect();

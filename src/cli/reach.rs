@@ -9,7 +9,9 @@ use clap::Args;
 use super::route::ObjectiveArg;
 use super::{CliError, ModelKind, print_stdout, say_wrote};
 use crate::app::load_mission;
-use crate::app::reach::{ReachRequest, Reached, reach_geojson_text, reach_json, reach_map, reach_mission};
+use crate::app::reach::{
+    ReachRequest, Reached, reach_geojson_text, reach_json, reach_map, reach_mission,
+};
 use crate::io::write::Outputs;
 use crate::plan::WaterUse;
 use crate::plan::route::RouteObjective;
@@ -21,7 +23,13 @@ pub struct ReachArgs {
     /// The mission file (JSON; see docs/mission-format.md).
     pub mission: PathBuf,
     /// The horizons, hours, comma-separated (each in (0, 1000]).
-    #[arg(long, value_delimiter = ',', default_value = "24,48,72", value_name = "H,..", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "24,48,72",
+        value_name = "H,..",
+        allow_negative_numbers = true
+    )]
     pub hours: Vec<f64>,
     /// Forward from this waypoint (default: the mission's first), at the
     /// mission's start time.

@@ -45,7 +45,12 @@ fn coordinates(polys: &[LatLonPolygon]) -> Vec<Vec<Vec<[f64; 2]>>> {
 
 /// The FeatureCollection named `name`: one MultiPolygon feature per front
 /// (properties `hours` and the front's own), the point, the zones.
-pub fn reach_geojson(name: &str, fronts: &[GeoFront], point: &GeoPoint, zones: &[GeoZone]) -> Value {
+pub fn reach_geojson(
+    name: &str,
+    fronts: &[GeoFront],
+    point: &GeoPoint,
+    zones: &[GeoZone],
+) -> Value {
     let mut features = Vec::new();
     for f in fronts {
         let mut props = f.properties.clone();

@@ -187,7 +187,11 @@ fn in_still_water_forward_and_backward_agree_node_by_node() {
         } else {
             h - b.depart_s[n]
         };
-        assert_eq!(tf <= h, tb <= h, "node {n}: forward {tf} s, backward {tb} s");
+        assert_eq!(
+            tf <= h,
+            tb <= h,
+            "node {n}: forward {tf} s, backward {tb} s"
+        );
         if tf <= h {
             reached += 1;
             assert!((tf - tb).abs() < 1e-6, "node {n}: {tf} vs {tb}");
@@ -237,7 +241,8 @@ fn land_and_a_zone_cut_the_set() {
         false,
     )
     .unwrap();
-    let g = RouteGraph::new(lat, depth, (50.0, 1000.0), 20.0).with_zones(std::sync::Arc::new(zones));
+    let g =
+        RouteGraph::new(lat, depth, (50.0, 1000.0), 20.0).with_zones(std::sync::Arc::new(zones));
     let currents = NodeCurrents::new(&ocean, &g.lattice, &g.water, &[500.0]).unwrap();
     let cost = FixedDepthTimeCost {
         currents: &currents,
@@ -264,7 +269,11 @@ fn land_and_a_zone_cut_the_set() {
     assert_eq!(polys.len(), 1);
     let holes = &polys[0][1..];
     assert!(!holes.is_empty());
-    assert!(holes.iter().any(|h| isochrone::inside(h, (8_000.0, s_pos.1))));
+    assert!(
+        holes
+            .iter()
+            .any(|h| isochrone::inside(h, (8_000.0, s_pos.1)))
+    );
     assert!(
         holes.iter().any(|h| isochrone::inside(h, (0.0, 32_000.0)))
             || !isochrone::inside(&polys[0][0], (0.0, 32_000.0))
@@ -335,11 +344,25 @@ fn reach_cli_writes_fronts_that_grow_and_the_same_bytes_every_run() {
     let two = dir.path().join("b.geojson");
     let go = |out: &std::path::Path, threads: &str| {
         let o = std::process::Command::new(crate::common::bin())
-            .args(["reach", m, "--hours", "12,24", "--geojson", out.to_str().unwrap(), "--json", "-q"])
+            .args([
+                "reach",
+                m,
+                "--hours",
+                "12,24",
+                "--geojson",
+                out.to_str().unwrap(),
+                "--json",
+                "-q",
+            ])
             .env("RAYON_NUM_THREADS", threads)
             .output()
             .unwrap();
-        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         stdout(&o)
     };
     let j1 = go(&one, "1");
@@ -363,7 +386,9 @@ fn reach_cli_writes_fronts_that_grow_and_the_same_bytes_every_run() {
     assert_eq!(feats[2]["properties"]["name"], "West");
     // Backward to East by 24 h: the start West (99 km away) is not within
     // 12 h of it, and the set holds East itself.
-    let o = run(&["reach", m, "--to", "East", "--hours", "12,24", "--json", "-q"]);
+    let o = run(&[
+        "reach", m, "--to", "East", "--hours", "12,24", "--json", "-q",
+    ]);
     assert_eq!(o.status.code(), Some(0));
     let b: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(b["direction"], "backward");

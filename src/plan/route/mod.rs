@@ -219,7 +219,11 @@ impl<'a, M: CycleModel + ?Sized> RouteProblem<'a, M, Ocean> {
 }
 
 /// The default node spacing for a field and a distance, m.
-pub fn default_resolution_m<F: RouteField + ?Sized>(field: &F, from: &Position, dist_m: f64) -> f64 {
+pub fn default_resolution_m<F: RouteField + ?Sized>(
+    field: &F,
+    from: &Position,
+    dist_m: f64,
+) -> f64 {
     let fallback = (dist_m / 40.0).max(1000.0);
     match (field.spacing(), from) {
         (Some((s0, s1)), Position::LatLon { lat_deg, .. }) => {
