@@ -157,11 +157,11 @@ fn backward_fronts_are_the_mirror_displaced_against_the_drift() {
         .iter()
         .map(|d| if d.is_nan() { f64::INFINITY } else { by - d })
         .collect();
-    for n in 0..g.lattice.len() {
+    for (n, &t) in to_target.iter().enumerate() {
         let (x, y) = g.lattice.position(n).coords();
         // From (x, y) to the start: d = start - node, drift w.
         let exact = zermelo_uniform_s((-x, 20_000.0 - y), w, v);
-        assert!(to_target[n] >= exact * (1.0 - 1e-6), "node ({x}, {y})");
+        assert!(t >= exact * (1.0 - 1e-6), "node ({x}, {y})");
     }
     for hours in [4.0, 10.0] {
         let t = hours * 3600.0;
@@ -218,10 +218,10 @@ fn land_and_a_zone_cut_the_set() {
     // An island 3 x 3 km with its centre 8 km north of the start.
     let s_pos = (0.0, 20_000.0);
     let mut depth = vec![Some(f64::INFINITY); lat.len()];
-    for n in 0..lat.len() {
+    for (n, d) in depth.iter_mut().enumerate() {
         let (x, y) = lat.position(n).coords();
         if (x - 8_000.0).abs() <= 1_000.0 && (y - s_pos.1).abs() <= 1_000.0 {
-            depth[n] = None;
+            *d = None;
         }
     }
     // A zone: the square 6 km on a side whose centre is 12 km east.
@@ -254,7 +254,7 @@ fn land_and_a_zone_cut_the_set() {
     let at = |x: f64, y: f64| r.arrive_s[g.lattice.node_at(&local(x, y)).unwrap()];
     // Land and the zone's inside are never reached.
     assert!(!at(8_000.0, s_pos.1).is_finite());
-    assert!(!(at(0.0, 32_000.0) <= h));
+    assert!(at(0.0, 32_000.0) > h);
     // Behind the island (10 km north) the glider goes round it: later than
     // the straight 10 km at 0.5 m/s (20,000 s).
     assert!(at(10_000.0, s_pos.1) > 20_000.0 * 1.01);
