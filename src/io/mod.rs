@@ -7,6 +7,7 @@ pub mod json;
 pub mod logs;
 pub mod mission;
 pub mod netcdf;
+pub mod reach_out;
 pub mod route_out;
 pub mod rows;
 pub mod simulation;
