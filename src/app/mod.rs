@@ -13,6 +13,7 @@ pub mod optimize;
 pub mod replan;
 pub mod replay;
 pub mod route;
+pub mod vehicle;
 pub mod watch;
 
 pub use error::{AppError, status_result};

@@ -20,6 +20,7 @@ use crate::logs::battery::{
     Pace, PackEndurance, PackLeft, endurance, measured_pace, packs_left, plan_pace,
 };
 use crate::logs::geo::displacement_m;
+use crate::logs::slocum_vehicle::slocum_glider_in_name;
 use crate::model::CycleModelKind;
 use crate::plan::clock::format_rfc3339;
 use crate::plan::doc::PlanDoc;
@@ -105,6 +106,7 @@ fn bad(file: &Path, message: String) -> AppError {
 /// earlier re-plan's.
 fn checked_surfacings(req: &ReplanRequest, spec: &MissionSpec) -> Result<Vec<Surfacing>, AppError> {
     let all = read_surfacings(&req.logs, &ReadOptions::default())?;
+    check_glider(&all, &spec.vehicle.name)?;
     let want = serial_in_name(&spec.vehicle.name);
     for s in &all {
         if let (Some(w), Some(id)) = (want, s.glider_id)
@@ -147,6 +149,31 @@ fn checked_surfacings(req: &ReplanRequest, spec: &MissionSpec) -> Result<Vec<Sur
         ));
     }
     Ok(all)
+}
+
+/// Refuses Slocum logs of another glider than the one `vehicle` names
+/// (`Slocum comet, mission ...` from `vehicle from-slocum`), Slocum logs
+/// for a Seaglider (`SG561`) and a Seaglider's logs for a named Slocum.
+fn check_glider(all: &[Surfacing], vehicle: &str) -> Result<(), AppError> {
+    let slocum = slocum_glider_in_name(vehicle);
+    let serial = serial_in_name(vehicle);
+    for s in all {
+        let message = match (&s.slocum, &slocum, serial) {
+            (Some((Some(g), _)), Some(w), _) if !g.eq_ignore_ascii_case(w) => format!(
+                "a log of the Slocum `{g}`, not of the mission's vehicle `{vehicle}` (glider `{w}`)"
+            ),
+            (Some((g, _)), _, Some(n)) => format!(
+                "a Slocum log{}, not of the mission's vehicle `{vehicle}` (the Seaglider SG{n:03})",
+                g.as_ref().map(|g| format!(" of `{g}`")).unwrap_or_default()
+            ),
+            (None, Some(w), _) => format!(
+                "a Seaglider log, not of the mission's vehicle `{vehicle}` (the Slocum `{w}`)"
+            ),
+            _ => continue,
+        };
+        return Err(bad(&s.file, message));
+    }
+    Ok(())
 }
 
 /// The start of an earlier re-plan's plan.json, when it is one.
@@ -234,12 +261,15 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
     let mut warnings = Vec::new();
     for p in newest.packs.iter().filter(|p| p.capacity_ah.is_none()) {
         if p.used_ah > 0.0 {
+            let field = match newest.slocum {
+                Some(_) => "f_coulomb_battery_capacity".to_string(),
+                None => format!("$AH0_{}", p.pack),
+            };
             warnings.push(format!(
-                "{}: the {} pack used {} Ah but the log gives no capacity ($AH0_{}): it is left out of the battery left",
+                "{}: the {} pack used {} Ah but the log gives no capacity ({field}): it is left out of the battery left",
                 newest.file.display(),
                 p.pack,
                 p.used_ah,
-                p.pack
             ));
         }
     }
@@ -309,6 +339,7 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
         packs: left.iter().map(pack_doc).collect(),
         reached: reached.clone(),
         reserve_fraction: req.reserve_fraction,
+        segment: newest.slocum.as_ref().map(|s| s.1.clone()),
         time: format_rfc3339(fix.time_s),
     });
     doc.endurance = Some(EnduranceDoc {
@@ -458,6 +489,7 @@ pub fn deployment_endurance(
 ) -> Result<DeploymentEndurance, AppError> {
     let v = crate::io::load_vehicle(vehicle, None)?;
     let all = read_surfacings(logs, &ReadOptions::default())?;
+    check_glider(&all, &v.name)?;
     if let Some(w) = serial_in_name(&v.name)
         && let Some(s) = all.iter().find(|s| s.glider_id.is_some_and(|id| id != w))
     {

@@ -27,6 +27,27 @@ pub enum VehicleCommand {
     /// dive's .log (with its .eng) or basestation .nc when given. Every
     /// defaulted value is named in a warning.
     FromSeaglider(FromSeagliderArgs),
+    /// A vehicle file from a Slocum's own binary logs (.dbd/.ebd, or
+    /// .sbd/.tbd): the pump's power and flow from its moves and the
+    /// coulomb counter, the pitch motor from m_pitch_energy, the hotel
+    /// load from the counter between moves, the battery's travel
+    /// (x_battpos_max), the science sensors' on-time, the envelope; the
+    /// rest from the built-in slocum-g2, named in a "defaulted" warning.
+    FromSlocum(FromSlocumArgs),
+}
+
+/// Flags of `vehicle from-slocum`.
+#[derive(Debug, Clone, Args)]
+pub struct FromSlocumArgs {
+    /// Folders or files of the glider's .dbd/.ebd (or .mbd/.nbd, .sbd/.tbd).
+    #[arg(value_name = "LOGS", required = true, num_args = 1..)]
+    pub logs: Vec<PathBuf>,
+    /// A folder of sensor-list caches (.cac), searched after the logs' own.
+    #[arg(long, value_name = "DIR")]
+    pub cache_dir: Option<PathBuf>,
+    /// Where to write the vehicle file.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: PathBuf,
 }
 
 /// Flags of `vehicle from-seaglider`.
@@ -52,6 +73,7 @@ pub struct FromSeagliderArgs {
 pub fn run(a: &VehicleArgs) -> Result<(), CliError> {
     match &a.command {
         VehicleCommand::FromSeaglider(f) => from_seaglider(f),
+        VehicleCommand::FromSlocum(f) => from_slocum(f),
     }
 }
 
@@ -114,6 +136,42 @@ fn from_seaglider(a: &FromSeagliderArgs) -> Result<(), CliError> {
         v.hull_mass_kg(),
         v.power.pump_power.intercept_w,
         v.power.pump_power.slope_w_per_m
+    );
+    let _ = writeln!(out, "wrote {}", a.output.display());
+    print_stdout(&out)
+}
+
+fn from_slocum(a: &FromSlocumArgs) -> Result<(), CliError> {
+    let dirs: Vec<PathBuf> = a.cache_dir.iter().cloned().collect();
+    let made = crate::app::vehicle::vehicle_from_slocum(&a.logs, &dirs)?;
+    let v = &made.vehicle;
+    let json = serde_json::to_string_pretty(v).map_err(|e| CliError::Output(e.to_string()))?;
+    let mut outs = Outputs::new();
+    for p in &a.logs {
+        outs.input(p);
+    }
+    let id = outs.reserve("--output", &a.output)?;
+    outs.put(id, (json + "\n").as_bytes())?;
+    outs.commit()?;
+    let mut out = String::new();
+    for w in made.warnings() {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    for t in &made.from_logs {
+        let _ = writeln!(out, "from the logs: {t}");
+    }
+    let p = &v.power;
+    let _ = writeln!(
+        out,
+        "{}: pump {:.3} W + {:.5} W/m, {:.3e} m^3/s; draw-in {:.3} W; pitch {:.3} W; hotel {:.3} W; {} sensors",
+        v.name,
+        p.pump_power.intercept_w,
+        p.pump_power.slope_w_per_m,
+        p.pump_flow.intercept_m3_per_s,
+        p.valve_power_w,
+        p.pitch_motor_power.intercept_w,
+        p.control_power_w,
+        v.sensors.len()
     );
     let _ = writeln!(out, "wrote {}", a.output.display());
     print_stdout(&out)

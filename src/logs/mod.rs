@@ -14,6 +14,8 @@ pub mod misfit;
 pub mod own_vehicle;
 pub mod replay;
 pub mod slocum_envelope;
+pub mod slocum_make;
+pub mod slocum_vehicle;
 pub mod validate;
 
 pub use calibrate::{CalibrationOptions, CalibrationReport, FitStatus, calibrate};

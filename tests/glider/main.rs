@@ -35,6 +35,7 @@ mod replay;
 mod route;
 mod slocum_g2;
 mod slocum_raw;
+mod slocum_vehicle;
 mod sweep;
 mod vehicle_from_seaglider;
 mod zones;

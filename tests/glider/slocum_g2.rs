@@ -168,7 +168,7 @@ fn comet_moves() -> Comet {
 /// The fitted lines: (pump W at the surface, W/m, pump m^3/s, valve W,
 /// valve m^3/s, pitch W, pitch m/s, hydraulic efficiency at depth, mean
 /// pump depth m, hotel W while diving, W at the surface).
-fn fit() -> [f64; 11] {
+pub(super) fn fit() -> [f64; 11] {
     let Comet {
         out,
         inn,

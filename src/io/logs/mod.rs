@@ -14,6 +14,7 @@ pub mod pilot;
 pub mod seaglider;
 pub mod sg249;
 pub mod slocum;
+pub mod slocum_facts;
 pub mod surfacing;
 
 use std::path::{Path, PathBuf};

@@ -24,6 +24,9 @@ pub struct Surfacing {
     pub glider_id: Option<u32>,
     /// Per pack, its counter (empty when the log has none).
     pub packs: Vec<PackCounter>,
+    /// A Slocum's name (its files' `full_filename` before the date) and
+    /// segment; `None` for a Seaglider.
+    pub slocum: Option<(Option<String>, String)>,
 }
 
 /// The packs of a Seaglider log: (counter line, capacity line, name).
@@ -62,9 +65,20 @@ fn packs_of(lf: &LogFile) -> Result<(Option<u32>, Vec<PackCounter>), IoError> {
 }
 
 /// Every dive in `dir`, in dive order. A dive with a basestation `.nc` is
-/// read from it, else from its `.eng`/`.log` pair. A folder with no
-/// Seaglider dive is an error naming it (Slocum counters are not read yet).
+/// read from it, else from its `.eng`/`.log` pair; a folder of Slocum
+/// binary logs gives one surfacing per segment ([`slocum_surfacings`]).
+/// A folder with neither is an error naming it.
 pub fn read_surfacings(dir: &Path, opts: &ReadOptions) -> Result<Vec<Surfacing>, IoError> {
+    let has_slocum = std::fs::read_dir(dir)
+        .map(|r| {
+            r.filter_map(|e| e.ok())
+                .any(|e| super::dbd::kind(&e.path()).is_some())
+        })
+        .unwrap_or(false);
+    if has_slocum {
+        let dirs: Vec<PathBuf> = opts.cache_dir.iter().cloned().collect();
+        return slocum_surfacings(dir, &dirs);
+    }
     let read_err = |source| IoError::Read {
         file: dir.display().to_string(),
         source,
@@ -88,6 +102,7 @@ pub fn read_surfacings(dir: &Path, opts: &ReadOptions) -> Result<Vec<Surfacing>,
             file: f.clone(),
             glider_id,
             packs,
+            slocum: None,
         });
     }
     let var = opts.magnetic_variation_deg.unwrap_or(0.0);
@@ -107,14 +122,88 @@ pub fn read_surfacings(dir: &Path, opts: &ReadOptions) -> Result<Vec<Surfacing>,
             file: log.clone(),
             glider_id,
             packs,
+            slocum: None,
         });
     }
     if out.is_empty() {
         return Err(IoError::NotFound(format!(
-            "{}: no Seaglider dive (basestation .nc, or .eng with its .log) to re-plan from",
+            "{}: no Seaglider dive (basestation .nc, or .eng with its .log) nor Slocum log (.dbd/.ebd, .sbd/.tbd) to re-plan from",
             dir.display()
         )));
     }
     out.sort_by_key(|s| s.dive.id);
+    Ok(out)
+}
+
+/// The name a Slocum's coulomb counter goes by as a pack.
+pub const SLOCUM_PACK: &str = "coulomb";
+
+/// One surfacing per segment of a Slocum's binary logs that has a valid
+/// fix of its own: its last valid fix and time, the coulomb counter
+/// (`m_coulomb_amphr_total`) against `f_coulomb_battery_capacity`, at the
+/// last `m_battery`. A segment with a dive carries it (its `end_fix` the
+/// segment's last valid fix); a surface-only one a dive of its fixes
+/// alone. No segment with a fix is an error naming the newest file.
+pub fn slocum_surfacings(dir: &Path, cache_dirs: &[PathBuf]) -> Result<Vec<Surfacing>, IoError> {
+    use crate::logs::Dive;
+    let segs = super::slocum_facts::read_slocum_surfacings(dir, cache_dirs)?;
+    let mut out = Vec::new();
+    for (k, s) in segs.iter().enumerate() {
+        let Some((first, last)) = s.fixes else {
+            continue;
+        };
+        let file = s.file.display().to_string();
+        if let Some(c) = s.counter_ah
+            && !(0.0..=super::csv::MAX_COUNTER_AH).contains(&c)
+        {
+            return Err(super::csv::bad(
+                &file,
+                0,
+                "m_coulomb_amphr_total",
+                format!("{c} Ah is not a counter reading"),
+            ));
+        }
+        let mut dive = s.dive.clone().unwrap_or(Dive {
+            id: k as u32,
+            source: format!("{file} (surface only)"),
+            samples: Vec::new(),
+            start_fix: first,
+            end_fix: last,
+            energy: None,
+            own_dac: None,
+            own_dac_qc: None,
+            comms_time_s: 0.0,
+            devices: None,
+        });
+        dive.end_fix = last;
+        let packs = match (s.counter_ah, s.volts) {
+            (Some(used_ah), Some(volts)) => vec![PackCounter {
+                pack: SLOCUM_PACK.to_string(),
+                volts,
+                used_ah,
+                capacity_ah: s
+                    .capacity_ah
+                    .filter(|c| *c > 0.0 && *c <= super::csv::MAX_COUNTER_AH),
+            }],
+            _ => Vec::new(),
+        };
+        out.push(Surfacing {
+            dive,
+            file: s.file.clone(),
+            glider_id: None,
+            packs,
+            slocum: Some((s.glider.clone(), s.segment.clone())),
+        });
+    }
+    if out.is_empty() {
+        let newest = segs
+            .last()
+            .map(|s| s.file.display().to_string())
+            .unwrap_or_else(|| dir.display().to_string());
+        return Err(IoError::NotFound(format!(
+            "{newest}: no valid GPS fix (m_gps_status 0) in any segment of {}: nothing to re-plan from",
+            dir.display()
+        )));
+    }
     Ok(out)
 }

@@ -22,6 +22,10 @@ pub struct ReplannedFromDoc {
     pub reached: Vec<String>,
     /// The share of each pack's capacity kept in reserve (0..1).
     pub reserve_fraction: f64,
+    /// A Slocum's segment (the flight file's stem) the fix is from;
+    /// absent for a Seaglider's dive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segment: Option<String>,
     /// The fix's time, RFC 3339 UTC (the plan's start).
     pub time: String,
 }
