@@ -160,15 +160,19 @@ pub fn slocum_vehicle(facts: &SlocumFacts, base: &Vehicle) -> Result<SlocumVehic
         &mut took,
         &mut defaulted,
     );
-    // The science sensors, each at its default power times its duty; the
-    // hotel load is what is left of the counter after them.
+    // The science sensors, each at its default power times its duty below
+    // 2 m (the model costs them over the glide); the hotel load is what is
+    // left of the counter after their energy, spread over the diving
+    // segments' whole time as the model spreads the control power.
     let on = sensors_on_time(&facts.series, &facts.science);
     let mut sensor_w = 0.0;
     v.sensors = on
         .iter()
         .map(|s| {
             let w = s.instrument.power_w * s.duty();
-            sensor_w += w;
+            if p.diving.1 > 0.0 {
+                sensor_w += s.instrument.power_w * s.on_s / p.diving.1;
+            }
             Sensor {
                 name: s.instrument.name.to_string(),
                 power_w: w,
@@ -182,7 +186,7 @@ pub fn slocum_vehicle(facts: &SlocumFacts, base: &Vehicle) -> Result<SlocumVehic
             .iter()
             .map(|s| {
                 format!(
-                    "{} {} W ({}) x duty {:.3} ({} updates of {}, {:.0} of {:.0} s diving)",
+                    "{} {} W ({}) x duty {:.3} ({} updates of {}, {:.0} of {:.0} s below 2 m)",
                     s.instrument.name,
                     s.instrument.power_w,
                     s.instrument.why,
@@ -202,7 +206,7 @@ pub fn slocum_vehicle(facts: &SlocumFacts, base: &Vehicle) -> Result<SlocumVehic
     let control = hotel - sensor_w;
     v.power.control_power_w = control.max(0.0);
     took.push(format!(
-        "power.control_power_w = {:.4} W (the counter less every move over the {} diving segments, {:.0} s: {hotel:.4} W, less {sensor_w:.4} W of sensors)",
+        "power.control_power_w = {:.4} W (the counter less every move over the {} diving segments, {:.0} s: {hotel:.4} W, less the sensors' energy below 2 m over that time, {sensor_w:.4} W)",
         v.power.control_power_w, p.diving.0, p.diving.1
     ));
     if control < 0.0 {

@@ -127,16 +127,16 @@ pub const INSTRUMENTS: [Instrument; 7] = [
 pub struct SensorOnTime {
     /// The instrument.
     pub instrument: Instrument,
-    /// Time it sampled within the diving segments, s.
+    /// Time it sampled below 2 m in the diving segments, s.
     pub on_s: f64,
-    /// Span of the diving segments, s.
+    /// Time the diving segments spent below 2 m, s.
     pub span_s: f64,
     /// Updates counted.
     pub updates: usize,
 }
 
 impl SensorOnTime {
-    /// Share of the diving time it sampled, 0..1.
+    /// Share of the time below 2 m it sampled, 0..1.
     pub fn duty(&self) -> f64 {
         if self.span_s > 0.0 {
             (self.on_s / self.span_s).clamp(0.0, 1.0)
@@ -353,16 +353,19 @@ pub fn slocum_powers(series: &[Series]) -> SlocumPowers {
     }
 }
 
-/// Whether a series is a dive (deeper than 2 m somewhere), and its span, s.
+/// The part of a series deeper than 2 m (its first to its last record
+/// there), s since 1970: where the model costs the sensors (it costs them
+/// over the glide, not at the surface); `None` for a surface-only series.
 pub fn diving_span(s: &Series) -> Option<(f64, f64)> {
-    let deep =
-        s.v.iter()
-            .any(|x| x[DEPTH].is_finite() && x[DEPTH] > DIVING_DEPTH_M);
-    (deep && s.t.len() >= 2).then(|| (s.t[0], s.t[s.t.len() - 1]))
+    let deep = |k: &usize| s.v[*k][DEPTH].is_finite() && s.v[*k][DEPTH] > DIVING_DEPTH_M;
+    let first = (0..s.v.len()).find(deep)?;
+    let last = (0..s.v.len()).rev().find(deep)?;
+    (s.t[last] > s.t[first]).then(|| (s.t[first], s.t[last]))
 }
 
-/// Each known instrument's on-time within the diving segments: `updates`
-/// holds, per science sensor name, its update times over all files.
+/// Each known instrument's on-time below 2 m in the diving segments
+/// ([`diving_span`]): `updates` holds, per science sensor name, its update
+/// times over all files.
 pub fn sensors_on_time(series: &[Series], updates: &[(String, Vec<f64>)]) -> Vec<SensorOnTime> {
     let spans: Vec<(f64, f64)> = series.iter().filter_map(diving_span).collect();
     let span_s: f64 = spans.iter().map(|s| s.1 - s.0).sum();

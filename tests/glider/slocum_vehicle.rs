@@ -78,7 +78,7 @@ fn from_slocum_takes_the_comets_own_numbers() {
         assert!(rel(got, want) < 1e-9, "{what}: {got} against {want}");
     }
     // The hotel load is the counter less the moves (f[9]), shared between
-    // the sensors (at their duty) and the rest.
+    // the sensors (their energy below 2 m) and the rest.
     let sensors = v["sensors"].as_array().unwrap();
     let names: Vec<&str> = sensors
         .iter()
@@ -87,12 +87,20 @@ fn from_slocum_takes_the_comets_own_numbers() {
     // The comet's ebd: CTD and FLNTU sample; its DVL and altimeter are
     // installed but never write a value after the first record.
     assert_eq!(names, ["ctd41cp", "flntu"], "{out}");
-    let sensor_w: f64 = sensors.iter().map(|s| num(s, &["power_w"])).sum();
     let control = num(p, &["control_power_w"]);
+    let line = out
+        .lines()
+        .find(|l| l.contains("power.control_power_w ="))
+        .unwrap();
+    let hotel = number_after(line, "diving segments, 13713 s: ");
+    let sensor_w = number_after(line, "over that time, ");
+    assert!((hotel - f[9]).abs() < 1e-4, "{hotel} against {}", f[9]);
+    assert!((control - (f[9] - sensor_w)).abs() < 1e-4, "{line}");
+    // Below 2 m the sensors are on a little less than the whole segment.
+    let sum_w: f64 = sensors.iter().map(|s| num(s, &["power_w"])).sum();
     assert!(
-        (control + sensor_w - f[9]).abs() < 1e-9,
-        "{control} + {sensor_w} vs {}",
-        f[9]
+        sensor_w > 0.8 * sum_w && sensor_w < sum_w,
+        "{sensor_w} {sum_w}"
     );
     // The CTD samples nearly all the dive (about one update a second):
     // duty above 0.95 at 0.3 W.
@@ -166,13 +174,13 @@ fn from_slocum_vehicle_validates_the_comets_dives() {
     eprintln!("MAPE with DAC / without: from-slocum {own:?}, slocum-g2 {builtin:?}");
     // docs/validation.md: slocum-g2 3.87 % / 27.59 %.
     assert!((builtin.0 - 3.87).abs() < 0.006, "{builtin:?}");
-    // The vehicle made from the logs alone: MEASURED_OWN_MAPE.
+    // The vehicle made from the logs alone: 3.29 % / 29.03 % (measured).
     assert!((own.0 - MEASURED_OWN_MAPE).abs() < 0.006, "{own:?}");
-    assert!(own.0 < own.1, "{own:?}");
+    assert!((own.1 - 29.03).abs() < 0.006, "{own:?}");
 }
 
 /// `validate --vehicle <from-slocum>` on the comet, MAPE with DAC, %.
-const MEASURED_OWN_MAPE: f64 = 0.0;
+const MEASURED_OWN_MAPE: f64 = 3.29;
 
 /// A tiny inline-list dbd with `sensors` (8-byte values) and one record of
 /// `values` after the (skipped) first one.
