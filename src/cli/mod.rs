@@ -77,10 +77,11 @@ pub enum Command {
     /// Fit a vehicle's energy coefficients to real dives (writes a vehicle file).
     #[command(after_help = exit_help(EXIT_CALIBRATE))]
     Calibrate(calibrate::CalibrateArgs),
-    /// Make a vehicle file from a glider's own constants.
+    /// Make a vehicle file from a glider's own constants or logs.
     #[command(
         after_help = exit_help(EXIT_VEHICLE),
-        mut_subcommand("from-seaglider", |c| c.after_help(exit_help(EXIT_VEHICLE)))
+        mut_subcommand("from-seaglider", |c| c.after_help(exit_help(EXIT_VEHICLE))),
+        mut_subcommand("from-slocum", |c| c.after_help(exit_help(EXIT_VEHICLE)))
     )]
     Vehicle(vehicle::VehicleArgs),
     /// The model over a grid of settings, to CSV or JSON lines (rows follow

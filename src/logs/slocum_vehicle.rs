@@ -266,9 +266,11 @@ pub struct SlocumPowers {
     pub surface: (usize, f64),
 }
 
-/// Per segment: (counter energy J, of it in moves J, span s, deepest m),
-/// with the segment's ballast and battery moves.
-fn segment_energy(s: &Series) -> Option<((f64, f64, f64, f64), Vec<Move>, Vec<Move>)> {
+/// A segment's (counter energy J, of it in moves J, span s, deepest m).
+type SegmentEnergy = (f64, f64, f64, f64);
+
+/// Per segment: its [`SegmentEnergy`], with its ballast and battery moves.
+fn segment_energy(s: &Series) -> Option<(SegmentEnergy, Vec<Move>, Vec<Move>)> {
     let ballast = moves(s, PUMP_MOVING, BALLAST);
     let batt = moves(s, BATT_MOVING, BATTPOS);
     let (a, b) = (s.v.first()?, s.v.last()?);
@@ -327,7 +329,7 @@ pub fn slocum_powers(series: &[Series]) -> SlocumPowers {
     let p_out = median(out.iter().map(|m| m.pump_j() / m.duration_s).collect());
     let z_out = median(out.iter().map(|m| m.depth_m).collect());
     let pitch_s: f64 = pitch.iter().map(|m| m.duration_s).sum();
-    let rate = |segs: &[&(f64, f64, f64, f64)]| {
+    let rate = |segs: &[&SegmentEnergy]| {
         let span: f64 = segs.iter().map(|s| s.2).sum();
         (span > 0.0).then(|| segs.iter().map(|s| s.0 - s.1).sum::<f64>() / span)
     };

@@ -279,7 +279,7 @@ pub fn read_slocum_surfacings(
             .records
             .iter()
             .filter_map(|r| match (r.gps_lat_deg, r.gps_lon_deg, r.gps_status) {
-                (Some(la), Some(lo), Some(st)) if st == 0.0 => Some(crate::logs::Fix {
+                (Some(la), Some(lo), Some(0.0)) => Some(crate::logs::Fix {
                     time_s: r.time_s,
                     lat_deg: la,
                     lon_deg: lo,
