@@ -15,6 +15,7 @@ pub mod reach;
 pub mod replan;
 pub mod replay;
 pub mod route;
+pub mod vehicle;
 pub mod watch;
 
 pub use error::{AppError, status_result};
