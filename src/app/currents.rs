@@ -84,8 +84,18 @@ pub fn currents_at_nodes_of(
 }
 
 impl Currents {
+    /// The lattice's axes (a0 values, a1 values), row-major as the nodes.
+    pub(crate) fn axes(&self) -> (&[f64], &[f64]) {
+        (&self.axes.0, &self.axes.1)
+    }
+
+    /// The sampled points in map order: (a0, a1, land).
+    pub(crate) fn nodes(&self) -> impl Iterator<Item = (f64, f64, bool)> + '_ {
+        self.nodes.iter().map(|n| (n.a0, n.a1, n.cell.land))
+    }
+
     /// The moment as RFC 3339, empty without a clock.
-    fn time_text(&self) -> String {
+    pub(crate) fn time_text(&self) -> String {
         if self.clock {
             format_rfc3339(self.time_s)
         } else {
@@ -271,7 +281,7 @@ fn moment(time: Option<&str>, m: &LoadedMission) -> Result<(f64, bool), AppError
 
 /// A coordinate to 6 decimals (a micro-degree, 1 um), trailing zeros cut:
 /// the file's float32 axes print as written.
-fn coord(v: f64) -> String {
+pub(crate) fn coord(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.to_string() }

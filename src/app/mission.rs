@@ -32,6 +32,9 @@ pub struct LoadedMission {
     /// The other files the mission read (its vehicle and grid files), so
     /// that no output overwrites them.
     pub files: Vec<PathBuf>,
+    /// The members, when the current is an ensemble (`mission.ocean` then
+    /// holds their weighted mean); `None` for one source.
+    pub ensemble: Option<crate::current::Ensemble>,
 }
 
 impl LoadedMission {
@@ -97,5 +100,6 @@ pub fn build_with(
         current_source: water.source,
         warnings,
         files,
+        ensemble: water.ensemble,
     })
 }

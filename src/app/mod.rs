@@ -3,6 +3,7 @@
 //! printing. Each sits on the readers and writers (`io`) and the planner
 //! (`plan`); the CLI (`cli`) only parses flags, calls these and prints.
 
+pub mod agreement;
 pub mod correct;
 pub mod currents;
 pub mod diff;

@@ -14,6 +14,7 @@
 //! an [`Ocean`] holds a mission's field and floor as one value; an
 //! [`Ensemble`] holds several oceans (forecast members) with weights.
 
+pub mod agreement;
 pub mod correct;
 pub mod ensemble;
 mod floor;

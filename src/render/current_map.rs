@@ -161,18 +161,38 @@ impl Drawing for DacMap {
         ((w + 110 + 170).max(title_px), h + 40 + 70)
     }
     fn render<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), RenderError> {
-        let (xr, yr, w, h) = layout(self);
-        render(self, root, xr, yr, (w, h))
+        let vmax = speed_top(self);
+        let speed = |k: usize| {
+            let (a, b) = self.cells[k].dac_mps?;
+            Some(viridis(a.hypot(b) / vmax))
+        };
+        let shading = Shading {
+            cell: &speed,
+            bar_top: vmax,
+            bar: &viridis,
+        };
+        render_shaded(self, root, &shading)
     }
 }
 
-fn render<DB: DrawingBackend>(
+/// How a map's water cells are coloured, and its colour bar.
+pub(super) struct Shading<'a> {
+    /// The colour of water cell `k` (row-major), `None` to leave it blank.
+    pub cell: &'a dyn Fn(usize) -> Option<RGBColor>,
+    /// The bar's top value (its bottom is 0).
+    pub bar_top: f64,
+    /// The bar's colour at a fraction 0..1 of its height.
+    pub bar: &'a dyn Fn(f64) -> RGBColor,
+}
+
+/// Draws `m` on `root`, its water cells coloured as `shading` says, the
+/// arrows, route and waypoints on top, the colour bar and arrow key beside.
+pub(super) fn render_shaded<DB: DrawingBackend>(
     m: &DacMap,
     root: &DrawingArea<DB, Shift>,
-    xr: (f64, f64),
-    yr: (f64, f64),
-    (w, h): (u32, u32),
+    shading: &Shading<'_>,
 ) -> Result<(), RenderError> {
+    let (xr, yr, w, h) = layout(m);
     let e = RenderError::draw::<DB::ErrorType>;
     root.fill(&WHITE).map_err(e)?;
     let (top, body) = root.split_vertically(TITLE_PX);
@@ -180,10 +200,10 @@ fn render<DB: DrawingBackend>(
         .map_err(e)?;
     let (main, bar) = body.split_horizontally(w + 110);
     let vmax = speed_top(m);
-    let arrow_len = draw_main(m, &main, xr, yr, vmax).map_err(e)?;
+    let arrow_len = draw_main(m, &main, xr, yr, vmax, shading.cell).map_err(e)?;
     // The arrow key: how long `vmax` is drawn, in pixels of the plot area.
     let key_px = arrow_len * f64::from(h) / (yr.1 - yr.0);
-    draw_bar(&bar, vmax, &m.bar_label, key_px).map_err(e)?;
+    draw_bar(&bar, vmax, &m.bar_label, key_px, shading).map_err(e)?;
     Ok(())
 }
 
@@ -237,6 +257,7 @@ fn draw_main<DB: DrawingBackend>(
     xr: (f64, f64),
     yr: (f64, f64),
     vmax: f64,
+    shade: &dyn Fn(usize) -> Option<RGBColor>,
 ) -> Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
     let (xd, yd) = if m.geographic {
         ("longitude, degrees east", "latitude, degrees north")
@@ -258,12 +279,7 @@ fn draw_main<DB: DrawingBackend>(
         let (i, j) = (k / nx, k % nx);
         let (xa, xb) = edges(&m.xs, j);
         let (ya, yb) = edges(&m.ys, i);
-        let colour = if c.land {
-            grey
-        } else {
-            let (a, b) = c.dac_mps?;
-            viridis(a.hypot(b) / vmax)
-        };
+        let colour = if c.land { grey } else { shade(k)? };
         Some(Rectangle::new([(xa, ya), (xb, yb)], colour.filled()))
     }))?;
     let arrow_len = draw_arrows(m, &mut chart, vmax)?;
@@ -353,6 +369,7 @@ fn draw_bar<DB: DrawingBackend>(
     vmax: f64,
     label: &str,
     key_px: f64,
+    shading: &Shading<'_>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     // The arrow key under the bar: the largest of vmax, vmax/2, vmax/5
     // drawn at most 120 px long, at the map's scale.
@@ -392,7 +409,7 @@ fn draw_bar<DB: DrawingBackend>(
         .margin_right(10)
         .y_label_area_size(0)
         .right_y_label_area_size(70)
-        .build_cartesian_2d(0.0..1.0, 0.0..vmax)?;
+        .build_cartesian_2d(0.0..1.0, 0.0..shading.bar_top)?;
     chart
         .configure_mesh()
         .disable_mesh()
@@ -402,11 +419,12 @@ fn draw_bar<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 14))
         .draw()?;
     let n = 100;
+    let top = shading.bar_top;
     chart.draw_series((0..n).map(|k| {
-        let (a, b) = (vmax * k as f64 / n as f64, vmax * (k + 1) as f64 / n as f64);
+        let (a, b) = (top * k as f64 / n as f64, top * (k + 1) as f64 / n as f64);
         Rectangle::new(
             [(0.0, a), (1.0, b)],
-            viridis((k as f64 + 0.5) / n as f64).filled(),
+            (shading.bar)((k as f64 + 0.5) / n as f64).filled(),
         )
     }))?;
     Ok(())

@@ -2,6 +2,7 @@
 //! (SVG, PNG, HTML). Stands on [`crate::io`] (its errors, atomic writes,
 //! the plan outputs) and is never used by it.
 
+pub mod agreement_map;
 pub mod current_map;
 pub mod dive_overlay;
 pub mod figures;

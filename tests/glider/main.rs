@@ -8,6 +8,7 @@ mod cli_simulate;
 mod common;
 mod docs;
 mod dynamics;
+mod ensemble_members;
 mod envelope;
 mod exit_codes;
 mod export;

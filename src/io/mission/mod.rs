@@ -309,6 +309,11 @@ pub struct NetcdfSpec {
     /// Northward velocity variable (default: by CF standard_name, then vo, water_v, v).
     #[serde(default)]
     pub v: Option<String>,
+    /// For a file with a member dimension: the members' weights, one per
+    /// member in file order, each a finite number > 0 (scaled to sum to
+    /// 1; default: equal).
+    #[serde(default)]
+    pub weights: Option<Vec<f64>>,
 }
 
 /// A waypoint: `lat`/`lon` (degrees) or `x_m` (north) / `y_m` (east).

@@ -52,6 +52,10 @@ impl MissionSpec {
             let (f, src) = netcdf::read_bathymetry(&req)
                 .map_err(|e| cx.bad("bathymetry.netcdf.path", e.to_string()))?;
             water.source["bathymetry"] = src;
+            // Every member stands on the bathymetry too.
+            if let Some(e) = &water.ensemble {
+                water.ensemble = Some(with_floor(e, &f));
+            }
             water.ocean.floor = Some(f);
         }
         Ok(water)
@@ -138,14 +142,96 @@ impl MissionSpec {
                 let window = self.start_s.map(|t| (t, t + area.horizon_s));
                 let r = read_netcdf_current(spec, &self.base, area, window, self.max_depth_m)
                     .map_err(|(p, e)| cx.bad(p, e))?;
-                water.ocean.floor = Some::<SeaFloor>(r.floor);
                 water.source = r.source;
                 water.warnings.extend(r.warnings);
-                r.field
+                let file = water.files[0].display().to_string();
+                let members = netcdf_members(spec, &file, r.members, &r.floor, self.altitude_m)
+                    .map_err(|m| cx.bad("current.netcdf.weights", m))?;
+                water.ocean.floor = Some::<SeaFloor>(r.floor);
+                match members {
+                    None => r.field,
+                    // The members of one file: the mean stands in the
+                    // mission's field for everything that plans in one.
+                    Some(e) => {
+                        let mean = e.mean_ocean().field;
+                        water.ensemble = Some(e);
+                        mean
+                    }
+                }
             }
         };
         Ok(water)
     }
+}
+
+/// The members of a file with a member dimension as an ensemble, each on
+/// the file's floor, weighted as `spec.weights` says (equal without);
+/// `None` for a file without one. `Err` names the weight at fault.
+fn netcdf_members(
+    spec: &NetcdfSpec,
+    file: &str,
+    members: Vec<(String, CurrentField)>,
+    floor: &SeaFloor,
+    altitude_m: f64,
+) -> Result<Option<Ensemble>, String> {
+    if members.is_empty() {
+        return match spec.weights {
+            Some(_) => Err(format!(
+                "{file} has no member dimension (CF standard_name realization, or a dimension named member, realization, ensemble or number): weights are for a file of members"
+            )),
+            None => Ok(None),
+        };
+    }
+    let weights = match &spec.weights {
+        None => vec![1.0; members.len()],
+        Some(w) if w.len() != members.len() => {
+            return Err(format!(
+                "{} weights for the {} members of {file}: give one per member, in file order",
+                w.len(),
+                members.len()
+            ));
+        }
+        Some(w) => w.clone(),
+    };
+    for ((name, _), w) in members.iter().zip(&weights) {
+        if !(w.is_finite() && *w > 0.0) {
+            return Err(format!(
+                "{file}: the weight of {name} must be a finite number > 0, got {w}"
+            ));
+        }
+    }
+    let members = members
+        .into_iter()
+        .zip(weights)
+        .map(|((name, field), w)| {
+            let ocean = Ocean {
+                field,
+                floor: Some(floor.clone()),
+                altitude_m,
+            };
+            (name, w, ocean)
+        })
+        .collect();
+    Ensemble::new(members)
+        .map(Some)
+        .map_err(|e| format!("{file}: {e}"))
+}
+
+/// The ensemble `e` with every member on the floor `floor`.
+fn with_floor(e: &Ensemble, floor: &SeaFloor) -> Ensemble {
+    let members = e
+        .members()
+        .iter()
+        .map(|m| {
+            let ocean = Ocean {
+                floor: Some(floor.clone()),
+                ..(*m.ocean).clone()
+            };
+            (m.name.clone(), m.weight, ocean)
+        })
+        .collect();
+    // The members were an ensemble already: the same names and weights.
+    Ensemble::new(members).expect("an ensemble stays one")
 }
 
 /// The name of a current's form, for plan.json's `current_source`.

@@ -19,6 +19,26 @@ pub enum Role {
     Lon,
     /// A dimension of size one with no coordinate (read at index 0).
     Single,
+    /// The members of an ensemble (CF `standard_name: realization`, or a
+    /// dimension named `member`, `realization`, `ensemble` or `number`),
+    /// of more than one member: each is read as a field of its own.
+    Member,
+}
+
+/// Dimension names taken as an ensemble's members when no attribute says
+/// what the dimension is (`number` is ECMWF's).
+const MEMBER_NAMES: [&str; 4] = ["member", "realization", "ensemble", "number"];
+
+/// Whether dimension `name` (with coordinate `coord`, if any) counts the
+/// members of an ensemble: the coordinate's CF standard_name
+/// `realization` first, as CF says; else the dimension's name, unless the
+/// coordinate's attributes make it a space or time axis.
+fn is_member_dim(name: &str, coord: Option<&NcVariable>) -> bool {
+    if coord.is_some_and(|c| attr(c, "standard_name").is_some_and(|s| s.trim() == "realization")) {
+        return true;
+    }
+    MEMBER_NAMES.contains(&name.to_lowercase().as_str())
+        && coord.is_none_or(|c| matches!(identify_axis(c), CfAxisType::Unknown))
 }
 
 /// One dimension of a field with its coordinate values.
@@ -83,6 +103,12 @@ pub fn dims_of(file: &NcFile, var: &NcVariable) -> Result<Vec<Dim>, String> {
             .variables()
             .ok()
             .and_then(|vs| vs.iter().find(|c| c.is_coordinate_variable_for(&d.name)));
+        // A member dimension of one member is read as before (a field);
+        // of none, there is nothing to read.
+        if is_member_dim(&d.name, coord) && size != 1 {
+            out.push(member_dim(file, &d.name, coord, size)?);
+            continue;
+        }
         let Some(c) = coord else {
             if size == 1 {
                 out.push(Dim {
@@ -149,6 +175,7 @@ pub fn dims_of(file: &NcFile, var: &NcVariable) -> Result<Vec<Dim>, String> {
     }
     let count = |r| out.iter().filter(|d| d.role == r).count();
     for (r, name) in [
+        (Role::Member, "member"),
         (Role::Lat, "latitude"),
         (Role::Lon, "longitude"),
         (Role::Depth, "depth"),
@@ -170,6 +197,61 @@ pub fn dims_of(file: &NcFile, var: &NcVariable) -> Result<Vec<Dim>, String> {
     Ok(out)
 }
 
+/// The member dimension `name` of `size` members: its coordinate's values
+/// (each finite and distinct, as names are), or 0, 1, ... without one.
+fn member_dim(
+    file: &NcFile,
+    name: &str,
+    coord: Option<&NcVariable>,
+    size: usize,
+) -> Result<Dim, String> {
+    if size == 0 {
+        return Err(format!(
+            "the member dimension `{name}` has size 0: the file holds no members"
+        ));
+    }
+    let values: Vec<f64> = match coord {
+        None => (0..size).map(|k| k as f64).collect(),
+        Some(c) => file
+            .read_variable_as_f64(&c.name)
+            .map_err(|e| format!("coordinate `{}`: {e}", c.name))?
+            .iter()
+            .copied()
+            .collect(),
+    };
+    if values.len() != size {
+        return Err(format!(
+            "member coordinate `{name}` holds {} values for {size} members",
+            values.len()
+        ));
+    }
+    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+        return Err(format!(
+            "member coordinate `{name}` holds a value that is not finite at index {k}"
+        ));
+    }
+    if let Some(k) = (1..size).find(|&k| values[..k].contains(&values[k])) {
+        return Err(format!(
+            "member coordinate `{name}` repeats {} at index {k}: members need distinct names",
+            show(values[k])
+        ));
+    }
+    Ok(Dim {
+        name: name.to_string(),
+        role: Role::Member,
+        values,
+    })
+}
+
+/// A member's name from its coordinate value: `member 3`.
+pub fn member_name(value: f64) -> String {
+    if value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("member {}", value as i64)
+    } else {
+        format!("member {}", show(value))
+    }
+}
+
 /// Deepest depth level a coordinate may hold, m (the deepest trench is
 /// about 11 km).
 pub const MAX_LEVEL_M: f64 = 12_000.0;
@@ -185,7 +267,7 @@ fn check_axis(name: &str, role: Role, values: &[f64]) -> Result<(), String> {
         // The missions' own range: -180..180 and 0..360 files both fit.
         Role::Lon => ("longitude", -180.0, 360.0),
         Role::Depth => ("depth", 0.0, MAX_LEVEL_M),
-        Role::Time | Role::Single => return Ok(()),
+        Role::Time | Role::Single | Role::Member => return Ok(()),
     };
     if let Some(k) = values.iter().position(|v| !(lo..=hi).contains(v)) {
         let why = if role == Role::Depth && values[k] < 0.0 {

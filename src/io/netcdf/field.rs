@@ -7,11 +7,10 @@ use netcdf_reader::{NcFile, NcVariable};
 use serde_json::{Value, json};
 
 use super::NetcdfError;
-use super::axes::{AxisPick, Dim, Role, dims_of, pick_lon, pick_plain, show};
-use super::slab::{Picks, read_slab};
+use super::axes::{AxisPick, Dim, Role, dims_of, member_name, pick_lon, pick_plain, show};
+use super::slab::{Picks, read_members, read_slab};
 use super::time::{cf_times_to_unix, format_rfc3339};
 use crate::current::{CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame, SeaFloor};
-use crate::io::mission::MAX_CURRENT_MPS;
 
 /// Extra cells read around the route's box on each side.
 const MARGIN_CELLS: usize = 2;
@@ -19,6 +18,11 @@ const MARGIN_CELLS: usize = 2;
 /// Most values of one velocity component a read may hold (a bound on
 /// memory whatever the file: about 40 MB of profiles per million).
 const MAX_VALUES: usize = 4_000_000;
+
+/// Most values of one velocity component a read of all the members of a
+/// file with a member dimension may hold, together (twice one field's
+/// bound: an ensemble is worth more memory, but not without end).
+const MAX_MEMBER_VALUES: usize = 2 * MAX_VALUES;
 
 /// What to read from a current file.
 #[derive(Debug, Clone)]
@@ -45,8 +49,13 @@ pub struct FieldRequest<'a> {
 /// A current field read from NetCDF.
 #[derive(Debug, Clone)]
 pub struct FieldRead {
-    /// The field over the route's box (a series when it has several steps).
+    /// The field over the route's box (a series when it has several steps);
+    /// for a file with a member dimension, its first member's.
     pub field: CurrentField,
+    /// For a file with a member dimension (of more than one member): every
+    /// member's field, named `member <coordinate value>`, in file order,
+    /// all on one grid over the same box and time steps. Empty otherwise.
+    pub members: Vec<(String, CurrentField)>,
     /// The sea floor its fill values give (infinite depth where the column
     /// is valid down to the last level read).
     pub floor: SeaFloor,
@@ -172,9 +181,12 @@ struct FilePart {
     depth_m: Vec<f64>,
     lat: Vec<f64>,
     lon: Vec<f64>,
-    /// East and north, m/s, [t][z][i][j]; NaN where missing.
-    east: Vec<f64>,
-    north: Vec<f64>,
+    /// East and north, m/s, per member (one without a member dimension),
+    /// [t][z][i][j]; NaN where missing.
+    east: Vec<Vec<f64>>,
+    north: Vec<Vec<f64>>,
+    /// The members' names (empty without a member dimension).
+    members: Vec<String>,
     u_name: String,
     v_name: String,
     file_times: Option<(f64, f64)>,
@@ -392,6 +404,24 @@ fn read_one(
         (0, 1)
     };
     let n = (trange.1 - trange.0) * (drange.1 - drange.0) * lat.len() * lon.len();
+    let mdim = dims.iter().find(|d| d.role == Role::Member);
+    let members: Vec<String> = mdim.map_or(Vec::new(), |d| {
+        d.values.iter().map(|&v| member_name(v)).collect()
+    });
+    let nm = members.len().max(1);
+    if let Some(d) = mdim
+        && n.saturating_mul(nm) > MAX_MEMBER_VALUES
+    {
+        return Err(err(
+            path,
+            format!(
+                "the route's box needs {n} values of `{}` per member, {} for the {nm} members of `{}`, more than the {MAX_MEMBER_VALUES} read at once: shorten the route or the mission's time window",
+                u.name(),
+                n.saturating_mul(nm),
+                d.name
+            ),
+        ));
+    }
     if n > MAX_VALUES {
         return Err(err(
             path,
@@ -410,25 +440,10 @@ fn read_one(
         depth: drange,
         lat: &lat,
         lon: &lon,
+        member: 0,
     };
-    let mut east = read_slab(&file, u, &dims, &picks).map_err(|m| err(path, m))?;
-    let mut north = read_slab(&file, v, &dims, &picks).map_err(|m| err(path, m))?;
-    for (vals, s, var) in [(&mut east, scale[0], u), (&mut north, scale[1], v)] {
-        for (k, x) in vals.iter_mut().enumerate() {
-            *x *= s;
-            // The missions' JSON cap: a faster current is not sea water,
-            // and the route's cost table grows with the current's speed.
-            if x.abs() > MAX_CURRENT_MPS {
-                return Err(err(
-                    path,
-                    format!(
-                        "`{}` holds {x} m/s (value {k} of the box read), beyond the {MAX_CURRENT_MPS} m/s a sea water velocity may have",
-                        var.name()
-                    ),
-                ));
-            }
-        }
-    }
+    let (east, north) =
+        read_members(&file, [u, v], scale, &dims, &picks, &members).map_err(|m| err(path, m))?;
     Ok(FilePart {
         times_s: if times_s.is_empty() {
             Vec::new()
@@ -440,6 +455,7 @@ fn read_one(
         lon: lon.coords,
         east,
         north,
+        members,
         u_name: u.name().to_string(),
         v_name: v.name().to_string(),
         file_times,
@@ -447,7 +463,8 @@ fn read_one(
 }
 
 /// Valid levels from the surface down at each node of the first step
-/// (both components finite): 0 is land.
+/// (both components finite, in every member): 0 is land. The members of
+/// one file share this floor.
 fn valid_levels(p: &FilePart) -> Vec<usize> {
     let (nz, ny, nx) = (p.depth_m.len(), p.lat.len(), p.lon.len());
     (0..ny * nx)
@@ -455,18 +472,19 @@ fn valid_levels(p: &FilePart) -> Vec<usize> {
             (0..nz)
                 .take_while(|&z| {
                     let k = z * ny * nx + node;
-                    p.east[k].is_finite() && p.north[k].is_finite()
+                    (0..p.east.len()).all(|m| p.east[m][k].is_finite() && p.north[m][k].is_finite())
                 })
                 .count()
         })
         .collect()
 }
 
-/// The grid of one time step; levels missing where the first step had
-/// them hold the value above (or still water at the surface).
-fn step_grid(p: &FilePart, t: usize, levels: &[usize]) -> CurrentGrid {
+/// The grid of member `m`'s time step `t`; levels missing where the first
+/// step had them hold the value above (or still water at the surface).
+fn step_grid(p: &FilePart, m: usize, t: usize, levels: &[usize]) -> CurrentGrid {
     let (nz, ny, nx) = (p.depth_m.len(), p.lat.len(), p.lon.len());
     let base = t * nz * ny * nx;
+    let (east, north) = (&p.east[m], &p.north[m]);
     let mut nodes = Vec::with_capacity(ny * nx);
     for (node, &kv) in levels.iter().enumerate() {
         let kv = kv.max(1);
@@ -480,7 +498,7 @@ fn step_grid(p: &FilePart, t: usize, levels: &[usize]) -> CurrentGrid {
                     out.last().copied().unwrap_or(0.0)
                 }
             };
-            let (nv, ev) = (hold(&p.north, &n), hold(&p.east, &e));
+            let (nv, ev) = (hold(north, &n), hold(east, &e));
             n.push(nv);
             e.push(ev);
         }
@@ -552,25 +570,27 @@ fn read_field_with(req: &FieldRequest<'_>, open: Opener<'_>) -> Result<FieldRead
             if first.times_s.is_empty() != part.times_s.is_empty() {
                 return Err(err(path, "one file has a time axis and another not"));
             }
+            if first.members != part.members {
+                return Err(err(
+                    path,
+                    format!(
+                        "its members ({}) differ from {}'s ({})",
+                        listed(&part.members),
+                        q.display(),
+                        listed(&first.members)
+                    ),
+                ));
+            }
         }
         parts.push((path.clone(), part));
     }
     let (first_path, first) = &parts[0];
     let levels = valid_levels(first);
     let floor = floor_of(first, &levels);
-    // Steps of every file, by time; a time two files share is read once.
-    let mut steps: Vec<(f64, CurrentGrid)> = Vec::new();
-    for (_, p) in &parts {
-        if p.times_s.is_empty() {
-            steps.push((f64::NAN, step_grid(p, 0, &levels)));
-        } else {
-            for (t, &ts) in p.times_s.iter().enumerate() {
-                steps.push((ts, step_grid(p, t, &levels)));
-            }
-        }
-    }
-    steps.sort_by(|a, b| a.0.total_cmp(&b.0));
-    steps.dedup_by(|a, b| a.0 == b.0);
+    let mut members: Vec<Vec<(f64, CurrentGrid)>> = (0..first.east.len())
+        .map(|m| member_steps(&parts, m, &levels))
+        .collect();
+    let steps = &members[0];
     let file_span = parts
         .iter()
         .filter_map(|(_, p)| p.file_times)
@@ -610,26 +630,67 @@ fn read_field_with(req: &FieldRequest<'_>, open: Opener<'_>) -> Result<FieldRead
             ),
         ));
     }
-    let source = source_json(&parts, &steps);
-    let field = if steps.len() == 1 {
-        CurrentField::Grid(steps.pop().expect("one").1)
+    let source = source_json(&parts, steps);
+    let mut fields = Vec::with_capacity(members.len());
+    for steps in members.drain(..) {
+        fields.push(field_of(steps).map_err(|m| err(first_path, m))?);
+    }
+    let field = fields[0].clone();
+    let members = if first.members.is_empty() {
+        Vec::new()
     } else {
-        let (times, grids): (Vec<f64>, Vec<CurrentGrid>) = steps.into_iter().unzip();
-        CurrentField::Series(
-            FieldSeries::new(
-                times,
-                grids.into_iter().map(CurrentField::Grid).collect(),
-                "netcdf",
-            )
-            .map_err(|e| err(first_path, e.to_string()))?,
-        )
+        first.members.iter().cloned().zip(fields).collect()
     };
     Ok(FieldRead {
         field,
+        members,
         floor,
         source,
         warnings,
     })
+}
+
+/// Names for a message: "member 0, member 1" (or "none").
+fn listed(names: &[String]) -> String {
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
+/// Member `m`'s steps in every file, by time; a time two files share is
+/// read once.
+fn member_steps(
+    parts: &[(PathBuf, FilePart)],
+    m: usize,
+    levels: &[usize],
+) -> Vec<(f64, CurrentGrid)> {
+    let mut steps: Vec<(f64, CurrentGrid)> = Vec::new();
+    for (_, p) in parts {
+        if p.times_s.is_empty() {
+            steps.push((f64::NAN, step_grid(p, m, 0, levels)));
+        } else {
+            for (t, &ts) in p.times_s.iter().enumerate() {
+                steps.push((ts, step_grid(p, m, t, levels)));
+            }
+        }
+    }
+    steps.sort_by(|a, b| a.0.total_cmp(&b.0));
+    steps.dedup_by(|a, b| a.0 == b.0);
+    steps
+}
+
+/// One grid, or a series of them.
+fn field_of(mut steps: Vec<(f64, CurrentGrid)>) -> Result<CurrentField, String> {
+    if steps.len() == 1 {
+        return Ok(CurrentField::Grid(steps.pop().expect("one").1));
+    }
+    let (times, grids): (Vec<f64>, Vec<CurrentGrid>) = steps.into_iter().unzip();
+    let steps = grids.into_iter().map(CurrentField::Grid).collect();
+    Ok(CurrentField::Series(
+        FieldSeries::new(times, steps, "netcdf").map_err(|e| e.to_string())?,
+    ))
 }
 
 fn source_json(parts: &[(PathBuf, FilePart)], steps: &[(f64, CurrentGrid)]) -> Value {
@@ -639,8 +700,11 @@ fn source_json(parts: &[(PathBuf, FilePart)], steps: &[(f64, CurrentGrid)]) -> V
         .filter(|s| s.0.is_finite())
         .map(|s| json!(format_rfc3339(s.0)))
         .collect();
-    let values: usize = parts.iter().map(|(_, p)| 2 * p.east.len()).sum();
-    json!({
+    let values: usize = parts
+        .iter()
+        .flat_map(|(_, p)| p.east.iter().map(|e| 2 * e.len()))
+        .sum();
+    let mut out = json!({
         "kind": "netcdf",
         "files": parts.iter().map(|(f, _)| f.display().to_string()).collect::<Vec<_>>(),
         "u": p.u_name,
@@ -655,7 +719,11 @@ fn source_json(parts: &[(PathBuf, FilePart)], steps: &[(f64, CurrentGrid)]) -> V
             "deepest_level_m": p.depth_m[p.depth_m.len() - 1],
         },
         "values_read": values,
-    })
+    });
+    if !p.members.is_empty() {
+        out["members"] = json!(p.members);
+    }
+    out
 }
 
 /// Deepest water and highest land a bathymetry value may give, m (the
@@ -744,7 +812,7 @@ fn read_bathymetry_in(
     let dims = dims_of(&file, var).map_err(|m| err(path, m))?;
     if dims
         .iter()
-        .any(|d| matches!(d.role, Role::Time | Role::Depth))
+        .any(|d| matches!(d.role, Role::Time | Role::Depth | Role::Member))
     {
         return Err(err(
             path,
@@ -766,6 +834,7 @@ fn read_bathymetry_in(
         depth: (0, 1),
         lat: &lat,
         lon: &lon,
+        member: 0,
     };
     let scale = bathymetry_scale(var).map_err(|m| err(path, m))?;
     let raw = read_slab(&file, var, &dims, &picks).map_err(|m| err(path, m))?;

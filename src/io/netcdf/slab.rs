@@ -4,8 +4,10 @@
 use netcdf_reader::{NcFile, NcSliceInfo, NcSliceInfoElem, NcVariable};
 
 use super::axes::{AxisPick, Dim, Role};
+use crate::io::mission::MAX_CURRENT_MPS;
 
 /// Index ranges to read on each role (time and depth as plain ranges).
+#[derive(Clone, Copy)]
 pub struct Picks<'a> {
     /// Time indices (start, end exclusive).
     pub time: (usize, usize),
@@ -15,6 +17,51 @@ pub struct Picks<'a> {
     pub lat: &'a AxisPick,
     /// Longitude pick.
     pub lon: &'a AxisPick,
+    /// The member's index on a member dimension (0 without one).
+    pub member: usize,
+}
+
+/// Reads both velocity components `uv` of every member (one slab read
+/// per member and component; `members` empty: one field), times their
+/// scales to m/s, refusing a value faster than sea water may flow.
+/// Returns (east, north), each per member.
+pub fn read_members(
+    file: &NcFile,
+    uv: [&NcVariable; 2],
+    scale: [f64; 2],
+    dims: &[Dim],
+    p: &Picks<'_>,
+    members: &[String],
+) -> Result<(Vec<Vec<f64>>, Vec<Vec<f64>>), String> {
+    let nm = members.len().max(1);
+    let (mut east, mut north) = (Vec::with_capacity(nm), Vec::with_capacity(nm));
+    for member in 0..nm {
+        let picks = Picks { member, ..*p };
+        let mut both = [
+            read_slab(file, uv[0], dims, &picks)?,
+            read_slab(file, uv[1], dims, &picks)?,
+        ];
+        for ((vals, s), var) in both.iter_mut().zip(scale).zip(uv) {
+            for (k, x) in vals.iter_mut().enumerate() {
+                *x *= s;
+                // The missions' JSON cap: a faster current is not sea water,
+                // and the route's cost table grows with the current's speed.
+                if x.abs() > MAX_CURRENT_MPS {
+                    let of = members
+                        .get(member)
+                        .map_or(String::new(), |m| format!(" of {m}"));
+                    return Err(format!(
+                        "`{}` holds {x} m/s (value {k} of the box read{of}), beyond the {MAX_CURRENT_MPS} m/s a sea water velocity may have",
+                        var.name()
+                    ));
+                }
+            }
+        }
+        let [e, n] = both;
+        east.push(e);
+        north.push(n);
+    }
+    Ok((east, north))
 }
 
 /// NetCDF's default fills (about 9.97e36) and other absurd magnitudes are
@@ -46,6 +93,7 @@ pub fn read_slab(
                     Role::Lat => lat_run,
                     Role::Lon => (s, e),
                     Role::Single => (0, 1),
+                    Role::Member => (p.member, p.member + 1),
                 };
                 NcSliceInfoElem::Slice {
                     start: a as u64,
@@ -69,7 +117,7 @@ pub fn read_slab(
                 Role::Depth => nz,
                 Role::Lat => lat_run.1 - lat_run.0,
                 Role::Lon => e - s,
-                Role::Single => 1,
+                Role::Single | Role::Member => 1,
             })
             .collect();
         if shape != asked || vals.len() != asked.iter().product::<usize>() {

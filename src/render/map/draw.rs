@@ -107,6 +107,7 @@ impl PlanMap<'_> {
                 .into_iter()
                 .map(|(a, b)| Rectangle::new([proj.chart(a), proj.chart(b)], LAND.filled())),
         )?;
+        self.draw_agreement(&mut chart)?;
         self.draw_walls(&mut chart)?;
         self.draw_zones(&mut chart)?;
         self.draw_arrival_circles(&mut chart, &waypoints(self.plan), km_per_px)?;
@@ -335,6 +336,24 @@ impl PlanMap<'_> {
             v.push((
                 Swatch::Fill(LAND),
                 wrap("land (no water in the current grid)"),
+            ));
+        }
+        if let Some(a) = &self.agreement {
+            use crate::render::agreement_map::agreement_colour;
+            // The shading's colours as they show on the white map.
+            let shown = |f: f64| {
+                let c = agreement_colour(f);
+                let k = super::overlay::AGREEMENT_ALPHA;
+                let m = |v: u8| (k * f64::from(v) + (1.0 - k) * 255.0).round() as u8;
+                RGBColor(m(c.0), m(c.1), m(c.2))
+            };
+            v.push((
+                Swatch::Fill(shown(0.0)),
+                wrap(&format!("no member within {} of the mean", a.tolerance)),
+            ));
+            v.push((
+                Swatch::Fill(shown(1.0)),
+                wrap(&format!("all {} members agree", a.members)),
             ));
         }
         if !self.overlays.walls.floor.is_empty() {

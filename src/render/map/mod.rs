@@ -23,7 +23,7 @@ use crate::plan::{Plan, Position};
 mod draw;
 mod overlay;
 
-pub use overlay::{MapZone, Overlays, Track, Walls};
+pub use overlay::{AgreementShade, MapZone, Overlays, Track, Walls};
 
 /// Canvas width, pixels.
 const WIDTH_PX: u32 = 1100;
@@ -66,6 +66,9 @@ pub struct PlanMap<'a> {
     pub unlabelled: Vec<bool>,
     /// Tracks and walls drawn beside the plan (none for `optimize`).
     pub overlays: Overlays,
+    /// Where an ensemble's members agree, shaded under everything else
+    /// (`None`: not shaded).
+    pub agreement: Option<AgreementShade>,
     layout: Layout,
 }
 
@@ -243,6 +246,7 @@ impl<'a> PlanMap<'a> {
             label_unnamed: true,
             unlabelled: Vec::new(),
             overlays: Overlays::default(),
+            agreement: None,
             layout,
         }
     }
@@ -254,6 +258,13 @@ impl<'a> PlanMap<'a> {
         pts.extend(overlays.positions());
         self.layout = Layout::of(&pts);
         self.overlays = overlays;
+        self
+    }
+
+    /// The map shaded by where an ensemble's members agree (under the
+    /// land, the legs and the arrows), with its key in the legend.
+    pub fn with_agreement(mut self, shade: AgreementShade) -> Self {
+        self.agreement = Some(shade);
         self
     }
 

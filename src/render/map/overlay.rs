@@ -22,6 +22,24 @@ pub(super) const COMPARED: RGBColor = RGBColor(0, 150, 110);
 /// No-go zones: red outlines over a pale red fill.
 pub(super) const ZONE: RGBColor = RGBColor(200, 30, 30);
 
+/// How opaque the agreement shading is (the legs' colours stay readable).
+pub(super) const AGREEMENT_ALPHA: f64 = 0.45;
+
+/// Where an ensemble's members agree, to shade under a route map: cells
+/// centred on points of the plan's frame with the weight of the members
+/// that agree with their mean there (0 to 1).
+#[derive(Debug, Clone, Default)]
+pub struct AgreementShade {
+    /// Cell centres and agreement fractions.
+    pub cells: Vec<(Position, f64)>,
+    /// Cell size along the frame's axes ((lat, lon) degrees, or (x_m, y_m) m).
+    pub cell: (f64, f64),
+    /// How many members the ensemble has (for the key).
+    pub members: usize,
+    /// The tolerance, as the key says it ("max(0.05 m/s, 0.25 |mean|)").
+    pub tolerance: String,
+}
+
 /// A no-go zone as a map draws it (the plan's outline of it).
 pub type MapZone = crate::plan::zones::ZoneOutline;
 
@@ -126,6 +144,26 @@ impl PlanMap<'_> {
                 Rectangle::new([proj.chart(a), proj.chart(b)], colour.filled())
             }))?;
         }
+        Ok(())
+    }
+
+    /// The agreement shading, under everything else.
+    pub(super) fn draw_agreement<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+    ) -> DrawResult<DB> {
+        let Some(a) = &self.agreement else {
+            return Ok(());
+        };
+        let proj = self.layout.proj;
+        chart.draw_series(a.cells.iter().map(|(c, f)| {
+            let (lo, hi) = cell_rect(proj, c, a.cell);
+            let colour = crate::render::agreement_map::agreement_colour(*f);
+            Rectangle::new(
+                [proj.chart(lo), proj.chart(hi)],
+                colour.mix(AGREEMENT_ALPHA).filled(),
+            )
+        }))?;
         Ok(())
     }
 
