@@ -313,10 +313,12 @@ fn agreement_on_the_jets_agrees_on_the_route_and_not_beside_it() {
             assert_eq!(num(r, "members"), 8.0);
         }
     }
-    // On the jets' cores (36.116667 N north, 35.883333 N south): half the
-    // members carry a jet and half do not, so none is near the mean.
-    for lat in [36.116667, 35.883333] {
-        for r in at_lat(lat) {
+    // On the jets' cores (nodes 36.116667 N north, 35.8875 N south): half
+    // the members carry a jet and half do not, so none is near the mean.
+    for lat in [36.116667, 35.8875] {
+        let line = at_lat(lat);
+        assert_eq!(line.len(), 32);
+        for r in line {
             assert_eq!(num(r, "agree_fraction"), 0.0, "{r:?}");
             assert!(num(r, "speed_spread_mps") > 0.1, "{r:?}");
             // Every member flows east: the directions agree.
@@ -370,7 +372,7 @@ fn agreement_needs_an_ensemble() {
         e.to_str().unwrap(),
         "--agreement",
         "--agree-mps",
-        "-1",
+        "9",
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--agree-mps"), "{}", stderr(&o));
