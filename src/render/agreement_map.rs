@@ -9,7 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::RenderError;
-use super::current_map::{DacMap, Shading, render_shaded};
+use super::current_map::{DacMap, Shading, ramp, render_shaded};
 use super::plot::{Drawing, encode};
 use crate::io::IoError;
 
@@ -35,16 +35,7 @@ pub fn agreement_colour(f: f64) -> RGBColor {
         (171, 217, 233),
         (116, 173, 209),
     ];
-    let f = if f.is_nan() { 0.0 } else { f.clamp(0.0, 1.0) };
-    let x = f * (S.len() - 1) as f64;
-    let k = (x.floor() as usize).min(S.len() - 2);
-    let w = x - k as f64;
-    let mix = |a: u8, b: u8| (f64::from(a) + w * (f64::from(b) - f64::from(a))).round() as u8;
-    RGBColor(
-        mix(S[k].0, S[k + 1].0),
-        mix(S[k].1, S[k + 1].1),
-        mix(S[k].2, S[k + 1].2),
-    )
+    ramp(&S, f)
 }
 
 /// The map's bytes in the format `path`'s extension names (.svg or .png).

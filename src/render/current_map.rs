@@ -53,15 +53,19 @@ fn viridis(f: f64) -> RGBColor {
         (122, 209, 81),
         (253, 231, 37),
     ];
-    let x = f.clamp(0.0, 1.0) * (S.len() - 1) as f64;
-    let k = (x.floor() as usize).min(S.len() - 2);
+    ramp(&S, f)
+}
+
+/// The colour at `f` in 0..1 of colour `stops` evenly spaced, linear
+/// between them (NaN: the first stop).
+pub(super) fn ramp(stops: &[(u8, u8, u8)], f: f64) -> RGBColor {
+    let f = if f.is_nan() { 0.0 } else { f.clamp(0.0, 1.0) };
+    let x = f * (stops.len() - 1) as f64;
+    let k = (x.floor() as usize).min(stops.len() - 2);
     let w = x - k as f64;
     let mix = |a: u8, b: u8| (f64::from(a) + w * (f64::from(b) - f64::from(a))).round() as u8;
-    RGBColor(
-        mix(S[k].0, S[k + 1].0),
-        mix(S[k].1, S[k + 1].1),
-        mix(S[k].2, S[k + 1].2),
-    )
+    let (a, b) = (stops[k], stops[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// A "nice" colour-bar top at or above `v` (1, 2, 2.5, 5 x 10^k).

@@ -21,6 +21,9 @@ pub struct Picks<'a> {
     pub member: usize,
 }
 
+/// One component's values, per member.
+pub type PerMember = Vec<Vec<f64>>;
+
 /// Reads both velocity components `uv` of every member (one slab read
 /// per member and component; `members` empty: one field), times their
 /// scales to m/s, refusing a value faster than sea water may flow.
@@ -32,7 +35,7 @@ pub fn read_members(
     dims: &[Dim],
     p: &Picks<'_>,
     members: &[String],
-) -> Result<(Vec<Vec<f64>>, Vec<Vec<f64>>), String> {
+) -> Result<(PerMember, PerMember), String> {
     let nm = members.len().max(1);
     let (mut east, mut north) = (Vec::with_capacity(nm), Vec::with_capacity(nm));
     for member in 0..nm {
