@@ -9,6 +9,7 @@ mod common;
 mod docs;
 mod dynamics;
 mod ensemble;
+mod ensemble_members;
 mod envelope;
 mod exit_codes;
 mod export;

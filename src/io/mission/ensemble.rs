@@ -79,6 +79,16 @@ impl MissionSpec {
                 }
             }));
             all.files.extend(read.files.iter().cloned());
+            if let Some(inner) = &read.ensemble {
+                // Its mean would stand for its members silently.
+                return Err(cx.bad(
+                    &at,
+                    format!(
+                        "{at} ({name}): a file with {} members; an ensemble's member is one field (give that file alone as the current, or list its members' files)",
+                        inner.len()
+                    ),
+                ));
+            }
             members.push((name, w, read.ocean));
         }
         self.check_times(&members, area)?;

@@ -23,7 +23,7 @@ use crate::plan::{Plan, Position};
 mod draw;
 mod overlay;
 
-pub use overlay::{MapZone, Overlays, Track, Walls, isochrone_colour};
+pub use overlay::{AgreementShade, MapZone, Overlays, Track, Walls, isochrone_colour};
 
 /// Canvas width, pixels.
 const WIDTH_PX: u32 = 1100;
@@ -74,6 +74,9 @@ pub struct PlanMap<'a> {
     /// The dive depth the current arrows show where the plan has no legs
     /// (`reach`'s map), m.
     pub arrow_depth_m: f64,
+    /// Where an ensemble's members agree, shaded under everything else
+    /// (`None`: not shaded).
+    pub agreement: Option<AgreementShade>,
     layout: Layout,
 }
 
@@ -264,6 +267,7 @@ impl<'a> PlanMap<'a> {
             isochrones: Vec::new(),
             marks: Vec::new(),
             arrow_depth_m: 0.0,
+            agreement: None,
             layout,
         }
     }
@@ -296,6 +300,13 @@ impl<'a> PlanMap<'a> {
         pts.extend(overlays.positions());
         self.layout = Layout::of(&pts);
         self.overlays = overlays;
+        self
+    }
+
+    /// The map shaded by where an ensemble's members agree (under the
+    /// land, the legs and the arrows), with its key in the legend.
+    pub fn with_agreement(mut self, shade: AgreementShade) -> Self {
+        self.agreement = Some(shade);
         self
     }
 

@@ -42,6 +42,24 @@ pub fn isochrone_colour(k: usize, n: usize) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
+/// How opaque the agreement shading is (the legs' colours stay readable).
+pub(super) const AGREEMENT_ALPHA: f64 = 0.45;
+
+/// Where an ensemble's members agree, to shade under a route map: cells
+/// centred on points of the plan's frame with the weight of the members
+/// that agree with their mean there (0 to 1).
+#[derive(Debug, Clone, Default)]
+pub struct AgreementShade {
+    /// Cell centres and agreement fractions.
+    pub cells: Vec<(Position, f64)>,
+    /// Cell size along the frame's axes ((lat, lon) degrees, or (x_m, y_m) m).
+    pub cell: (f64, f64),
+    /// How many members the ensemble has (for the key).
+    pub members: usize,
+    /// The tolerance, as the key says it ("max(0.05 m/s, 0.25 |mean|)").
+    pub tolerance: String,
+}
+
 /// A no-go zone as a map draws it (the plan's outline of it).
 pub type MapZone = crate::plan::zones::ZoneOutline;
 
@@ -146,6 +164,26 @@ impl PlanMap<'_> {
                 Rectangle::new([proj.chart(a), proj.chart(b)], colour.filled())
             }))?;
         }
+        Ok(())
+    }
+
+    /// The agreement shading, under everything else.
+    pub(super) fn draw_agreement<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart2d<'_, DB>,
+    ) -> DrawResult<DB> {
+        let Some(a) = &self.agreement else {
+            return Ok(());
+        };
+        let proj = self.layout.proj;
+        chart.draw_series(a.cells.iter().map(|(c, f)| {
+            let (lo, hi) = cell_rect(proj, c, a.cell);
+            let colour = crate::render::agreement_map::agreement_colour(*f);
+            Rectangle::new(
+                [proj.chart(lo), proj.chart(hi)],
+                colour.mix(AGREEMENT_ALPHA).filled(),
+            )
+        }))?;
         Ok(())
     }
 
