@@ -2,7 +2,8 @@
 //! nodes, 16 headings) in a depth-varying field that changes in time
 //! (daily grids over 10 days), routed end to end on two threads; and the
 //! parts: the node currents and cost table, the A* search alone, one edge
-//! of the cost table; and 72 h of reachability from the start.
+//! of the cost table; the A* with a turn penalty; and 72 h of
+//! reachability from the start.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_plan::current::{CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame};
@@ -176,6 +177,18 @@ fn bench(c: &mut Criterion) {
     );
     g.bench_function("astar_201x201_one_core", |bch| {
         bch.iter(|| one.install(|| search(&graph, &cost, s, t, 0.0, true).unwrap().cost))
+    });
+    // The turn penalty (20 m of still-water track per degree): labels per
+    // node and incoming heading, 17 times the states of the plain search.
+    let per_rad = f64::to_degrees(20.0) * table.still_water_per_m();
+    g.bench_function("astar_turn_penalty_201x201_one_core", |bch| {
+        bch.iter(|| {
+            one.install(|| {
+                turns::search_turning(&graph, &cost, s, t, 0.0, true, per_rad)
+                    .unwrap()
+                    .cost
+            })
+        })
     });
     g.bench_function("dijkstra_201x201_one_core", |bch| {
         bch.iter(|| one.install(|| search(&graph, &cost, s, t, 0.0, false).unwrap().cost))

@@ -32,6 +32,9 @@ pub struct LoadedMission {
     /// The other files the mission read (its vehicle and grid files), so
     /// that no output overwrites them.
     pub files: Vec<PathBuf>,
+    /// The route's turn penalty, metres of still-water track per degree
+    /// (the mission's `route.turn_penalty_m_per_deg`; 0: none).
+    pub turn_penalty_m_per_deg: f64,
 }
 
 impl LoadedMission {
@@ -85,6 +88,7 @@ pub fn build_with(
         margins,
         mut warnings,
         mut files,
+        turn_penalty_m_per_deg,
         ..
     } = spec;
     warnings.extend(water.warnings);
@@ -97,5 +101,6 @@ pub fn build_with(
         current_source: water.source,
         warnings,
         files,
+        turn_penalty_m_per_deg,
     })
 }

@@ -147,6 +147,7 @@ fn settings(loaded: &LoadedMission, req: &RouteRequest) -> Result<RouteSettings,
         // The lattice's walls keep the clearance the legs keep.
         altitude_m: loaded.mission.ocean.altitude_m,
         objective: req.objective,
+        turn_penalty_m_per_deg: loaded.turn_penalty_m_per_deg,
         ..RouteSettings::default()
     })
 }

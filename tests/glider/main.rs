@@ -36,5 +36,7 @@ mod route;
 mod slocum_g2;
 mod slocum_raw;
 mod sweep;
+mod turns;
 mod vehicle_from_seaglider;
+mod zermelo;
 mod zones;

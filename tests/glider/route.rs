@@ -9,9 +9,9 @@ use glider_plan::plan::{
     Mission, Objective, PlanStatus, Position, SearchBounds, SearchSettings, fly_leg, plan_mission,
 };
 
-const LENGTH_M: f64 = 60_000.0;
+pub(super) const LENGTH_M: f64 = 60_000.0;
 
-fn ecm() -> Ecm {
+pub(super) fn ecm() -> Ecm {
     Ecm::new(&Vehicle::petrel_ii()).unwrap()
 }
 
@@ -27,7 +27,7 @@ fn bounds(max_depth_m: f64) -> SearchBounds {
     }
 }
 
-fn mission(s: &Synthetic, max_depth_m: f64) -> Mission {
+pub(super) fn mission(s: &Synthetic, max_depth_m: f64) -> Mission {
     let leg = s
         .ocean()
         .leg(0, local(0.0, 0.0), local(0.0, LENGTH_M), max_depth_m, 0.0)
@@ -55,7 +55,7 @@ fn mission(s: &Synthetic, max_depth_m: f64) -> Mission {
 }
 
 /// Light settings so debug-build tests stay quick.
-fn settings(resolution_m: f64) -> RouteSettings {
+pub(super) fn settings(resolution_m: f64) -> RouteSettings {
     RouteSettings {
         resolution_m: Some(resolution_m),
         margin_m: Some(20_000.0),
@@ -85,15 +85,20 @@ const LIGHT_SEARCH: SearchSettings = SearchSettings {
 };
 
 /// The lattice, graph, currents and table cost of a field's route.
-struct Setup {
-    graph: RouteGraph,
-    currents: NodeCurrents,
-    table: CostTable,
-    start: usize,
-    goal: usize,
+pub(super) struct Setup {
+    pub(super) graph: RouteGraph,
+    pub(super) currents: NodeCurrents,
+    pub(super) table: CostTable,
+    pub(super) start: usize,
+    pub(super) goal: usize,
 }
 
-fn setup(syn: &Synthetic, m: &Mission, st: &RouteSettings, objective: RouteObjective) -> Setup {
+pub(super) fn setup(
+    syn: &Synthetic,
+    m: &Mission,
+    st: &RouteSettings,
+    objective: RouteObjective,
+) -> Setup {
     let field = &syn.ocean();
     let (a, b) = (local(0.0, 0.0), local(0.0, LENGTH_M));
     let lat = Lattice::between(
@@ -142,7 +147,7 @@ fn setup(syn: &Synthetic, m: &Mission, st: &RouteSettings, objective: RouteObjec
 }
 
 /// Every open edge of the lattice as the search queries it, leaving at 0 s.
-fn open_edges(s: &Setup) -> Vec<EdgeQuery> {
+pub(super) fn open_edges(s: &Setup) -> Vec<EdgeQuery> {
     let lat = &s.graph.lattice;
     let mut out = Vec::new();
     for n in 0..lat.len() {
@@ -327,7 +332,11 @@ fn edges_are_fifo_in_the_drifting_eddy() {
     );
 }
 
-fn route(field: &Synthetic, max_depth_m: f64, st: &RouteSettings) -> (RoutedMission, Mission) {
+pub(super) fn route(
+    field: &Synthetic,
+    max_depth_m: f64,
+    st: &RouteSettings,
+) -> (RoutedMission, Mission) {
     let ecm = ecm();
     let m = mission(field, max_depth_m);
     let ocean = field.ocean();

@@ -101,14 +101,66 @@ pub struct MissionFile {
     #[serde(default)]
     pub bathymetry: Option<BathymetrySpec>,
     /// For `glider-plan route`: "waypoints" (default) routes between each
-    /// pair of consecutive waypoints; "free" only from the first to the last.
+    /// pair of consecutive waypoints; "free" only from the first to the
+    /// last; or an object with that `mode` and the route's options.
     #[serde(default)]
-    pub route: RouteMode,
+    pub route: RouteSpec,
     /// No-go zones a route keeps out of, each with a buffer (GeoJSON
     /// files or inline polygons); `optimize` refuses a straight leg that
     /// crosses one.
     #[serde(default)]
     pub avoid: Vec<AvoidSpec>,
+}
+
+/// The mission's `route`: a mode word, or an object with the mode and the
+/// route's options.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema, PartialEq)]
+#[serde(untagged)]
+pub enum RouteSpec {
+    /// "waypoints" or "free".
+    Mode(RouteMode),
+    /// {"mode": "waypoints", "turn_penalty_m_per_deg": 20}.
+    Options(RouteOptions),
+}
+
+impl Default for RouteSpec {
+    fn default() -> Self {
+        RouteSpec::Mode(RouteMode::default())
+    }
+}
+
+impl RouteSpec {
+    /// How the waypoints are treated.
+    pub fn mode(&self) -> RouteMode {
+        match self {
+            RouteSpec::Mode(m) => *m,
+            RouteSpec::Options(o) => o.mode,
+        }
+    }
+
+    /// The turn penalty, metres per degree (0 without one).
+    pub fn turn_penalty_m_per_deg(&self) -> f64 {
+        match self {
+            RouteSpec::Mode(_) => 0.0,
+            RouteSpec::Options(o) => o.turn_penalty_m_per_deg,
+        }
+    }
+}
+
+/// The route's options.
+#[derive(Debug, Clone, Copy, Default, Deserialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RouteOptions {
+    /// "waypoints" (default) or "free", as the word form.
+    #[serde(default)]
+    pub mode: RouteMode,
+    /// Each degree of heading change between lattice edges costs what this
+    /// many metres of track cost in still water (energy or time, as the
+    /// route minimises); keeps the route from zig-zagging where the cost
+    /// barely differs. Default 0: no penalty.
+    #[serde(default)]
+    #[schemars(range(min = 0.0, max = 1000.0))]
+    pub turn_penalty_m_per_deg: f64,
 }
 
 /// How `replan` corrects the current with the dives' measured DACs

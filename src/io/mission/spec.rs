@@ -51,6 +51,8 @@ pub struct MissionSpec {
     pub origin: Option<(f64, f64)>,
     /// How a route planner treats the waypoints.
     pub route: RouteMode,
+    /// The route's turn penalty, metres per degree (`route.turn_penalty_m_per_deg`).
+    pub turn_penalty_m_per_deg: f64,
     /// Least height a dive keeps above the sea floor, m.
     pub altitude_m: f64,
     /// No-go zones (`avoid`), checked against the waypoints.
@@ -254,7 +256,8 @@ pub fn parse_mission_spec(text: &str, file: &str, base: &Path) -> Result<Mission
         baseline,
         start_s,
         origin,
-        route: m.route,
+        route: m.route.mode(),
+        turn_penalty_m_per_deg: m.route.turn_penalty_m_per_deg(),
         altitude_m,
         zones,
         warnings,

@@ -224,6 +224,16 @@ impl CostTable {
         Some(out)
     }
 
+    /// The least objective per metre in still water over the depth
+    /// levels (J/m or s/m): what a metre of track costs with no current,
+    /// the unit of the turn penalty; infinite if no level is feasible.
+    pub fn still_water_per_m(&self) -> f64 {
+        (0..self.tables.len())
+            .filter_map(|k| self.lookup(k, 0.0, 0.0))
+            .map(|v| v[0])
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The least objective per metre anywhere in the table: no edge costed
     /// from it (an interpolation of its entries) costs less per metre.
     pub fn min_per_m(&self) -> f64 {

@@ -29,6 +29,8 @@ pub mod reach;
 pub mod search;
 pub mod smooth;
 pub mod synthetic;
+pub mod turns;
+pub mod zermelo;
 
 pub use compare::{FixedDepthGlider, fixed_depth_time_route, fixed_depth_time_route_avoiding};
 pub use cost::{
@@ -122,6 +124,13 @@ pub struct RouteSettings {
     /// Longest leg smoothing makes, m (bounds the leg optimiser's work
     /// and keeps waypoints within a few days of flight of each other).
     pub max_leg_m: f64,
+    /// Turn penalty, metres per degree: each degree of heading change
+    /// between lattice edges costs what that many metres of track cost in
+    /// still water (the cost table's least cost per metre at zero current,
+    /// so the same number serves the energy and the time objective). 0
+    /// (the default) is the plain search, bit for bit; above 0 the search
+    /// labels every node and incoming heading ([`turns::search_turning`]).
+    pub turn_penalty_m_per_deg: f64,
 }
 
 impl Default for RouteSettings {
@@ -148,6 +157,7 @@ impl Default for RouteSettings {
             flight_search: SearchSettings::default(),
             astar: true,
             max_leg_m: 100_000.0,
+            turn_penalty_m_per_deg: 0.0,
         }
     }
 }
@@ -311,7 +321,17 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         table: &table,
         currents: &currents,
     };
-    let path = search(&graph, &cost, s, g, t0_s, st.astar).ok_or_else(|| {
+    let path = if st.turn_penalty_m_per_deg > 0.0 {
+        let unit = match table.still_water_per_m() {
+            u if u.is_finite() => u,
+            _ => cost.lower_bound_per_m(),
+        };
+        let per_rad = st.turn_penalty_m_per_deg.to_degrees() * unit;
+        turns::search_turning(&graph, &cost, s, g, t0_s, st.astar, per_rad)
+    } else {
+        search(&graph, &cost, s, g, t0_s, st.astar)
+    };
+    let path = path.ok_or_else(|| {
         no_route("land, shallow water, no-go zones or currents stronger than the glider cut the goal off".into())
     })?;
     let real = LegCost {

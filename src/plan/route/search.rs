@@ -42,10 +42,11 @@ pub struct LatticePath {
     pub edges_costed: usize,
 }
 
+/// A heap entry: f = cost + heuristic of a node (or search state).
 #[derive(PartialEq)]
-struct Open {
-    f: f64,
-    node: usize,
+pub(super) struct Open {
+    pub(super) f: f64,
+    pub(super) node: usize,
 }
 impl Eq for Open {}
 impl Ord for Open {

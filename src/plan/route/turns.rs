@@ -1,0 +1,170 @@
+//! The route search with a turn penalty: every change of heading at a
+//! node costs `penalty` per radian on top of the edges, so the lattice path
+//! does not zig-zag between two neighbouring headings where the cost of
+//! the edges barely tells them apart.
+//!
+//! Exactness. A turn's cost depends on the heading the glider arrives
+//! with, so a label per node is not enough: the search labels every
+//! (node, incoming move) pair, the start with no incoming move. That is
+//! Dijkstra (A*) on a graph whose arcs cost an edge plus a turn, both
+//! non-negative, so it is exact for the penalised cost on the same terms as
+//! [`search`](super::search()): steady fields and FIFO edges for the time
+//! objective. The heuristic (lambda times the distance to the goal) stays
+//! consistent: an arc costs at least its edge. The labels take
+//! headings + 1 times the memory of the plain search's.
+
+use std::collections::BinaryHeap;
+
+use super::cost::{EdgeCost, EdgeQuery};
+use super::lattice::RouteGraph;
+use super::search::{LatticePath, Open};
+use crate::plan::geometry::length_and_bearing;
+
+/// The turn between two track bearings, rad in [0, pi].
+#[inline]
+pub fn turn_rad(from_rad: f64, to_rad: f64) -> f64 {
+    let d = (to_rad - from_rad).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
+
+/// Total turning along a lattice path (node ids), rad: the sum over its
+/// inner nodes of the turn between the edge in and the edge out, each
+/// bearing taken at that node as the penalised search takes it.
+pub fn path_turning_rad(g: &RouteGraph, nodes: &[usize]) -> f64 {
+    let lat = &g.lattice;
+    let mv = |a: usize, b: usize| {
+        let ((i, j), (k, l)) = (lat.ij(a), lat.ij(b));
+        lat.moves.iter().position(|&(di, dj)| {
+            (k as i64 - i as i64, l as i64 - j as i64) == (di as i64, dj as i64)
+        })
+    };
+    nodes
+        .windows(3)
+        .filter_map(|w| {
+            let (a, b) = (mv(w[0], w[1])?, mv(w[1], w[2])?);
+            Some(turn_rad(
+                g.edge_geometry(w[1], a).1,
+                g.edge_geometry(w[1], b).1,
+            ))
+        })
+        .sum()
+}
+
+/// The least-cost path from `start` (left at `t0_s`) to `goal` where each
+/// change of heading costs `penalty_per_rad` (in the edge cost's units) per
+/// radian; `astar` as for [`search`](super::search()). The path's `cost`
+/// is its edges' cost alone (the penalty left out, so it compares with
+/// the plain search's); `None` when the goal is cut off. With a zero
+/// penalty it finds a path of the plain search's cost.
+pub fn search_turning<C: EdgeCost + ?Sized>(
+    g: &RouteGraph,
+    cost: &C,
+    start: usize,
+    goal: usize,
+    t0_s: f64,
+    astar: bool,
+    penalty_per_rad: f64,
+) -> Option<LatticePath> {
+    let lat = &g.lattice;
+    let nm = lat.moves.len();
+    // State s = node * (nm + 1) + incoming move (nm: none, the start).
+    let ns = lat.len() * (nm + 1);
+    let lambda = if astar {
+        cost.lower_bound_per_m().max(0.0)
+    } else {
+        0.0
+    };
+    let goal_pos = lat.position(goal);
+    let h = |v: usize| {
+        if lambda > 0.0 {
+            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
+        } else {
+            0.0
+        }
+    };
+    let mut best = vec![f64::INFINITY; ns];
+    let mut edges = vec![0.0f64; ns];
+    let mut arrive = vec![f64::NAN; ns];
+    let mut energy = vec![0.0f64; ns];
+    let mut parent = vec![usize::MAX; ns];
+    let mut closed = vec![false; ns];
+    let (mut expanded, mut edges_costed) = (0, 0);
+    let s0 = start * (nm + 1) + nm;
+    best[s0] = 0.0;
+    arrive[s0] = t0_s;
+    let mut heap = BinaryHeap::new();
+    heap.push(Open {
+        f: h(start),
+        node: s0,
+    });
+    let mut found = None;
+    while let Some(Open { node: s, .. }) = heap.pop() {
+        if closed[s] {
+            continue;
+        }
+        closed[s] = true;
+        expanded += 1;
+        let (node, k_in) = (s / (nm + 1), s % (nm + 1));
+        if node == goal {
+            found = Some(s);
+            break;
+        }
+        let from_pos = lat.position(node);
+        let in_bearing = (k_in < nm).then(|| g.edge_geometry(node, k_in).1);
+        for m in 0..nm {
+            let (Some(cap), Some(nb)) = (g.edge_cap_m(node, m), lat.neighbour(node, m)) else {
+                continue;
+            };
+            let t = nb * (nm + 1) + m;
+            if closed[t] {
+                continue;
+            }
+            let (length_m, bearing_rad) = g.edge_geometry(node, m);
+            edges_costed += 1;
+            let q = EdgeQuery {
+                from: node,
+                to: nb,
+                from_pos,
+                to_pos: lat.position(nb),
+                length_m,
+                bearing_rad,
+                depth_cap_m: cap,
+                depart_s: arrive[s],
+            };
+            let Some(v) = cost.cost(&q) else {
+                continue;
+            };
+            let turn = in_bearing.map_or(0.0, |b| turn_rad(b, bearing_rad));
+            let ng = best[s] + v.cost + penalty_per_rad * turn;
+            if ng < best[t] {
+                best[t] = ng;
+                edges[t] = edges[s] + v.cost;
+                arrive[t] = arrive[s] + v.time_s;
+                energy[t] = energy[s] + v.energy_j;
+                parent[t] = s;
+                heap.push(Open {
+                    f: ng + h(nb),
+                    node: t,
+                });
+            }
+        }
+    }
+    let end = found?;
+    let mut states = vec![end];
+    while let Some(&last) = states.last() {
+        match parent[last] {
+            usize::MAX => break,
+            p => states.push(p),
+        }
+    }
+    states.reverse();
+    Some(LatticePath {
+        nodes: states.iter().map(|&s| s / (nm + 1)).collect(),
+        arrive_s: states.iter().map(|&s| arrive[s]).collect(),
+        cost: edges[end],
+        energy_j: energy[end],
+        time_s: arrive[end] - t0_s,
+        expanded,
+        edges_costed,
+    })
+}
