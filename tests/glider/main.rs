@@ -39,5 +39,7 @@ mod slocum_g2;
 mod slocum_raw;
 mod slocum_vehicle;
 mod sweep;
+mod turns;
 mod vehicle_from_seaglider;
+mod zermelo;
 mod zones;

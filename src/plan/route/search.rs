@@ -42,6 +42,7 @@ pub struct LatticePath {
     pub edges_costed: usize,
 }
 
+/// A heap entry: f = cost + heuristic of a node (or search state).
 #[derive(PartialEq)]
 pub(super) struct Open {
     pub(super) f: f64,
