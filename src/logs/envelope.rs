@@ -197,17 +197,92 @@ fn pitch_from_travel(p: &PilotParams, e: &mut Envelope) -> Option<String> {
 }
 
 /// Caps the vehicle's ballast range at what `$MAX_BUOY` allows: `cc` of
-/// buoyancy at density `rho_kg_per_m3`, kg. Returns the note, if it binds.
-pub fn cap_ballast_at_max_buoy(v: &mut Vehicle, cc: f64, rho_kg_per_m3: f64) -> Option<String> {
-    let kg = cc * 1e-6 * rho_kg_per_m3;
+/// oil below `$C_VBD` on the dive, at density `rho_kg_per_m3`, kg.
+/// `$MAX_BUOY` and the logs' `vbdCC` count from `$C_VBD`, not from the
+/// neutral point: a glider neutral at `neutral_cc` above `$C_VBD` (at the
+/// surface, `neutral_vbd_cc`) starts a dive `cc + neutral_cc` heavy (SG249:
+/// `vbdCC` -117 cc on every descent, 0.27-0.32 kg heavy in its first 20 m,
+/// neutral there 190-230 cc above `$C_VBD`). Without a
+/// neutral point (or one that would leave nothing) `cc` alone. Returns the
+/// note, if the cap binds.
+pub fn cap_ballast_at_max_buoy(
+    v: &mut Vehicle,
+    cc: f64,
+    rho_kg_per_m3: f64,
+    neutral_cc: Option<f64>,
+) -> Option<String> {
+    let below = neutral_cc.map_or(cc, |n| if cc + n > 0.0 { cc + n } else { cc });
+    let kg = below * 1e-6 * rho_kg_per_m3;
     let was = v.limits.ballast_max_kg;
     if kg > 0.0 && kg < was {
         v.limits.ballast_max_kg = kg;
+        let from = match neutral_cc {
+            Some(n) => format!(" + the neutral point {n:.1} cc above $C_VBD"),
+            None => String::new(),
+        };
         return Some(format!(
-            "limits.ballast_max_kg = {kg:.4} kg: $MAX_BUOY {cc} cc at {rho_kg_per_m3} kg/m^3 (the VBD range gave {was:.4} kg)"
+            "limits.ballast_max_kg = {kg:.4} kg: $MAX_BUOY {cc} cc{from} at {rho_kg_per_m3} kg/m^3 (the VBD range gave {was:.4} kg)"
         ));
     }
     None
+}
+
+/// `v` (sampled at times `t`, increasing) at each time of `at`, linearly
+/// interpolated; `None` outside `t`'s span or next to a NaN.
+pub fn vbd_at(t: &[f64], v: &[f64], at: &[f64]) -> Vec<Option<f64>> {
+    at.iter()
+        .map(|&x| {
+            let i = t.partition_point(|&ti| ti <= x);
+            if i == 0 || i >= t.len() || t.len() != v.len() {
+                return None;
+            }
+            let (t0, t1, v0, v1) = (t[i - 1], t[i], v[i - 1], v[i]);
+            let y = if t1 > t0 {
+                v0 + (v1 - v0) * (x - t0) / (t1 - t0)
+            } else {
+                v0
+            };
+            y.is_finite().then_some(y)
+        })
+        .collect()
+}
+
+/// Where the glider is neutral at the surface, cc of `vbdCC` (above
+/// `$C_VBD`): the median over its records (VBD cc, the basestation's
+/// buoyancy g, density kg/m^3, depth m) shallower than 20 m of the oil
+/// volume less the volume its buoyancy is worth, `vbd - 1000 b / rho`.
+/// The surface, because the model's ballast is zero where the hull is
+/// neutral in its surface water (deeper, the model's density and hull
+/// compression move the neutral point itself: SG249 dive 12, 231 cc at
+/// 0-5 m, 68 cc at 600-1000 m). `None` under 5 such records.
+pub fn neutral_vbd_cc(records: &[(f64, f64, f64, f64)]) -> Option<f64> {
+    let mut n: Vec<f64> = records
+        .iter()
+        .filter(|(v, b, r, z)| v.is_finite() && b.is_finite() && *r > 900.0 && *z < 20.0)
+        .map(|(v, b, r, _)| v - 1000.0 * b / r)
+        .collect();
+    if n.len() < 5 {
+        return None;
+    }
+    n.sort_by(f64::total_cmp);
+    Some(n[n.len() / 2])
+}
+
+/// Half the span of `vbdCC` the records show, cc: the VBD's travel either
+/// side of its middle that the glider demonstrably has. `None` under 20
+/// finite records.
+pub fn flown_vbd_half_span_cc(records: &[(f64, f64, f64, f64)]) -> Option<f64> {
+    let v: Vec<f64> = records
+        .iter()
+        .map(|r| r.0)
+        .filter(|x| x.is_finite())
+        .collect();
+    if v.len() < 20 {
+        return None;
+    }
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Some(0.5 * (hi - lo))
 }
 
 #[cfg(test)]
@@ -295,10 +370,33 @@ mod tests {
     fn max_buoy_caps_the_ballast() {
         let mut v = Vehicle::builtin("seaglider").unwrap();
         // 150 cc at 1027 kg/m^3 is 0.15405 kg, under SG561's 0.42 kg.
-        let n = cap_ballast_at_max_buoy(&mut v, 150.0, 1027.0);
+        let n = cap_ballast_at_max_buoy(&mut v, 150.0, 1027.0, None);
         assert!((v.limits.ballast_max_kg - 0.15405).abs() < 1e-12);
         assert!(n.is_some());
         // A cap above the range changes nothing.
-        assert!(cap_ballast_at_max_buoy(&mut v, 1000.0, 1027.0).is_none());
+        assert!(cap_ballast_at_max_buoy(&mut v, 1000.0, 1027.0, None).is_none());
+    }
+
+    #[test]
+    fn max_buoy_counts_from_c_vbd_not_from_neutral() {
+        // Neutral 90 cc above $C_VBD: vbdCC = 90 + 1000 b / rho; 0-19.5 m.
+        let rec: Vec<_> = (0..40)
+            .map(|i| {
+                let v = -120.0 + 10.0 * i as f64;
+                (v, (v - 90.0) * 1.025, 1025.0, 0.5 * i as f64)
+            })
+            .collect();
+        let n = neutral_vbd_cc(&rec).unwrap();
+        assert!((n - 90.0).abs() < 1e-9, "{n}");
+        assert_eq!(flown_vbd_half_span_cc(&rec), Some(195.0));
+        assert!(neutral_vbd_cc(&rec[..4]).is_none());
+        let mut v = Vehicle::builtin("seaglider").unwrap();
+        // $MAX_BUOY 120 cc: the dive is (120 + 90) cc heavy, 0.2158 kg.
+        assert!(cap_ballast_at_max_buoy(&mut v, 120.0, 1027.5, Some(n)).is_some());
+        assert!((v.limits.ballast_max_kg - 210.0e-6 * 1027.5).abs() < 1e-12);
+        assert_eq!(
+            vbd_at(&[0.0, 10.0], &[0.0, 100.0], &[-1.0, 2.5, 10.0]),
+            vec![None, Some(25.0), None]
+        );
     }
 }

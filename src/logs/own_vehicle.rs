@@ -180,6 +180,33 @@ pub fn device_volts(role: DeviceRole, high_v: f64, low_v: Option<f64>) -> f64 {
     }
 }
 
+/// The Seaglider flight model (Eriksen et al. 2001; the basestation's
+/// `hydro_model`) as the ECM's lift and drag coefficients. The basestation
+/// flies L = q l^2 hd_a alpha and D = q l^2 (hd_b q^hd_s + hd_c alpha^2),
+/// q = rho V^2 / 2 in Pa, alpha in degrees; the ECM flies
+/// L = K_L alpha V^2 and D = (K_D0 + K_D alpha^2) V^2, alpha in radians.
+/// So K_L = rho l^2 hd_a (180/pi) / 2, K_D = rho l^2 hd_c (180/pi)^2 / 2,
+/// and K_D0 = rho l^2 hd_b q^hd_s / 2, exact at every speed when hd_s = 0
+/// (SG249's basestation regression) and exact at `v_ref_mps` otherwise
+/// (the Seaglider default hd_s = -1/4: profile drag growing as V^1.5).
+/// `rho0_kg_per_m3` and `length_m` are the constants' rho0 and
+/// glider_length. Returns (K_L kg/m/rad, K_D kg/m/rad^2, K_D0 kg/m).
+pub fn flight_model_coefficients(
+    [hd_a, hd_b, hd_c, hd_s]: [f64; 4],
+    rho0_kg_per_m3: f64,
+    length_m: f64,
+    v_ref_mps: f64,
+) -> (f64, f64, f64) {
+    let deg = 180.0 / std::f64::consts::PI;
+    let half = rho0_kg_per_m3 * length_m * length_m / 2.0;
+    let q_ref_pa = rho0_kg_per_m3 * v_ref_mps * v_ref_mps / 2.0;
+    (
+        half * hd_a * deg,
+        half * hd_c * deg * deg,
+        half * hd_b * q_ref_pa.powf(hd_s),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -36,5 +36,6 @@ mod route;
 mod slocum_g2;
 mod slocum_raw;
 mod sweep;
+mod trust;
 mod vehicle_from_seaglider;
 mod zones;

@@ -562,6 +562,12 @@ pub struct GliderFacts {
     pub platform: Option<String>,
     /// The mission or project (global `project`, else `mission`).
     pub mission: Option<String>,
+    /// (VBD oil volume cc, the basestation's buoyancy g, density kg/m^3,
+    /// depth m) at each CTD record with all four: `eng_vbdCC` (relative to
+    /// `$C_VBD`) interpolated from the engineering records' `time` to
+    /// `ctd_time`, with `buoyancy` and the density read above. Where the
+    /// glider is neutral (`logs::envelope::neutral_vbd_cc`).
+    pub vbd_buoyancy: Vec<(f64, f64, f64, f64)>,
 }
 
 /// The CTD density profile and the glider's name of a basestation file.
@@ -583,6 +589,21 @@ pub fn glider_facts(path: &Path) -> Result<GliderFacts, IoError> {
     if let (Some(var), true) = (var, f.has("ctd_depth")) {
         let (z, r) = (f.values("ctd_depth")?, f.values(var)?);
         if z.len() == r.len() {
+            if let (Some(b), Some(tc), Some(te), Some(vb)) = (
+                f.opt_values("buoyancy")?,
+                f.opt_values("ctd_time")?,
+                f.opt_values("time")?,
+                f.opt_values("eng_vbdCC")?,
+            ) && b.len() == r.len()
+                && tc.len() == r.len()
+                && te.len() == vb.len()
+            {
+                out.vbd_buoyancy = crate::logs::envelope::vbd_at(&te, &vb, &tc)
+                    .into_iter()
+                    .zip(b.iter().zip(&r).zip(&z))
+                    .filter_map(|(v, ((&b, &r), &z))| Some((v?, b, r, z)))
+                    .collect();
+            }
             out.ctd_density = z.into_iter().zip(r).collect();
             out.density_variable = Some(var.to_string());
         }

@@ -10,6 +10,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use super::calib_sources::Constants;
 use super::csv::{bad, read_text};
 use crate::io::IoError;
 
@@ -226,6 +227,7 @@ impl LogFacts {
     /// depths) and their `$D_ABORT` (the deepest the pilot allowed).
     pub fn add_dive(&mut self, other: LogFacts) {
         self.glider.ctd_density.extend(other.glider.ctd_density);
+        self.glider.vbd_buoyancy.extend(other.glider.vbd_buoyancy);
         if self.glider.density_variable.is_none() {
             self.glider.density_variable = other.glider.density_variable;
         }
@@ -334,7 +336,7 @@ pub fn seaglider_vehicle(
     let mass = cs.get("mass")?;
     let rho0 = cs.get("rho0")?;
     let length = cs.get("glider_length")?;
-    let (hd_a, hd_b, hd_c) = (cs.get("hd_a")?, cs.get("hd_b")?, cs.get("hd_c")?);
+    let flight = cs.flight_model()?;
     let rho0 = match rho0 {
         Some(r) => cs.range("rho0", r, 990.0, 1060.0)?,
         None => {
@@ -349,7 +351,7 @@ pub fn seaglider_vehicle(
             1.8
         }
     };
-    hydrodynamics(&mut cs, &mut v, &base, rho0, l, (hd_a, hd_b, hd_c))?;
+    hydrodynamics(&mut cs, &mut v, &base, rho0, l, flight)?;
     mass_and_ballast(&mut cs, &mut v, &base, mass, rho0)?;
     pumps(&mut cs, &mut v, &base)?;
     let volmax = cs.get("volmax")?;
@@ -362,17 +364,19 @@ pub fn seaglider_vehicle(
     from_log(&mut cs, &mut v, &base);
     environment(&mut cs, &mut v, &base);
     if let Some(l) = log {
-        super::pilot::envelope_from_log(&mut v, Path::new(&l.file), rho0, &mut cs.notes)?;
+        let neutral = crate::logs::envelope::neutral_vbd_cc(&l.glider.vbd_buoyancy);
+        super::pilot::envelope_from_log(&mut v, Path::new(&l.file), rho0, neutral, &mut cs.notes)?;
     }
     let name = glider_name(c, log);
     v.name = name;
     v.description = format!(
-        "Made by glider-plan vehicle from-seaglider from {} (K_L, K_D, K_D0 from hd_a, hd_c, hd_b with rho0 = {rho0} kg/m^3 and l = {l} m, K_D0 at 0.25 m/s; see docs/validation.md). Defaulted: {}.",
+        "Made by glider-plan vehicle from-seaglider from {} (K_L, K_D, K_D0 from hd_a, hd_c, hd_b, hd_s = {} with rho0 = {rho0} kg/m^3 and l = {l} m, K_D0 exact at 0.25 m/s; see docs/validation.md). Defaulted: {}.",
         [c.map(|c| c.file.clone()), log.map(|l| l.file.clone())]
             .into_iter()
             .flatten()
             .collect::<Vec<_>>()
             .join(" and "),
+        flight[3].unwrap_or(-0.25),
         if cs.defaulted.is_empty() {
             "nothing".to_string()
         } else {
@@ -401,52 +405,54 @@ fn glider_name(c: Option<&CalibConstants>, log: Option<&LogFacts>) -> String {
     }
 }
 
-/// The Seaglider flight model (Eriksen et al. 2001) as the ECM's lift and
-/// drag coefficients, from hd_a, hd_b, hd_c with density `rho0` (kg/m^3)
-/// and hull length `l` (m).
+/// The Seaglider flight model as the ECM's lift and drag coefficients
+/// (`logs::own_vehicle::flight_model_coefficients`), from hd_a, hd_b,
+/// hd_c, hd_s with density `rho0` (kg/m^3) and hull length `l` (m); a
+/// missing coefficient is the built-in's.
 fn hydrodynamics(
     cs: &mut Constants,
     v: &mut crate::model::Vehicle,
     base: &crate::model::Vehicle,
     rho0: f64,
     l: f64,
-    (hd_a, hd_b, hd_c): (Option<f64>, Option<f64>, Option<f64>),
+    [hd_a, hd_b, hd_c, hd_s]: [Option<f64>; 4],
 ) -> Result<(), IoError> {
-    // L = q l^2 hd_a alpha, D = q l^2 (hd_b q^-1/4 + hd_c alpha^2), q = rho V^2/2,
-    // alpha in degrees.
-    let deg = 180.0 / std::f64::consts::PI;
+    // Exact at V_REF when hd_s != 0.
+    const V_REF_MPS: f64 = 0.25;
+    let hd_s = cs.range("hd_s", hd_s.unwrap_or(-0.25), -1.0, 0.5)?;
+    let x = |cs: &Constants, n: &str, x: Option<f64>, lo: f64| -> Result<f64, IoError> {
+        x.map_or(Ok(f64::NAN), |x| cs.range(n, x, lo, 1.0))
+    };
+    let set = [
+        x(cs, "hd_a", hd_a, 1e-5)?,
+        x(cs, "hd_b", hd_b, 1e-5)?,
+        x(cs, "hd_c", hd_c, 0.0)?,
+        hd_s,
+    ];
+    let (k_l, k_d, k_d0) =
+        crate::logs::own_vehicle::flight_model_coefficients(set, rho0, l, V_REF_MPS);
     let h = &mut v.hydrodynamics;
-    match hd_a {
-        Some(a) => h.k_l_kg_per_m_rad = rho0 * l * l * cs.range("hd_a", a, 1e-5, 1.0)? * deg / 2.0,
-        None => cs.defaulted(
-            "hydrodynamics.k_l_kg_per_m_rad",
-            base.hydrodynamics.k_l_kg_per_m_rad,
+    let b = &base.hydrodynamics;
+    for (value, slot, was, path) in [
+        (
+            k_l,
+            &mut h.k_l_kg_per_m_rad,
+            b.k_l_kg_per_m_rad,
+            "k_l_kg_per_m_rad",
         ),
-    }
-    match hd_c {
-        Some(x) => {
-            h.k_d_kg_per_m_rad2 = rho0 * l * l * cs.range("hd_c", x, 0.0, 1.0)? * deg * deg / 2.0
+        (
+            k_d,
+            &mut h.k_d_kg_per_m_rad2,
+            b.k_d_kg_per_m_rad2,
+            "k_d_kg_per_m_rad2",
+        ),
+        (k_d0, &mut h.k_d0_kg_per_m, b.k_d0_kg_per_m, "k_d0_kg_per_m"),
+    ] {
+        if value.is_finite() {
+            *slot = value;
+        } else {
+            cs.defaulted(&format!("hydrodynamics.{path}"), was);
         }
-        None => cs.defaulted(
-            "hydrodynamics.k_d_kg_per_m_rad2",
-            base.hydrodynamics.k_d_kg_per_m_rad2,
-        ),
-    }
-    match hd_b {
-        Some(b) => {
-            // Exact at V_REF; the Seaglider's profile drag grows as V^1.5.
-            const V_REF_MPS: f64 = 0.25;
-            h.k_d0_kg_per_m = rho0
-                * l
-                * l
-                * cs.range("hd_b", b, 1e-5, 1.0)?
-                * (rho0 * V_REF_MPS * V_REF_MPS / 2.0).powf(-0.25)
-                / 2.0
-        }
-        None => cs.defaulted(
-            "hydrodynamics.k_d0_kg_per_m",
-            base.hydrodynamics.k_d0_kg_per_m,
-        ),
     }
     // The stall limit of this glider's own lift and drag (docs/margins.md).
     v.limits.max_attack_deg = Some((v.derived_max_attack_deg() * 10.0).floor() / 10.0);
@@ -493,10 +499,23 @@ fn mass_and_ballast(
             // Half the VBD's range either side of neutral.
             v.limits.ballast_max_kg = 0.5 * (hi - lo) / k.abs() * 1e-6 * rho0;
         }
-        _ => cs.defaulted(
-            "limits.ballast_max_kg (needs vbd_min_cnts, vbd_max_cnts, vbd_cnts_per_cc)",
-            base.limits.ballast_max_kg,
-        ),
+        _ => match cs
+            .log
+            .and_then(|l| crate::logs::envelope::flown_vbd_half_span_cc(&l.glider.vbd_buoyancy))
+        {
+            Some(half) => {
+                v.limits.ballast_max_kg = half * 1e-6 * rho0;
+                cs.notes.push(format!(
+                    "limits.ballast_max_kg = {:.4} kg: half the {:.0} cc of vbdCC the dives flew (no vbd_min_cnts, vbd_max_cnts, vbd_cnts_per_cc)",
+                    v.limits.ballast_max_kg,
+                    2.0 * half
+                ));
+            }
+            None => cs.defaulted(
+                "limits.ballast_max_kg (needs vbd_min_cnts, vbd_max_cnts, vbd_cnts_per_cc)",
+                base.limits.ballast_max_kg,
+            ),
+        },
     }
     Ok(())
 }
@@ -558,144 +577,6 @@ fn pumps(
         _ => cs.defaulted("power.pump_flow", format!("{:?}", base.power.pump_flow)),
     }
     Ok(())
-}
-
-/// The constants of a `.m` file (and a dive's log) as `seaglider_vehicle`
-/// reads them, with where each value came from so far.
-#[derive(Default)]
-struct Constants<'a> {
-    c: Option<&'a CalibConstants>,
-    log: Option<&'a LogFacts>,
-    /// `name = value` taken from the `.nc`'s sg_cal_* though a `.m` was given.
-    from_nc: Vec<String>,
-    /// `name = value` taken from the log's `$HD_*` (the pilot's).
-    from_pilot: Vec<String>,
-    /// `name = value (line N)` taken from commented-out lines.
-    commented: Vec<String>,
-    /// `path = value` defaulted.
-    defaulted: Vec<String>,
-    /// Other notes, one line each.
-    notes: Vec<String>,
-}
-
-impl Constants<'_> {
-    /// The log's `sg_cal_<name>`.
-    fn sg_cal(&self, n: &str) -> Option<f64> {
-        self.log
-            .and_then(|l| l.sg_cal.iter().find(|(k, _)| k == n).map(|(_, x)| *x))
-    }
-
-    /// True when `name` is assigned live: in the `.m` or the `.nc`'s sg_cal_*.
-    fn live(&self, name: &str) -> bool {
-        self.c.is_some_and(|c| c.active.contains_key(name)) || self.sg_cal(name).is_some()
-    }
-
-    /// A constant: active in the .m, else (hd_a, hd_b, hd_c) the pilot's
-    /// `$HD_*` the glider flies by, else the .m's latest commented-out one
-    /// (the glider's own sheet), else the .nc's sg_cal_*. The basestation's
-    /// sg_cal_* are its per-dive flight-model regression (SG561's hd_a
-    /// 0.00089 on dive 5, 0.0028 on dive 6; abs_compress 8.6e-7 on SG561
-    /// and SG249 alike, where SG561's sheet says 4.18e-6): measured on
-    /// SG561, its sheet's abs_compress takes the MAPE with DAC from 16.5 %
-    /// to 13.5 %.
-    fn get(&mut self, name: &str) -> Result<Option<f64>, IoError> {
-        if let Some(c) = self.c
-            && let Some((x, _)) = c.active_number(name)?
-        {
-            return Ok(Some(x));
-        }
-        if let Some(x) = self
-            .log
-            .and_then(|l| l.pilot.iter().find(|(k, _)| k == name).map(|(_, x)| *x))
-        {
-            self.from_pilot.push(format!("{name} = {x}"));
-            return Ok(Some(x));
-        }
-        if let Some(c) = self.c
-            && let Some((x, line)) = c.commented_number(name)
-        {
-            self.commented.push(format!("{name} = {x} (line {line})"));
-            return Ok(Some(x));
-        }
-        if let Some(x) = self.sg_cal(name) {
-            if self.c.is_some() {
-                self.from_nc.push(format!("{name} = {x}"));
-            }
-            return Ok(Some(x));
-        }
-        Ok(None)
-    }
-
-    fn defaulted(&mut self, path: &str, value: impl std::fmt::Display) {
-        self.defaulted.push(format!("{path} = {value}"));
-    }
-
-    /// The grouped warnings: one line per source.
-    fn warnings(mut self) -> Vec<String> {
-        // A constant read twice is named once.
-        for list in [
-            &mut self.from_nc,
-            &mut self.from_pilot,
-            &mut self.commented,
-            &mut self.defaulted,
-        ] {
-            let mut seen = std::collections::BTreeSet::new();
-            list.retain(|x| seen.insert(x.clone()));
-        }
-        let mut w = Vec::new();
-        let (m, l) = (
-            self.c.map(|c| c.file.clone()).unwrap_or_default(),
-            self.log.map(|l| l.file.clone()).unwrap_or_default(),
-        );
-        if !self.from_nc.is_empty() {
-            w.push(format!(
-                "from {l}'s sg_cal_* (not assigned in {m}): {}",
-                self.from_nc.join(", ")
-            ));
-        }
-        if !self.from_pilot.is_empty() {
-            w.push(format!(
-                "from {l}'s pilot settings $HD_* (what the glider flies by; not assigned in the constants): {}",
-                self.from_pilot.join(", ")
-            ));
-        }
-        if !self.commented.is_empty() {
-            w.push(format!(
-                "from commented-out lines of {m} (the last of each, the one in force were it live; the basestation does not use them): {}",
-                self.commented.join(", ")
-            ));
-        }
-        if !self.defaulted.is_empty() {
-            w.push(format!(
-                "defaulted (not in this glider's files; the built-in seaglider's, SG561's): {}",
-                self.defaulted.join("; ")
-            ));
-        }
-        w.extend(self.notes);
-        w
-    }
-
-    /// `x` if in lo..=hi, else an error on the constant's line.
-    fn range(&self, name: &str, x: f64, lo: f64, hi: f64) -> Result<f64, IoError> {
-        if (lo..=hi).contains(&x) {
-            return Ok(x);
-        }
-        let message = format!("{x} is outside {lo}..{hi}");
-        let Some(c) = self.c.filter(|c| {
-            c.active.contains_key(name)
-                || (self.sg_cal(name).is_none() && c.commented.contains_key(name))
-        }) else {
-            let file = self.log.map(|l| l.file.clone()).unwrap_or_default();
-            return Err(bad(&file, 0, &format!("sg_cal_{name}"), message));
-        };
-        let line = c
-            .active
-            .get(name)
-            .map(|a| a.line)
-            .or_else(|| c.commented_number(name).map(|a| a.1))
-            .unwrap_or(0);
-        Err(bad(&c.file, line, name, message))
-    }
 }
 
 /// The density profile from the glider's own CTD (the `.nc`), and the

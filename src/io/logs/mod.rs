@@ -7,6 +7,7 @@
 
 pub mod basestation;
 pub mod calib_constants;
+mod calib_sources;
 pub mod canonical;
 pub mod csv;
 pub mod dbd;

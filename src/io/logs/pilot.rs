@@ -69,12 +69,14 @@ pub fn read_pilot_params(path: &Path) -> Result<PilotParams, IoError> {
 }
 
 /// Fills `v.envelope` from the dive log at `path` and caps its ballast at
-/// `$MAX_BUOY`; each value's source goes to `notes`. A parameter out of
+/// `$MAX_BUOY` (counted from `$C_VBD`; `neutral_cc`, the neutral point's
+/// `vbdCC` measured on the dives, added); each value's source goes to `notes`. A parameter out of
 /// its physical range is an error naming the log and the parameter.
 pub fn envelope_from_log(
     v: &mut Vehicle,
     path: &Path,
     rho_kg_per_m3: f64,
+    neutral_cc: Option<f64>,
     notes: &mut Vec<String>,
 ) -> Result<(), IoError> {
     let p = read_pilot_params(path)?;
@@ -83,7 +85,7 @@ pub fn envelope_from_log(
     v.envelope = e;
     notes.extend(n);
     if let Some(cc) = p.max_buoy_cc
-        && let Some(n) = cap_ballast_at_max_buoy(v, cc, rho_kg_per_m3)
+        && let Some(n) = cap_ballast_at_max_buoy(v, cc, rho_kg_per_m3, neutral_cc)
     {
         notes.push(n);
     }
