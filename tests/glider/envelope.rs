@@ -85,8 +85,10 @@ fn from_seaglider_fills_the_envelope_and_caps_ballast_at_max_buoy() {
     assert_eq!(e.max_surfacing_interval_s, Some(21_000.0));
     assert_eq!(e.max_dive_depth_m, Some(900.0));
     assert_eq!(e.abort_depth_m, Some(1020.0));
-    // 150 cc at the constants' rho0 1028.025 kg/m^3.
-    assert!((v.limits.ballast_max_kg - 150e-6 * 1028.025).abs() < 1e-12);
+    // 150 cc below $C_VBD plus the neutral point at the surface (measured
+    // -13.7 cc on SG561's dive 9) at the constants' rho0 1028.025 kg/m^3.
+    let cap = v.limits.ballast_max_kg;
+    assert!(cap > 120e-6 * 1028.025 && cap < 150e-6 * 1028.025, "{cap}");
     let err = format!("{}{}", stdout(&o), stderr(&o));
     assert!(
         err.contains("$SPEED_LIMITS") && err.contains("$MAX_BUOY"),

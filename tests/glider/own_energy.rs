@@ -254,8 +254,8 @@ fn dives_a_few_metres_past_the_density_profile_are_extrapolated_not_skipped() {
     let w = j["extrapolated"].as_str().unwrap();
     assert!(w.contains("12, 13, 14, 15") && w.contains("20 m"), "{w}");
     // The gradient continued is SG249's own: the MAPE is that of the whole
-    // table (14.20 %) to 0.05 %.
-    assert!((f(&j, "mape_dac_pct") - 14.20).abs() < 0.05, "{j}");
+    // table (7.00 %) to 0.05 %.
+    assert!((f(&j, "mape_dac_pct") - 7.00).abs() < 0.05, "{j}");
     // The text says it too.
     let o = run(&["validate", logs, "--vehicle", v.to_str().unwrap()]);
     assert!(
@@ -393,8 +393,10 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     assert_eq!(control["binds"], "upper", "{control}");
     // Measured: 6.60 % on the two later dives (5 % is not reached; the
     // unbounded fit reached 3.8 % with the comms power far past its records).
+    // Measured 0.99 % with SG249's own flight model (hd_s = 0; 6.60 % with
+    // the pilot's $HD_* read with hd_s = -1/4).
     let h = f(&j, "mape_held_out_pct");
-    assert!((h - 6.60).abs() < 0.01, "{h}");
+    assert!((h - 0.99).abs() < 0.01, "{h}");
     // --bound says otherwise: its bound, not the records', and named so.
     let (code, j) = calibrate_json(
         logs.to_str().unwrap(),

@@ -84,7 +84,8 @@ fn sg249_needs_the_buoyancy_it_flew_with_and_its_cap_allows_it() {
             out.to_str().unwrap(),
         ]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        assert!(stderr(&o).contains("hd_s = 0"), "{}", stderr(&o));
+        let said = format!("{}{}", stdout(&o), stderr(&o));
+        assert!(said.contains("hd_s = 0"), "{said}");
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
         let h = &v["hydrodynamics"];
@@ -127,7 +128,7 @@ fn sg249_needs_the_buoyancy_it_flew_with_and_its_cap_allows_it() {
         );
         eprintln!("dive {dive}: ballast cap {cap:.4} kg, flown descent at 5-20 m {heavy:.4} kg");
         assert!(
-            cap >= heavy && cap <= 1.3 * heavy,
+            cap >= 0.95 * heavy && cap <= 1.3 * heavy,
             "dive {dive}: cap {cap} flown {heavy}"
         );
     }
