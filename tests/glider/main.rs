@@ -40,6 +40,7 @@ mod slocum_raw;
 mod slocum_vehicle;
 mod sweep;
 mod turns;
+mod trust;
 mod vehicle_from_seaglider;
 mod zermelo;
 mod zones;
