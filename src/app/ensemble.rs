@@ -119,13 +119,23 @@ pub fn optimize_candidates(
             let p = plan_mission(model, m, &SearchSettings::default(), &|| {})
                 .map_err(|e| AppError::Allocation(e.to_string()))?;
             out.push(Candidate {
-                label: format!("member {name}'s own plan"),
+                label: own_label(&name, "plan"),
                 plan: p,
                 extra: (),
             });
         }
     }
     Ok(out)
+}
+
+/// "member jets-m5.nc's own plan", "member 3's own route": a member named
+/// `member <k>` (one file's members) is not called "member member <k>".
+fn own_label(name: &str, what: &str) -> String {
+    if name.starts_with("member ") {
+        format!("{name}'s own {what}")
+    } else {
+        format!("member {name}'s own {what}")
+    }
 }
 
 /// The loader's warnings put first in a candidate's plan, as `optimize`
@@ -157,7 +167,7 @@ pub fn route_candidates(
             };
             let plan = super::route::plan_of(model, loaded, &r, st)?;
             paths.push(Candidate {
-                label: format!("member {name}'s own route"),
+                label: own_label(&name, "route"),
                 plan,
                 extra: r,
             });

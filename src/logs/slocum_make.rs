@@ -253,7 +253,8 @@ pub fn slocum_vehicle(facts: &SlocumFacts, base: &Vehicle) -> Result<SlocumVehic
             .density
             .density_kg_per_m3(0.0)
             .unwrap_or(1025.0);
-        match cap_ballast_at_max_buoy(&mut v, cc, rho) {
+        // A Slocum's pumped volume counts from its neutral point already.
+        match cap_ballast_at_max_buoy(&mut v, cc, rho, None) {
             Some(n) => notes.push(n.replace("$MAX_BUOY", "x_ballast_pumped_max")),
             None => notes.push(format!(
                 "x_ballast_pumped_max {cc} cc does not bind limits.ballast_max_kg {} kg",

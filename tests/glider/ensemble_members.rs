@@ -49,7 +49,7 @@ fn members_read_as_netcdf4_reads_them_and_as_their_own_files() {
             "member 7"
         ]
     );
-    assert_eq!(r.source["members"].as_array().unwrap().len(), 8);
+    assert_eq!(r.source["names"].as_array().unwrap().len(), 8);
     // The first member is also `field`.
     assert_eq!(r.field, r.members[0].1);
     // netCDF4's read-back (members.json) at 20 nodes: the same numbers.
@@ -95,7 +95,7 @@ fn a_mission_on_a_member_file_is_an_ensemble_whose_mean_is_the_field() {
         WaterUse::Route,
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let e = m.ensemble.as_ref().expect("an ensemble");
+    let e = &m.ensemble.as_ref().expect("an ensemble").members;
     assert_eq!(e.len(), 8);
     for (k, mem) in e.members().iter().enumerate() {
         assert_eq!(mem.name, format!("member {k}"));
@@ -120,8 +120,14 @@ fn a_mission_on_a_member_file_is_an_ensemble_whose_mean_is_the_field() {
     w[0] = 3.0;
     let p = member_mission(dir.path(), Some(json!(w)));
     let m = load_mission(&p, WaterUse::Route).unwrap();
-    assert_eq!(m.ensemble.as_ref().unwrap().members()[0].weight, 0.3);
-    assert_eq!(m.ensemble.as_ref().unwrap().members()[1].weight, 0.1);
+    assert_eq!(
+        m.ensemble.as_ref().unwrap().members.members()[0].weight,
+        0.3
+    );
+    assert_eq!(
+        m.ensemble.as_ref().unwrap().members.members()[1].weight,
+        0.1
+    );
     // A file without a member dimension is one field, as before.
     let one = load_mission(&repo().join("missions/netcdf-route.json"), WaterUse::Route).unwrap();
     assert!(one.ensemble.is_none());
@@ -234,7 +240,7 @@ fn member_dimensions_by_name_without_a_coordinate_and_of_size_zero() {
     write_member_file(&dir.path().join("n.nc"), "number", 3);
     let m = load_mission(&grid_mission(dir.path(), "n.nc"), WaterUse::Route)
         .unwrap_or_else(|e| panic!("{e}"));
-    let e = m.ensemble.as_ref().expect("members");
+    let e = &m.ensemble.as_ref().expect("members").members;
     let names: Vec<&str> = e.members().iter().map(|m| m.name.as_str()).collect();
     assert_eq!(names, ["member 0", "member 1", "member 2"]);
     let east = |f: &CurrentField| f.dac_at(1.0, 1.0, 100.0, 0.0).unwrap().east_mps;

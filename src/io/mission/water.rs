@@ -171,6 +171,8 @@ impl MissionSpec {
                     // mission's field for everything that plans in one.
                     Some(e) => {
                         let mean = e.mean_ocean().field;
+                        let weights: Vec<f64> = e.members().iter().map(|m| m.weight).collect();
+                        water.source["weights"] = serde_json::json!(weights);
                         water.ensemble = Some(e);
                         mean
                     }

@@ -721,7 +721,8 @@ fn source_json(parts: &[(PathBuf, FilePart)], steps: &[(f64, CurrentGrid)]) -> V
         "values_read": values,
     });
     if !p.members.is_empty() {
-        out["members"] = json!(p.members);
+        // plan.json's `current_source.names`, as an ensemble list's.
+        out["names"] = json!(p.members);
     }
     out
 }
