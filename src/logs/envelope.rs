@@ -391,6 +391,8 @@ mod tests {
         assert_eq!(flown_vbd_half_span_cc(&rec), Some(195.0));
         assert!(neutral_vbd_cc(&rec[..4]).is_none());
         let mut v = Vehicle::builtin("seaglider").unwrap();
+        // A VBD range wider than the cap (the built-in's is SG561's cap).
+        v.limits.ballast_max_kg = 0.42;
         // $MAX_BUOY 120 cc: the dive is (120 + 90) cc heavy, 0.2158 kg.
         assert!(cap_ballast_at_max_buoy(&mut v, 120.0, 1027.5, Some(n)).is_some());
         assert!((v.limits.ballast_max_kg - 210.0e-6 * 1027.5).abs() < 1e-12);

@@ -482,6 +482,7 @@ pub struct NetcdfSpec {
     /// member in file order, each a finite number > 0 (scaled to sum to
     /// 1; default: equal).
     #[serde(default)]
+    #[schemars(inner(range(min = 1e-12, max = 1e12)))]
     pub weights: Option<Vec<f64>>,
 }
 
