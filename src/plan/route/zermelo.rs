@@ -12,9 +12,9 @@
 //! Linear shear: the closed form of [`shear_endpoint`] and
 //! [`shear_least_time_s`] (the heading law tan theta = tan theta0 - a t).
 //! Any of them (and the vortex, which has no closed form): shooting on the
-//! heading ODE, [`least_times_s`] (a fan of extremals, then Newton on the
-//! first one to reach each target) and [`front_radius_m`] (the fan's front
-//! at one time). docs/routing.md derives the heading law.
+//! heading ODE, [`least_times_s`] (a fan of extremals, refined where it
+//! spreads, and the moment its front first winds round each target) and
+//! [`front_radius_m`] (the fan's front at one time). docs/routing.md derives the heading law.
 
 use super::field::RouteField;
 use super::lattice::Extent;
@@ -295,12 +295,11 @@ fn winding(poly: &[(f64, f64)], p: (f64, f64)) -> i32 {
 /// How [`least_times_s`] and [`front_radius_m`] shoot.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shooting {
-    /// Initial headings of the fan, evenly round the circle.
+    /// Initial headings of the fan, evenly round the circle (more are
+    /// shot where its ends spread apart).
     pub headings: usize,
     /// Time step of the fan, s.
     pub fan_dt_s: f64,
-    /// Time step of the Newton refinement's integration, s.
-    pub fine_dt_s: f64,
 }
 
 impl Default for Shooting {
@@ -308,18 +307,64 @@ impl Default for Shooting {
         Self {
             headings: 720,
             fan_dt_s: 60.0,
-            fine_dt_s: 10.0,
+        }
+    }
+}
+
+/// Halvings of a fan step that pin a first arrival: 2^-12 of the step.
+const BISECTIONS: usize = 12;
+
+/// Widest gap between neighbouring ends of a fan, m: where the extremals
+/// spread apart (behind a vortex) new ones are shot between them.
+const MAX_GAP_M: f64 = 100.0;
+
+/// Most extremals a fan may grow to.
+const MAX_FAN: usize = 100_000;
+
+/// Shoots new extremals (from `start`, to time `t_s`, steps `dt_s`) between
+/// neighbouring ends of `fan` more than [`MAX_GAP_M`] apart, their initial
+/// headings halfway between, until no gap is wider or the fan holds
+/// [`MAX_FAN`]; `theta0` holds each extremal's initial heading, in order
+/// round the circle.
+fn refine(
+    flow: &Flow,
+    v_mps: f64,
+    start: (f64, f64),
+    (t_s, dt_s): (f64, f64),
+    theta0: &mut Vec<f64>,
+    fan: &mut Vec<[f64; 3]>,
+) {
+    let mut i = 0;
+    while i < fan.len() && fan.len() < MAX_FAN {
+        let j = (i + 1) % fan.len();
+        let gap = (fan[i][0] - fan[j][0]).hypot(fan[i][1] - fan[j][1]);
+        let hi = if j == 0 {
+            theta0[0] + std::f64::consts::TAU
+        } else {
+            theta0[j]
+        };
+        let mid = 0.5 * (theta0[i] + hi);
+        // Headings as close as f64 holds them cannot be split further.
+        if gap > MAX_GAP_M && mid > theta0[i] && mid < hi {
+            theta0.insert(i + 1, mid);
+            fan.insert(i + 1, shoot(flow, v_mps, start, mid, t_s, dt_s));
+        } else {
+            i += 1;
         }
     }
 }
 
 /// Least times from `start` to each of `targets` (x east, y north, m) at
 /// speed `v_mps` through `flow`, s, by shooting: a fan of extremals from
-/// every initial heading is stepped in time until its front (the closed
-/// curve of their ends) first winds round a target; Newton on (theta0, t)
-/// then lands the nearest extremals exactly on it (eight starts, the least
-/// time kept). `None` for a target not reached by `max_s`, or where Newton
-/// finds no arrival within two fan steps of the front's for 20 steps.
+/// every initial heading is stepped in time, and a target's least time is
+/// the moment the front (the closed curve of the fan's ends) first winds
+/// round it, pinned by halving the fan step [`BISECTIONS`] times from the
+/// front before it. Before each step the fan is refined where its ends
+/// spread more than [`MAX_GAP_M`] apart. Folded fronts (swallowtails) are no trouble: the front
+/// is never solved for the extremal that arrives, only asked whether the
+/// target is inside it yet. The answer is as fine as the fan: between two
+/// ends the front is a chord at most [`MAX_GAP_M`] long. `None` for a
+/// target not reached by `max_s`.
 pub fn least_times_s(
     flow: &Flow,
     v_mps: f64,
@@ -329,45 +374,43 @@ pub fn least_times_s(
     sh: &Shooting,
 ) -> Vec<Option<f64>> {
     let n = sh.headings.max(8);
-    let theta0: Vec<f64> = (0..n)
+    let mut theta0: Vec<f64> = (0..n)
         .map(|k| k as f64 * std::f64::consts::TAU / n as f64)
         .collect();
     let mut fan: Vec<[f64; 3]> = theta0.iter().map(|&th| [start.0, start.1, th]).collect();
+    let inside = |fan: &[[f64; 3]], p: (f64, f64)| {
+        let front: Vec<(f64, f64)> = fan.iter().map(|s| (s[0], s[1])).collect();
+        winding(&front, p) != 0
+    };
+    let step = |fan: &[[f64; 3]], h: f64| -> Vec<[f64; 3]> {
+        fan.iter().map(|s| rk4(flow, v_mps, *s, h)).collect()
+    };
     let mut out = vec![None; targets.len()];
-    // Per target: fan steps left to try Newton on (a front that folds can
-    // wind round a target before its first arrival reaches it).
-    let mut pending: Vec<(usize, usize)> = (0..targets.len()).map(|i| (i, 20)).collect();
+    let mut pending: Vec<usize> = (0..targets.len()).collect();
     let mut t = 0.0;
     while !pending.is_empty() && t < max_s {
-        for s in &mut fan {
-            *s = rk4(flow, v_mps, *s, sh.fan_dt_s);
-        }
+        refine(flow, v_mps, start, (t, sh.fan_dt_s), &mut theta0, &mut fan);
+        let before = fan.clone();
+        fan = step(&fan, sh.fan_dt_s);
         t += sh.fan_dt_s;
-        let front: Vec<(f64, f64)> = fan.iter().map(|s| (s[0], s[1])).collect();
-        pending.retain_mut(|(i, tries)| {
-            let p = targets[*i];
-            if winding(&front, p) == 0 {
+        pending.retain(|&i| {
+            let p = targets[i];
+            if !inside(&fan, p) {
                 return true;
             }
-            // Newton from the eight fan ends nearest the target; the least
-            // time within two fan steps of now is the first arrival.
-            let d = |k: usize| (front[k].0 - p.0).hypot(front[k].1 - p.1);
-            let mut near: Vec<usize> = (0..n).collect();
-            near.sort_by(|&a, &b| d(a).total_cmp(&d(b)).then(a.cmp(&b)));
-            let miss = |th: f64, tt: f64| {
-                let e = shoot(flow, v_mps, start, th, tt, sh.fine_dt_s);
-                (e[0] - p.0, e[1] - p.1)
-            };
-            let best = near
-                .iter()
-                .take(8)
-                .filter_map(|&k| newton2(&miss, theta0[k], t))
-                .map(|r| r.1)
-                .filter(|&tt| (tt - t).abs() <= 2.0 * sh.fan_dt_s)
-                .fold(None, |b: Option<f64>, tt| Some(b.map_or(tt, |b| b.min(tt))));
-            *tries -= 1;
-            out[*i] = best;
-            best.is_none() && *tries > 0
+            // The arrival is in (lo, lo + h]: halve h, moving lo up while
+            // the front at lo + h/2 is still short of the target.
+            let (mut lo_fan, mut lo, mut h) = (before.clone(), t - sh.fan_dt_s, sh.fan_dt_s);
+            for _ in 0..BISECTIONS {
+                h *= 0.5;
+                let mid = step(&lo_fan, h);
+                if !inside(&mid, p) {
+                    lo_fan = mid;
+                    lo += h;
+                }
+            }
+            out[i] = Some(lo + 0.5 * h);
+            false
         });
     }
     out
@@ -386,13 +429,26 @@ pub fn front_radius_m(
     sh: &Shooting,
 ) -> Vec<f64> {
     let n = sh.headings.max(8);
-    let front: Vec<(f64, f64)> = (0..n)
-        .map(|k| {
-            let th = k as f64 * std::f64::consts::TAU / n as f64;
-            let e = shoot(flow, v_mps, start, th, t_s, sh.fan_dt_s);
-            (e[0] - start.0, e[1] - start.1)
-        })
+    let mut theta0: Vec<f64> = (0..n)
+        .map(|k| k as f64 * std::f64::consts::TAU / n as f64)
         .collect();
+    let mut fan: Vec<[f64; 3]> = theta0
+        .iter()
+        .map(|&th| shoot(flow, v_mps, start, th, t_s, sh.fan_dt_s))
+        .collect();
+    refine(
+        flow,
+        v_mps,
+        start,
+        (t_s, sh.fan_dt_s),
+        &mut theta0,
+        &mut fan,
+    );
+    let front: Vec<(f64, f64)> = fan
+        .iter()
+        .map(|e| (e[0] - start.0, e[1] - start.1))
+        .collect();
+    let n = front.len();
     directions
         .iter()
         .map(|&(dx, dy)| {
