@@ -163,12 +163,16 @@ fn bad_weights_exit_2_naming_the_field_the_file_and_the_member() {
     let mut w = vec![1.0; 8];
     w[3] = 0.0;
     let (code, err) = currents_exit(&member_mission(dir.path(), Some(json!(w))));
+    // The schema's range refuses it first, naming the member's weight.
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("member 3") && err.contains("> 0"), "{err}");
+    assert!(
+        err.contains("current.netcdf.weights[3]") && err.contains("outside the physical range"),
+        "{err}"
+    );
     w[3] = -1.0;
     let (code, err) = currents_exit(&member_mission(dir.path(), Some(json!(w))));
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("member 3"), "{err}");
+    assert!(err.contains("current.netcdf.weights[3]"), "{err}");
     // Weights on a file of one field.
     let text = std::fs::read_to_string(repo().join("missions/netcdf-route.json")).unwrap();
     let mut m: Value = serde_json::from_str(&text).unwrap();
