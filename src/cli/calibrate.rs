@@ -53,6 +53,13 @@ pub struct CalibrateArgs {
     /// whether they bind, the hold-out) instead of the text.
     #[arg(long)]
     pub json: bool,
+    /// Research: `accounting` (dives past the density profile skipped
+    /// however little past, and a fit on however few dives) and `bands`
+    /// (the fitted powers not held within 20 % of the device records:
+    /// every control, comms and sensor power --bound does not set gets an
+    /// open bound), restoring the behaviour before issue 20.
+    #[arg(long, value_name = "FIX[,FIX]")]
+    pub without: Vec<String>,
 }
 
 fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
@@ -89,17 +96,36 @@ fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
 // JSON) and the written vehicle come from the one calibration, in order,
 // before the exit code is decided.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
+    let old = super::dive_logs::without_accounting(&a.without, true)?;
+    let no_bands = crate::logs::own_vehicle::Without::parse(&a.without, |_| true)
+        .is_ok_and(|w| w.has(crate::logs::own_vehicle::Fix::Bands));
     let start = load_vehicle(&a.vehicle, None)?;
     let mut outs = Outputs::new();
     super::declare_inputs(&mut outs, &a.logs.logs);
     outs.input(std::path::Path::new(&a.vehicle));
     let out_vehicle = outs.reserve("--output", &a.output)?;
+    let mut bounds: Vec<(String, f64, f64)> = a
+        .bound
+        .iter()
+        .map(|b| parse_bound(b))
+        .collect::<Result<_, _>>()?;
+    if no_bands {
+        // The powers the device records would bound, open (the defaults,
+        // >= 0, still hold) unless the user bounded them.
+        let paths = [
+            "power.control_power_w".to_string(),
+            "power.comms_power_w".into(),
+        ]
+        .into_iter()
+        .chain((0..start.sensors.len()).map(|i| format!("sensors[{i}].power_w")));
+        for p in paths {
+            if !bounds.iter().any(|b| b.0 == p) {
+                bounds.push((p, f64::NEG_INFINITY, f64::INFINITY));
+            }
+        }
+    }
     let opts = CalibrationOptions {
-        bounds: a
-            .bound
-            .iter()
-            .map(|b| parse_bound(b))
-            .collect::<Result<_, _>>()?,
+        bounds,
         prior_weight: a.prior_weight,
         folds: a.folds,
         use_devices: !a.no_devices,
@@ -107,7 +133,11 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     };
     let (est, skipped) = a.logs.estimate(Some(&start))?;
     let fl = flown(&est);
-    let (modelled, reach) = extended(&start, &fl)?;
+    let (modelled, reach) = if old {
+        (start.clone(), None)
+    } else {
+        extended(&start, &fl)?
+    };
     let mut out = String::new();
     out.push_str(&skipped_lines(&skipped));
     out.push_str(&angle_line(&est));
@@ -153,7 +183,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         skips.len()
     );
     out.push_str(&report_text(&start.name, &r));
-    let too_few = 2 * used < read;
+    let too_few = 2 * used < read && !old;
     if !r.status.is_solved() || too_few {
         if a.json {
             out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;

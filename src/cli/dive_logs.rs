@@ -195,6 +195,17 @@ pub fn extended(
         .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))
 }
 
+/// The `--without` of `validate` (`bands` false) or `calibrate`: true
+/// when `accounting` is turned off; an unknown name is bad input.
+pub fn without_accounting(values: &[String], bands: bool) -> Result<bool, CliError> {
+    use crate::logs::own_vehicle::{Fix, Without};
+    let w = Without::parse(values, |f| {
+        f == Fix::Accounting || (bands && f == Fix::Bands)
+    })
+    .map_err(|e| CliError::BadInput(format!("--without: {e}")))?;
+    Ok(w.has(Fix::Accounting))
+}
+
 /// A number for a JSON report: `null` where it is not finite (a MAPE over
 /// no dive).
 pub fn json_num(x: f64) -> serde_json::Value {

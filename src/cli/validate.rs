@@ -38,6 +38,11 @@ pub struct ValidateArgs {
     /// still go to stderr).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Research: `accounting` restores the behaviour before issue 20
+    /// (dives past the density profile skipped however little past, and
+    /// exit 0 however few dives are used). Not for judging a vehicle.
+    #[arg(long, value_name = "FIX")]
+    pub without: Vec<String>,
 }
 
 /// Runs `validate`.
@@ -52,10 +57,15 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
+    let old = super::dive_logs::without_accounting(&a.without, false)?;
     let vehicle = load_vehicle(&a.vehicle, None)?;
     let (est, skipped) = a.logs.estimate(Some(&vehicle))?;
     let fl = flown(&est);
-    let (modelled, reach) = extended(&vehicle, &fl)?;
+    let (modelled, reach) = if old {
+        (vehicle.clone(), None)
+    } else {
+        extended(&vehicle, &fl)?
+    };
     let ecm = Ecm::new(&modelled).map_err(|e| CliError::BadInput(format!("vehicle: {e}")))?;
     let pairs: Vec<_> = est.iter().map(|e| &e.dive).zip(fl).collect();
     let v = validate_dives(&ecm, &pairs);
@@ -199,7 +209,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
         print_stdout(&out)?;
     }
     super::say_wrote(a.quiet, &[&a.output, &a.plot]);
-    if 2 * v.dives.len() < total {
+    if 2 * v.dives.len() < total && !old {
         return Err(CliError::Infeasible(format!(
             "validated {} of {total} dives (fewer than half): the MAPE does not describe these logs",
             v.dives.len()

@@ -64,6 +64,13 @@ pub struct FromSeagliderArgs {
     /// density profile, their moves to the pump's lines and their $D_ABORT.
     #[arg(long, value_name = "FILE", num_args = 1..)]
     pub log: Vec<PathBuf>,
+    /// Research: turn fixes of issues 20 and 21 off, restoring the
+    /// behaviour each replaced (sensor-duty, two-packs, own-density,
+    /// own-stall, own-depth, pilot-hd, assignments, pump-gc, pump-span, sheet-order,
+    /// hd-s, nc-flight-model, neutral-cap, or all; comma separated). For
+    /// measuring what each was worth (docs/validation.md), not for planning.
+    #[arg(long, value_name = "FIX[,FIX]")]
+    pub without: Vec<String>,
     /// Where to write the vehicle file.
     #[arg(long, short, value_name = "FILE")]
     pub output: PathBuf,
@@ -78,6 +85,11 @@ pub fn run(a: &VehicleArgs) -> Result<(), CliError> {
 }
 
 fn from_seaglider(a: &FromSeagliderArgs) -> Result<(), CliError> {
+    let without = crate::logs::own_vehicle::Without::parse(
+        &a.without,
+        crate::logs::own_vehicle::Fix::in_vehicle,
+    )
+    .map_err(|e| CliError::BadInput(format!("--without: {e}")))?;
     let c = match &a.constants {
         Some(m) => {
             if !m.is_file() {
@@ -102,7 +114,7 @@ fn from_seaglider(a: &FromSeagliderArgs) -> Result<(), CliError> {
             None => log = Some(f),
         }
     }
-    let (v, warnings) = seaglider_vehicle(c.as_ref(), log.as_ref())?;
+    let (v, warnings) = seaglider_vehicle(c.as_ref(), log.as_ref(), &without)?;
     let source = a.constants.as_ref().or(a.log.first());
     v.validate().map_err(|e| {
         CliError::BadInput(format!(

@@ -207,6 +207,170 @@ pub fn flight_model_coefficients(
     )
 }
 
+/// A fix of issues 20 and 21 that a researcher may turn off (`--without`)
+/// to see what it was worth: each restores the behaviour it replaced, for
+/// real, so that `docs/validation.md`'s per-cause table can be re-run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Fix {
+    /// Cause 1: sensors continuous at their duty-weighted mean power. Off:
+    /// each sensor at its power while on, one 1 s sample every
+    /// 2 z_max / on-time metres (Eq. 78 then spaces them by dz + dt w).
+    SensorDuty,
+    /// Cause 2: each device at its pack's volts. Off: all at the 24 V pack's.
+    TwoPacks,
+    /// Cause 3: the density from the glider's own CTD. Off: SG561's fit.
+    OwnDensity,
+    /// Cause 3: the stall limit from the glider's own lift and drag. Off: SG561's.
+    OwnStall,
+    /// Cause 3: the rated depth from `$D_ABORT`. Off: SG561's.
+    OwnDepth,
+    /// Cause 4: dives a little past the density profile extrapolated, and
+    /// fewer than half the dives used exits 3. Off: they are skipped and the
+    /// MAPE is over what is left, exit 0 (`validate`, `calibrate`).
+    Accounting,
+    /// Cause 5: with a `.m`, the pilot's `$HD_A/B/C` (what the glider flies
+    /// by) before the `.m`'s commented-out lines and the `.nc`'s
+    /// `sg_cal_hd_*`. Off: not read.
+    PilotHd,
+    /// Cause 6: the last of several commented-out assignments. Off: the
+    /// first (`FM_ignore`-labelled first).
+    Assignments,
+    /// Cause 7: the pump's lines from the dive's own `$GC` moves. Off: the
+    /// constants' lines (or SG561's).
+    PumpGc,
+    /// Cause 7: the `$GC` fit only over moves spanning 200 m or more (else
+    /// the sheet's lines). Off: over moves at any depths.
+    PumpSpan,
+    /// Cause 7: every fitted power within 20 % of the device records
+    /// (`calibrate`). Off: unbounded but for the defaults (powers >= 0).
+    Bands,
+    /// The glider's sheet (the `.m`'s commented-out lines) before the
+    /// `.nc`'s per-dive `sg_cal_*`. Off: the `sg_cal_*` first.
+    SheetOrder,
+    /// Issue 21: `hd_s` read (K_D0 = rho l^2 hd_b q^hd_s / 2). Off: hd_s = -1/4.
+    HdS,
+    /// Issue 21: a `.nc` alone flies its `sg_cal_hd_*` (the basestation's
+    /// flight model). Off: the pilot's `$HD_*`.
+    NcFlightModel,
+    /// Issue 21: `$MAX_BUOY` counted from the neutral point, the VBD range
+    /// from the `vbdCC` flown. Off: `$MAX_BUOY` from zero, SG561's range.
+    NeutralCap,
+}
+
+impl Fix {
+    /// Every fix, in the order of the issue's causes.
+    pub const ALL: [Fix; 15] = [
+        Fix::SensorDuty,
+        Fix::TwoPacks,
+        Fix::OwnDensity,
+        Fix::OwnStall,
+        Fix::OwnDepth,
+        Fix::Accounting,
+        Fix::PilotHd,
+        Fix::Assignments,
+        Fix::PumpGc,
+        Fix::PumpSpan,
+        Fix::Bands,
+        Fix::SheetOrder,
+        Fix::HdS,
+        Fix::NcFlightModel,
+        Fix::NeutralCap,
+    ];
+
+    /// The switch's name (`--without NAME`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Fix::SensorDuty => "sensor-duty",
+            Fix::TwoPacks => "two-packs",
+            Fix::OwnDensity => "own-density",
+            Fix::OwnStall => "own-stall",
+            Fix::OwnDepth => "own-depth",
+            Fix::Accounting => "accounting",
+            Fix::PilotHd => "pilot-hd",
+            Fix::Assignments => "assignments",
+            Fix::PumpGc => "pump-gc",
+            Fix::PumpSpan => "pump-span",
+            Fix::Bands => "bands",
+            Fix::SheetOrder => "sheet-order",
+            Fix::HdS => "hd-s",
+            Fix::NcFlightModel => "nc-flight-model",
+            Fix::NeutralCap => "neutral-cap",
+        }
+    }
+
+    /// True for the fixes in how a vehicle is made (`vehicle
+    /// from-seaglider`); the others live in `validate` / `calibrate`.
+    pub fn in_vehicle(self) -> bool {
+        !matches!(self, Fix::Accounting | Fix::Bands)
+    }
+}
+
+/// The fixes turned off (none by default).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Without(Vec<Fix>);
+
+impl Without {
+    /// True when `f` is turned off.
+    pub fn has(&self, f: Fix) -> bool {
+        self.0.contains(&f)
+    }
+
+    /// True when no fix is turned off.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The names turned off, comma separated.
+    pub fn names(&self) -> String {
+        self.0
+            .iter()
+            .map(|f| f.name())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    /// Parses `--without` values (each a comma-separated list; `all` is
+    /// every fix `allowed` keeps), refusing a name that is not one of the
+    /// allowed fixes with the list of those.
+    pub fn parse(values: &[String], allowed: impl Fn(Fix) -> bool) -> Result<Self, String> {
+        let ok: Vec<Fix> = Fix::ALL.into_iter().filter(|f| allowed(*f)).collect();
+        let mut out = Vec::new();
+        for n in values.iter().flat_map(|v| v.split(',')).map(str::trim) {
+            if n == "all" {
+                out.extend(ok.iter().copied());
+                continue;
+            }
+            match ok.iter().find(|f| f.name() == n) {
+                Some(f) => out.push(*f),
+                None => {
+                    return Err(format!(
+                        "`{n}` is not a fix this command can turn off; one of: all, {}",
+                        ok.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+                    ));
+                }
+            }
+        }
+        out.sort();
+        out.dedup();
+        Ok(Without(out))
+    }
+}
+
+/// The old sensor costing [`Fix::SensorDuty`] restores: power while on,
+/// one `sample_time_s` = 1 s sample every 2 z_max / on-time metres.
+/// Returns (`sample_depth_interval_m`, `sample_time_s`).
+pub fn sampled_sensor_spacing(max_depth_m: f64, on_time_s: f64) -> (f64, f64) {
+    let profiled = 2.0 * max_depth_m;
+    (
+        if profiled > 0.0 && on_time_s > 0.0 {
+            profiled / on_time_s
+        } else {
+            0.0
+        },
+        1.0,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -256,5 +420,18 @@ mod tests {
         assert_eq!(device_volts(DeviceRole::Pump, 24.0, Some(10.0)), 24.0);
         assert_eq!(device_volts(DeviceRole::Sensor, 24.0, Some(10.0)), 10.0);
         assert_eq!(device_volts(DeviceRole::Comms, 14.6, None), 14.6);
+    }
+
+    #[test]
+    fn without_parses_names() {
+        let all = |_| true;
+        let w = Without::parse(&["hd-s,own-stall".into(), "hd-s".into()], all).unwrap();
+        assert!(w.has(Fix::HdS) && w.has(Fix::OwnStall) && !w.has(Fix::TwoPacks));
+        assert_eq!(w.names(), "own-stall,hd-s");
+        let v = Without::parse(&["all".into()], Fix::in_vehicle).unwrap();
+        assert!(!v.has(Fix::Accounting) && v.has(Fix::NeutralCap));
+        let e = Without::parse(&["bands".into()], Fix::in_vehicle).unwrap_err();
+        assert!(e.contains("`bands`") && e.contains("sensor-duty"), "{e}");
+        assert_eq!(sampled_sensor_spacing(500.0, 2000.0), (0.5, 1.0));
     }
 }

@@ -1,6 +1,7 @@
 //! The one integration-test binary (one binary keeps 2-core builds short);
 //! each module tests one area.
 
+mod ablation;
 mod basestation;
 mod batch;
 mod cli_evaluate;

@@ -178,11 +178,22 @@ impl CalibConstants {
     /// MATLAB would take it were the lines live (pilots append each new
     /// flight-model regression below the older ones).
     pub fn commented_number(&self, name: &str) -> Option<(f64, usize)> {
-        self.commented
+        self.commented_number_at(name, true)
+    }
+
+    /// The last commented-out number (`last`), or the first as read before
+    /// issue 20 (`FM_ignore`-labelled first, then file order).
+    pub fn commented_number_at(&self, name: &str, last: bool) -> Option<(f64, usize)> {
+        let mut all = self
+            .commented
             .get(name)?
             .iter()
-            .filter_map(|a| self.number(name, a).ok().map(|v| (v, a.line)))
-            .max_by_key(|a| a.1)
+            .filter_map(|a| self.number(name, a).ok().map(|v| (v, a.line)));
+        if last {
+            all.max_by_key(|a| a.1)
+        } else {
+            all.next()
+        }
     }
 
     /// A text value (`id_str='561'`).
@@ -316,11 +327,14 @@ impl LogFacts {
 /// log (a `.nc` alone will do: its `sg_cal_*` are the constants), with the
 /// warnings: one line per kind of value that did not come from an active
 /// assignment (the `.nc`'s, commented-out lines', defaulted ones).
-/// Defaults are the built-in `seaglider` (SG561).
+/// Defaults are the built-in `seaglider` (SG561). `without` turns fixes
+/// off (research: `--without`, see [`crate::logs::own_vehicle::Fix`]).
 pub fn seaglider_vehicle(
     c: Option<&CalibConstants>,
     log: Option<&LogFacts>,
+    without: &crate::logs::own_vehicle::Without,
 ) -> Result<(crate::model::Vehicle, Vec<String>), IoError> {
+    use crate::logs::own_vehicle::Fix;
     if c.is_none() && log.is_none_or(|l| l.sg_cal.is_empty()) {
         return Err(IoError::NotFound(
             "no constants: give the glider's sg_calib_constants.m or a basestation .nc with --log (its sg_cal_* are the constants)".into(),
@@ -331,6 +345,7 @@ pub fn seaglider_vehicle(
     let mut cs = Constants {
         c,
         log,
+        without: without.clone(),
         ..Default::default()
     };
     let mass = cs.get("mass")?;
@@ -364,8 +379,15 @@ pub fn seaglider_vehicle(
     from_log(&mut cs, &mut v, &base);
     environment(&mut cs, &mut v, &base);
     if let Some(l) = log {
-        let neutral = crate::logs::envelope::neutral_vbd_cc(&l.glider.vbd_buoyancy);
+        let neutral = crate::logs::envelope::neutral_vbd_cc(&l.glider.vbd_buoyancy)
+            .filter(|_| !cs.off(Fix::NeutralCap));
         super::pilot::envelope_from_log(&mut v, Path::new(&l.file), rho0, neutral, &mut cs.notes)?;
+    }
+    if !without.is_empty() {
+        cs.notes.push(format!(
+            "research: fixes turned off ({}): the behaviour before issues 20 and 21 (docs/validation.md)",
+            without.names()
+        ));
     }
     let name = glider_name(c, log);
     v.name = name;
@@ -419,7 +441,10 @@ fn hydrodynamics(
 ) -> Result<(), IoError> {
     // Exact at V_REF when hd_s != 0.
     const V_REF_MPS: f64 = 0.25;
-    let hd_s = cs.range("hd_s", hd_s.unwrap_or(-0.25), -1.0, 0.5)?;
+    let hd_s = match hd_s {
+        Some(s) if !cs.off(crate::logs::own_vehicle::Fix::HdS) => cs.range("hd_s", s, -1.0, 0.5)?,
+        _ => -0.25,
+    };
     let x = |cs: &Constants, n: &str, x: Option<f64>, lo: f64| -> Result<f64, IoError> {
         x.map_or(Ok(f64::NAN), |x| cs.range(n, x, lo, 1.0))
     };
@@ -455,7 +480,14 @@ fn hydrodynamics(
         }
     }
     // The stall limit of this glider's own lift and drag (docs/margins.md).
-    v.limits.max_attack_deg = Some((v.derived_max_attack_deg() * 10.0).floor() / 10.0);
+    if cs.off(crate::logs::own_vehicle::Fix::OwnStall) {
+        cs.defaulted(
+            "limits.max_attack_deg (own-stall off)",
+            base.limits.max_attack_deg.unwrap_or(f64::NAN),
+        );
+    } else {
+        v.limits.max_attack_deg = Some((v.derived_max_attack_deg() * 10.0).floor() / 10.0);
+    }
     Ok(())
 }
 
@@ -501,6 +533,7 @@ fn mass_and_ballast(
         }
         _ => match cs
             .log
+            .filter(|_| !cs.off(crate::logs::own_vehicle::Fix::NeutralCap))
             .and_then(|l| crate::logs::envelope::flown_vbd_half_span_cc(&l.glider.vbd_buoyancy))
         {
             Some(half) => {
@@ -535,13 +568,15 @@ fn pumps(
     ];
     let live = names.iter().all(|n| cs.live(n));
     let moves = cs.log.map(|l| l.pump_moves.as_slice()).unwrap_or_default();
-    let fit = crate::logs::own_vehicle::pump_lines(moves);
+    use crate::logs::own_vehicle::Fix;
+    let fit = crate::logs::own_vehicle::pump_lines(moves).filter(|_| !cs.off(Fix::PumpGc));
     // A fit over moves at one depth has no slope: the constants' lines
     // (even commented out, the glider's sheet) are better then.
-    let spans = fit.is_some_and(|f| f.depth_range_m.1 - f.depth_range_m.0 >= 200.0);
+    let spans = fit.is_some_and(|f| f.depth_range_m.1 - f.depth_range_m.0 >= 200.0)
+        || cs.off(Fix::PumpSpan);
     let sheet = names
         .iter()
-        .all(|n| cs.c.is_some_and(|c| c.commented_number(n).is_some()) || cs.sg_cal(n).is_some());
+        .all(|n| cs.commented_number(n).is_some() || cs.sg_cal(n).is_some());
     if !live
         && (spans || !sheet)
         && let Some(fit) = fit
@@ -582,8 +617,12 @@ fn pumps(
 /// The density profile from the glider's own CTD (the `.nc`), and the
 /// rated depth from `$D_ABORT`.
 fn environment(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::model::Vehicle) {
+    use crate::logs::own_vehicle::Fix;
     let log = cs.log;
-    match log.and_then(|l| l.d_abort_m) {
+    match log
+        .and_then(|l| l.d_abort_m)
+        .filter(|_| !cs.off(Fix::OwnDepth))
+    {
         Some(d) => v.limits.rated_depth_m = Some(d),
         None => cs.defaulted(
             "limits.rated_depth_m (no $D_ABORT)",
@@ -591,7 +630,7 @@ fn environment(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::
         ),
     }
     let extend = v.limits.rated_depth_m.unwrap_or(0.0);
-    let table = log.and_then(|l| {
+    let table = log.filter(|_| !cs.off(Fix::OwnDensity)).and_then(|l| {
         crate::logs::own_vehicle::density_profile(&l.glider.ctd_density, 10.0, extend)
     });
     match (table, log) {
@@ -646,11 +685,17 @@ fn from_log(cs: &mut Constants, v: &mut crate::model::Vehicle, base: &crate::mod
         cs.notes
             .push("battery volts: no $24V_AH in the log; 14.5 V assumed".into());
     }
-    let volts = |role: DeviceRole| match l.packs.volts(role) {
-        x if x > 0.0 => x,
-        _ => 14.5,
-    };
-    if l.packs.two_packs {
+    // With `two-packs` off, every device at the motors' (24 V) pack's volts.
+    let one_pack = cs.off(crate::logs::own_vehicle::Fix::TwoPacks);
+    let volts =
+        |role: DeviceRole| match l
+            .packs
+            .volts(if one_pack { DeviceRole::Pump } else { role })
+        {
+            x if x > 0.0 => x,
+            _ => 14.5,
+        };
+    if l.packs.two_packs && !one_pack {
         cs.notes.push(format!(
             "two battery packs: motors at {:.2} V ($24V_AH), electronics, sensors and radio at {:.2} V ($10V_AH)",
             volts(DeviceRole::Pump),
@@ -748,13 +793,26 @@ fn sensors(
         .and_then(|d| Some(d.samples.last()?.time_s - d.samples.first()?.time_s))
         .unwrap_or(0.0);
     let mut duties = Vec::new();
+    let sampled = cs.off(crate::logs::own_vehicle::Fix::SensorDuty);
+    let max_depth_m = l.dive.as_ref().map(|d| d.max_depth_m()).unwrap_or(0.0);
     let sensors: Vec<crate::model::vehicle::Sensor> = l
         .sensors
         .iter()
         .filter(|(_, a, s)| *a > 0.0 && *s > 0.0)
         .map(|(n, a, s)| {
-            let (power_w, duty) =
-                crate::logs::own_vehicle::sensor_mean_power_w(a * 1e-3 * volts, *s, flight_s);
+            let on_w = a * 1e-3 * volts;
+            if sampled {
+                // Before issue 20: power while on, sampled in depth.
+                let (dz, dt) = crate::logs::own_vehicle::sampled_sensor_spacing(max_depth_m, *s);
+                duties.push(format!("{n} every {dz:.3} m"));
+                return crate::model::vehicle::Sensor {
+                    name: n.clone(),
+                    power_w: on_w,
+                    sample_depth_interval_m: dz,
+                    sample_time_s: dt,
+                };
+            }
+            let (power_w, duty) = crate::logs::own_vehicle::sensor_mean_power_w(on_w, *s, flight_s);
             duties.push(format!("{n} {:.0} %", 100.0 * duty));
             crate::model::vehicle::Sensor {
                 name: n.clone(),
@@ -770,10 +828,17 @@ fn sensors(
             format!("{} of SG561", base.sensors.len()),
         );
     } else {
-        cs.notes.push(format!(
-            "sensors continuous at their mean power over the dive's {flight_s:.0} s of flight (on-time / flight time: {})",
-            duties.join(", ")
-        ));
+        cs.notes.push(if sampled {
+            format!(
+                "sensors at their power while on, a 1 s sample every 2 z_max / on-time (sensor-duty off): {}",
+                duties.join(", ")
+            )
+        } else {
+            format!(
+                "sensors continuous at their mean power over the dive's {flight_s:.0} s of flight (on-time / flight time: {})",
+                duties.join(", ")
+            )
+        });
         v.sensors = sensors;
     }
 }

@@ -25,9 +25,23 @@ pub(super) struct Constants<'a> {
     pub(super) defaulted: Vec<String>,
     /// Other notes, one line each.
     pub(super) notes: Vec<String>,
+    /// The fixes turned off (`--without`, research only).
+    pub(super) without: crate::logs::own_vehicle::Without,
 }
 
 impl Constants<'_> {
+    /// True when fix `f` is turned off.
+    pub(super) fn off(&self, f: crate::logs::own_vehicle::Fix) -> bool {
+        self.without.has(f)
+    }
+
+    /// The .m's commented-out number in force: the last in the file, or
+    /// the first (`FM_ignore`-labelled first) with `assignments` turned off.
+    pub(super) fn commented_number(&self, name: &str) -> Option<(f64, usize)> {
+        let last = !self.off(crate::logs::own_vehicle::Fix::Assignments);
+        self.c?.commented_number_at(name, last)
+    }
+
     /// The log's `sg_cal_<name>`.
     pub(super) fn sg_cal(&self, n: &str) -> Option<f64> {
         self.log
@@ -55,22 +69,26 @@ impl Constants<'_> {
         }
         if let Some(x) = self
             .log
+            .filter(|_| !self.off(crate::logs::own_vehicle::Fix::PilotHd))
             .and_then(|l| l.pilot.iter().find(|(k, _)| k == name).map(|(_, x)| *x))
         {
             self.from_pilot.push(format!("{name} = {x}"));
             return Ok(Some(x));
         }
-        if let Some(c) = self.c
-            && let Some((x, line)) = c.commented_number(name)
-        {
-            self.commented.push(format!("{name} = {x} (line {line})"));
-            return Ok(Some(x));
-        }
-        if let Some(x) = self.sg_cal(name) {
-            if self.c.is_some() {
-                self.from_nc.push(format!("{name} = {x}"));
+        // With `sheet-order` off, the .nc's sg_cal_* come before the sheet.
+        let nc_first = self.off(crate::logs::own_vehicle::Fix::SheetOrder);
+        for nc in [nc_first, !nc_first] {
+            if nc {
+                if let Some(x) = self.sg_cal(name) {
+                    if self.c.is_some() {
+                        self.from_nc.push(format!("{name} = {x}"));
+                    }
+                    return Ok(Some(x));
+                }
+            } else if let Some((x, line)) = self.commented_number(name) {
+                self.commented.push(format!("{name} = {x} (line {line})"));
+                return Ok(Some(x));
             }
-            return Ok(Some(x));
         }
         Ok(None)
     }
@@ -86,7 +104,10 @@ impl Constants<'_> {
     /// 0.00089-0.0028) take its MAPE with DAC from 13.46 % to 19.18 %.
     pub(super) fn flight_model(&mut self) -> Result<[Option<f64>; 4], IoError> {
         const HD: [&str; 3] = ["hd_a", "hd_b", "hd_c"];
-        if self.c.is_none() && HD.iter().all(|n| self.sg_cal(n).is_some()) {
+        if self.c.is_none()
+            && !self.off(crate::logs::own_vehicle::Fix::NcFlightModel)
+            && HD.iter().all(|n| self.sg_cal(n).is_some())
+        {
             let set = [HD[0], HD[1], HD[2], "hd_s"].map(|n| self.sg_cal(n));
             for (n, x) in HD.iter().zip(&set) {
                 self.from_fm
@@ -177,7 +198,7 @@ impl Constants<'_> {
             .active
             .get(name)
             .map(|a| a.line)
-            .or_else(|| c.commented_number(name).map(|a| a.1))
+            .or_else(|| self.commented_number(name).map(|a| a.1))
             .unwrap_or(0);
         Err(bad(&c.file, line, name, message))
     }
