@@ -114,6 +114,10 @@ fn sg249_each_fix_turned_off_alone() {
             no_dac,
         );
     }
+}
+
+#[test]
+fn sg249_switches_that_change_nothing_there() {
     // The switches that change nothing on SG249 change nothing, bit for bit.
     let all = row("SG249", "");
     for without in [
@@ -145,6 +149,10 @@ fn sg561_each_fix_turned_off_alone() {
             no_dac,
         );
     }
+}
+
+#[test]
+fn sg561_switches_that_change_nothing_there() {
     let all = row("SG561", "");
     for without in ["two-packs", "pump-gc", "hd-s", "neutral-cap"] {
         let r = row("SG561", without);
