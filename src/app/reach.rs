@@ -5,7 +5,6 @@
 //! run to no goal ([`plan::route::reach`](crate::plan::route::reach)); the
 //! fronts are the isochrones of the nodes' times, as polygons.
 
-use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 
 use super::optimize::{map_zones, mission_model};
@@ -17,10 +16,9 @@ use crate::plan::geometry::{length_and_bearing, local_to_latlon};
 use crate::plan::route::isochrone::{RingPolygon, area_m2, isochrone};
 use crate::plan::route::reach::{reach, reach_back};
 use crate::plan::route::{
-    CostTable, Lattice, NodeCurrents, RouteError, RouteField, RouteGraph, RouteObjective,
-    RouteSettings, TableCost, default_resolution_m,
+    CostTable, Lattice, RouteError, RouteField, RouteGraph, RouteObjective, RouteSettings,
+    TableCost, default_resolution_m, node_water_depths, sample_node_currents,
 };
-use crate::plan::search::depth_levels;
 use crate::plan::{Plan, PlanStatus, Position};
 use crate::render::map::{MapIsochrone, PlanMap, Walls};
 
@@ -324,15 +322,7 @@ pub fn reach_mission(
     if cap > 0.0 {
         bounds.depth_m.1 = bounds.depth_m.1.min(cap);
     }
-    let depth: Vec<Option<f64>> = (0..lat.len())
-        .into_par_iter()
-        .map(|n| {
-            let pos = lat.position(n);
-            field
-                .local(&pos)
-                .map(|_| field.water_depth_m(&pos).unwrap_or(f64::INFINITY))
-        })
-        .collect();
+    let depth = node_water_depths(field, &lat);
     let st = RouteSettings::default();
     let land: Vec<bool> = depth.iter().map(Option::is_none).collect();
     let graph =
@@ -354,9 +344,8 @@ pub fn reach_mission(
         ));
     };
     say("reach: sampling the currents and tabulating the edge cost");
-    let levels = depth_levels(&bounds, &st.table_grid);
     let currents =
-        NodeCurrents::new(field, lat, &graph.water, &levels).map_err(|e| AppError::Mission {
+        sample_node_currents(field, &graph, &bounds, &st).map_err(|e| AppError::Mission {
             file: req.mission_file.clone(),
             message: e.to_string(),
         })?;
@@ -418,15 +407,7 @@ pub fn reach_mission(
             ));
         }
     }
-    let spacing_m = {
-        let a = lat.position(0);
-        let (b0, b1) = lat.coords_at(1.0, 0.0);
-        let (c0, c1) = lat.coords_at(0.0, 1.0);
-        (
-            length_and_bearing(&a, &lat.make_position(b0, b1)).0,
-            length_and_bearing(&a, &lat.make_position(c0, c1)).0,
-        )
-    };
+    let spacing_m = lat.spacing_m();
     let plan = Plan {
         name: m.name.clone(),
         status: PlanStatus::Optimal,

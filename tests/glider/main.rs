@@ -35,6 +35,7 @@ mod reach;
 mod replan;
 mod replay;
 mod route;
+mod route_helpers;
 mod slocum_g2;
 mod slocum_raw;
 mod slocum_vehicle;

@@ -237,6 +237,19 @@ impl Lattice {
         (n / self.cols, n % self.cols)
     }
 
+    /// The node spacing, m: the great-circle distance from node 0 to the
+    /// point one step along the rows and one along the columns (the
+    /// figures the route and reach tables print).
+    pub fn spacing_m(&self) -> (f64, f64) {
+        let a = self.position(0);
+        let (b0, b1) = self.coords_at(1.0, 0.0);
+        let (c0, c1) = self.coords_at(0.0, 1.0);
+        (
+            length_and_bearing(&a, &self.make_position(b0, b1)).0,
+            length_and_bearing(&a, &self.make_position(c0, c1)).0,
+        )
+    }
+
     /// Frame coordinates of fractional indices.
     #[inline]
     pub fn coords_at(&self, fi: f64, fj: f64) -> (f64, f64) {

@@ -246,6 +246,36 @@ pub fn default_resolution_m<F: RouteField + ?Sized>(
     .max(10.0)
 }
 
+/// The water depth under every node of `lattice`, m: `None` where the
+/// field does not reach (land, or off its grid), infinite where it has no
+/// bathymetry there. Nodes run in parallel, collected in order. Route and
+/// reach lay their graphs on it.
+pub fn node_water_depths<F: RouteField + ?Sized>(field: &F, lattice: &Lattice) -> Vec<Option<f64>> {
+    (0..lattice.len())
+        .into_par_iter()
+        .map(|n| {
+            let pos = lattice.position(n);
+            field
+                .local(&pos)
+                .map(|_| field.water_depth_m(&pos).unwrap_or(f64::INFINITY))
+        })
+        .collect()
+}
+
+/// The currents at every water node of `graph`, sampled at the depth
+/// levels the cost table's grid (`st.table_grid`) lays within `bounds`'
+/// dive depths (m), at every time step: what the cost table is costed
+/// against. Route and reach both sample this way.
+pub fn sample_node_currents<F: RouteField + ?Sized>(
+    field: &F,
+    graph: &RouteGraph,
+    bounds: &crate::plan::SearchBounds,
+    st: &RouteSettings,
+) -> Result<NodeCurrents, RouteError> {
+    let depths = depth_levels(bounds, &st.table_grid);
+    NodeCurrents::new(field, &graph.lattice, &graph.water, &depths)
+}
+
 /// Routes from `from` to `to` (waypoint indices `ids` for messages),
 /// leaving at `t0_s`, dives capped at `cap_m`.
 pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
@@ -277,24 +307,8 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             bounds.depth_m.1, bounds.depth_m.0
         )));
     }
-    let depth: Vec<Option<f64>> = (0..lattice.len())
-        .into_par_iter()
-        .map(|n| {
-            let pos = lattice.position(n);
-            p.field
-                .local(&pos)
-                .map(|_| p.field.water_depth_m(&pos).unwrap_or(f64::INFINITY))
-        })
-        .collect();
-    let spacing_m = {
-        let a = lattice.position(0);
-        let (b0, b1) = lattice.coords_at(1.0, 0.0);
-        let (c0, c1) = lattice.coords_at(0.0, 1.0);
-        (
-            length_and_bearing(&a, &lattice.make_position(b0, b1)).0,
-            length_and_bearing(&a, &lattice.make_position(c0, c1)).0,
-        )
-    };
+    let depth = node_water_depths(p.field, &lattice);
+    let spacing_m = lattice.spacing_m();
     let graph =
         RouteGraph::new(lattice, depth, bounds.depth_m, st.altitude_m).with_zones(m.zones.clone());
     let lat = &graph.lattice;
@@ -310,8 +324,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             )));
         }
     }
-    let depths = depth_levels(&bounds, &st.table_grid);
-    let currents = NodeCurrents::new(p.field, lat, &graph.water, &depths)?;
+    let currents = sample_node_currents(p.field, &graph, &bounds, st)?;
     let table = CostTable::new(
         p.model,
         &m.cond,

@@ -158,6 +158,31 @@ pub(super) fn labels<C: EdgeCost + ?Sized>(
     l
 }
 
+/// The A* heuristic towards node `goal`: `lambda_per_m` (the edge cost's
+/// lower bound per metre of track, as [`EdgeCost::lower_bound_per_m`]
+/// gives it) times the great-circle distance from a node to the goal, m.
+/// It is consistent (an edge costs at least lambda times its length and
+/// the distance obeys the triangle inequality), so the search stays exact.
+/// Zero everywhere (plain Dijkstra) without `astar`, or when lambda is not
+/// positive (a NaN or negative bound is taken as none).
+pub fn heuristic(
+    g: &RouteGraph,
+    lambda_per_m: f64,
+    goal: usize,
+    astar: bool,
+) -> impl Fn(usize) -> f64 + '_ {
+    let lat = &g.lattice;
+    let lambda = if astar { lambda_per_m.max(0.0) } else { 0.0 };
+    let goal_pos = lat.position(goal);
+    move |v: usize| {
+        if lambda > 0.0 {
+            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
+        } else {
+            0.0
+        }
+    }
+}
+
 /// Searches from node `start` (left at `t0_s`) to node `goal`; `astar`
 /// uses the cost's lower bound as heuristic, otherwise plain Dijkstra.
 /// `None` when walls or infeasible edges cut the goal off.
@@ -169,20 +194,7 @@ pub fn search<C: EdgeCost + ?Sized>(
     t0_s: f64,
     astar: bool,
 ) -> Option<LatticePath> {
-    let lat = &g.lattice;
-    let lambda = if astar {
-        cost.lower_bound_per_m().max(0.0)
-    } else {
-        0.0
-    };
-    let goal_pos = lat.position(goal);
-    let h = |v: usize| {
-        if lambda > 0.0 {
-            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
-        } else {
-            0.0
-        }
-    };
+    let h = heuristic(g, cost.lower_bound_per_m(), goal, astar);
     let l = labels(g, cost, start, t0_s, &h, &|node, _| {
         (node == goal).then_some(true)
     });

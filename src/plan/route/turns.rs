@@ -9,7 +9,8 @@
 //! Dijkstra (A*) on a graph whose arcs cost an edge plus a turn, both
 //! non-negative, so it is exact for the penalised cost on the same terms as
 //! [`search`](super::search()): steady fields and FIFO edges for the time
-//! objective. The heuristic (lambda times the distance to the goal) stays
+//! objective. The heuristic ([`heuristic`](super::search::heuristic), lambda
+//! times the distance to the goal, shared with the plain search) stays
 //! consistent: an arc costs at least its edge. The labels take
 //! headings + 1 times the memory of the plain search's.
 
@@ -17,8 +18,7 @@ use std::collections::BinaryHeap;
 
 use super::cost::{EdgeCost, EdgeQuery};
 use super::lattice::RouteGraph;
-use super::search::{LatticePath, Open};
-use crate::plan::geometry::length_and_bearing;
+use super::search::{LatticePath, Open, heuristic};
 
 /// The turn between two track bearings, rad in [0, pi].
 #[inline]
@@ -69,19 +69,7 @@ pub fn search_turning<C: EdgeCost + ?Sized>(
     let nm = lat.moves.len();
     // State s = node * (nm + 1) + incoming move (nm: none, the start).
     let ns = lat.len() * (nm + 1);
-    let lambda = if astar {
-        cost.lower_bound_per_m().max(0.0)
-    } else {
-        0.0
-    };
-    let goal_pos = lat.position(goal);
-    let h = |v: usize| {
-        if lambda > 0.0 {
-            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
-        } else {
-            0.0
-        }
-    };
+    let h = heuristic(g, cost.lower_bound_per_m(), goal, astar);
     let mut best = vec![f64::INFINITY; ns];
     let mut edges = vec![0.0f64; ns];
     let mut arrive = vec![f64::NAN; ns];
