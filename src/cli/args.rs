@@ -1,10 +1,15 @@
-//! Flags shared by the subcommands that take one work cycle.
+//! Flags shared by several subcommands: one work cycle, and the files a
+//! planning command writes.
+
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::{CliError, check_range};
 use crate::io::mission::{knots_hint, radians_hint};
+use crate::io::write::{OutputId, Outputs};
 use crate::model::{CycleConditions, CycleSetting, PhaseSetting};
+use crate::render::plot::check_figure_path;
 
 /// The flags that describe one work cycle.
 #[derive(Debug, Clone, Args)]
@@ -112,5 +117,127 @@ impl CycleArgs {
             },
             cond,
         ))
+    }
+}
+
+/// The files a planning command writes beside its table (`optimize`,
+/// `route`, `replan`, `replay`): its result, its figure and its report.
+/// Each is reserved before the work ([`PlanOutputArgs::reserve`]) and all
+/// are committed together at the end, or none changes.
+#[derive(Debug, Clone, Default, Args)]
+pub struct PlanOutputArgs {
+    /// Write the result here (atomically): the plan as JSON (`replan`: a
+    /// dive older than the plan already there is refused); `replay`: the
+    /// per-leg table as CSV.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Draw the figure (.svg or .png): the plan's map at true aspect (legs
+    /// coloured by energy per km, current arrows, land; `route` adds the
+    /// straight legs and the GGS2-style route); `replay`: measured,
+    /// modelled and planned energy per km along the deployment.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Write a self-contained HTML report (warnings first, summary, the
+    /// figure, the leg table); it loads nothing from the network.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
+}
+
+/// A plan's track files (`optimize`, `route`). x/y missions need an
+/// `origin` for them.
+#[derive(Debug, Clone, Default, Args)]
+pub struct TrackFileArgs {
+    /// Write the route as GeoJSON here: legs (cut at the antimeridian) with
+    /// their settings, waypoints as points.
+    #[arg(long, value_name = "FILE")]
+    pub geojson: Option<PathBuf>,
+    /// Write the route as KML here (Google Earth): legs coloured by energy
+    /// per km, their settings in the pop-ups, named waypoints.
+    #[arg(long, value_name = "FILE")]
+    pub kml: Option<PathBuf>,
+    /// Write the route as GPX 1.1 here (chart plotters, OpenCPN): the
+    /// waypoints and one route through them.
+    #[arg(long, value_name = "FILE")]
+    pub gpx: Option<PathBuf>,
+}
+
+impl TrackFileArgs {
+    /// The flags given a file, with it.
+    fn flags(&self) -> [(&'static str, &Option<PathBuf>); 3] {
+        [
+            ("--geojson", &self.geojson),
+            ("--kml", &self.kml),
+            ("--gpx", &self.gpx),
+        ]
+    }
+}
+
+/// The outputs a command reserved: each flag given and its file.
+#[derive(Debug, Default)]
+pub struct ReservedOutputs(Vec<(&'static str, OutputId)>);
+
+impl ReservedOutputs {
+    /// Writes `bytes` to the file of `flag` (`"--output"`, `"--plot"`, ...);
+    /// nothing when the flag was not given.
+    pub fn put(&self, outs: &mut Outputs, flag: &str, bytes: &[u8]) -> Result<(), CliError> {
+        if let Some((_, id)) = self.0.iter().find(|(f, _)| *f == flag) {
+            outs.put(*id, bytes)?;
+        }
+        Ok(())
+    }
+
+    /// True when `flag` was given a file.
+    pub fn has(&self, flag: &str) -> bool {
+        self.0.iter().any(|(f, _)| *f == flag)
+    }
+}
+
+impl PlanOutputArgs {
+    /// Refuses what the names alone tell is wrong (a figure not .svg or
+    /// .png), before anything is read.
+    pub fn check(&self) -> Result<(), CliError> {
+        if let Some(p) = &self.plot {
+            check_figure_path("--plot", p)?;
+        }
+        Ok(())
+    }
+
+    /// The flags given a file, in the order they are reserved and named:
+    /// `--output`, the `track` files (where the command has them),
+    /// `--plot`, `--report`.
+    pub fn files<'a>(
+        &'a self,
+        track: Option<&'a TrackFileArgs>,
+    ) -> Vec<(&'static str, &'a Option<PathBuf>)> {
+        let mut v = vec![("--output", &self.output)];
+        v.extend(track.iter().flat_map(|t| t.flags()));
+        v.extend([("--plot", &self.plot), ("--report", &self.report)]);
+        v
+    }
+
+    /// Checks every output given ([`PlanOutputArgs::check`], then each can
+    /// be written, is not a folder, not an input declared in `outs`, not
+    /// given twice) and reserves it. Call it before the work, so a bad
+    /// path costs no planning; inputs declared later are checked at the
+    /// commit.
+    pub fn reserve(
+        &self,
+        outs: &mut Outputs,
+        track: Option<&TrackFileArgs>,
+    ) -> Result<ReservedOutputs, CliError> {
+        self.check()?;
+        let mut ids = Vec::new();
+        for (flag, p) in self.files(track) {
+            if let Some(id) = outs.reserve_opt(flag, p.as_deref())? {
+                ids.push((flag, id));
+            }
+        }
+        Ok(ReservedOutputs(ids))
+    }
+
+    /// The "wrote ..." line's files, in [`PlanOutputArgs::files`]' order.
+    pub fn say_wrote(&self, quiet: bool, track: Option<&TrackFileArgs>) {
+        let files: Vec<&Option<PathBuf>> = self.files(track).into_iter().map(|(_, p)| p).collect();
+        super::say_wrote(quiet, &files);
     }
 }

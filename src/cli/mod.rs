@@ -385,21 +385,6 @@ pub fn declare_inputs(outs: &mut crate::io::write::Outputs, paths: &[std::path::
     }
 }
 
-/// Reserves the outputs optimize and route write, each named by its flag:
-/// (flag, id) of those given.
-fn reserve_plan_outputs(
-    outs: &mut crate::io::write::Outputs,
-    flags: [(&'static str, &Option<std::path::PathBuf>); 6],
-) -> Result<Vec<(&'static str, crate::io::write::OutputId)>, CliError> {
-    let mut ids = Vec::new();
-    for (flag, p) in flags {
-        if let Some(id) = outs.reserve_opt(flag, p.as_deref())? {
-            ids.push((flag, id));
-        }
-    }
-    Ok(ids)
-}
-
 /// The flag that names where a plan's side file goes (optimize and route).
 fn plan_file_flag(kind: crate::app::optimize::PlanFile) -> &'static str {
     use crate::app::optimize::PlanFile;

@@ -5,13 +5,13 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::{CliError, ModelKind, print_stdout, say_wrote};
+use super::args::{PlanOutputArgs, TrackFileArgs};
+use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::{PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
 use crate::cli::table::plan_table;
 use crate::io::write::Outputs;
 use crate::plan::WaterUse;
-use crate::render::plot::check_figure_path;
 
 /// Flags of `optimize`.
 #[derive(Debug, Clone, Args)]
@@ -20,29 +20,12 @@ pub struct OptimizeArgs {
     /// from standard input (its relative paths then resolve against the
     /// working directory).
     pub mission: PathBuf,
-    /// Write the plan as JSON here (atomically).
-    #[arg(long, short, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Write the route as GeoJSON here: legs (cut at the antimeridian) with
-    /// their settings, waypoints as points. x/y missions need an `origin`.
-    #[arg(long, value_name = "FILE")]
-    pub geojson: Option<PathBuf>,
-    /// Write the route as KML here (Google Earth): legs with their settings
-    /// in the description, named waypoints. x/y missions need an `origin`.
-    #[arg(long, value_name = "FILE")]
-    pub kml: Option<PathBuf>,
-    /// Write the route as GPX 1.1 here (chart plotters, OpenCPN): the
-    /// waypoints and one route through them. x/y missions need an `origin`.
-    #[arg(long, value_name = "FILE")]
-    pub gpx: Option<PathBuf>,
-    /// Draw the map of the plan (.svg or .png): true aspect, legs coloured
-    /// by energy per km, current arrows at the planned depth, land, scale bar.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
-    /// Write a self-contained HTML report (summary, map, leg table,
-    /// energy by leg); it loads nothing from the network.
-    #[arg(long, value_name = "FILE.html")]
-    pub report: Option<PathBuf>,
+    /// The plan (`-o`), its map (`--plot`) and its HTML report.
+    #[command(flatten)]
+    pub out: PlanOutputArgs,
+    /// The route as GeoJSON, KML, GPX.
+    #[command(flatten)]
+    pub track: TrackFileArgs,
     /// Print the plan JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -62,9 +45,7 @@ pub struct OptimizeArgs {
 /// Checks the outputs that can be refused before any planning: figure
 /// extensions, and a globe for GeoJSON and KML.
 fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliError> {
-    if let Some(p) = &a.plot {
-        check_figure_path("--plot", p)?;
-    }
+    a.out.check()?;
     let local = loaded
         .mission
         .legs
@@ -72,9 +53,9 @@ fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliErro
         .is_some_and(|l| matches!(l.start, crate::plan::Position::Local { .. }));
     if local && loaded.mission.origin.is_none() {
         for (flag, p) in [
-            ("--geojson", &a.geojson),
-            ("--kml", &a.kml),
-            ("--gpx", &a.gpx),
+            ("--geojson", &a.track.geojson),
+            ("--kml", &a.track.kml),
+            ("--gpx", &a.track.gpx),
         ] {
             if p.is_some() {
                 return Err(CliError::BadInput(format!(
@@ -102,17 +83,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     for f in &loaded.files {
         outs.input(f);
     }
-    let ids = super::reserve_plan_outputs(
-        &mut outs,
-        [
-            ("--output", &a.output),
-            ("--geojson", &a.geojson),
-            ("--kml", &a.kml),
-            ("--gpx", &a.gpx),
-            ("--plot", &a.plot),
-            ("--report", &a.report),
-        ],
-    )?;
+    let ids = a.out.reserve(&mut outs, Some(&a.track))?;
     let model = mission_model(&loaded, a.model.into(), &a.mission.display().to_string())?;
     let n = loaded.mission.legs.len() as u64;
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
@@ -135,11 +106,11 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     let text = doc.to_text().map_err(|e| CliError::Output(e.to_string()))?;
     let json = serde_json::to_value(&doc).map_err(|e| CliError::Output(e.to_string()))?;
     let want = PlanFiles {
-        geojson: a.geojson.is_some(),
-        kml: a.kml.is_some(),
-        gpx: a.gpx.is_some(),
-        plot: a.plot.clone(),
-        report: a.report.clone(),
+        geojson: a.track.geojson.is_some(),
+        kml: a.track.kml.is_some(),
+        gpx: a.track.gpx.is_some(),
+        plot: a.out.plot.clone(),
+        report: a.out.report.clone(),
         mission_file: display_name(&a.mission),
     };
     let mut files = vec![("--output", text.as_bytes().to_vec())];
@@ -147,9 +118,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
         files.push((super::plan_file_flag(kind), bytes));
     }
     for (flag, bytes) in files {
-        if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
-            outs.put(*id, &bytes)?;
-        }
+        ids.put(&mut outs, flag, &bytes)?;
     }
     outs.commit()?;
     if a.json {
@@ -160,10 +129,7 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
             &(plan_table(&plan, &loaded.vehicle.name, a.wide) + &ens.unwrap_or_default()),
         )?;
     }
-    say_wrote(
-        a.quiet,
-        &[&a.output, &a.geojson, &a.kml, &a.gpx, &a.plot, &a.report],
-    );
+    a.out.say_wrote(a.quiet, Some(&a.track));
     Ok(status_result(plan.status, plan.reason.as_deref())?)
 }
 

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::args::PlanOutputArgs;
 use super::export::ExportFormat;
 use super::{CliError, ModelKind, check_range, declare_inputs, print_stdout};
 use crate::app::diff::value_diff;
@@ -42,17 +43,12 @@ pub struct ReplanArgs {
     /// Which glider's command files --export writes.
     #[arg(long, value_enum, requires = "export")]
     pub format: Option<ExportFormat>,
-    /// Write the plan as JSON here (atomically); a dive older than the
-    /// plan already there is refused.
-    #[arg(long, short, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Draw the map of the re-plan (.svg or .png), as `optimize --plot`.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
-    /// Write the re-plan's HTML report (warnings first, map, leg table), as
-    /// `optimize --report`.
-    #[arg(long, value_name = "FILE.html")]
-    pub report: Option<PathBuf>,
+    /// The plan (`-o`; a dive older than the plan already there is
+    /// refused), the re-plan's map (`--plot`) and HTML report (warnings
+    /// first, map, leg table), as `optimize`'s. All are checked before the
+    /// re-plan.
+    #[command(flatten)]
+    pub out: PlanOutputArgs,
     /// Print the plan JSON on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -106,6 +102,9 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
             "--watch prints one summary line per surfacing: give --output for the plan JSON, not --json".into(),
         ));
     }
+    // A bad output path is found before the watch starts, not at every
+    // surfacing: a trial reservation, dropped (its temporaries removed).
+    a.out.reserve(&mut Outputs::new(), None)?;
     // One line per surfacing: a change that brings no new dive (half a
     // pair, a file touched) re-plans, but says nothing new.
     let mut last: Option<(u32, PathBuf)> = None;
@@ -131,7 +130,7 @@ fn replan_once(
     req: &ReplanRequest,
 ) -> Result<(crate::app::replan::Replanned, String), CliError> {
     let req = ReplanRequest {
-        previous: a.output.clone().filter(|p| p.is_file()),
+        previous: a.out.output.clone().filter(|p| p.is_file()),
         ..req.clone()
     };
     let say = |m: &str| {
@@ -139,7 +138,17 @@ fn replan_once(
             eprintln!("{m}");
         }
     };
+    // Every output is reserved before the re-plan (the files the mission
+    // reads are declared after it, and checked at the commit), so a bad
+    // path costs no planning.
+    let mut outs = Outputs::new();
+    outs.input(&a.mission);
+    declare_inputs(&mut outs, std::slice::from_ref(&a.logs));
+    let ids = a.out.reserve(&mut outs, None)?;
     let r = replan(&req, &say)?;
+    for f in &r.loaded.files {
+        outs.input(f);
+    }
 
     for w in &r.loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
@@ -186,31 +195,18 @@ fn replan_once(
             );
         }
     }
-    let mut outs = Outputs::new();
-    outs.input(&a.mission);
-    for f in &r.loaded.files {
-        outs.input(f);
-    }
-    declare_inputs(&mut outs, std::slice::from_ref(&a.logs));
-    if let Some(id) = outs.reserve_opt("--output", a.output.as_deref())? {
-        outs.put(id, text.as_bytes())?;
-    }
+    ids.put(&mut outs, "--output", text.as_bytes())?;
     // The map and the report are those of `optimize`, of the re-plan.
-    let want = PlanFiles {
-        plot: a.plot.clone(),
-        report: a.report.clone(),
-        mission_file: a.mission.display().to_string(),
-        ..PlanFiles::default()
-    };
-    let pictures = [("--plot", &a.plot), ("--report", &a.report)];
-    if pictures.iter().any(|(_, p)| p.is_some()) {
+    if ids.has("--plot") || ids.has("--report") {
+        let want = PlanFiles {
+            plot: a.out.plot.clone(),
+            report: a.out.report.clone(),
+            mission_file: a.mission.display().to_string(),
+            ..PlanFiles::default()
+        };
         let json = serde_json::to_value(&r.doc).map_err(|e| CliError::Output(e.to_string()))?;
         for (kind, bytes) in plan_files(&want, &r.loaded, &r.plan, &json)? {
-            let flag = super::plan_file_flag(kind);
-            if let Some((_, Some(path))) = pictures.iter().find(|(f, _)| *f == flag) {
-                let id = outs.reserve(flag, path)?;
-                outs.put(id, &bytes)?;
-            }
+            ids.put(&mut outs, super::plan_file_flag(kind), &bytes)?;
         }
     }
     if let Some(dir) = &a.export

@@ -4,12 +4,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::args::PlanOutputArgs;
 use super::dive_logs::LogArgs;
 use super::{CliError, print_stdout};
 use crate::app::replay::{EnvelopeChoice, ReplayRequest, replay_deployment};
 use crate::io::load_vehicle;
 use crate::io::write::Outputs;
-use crate::render::plot::check_figure_path;
 
 /// Flags of `replay`.
 #[derive(Debug, Clone, Args)]
@@ -25,17 +25,12 @@ pub struct ReplayArgs {
     /// Default: the vehicle's own envelope.
     #[arg(long, value_name = "from-logs|FILE")]
     pub envelope: Option<String>,
-    /// Write the per-leg table as CSV.
-    #[arg(long, short, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Plot measured, modelled and planned energy per km along the
-    /// deployment (.svg or .png).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
-    /// Write a self-contained HTML report (notes, totals and the verdict on
-    /// the saving, the figure, the leg table).
-    #[arg(long, value_name = "FILE.html")]
-    pub report: Option<PathBuf>,
+    /// The per-leg table as CSV (`-o`), the figure of measured, modelled
+    /// and planned energy per km along the deployment (`--plot`), the HTML
+    /// report (notes, totals and the verdict on the saving, the figure, the
+    /// leg table).
+    #[command(flatten)]
+    pub out: PlanOutputArgs,
     /// Print the result as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -57,12 +52,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
             EnvelopeChoice::File(PathBuf::from(p))
         }
     };
-    if let Some(p) = &a.plot {
-        check_figure_path("--plot", p)?;
-    }
-    let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
-    let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
-    let out_report = outs.reserve_opt("--report", a.report.as_deref())?;
+    let ids = a.out.reserve(&mut outs, None)?;
     let vehicle = load_vehicle(&a.vehicle, None)?;
     let angle = a.logs.angle_source(Some(&vehicle))?;
     let dives = a.logs.read()?;
@@ -90,19 +80,19 @@ pub fn run(a: &ReplayArgs) -> Result<(), CliError> {
     } else {
         report.table()
     };
-    if let Some(id) = out_csv {
-        outs.put(id, report.csv().as_bytes())?;
+    if ids.has("--output") {
+        ids.put(&mut outs, "--output", report.csv().as_bytes())?;
     }
-    if let (Some(id), Some(p)) = (out_plot, &a.plot) {
-        outs.put(id, &report.plot(p)?)?;
+    if let Some(p) = &a.out.plot {
+        ids.put(&mut outs, "--plot", &report.plot(p)?)?;
     }
-    if let Some(id) = out_report {
-        outs.put(id, report.report_html()?.as_bytes())?;
+    if ids.has("--report") {
+        ids.put(&mut outs, "--report", report.report_html()?.as_bytes())?;
     }
     outs.commit()?;
     if !a.quiet {
         print_stdout(&text)?;
     }
-    super::say_wrote(a.quiet, &[&a.output, &a.plot, &a.report]);
+    a.out.say_wrote(a.quiet, None);
     Ok(())
 }

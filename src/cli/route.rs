@@ -7,7 +7,8 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::{CliError, ModelKind, print_stdout, say_wrote};
+use super::args::{PlanOutputArgs, TrackFileArgs};
+use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::PlanFiles;
 use crate::app::route::{RouteRequest, route, route_files, saving};
 use crate::app::{load_mission, status_result};
@@ -15,7 +16,6 @@ use crate::cli::table::plan_table;
 use crate::io::write::Outputs;
 use crate::plan::route::{FixedDepthGlider, RouteObjective, RoutedMission};
 use crate::plan::{Plan, PlanStatus, WaterUse};
-use crate::render::plot::check_figure_path;
 
 /// `--objective`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -32,28 +32,14 @@ pub struct RouteArgs {
     /// The mission file (JSON; see docs/mission-format.md). With
     /// `"route": "free"` only its first and last waypoints are kept.
     pub mission: PathBuf,
-    /// Write the plan as JSON here (atomically).
-    #[arg(long, short, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Write the route as GeoJSON here (atomically).
-    #[arg(long, value_name = "FILE")]
-    pub geojson: Option<PathBuf>,
-    /// Write the route as KML here (Google Earth): legs coloured by energy
-    /// per km, their settings in the pop-ups, named waypoints.
-    #[arg(long, value_name = "FILE")]
-    pub kml: Option<PathBuf>,
-    /// Write the route as GPX 1.1 here (chart plotters, OpenCPN).
-    #[arg(long, value_name = "FILE")]
-    pub gpx: Option<PathBuf>,
-    /// Draw the route map (.svg or .png): the route coloured by energy per
+    /// The plan (`-o`), its map (`--plot`: the route coloured by energy per
     /// km, the straight legs dashed, the GGS2-style route, land, shoals,
-    /// current arrows, in lat/lon at true aspect.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
-    /// Write a self-contained HTML report (warnings, the comparison with
-    /// the straight legs and the GGS2-style route, map, leg table).
-    #[arg(long, value_name = "FILE.html")]
-    pub report: Option<PathBuf>,
+    /// current arrows) and its HTML report.
+    #[command(flatten)]
+    pub out: PlanOutputArgs,
+    /// The route as GeoJSON, KML, GPX.
+    #[command(flatten)]
+    pub track: TrackFileArgs,
     /// Lattice spacing, km (default: the field's grid spacing).
     #[arg(long, value_name = "K")]
     pub resolution_km: Option<f64>,
@@ -81,9 +67,7 @@ pub struct RouteArgs {
 
 /// Runs `route`.
 pub fn run(a: &RouteArgs) -> Result<(), CliError> {
-    if let Some(p) = &a.plot {
-        check_figure_path("--plot", p)?;
-    }
+    a.out.check()?;
     // A NetCDF field is read over the lattice's area, not only the track,
     // so the route can go round what lies on the track.
     let loaded = load_mission(&a.mission, WaterUse::Route)?;
@@ -97,17 +81,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     for f in &loaded.files {
         outs.input(f);
     }
-    let ids = super::reserve_plan_outputs(
-        &mut outs,
-        [
-            ("--output", &a.output),
-            ("--geojson", &a.geojson),
-            ("--kml", &a.kml),
-            ("--gpx", &a.gpx),
-            ("--plot", &a.plot),
-            ("--report", &a.report),
-        ],
-    )?;
+    let ids = a.out.reserve(&mut outs, Some(&a.track))?;
     let file = a.mission.display().to_string();
     let req = RouteRequest {
         model: a.model.into(),
@@ -131,11 +105,11 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Output(e.to_string()))?;
     let json = serde_json::to_value(&r.doc).map_err(|e| CliError::Output(e.to_string()))?;
     let want = PlanFiles {
-        geojson: a.geojson.is_some(),
-        kml: a.kml.is_some(),
-        gpx: a.gpx.is_some(),
-        plot: a.plot.clone(),
-        report: a.report.clone(),
+        geojson: a.track.geojson.is_some(),
+        kml: a.track.kml.is_some(),
+        gpx: a.track.gpx.is_some(),
+        plot: a.out.plot.clone(),
+        report: a.out.report.clone(),
         mission_file: file.clone(),
     };
     let mut files = vec![("--output", text.as_bytes().to_vec())];
@@ -143,9 +117,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
         files.push((super::plan_file_flag(kind), bytes));
     }
     for (flag, bytes) in files {
-        if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
-            outs.put(*id, &bytes)?;
-        }
+        ids.put(&mut outs, flag, &bytes)?;
     }
     outs.commit()?;
     if a.json {
@@ -162,10 +134,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
                     .unwrap_or_default()),
         )?;
     }
-    say_wrote(
-        a.quiet,
-        &[&a.output, &a.geojson, &a.kml, &a.gpx, &a.plot, &a.report],
-    );
+    a.out.say_wrote(a.quiet, Some(&a.track));
     Ok(status_result(r.plan.status, r.plan.reason.as_deref())?)
 }
 

@@ -33,6 +33,7 @@ mod plan_doc;
 mod plan_output;
 mod reach;
 mod replan;
+mod replan_outputs;
 mod replay;
 mod route;
 mod route_helpers;

@@ -10,13 +10,13 @@ use serde_json::Value;
 
 use super::common::{repo, run, shared_data, stderr, stdout};
 
-fn sg561() -> PathBuf {
+pub(super) fn sg561() -> PathBuf {
     shared_data().join("seaglider-sg561")
 }
 
 /// The Norwegian Sea mission with its vehicle path made absolute, and
 /// `objective` as given.
-fn mission(dir: &Path, objective: &str) -> PathBuf {
+pub(super) fn mission(dir: &Path, objective: &str) -> PathBuf {
     let text = std::fs::read_to_string(repo().join("missions/norwegian-sea-seaglider.json"))
         .unwrap()
         .replace(
@@ -90,7 +90,7 @@ const DIVES: [(u32, f64, f64, &str, f64); 8] = [
     ),
 ];
 
-fn copy_dive(id: u32, to: &Path) {
+pub(super) fn copy_dive(id: u32, to: &Path) {
     for ext in ["eng", "log"] {
         let name = format!("p56100{id:02}.{ext}");
         std::fs::copy(sg561().join(&name), to.join(&name)).unwrap();
