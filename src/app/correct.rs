@@ -176,7 +176,8 @@ pub fn corrected_currents(
     req: &super::currents::CurrentsRequest,
 ) -> Result<CorrectedCurrents, AppError> {
     use super::currents::{CurrentsRequest, currents, currents_at_nodes_of};
-    let all = crate::io::logs::surfacing::read_surfacings(logs, &Default::default())?;
+    let (all, read_warnings) =
+        crate::io::logs::surfacing::read_surfacings(logs, &Default::default())?;
     let Some(newest) = all.last() else {
         return Err(AppError::Unreadable {
             flag: "--logs".into(),
@@ -194,7 +195,7 @@ pub fn corrected_currents(
     let raw = currents(m, &req)?;
     let dives: Vec<&Dive> = all.iter().map(|s| &s.dive).collect();
     let cover = cover_of(m.mission.legs.iter().flat_map(|l| [l.start, l.end]), &dives);
-    let mut warnings = Vec::new();
+    let mut warnings = read_warnings;
     let mut ocean = (*m.mission.ocean).clone();
     let (doc, dacs) = correct_ocean(
         &mut ocean,

@@ -103,9 +103,12 @@ fn bad(file: &Path, message: String) -> AppError {
 
 /// The dives of the logs, checked against the mission: the same glider as
 /// its vehicle, the newest dive not older than the mission's start or an
-/// earlier re-plan's.
-fn checked_surfacings(req: &ReplanRequest, spec: &MissionSpec) -> Result<Vec<Surfacing>, AppError> {
-    let all = read_surfacings(&req.logs, &ReadOptions::default())?;
+/// earlier re-plan's; with the reader's warnings (the files left out).
+fn checked_surfacings(
+    req: &ReplanRequest,
+    spec: &MissionSpec,
+) -> Result<(Vec<Surfacing>, Vec<String>), AppError> {
+    let (all, read_warnings) = read_surfacings(&req.logs, &ReadOptions::default())?;
     check_glider(&all, &spec.vehicle.name)?;
     let want = serial_in_name(&spec.vehicle.name);
     for s in &all {
@@ -148,7 +151,7 @@ fn checked_surfacings(req: &ReplanRequest, spec: &MissionSpec) -> Result<Vec<Sur
             ),
         ));
     }
-    Ok(all)
+    Ok((all, read_warnings))
 }
 
 /// Refuses Slocum logs of another glider than the one `vehicle` names
@@ -220,7 +223,7 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
         ));
     }
     let routed = mission_has_route_key(&req.mission);
-    let all = checked_surfacings(req, &spec)?;
+    let (all, read_warnings) = checked_surfacings(req, &spec)?;
     let Some(newest) = all.last().cloned() else {
         return Err(bad(&req.logs, "no dive".into()));
     };
@@ -258,7 +261,7 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
     spec.waypoints = waypoints;
     spec.start_s = Some(fix.time_s);
     let left = packs_left(&newest.packs, req.reserve_fraction);
-    let mut warnings = Vec::new();
+    let mut warnings = read_warnings;
     for p in newest.packs.iter().filter(|p| p.capacity_ah.is_none()) {
         if p.used_ah > 0.0 {
             let field = match newest.slocum {
@@ -476,6 +479,9 @@ pub struct DeploymentEndurance {
     pub at_measured: Option<Vec<PackEndurance>>,
     /// Dives the rate was taken over.
     pub dives_measured: usize,
+    /// What the pilot should hear of the logs (a Slocum segment with no
+    /// fix, left out), each naming its file.
+    pub warnings: Vec<String>,
 }
 
 /// The endurance of the deployment in `logs` flown by `vehicle` (a
@@ -488,7 +494,7 @@ pub fn deployment_endurance(
     dives_measured: usize,
 ) -> Result<DeploymentEndurance, AppError> {
     let v = crate::io::load_vehicle(vehicle, None)?;
-    let all = read_surfacings(logs, &ReadOptions::default())?;
+    let (all, warnings) = read_surfacings(logs, &ReadOptions::default())?;
     check_glider(&all, &v.name)?;
     if let Some(w) = serial_in_name(&v.name)
         && let Some(s) = all.iter().find(|s| s.glider_id.is_some_and(|id| id != w))
@@ -515,5 +521,6 @@ pub fn deployment_endurance(
         left,
         at_measured,
         dives_measured: dives_measured.min(all.len().saturating_sub(1)),
+        warnings,
     })
 }

@@ -268,6 +268,9 @@ pub fn run_endurance(a: &EnduranceArgs) -> Result<(), CliError> {
     let reserve = check_range("--reserve", a.reserve, 0.0, 0.9)?;
     check_dives(a.dives)?;
     let e = deployment_endurance(&a.logs, &a.vehicle, reserve, a.dives)?;
+    for w in &e.warnings {
+        eprintln!("warning: {w}");
+    }
     let f = e.newest.dive.end_fix;
     if a.json {
         let v = serde_json::json!({

@@ -1,11 +1,15 @@
 //! `replan`'s outputs are reserved before it plans (a bad `--plot` exits 2
-//! before the logs are read, nothing changed).
+//! before the logs are read, nothing changed), and a Slocum segment with
+//! no GPS fix is left out with a warning naming its file.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use super::common::{bin, run, stderr};
+use super::common::{bin, repo, run, stderr, stdout};
 use super::replan::{copy_dive, mission};
+use glider_plan::io::logs::ReadOptions;
+use glider_plan::io::logs::surfacing::read_surfacings;
+use serde_json::Value;
 
 /// Every file under `dir` with its bytes, sorted.
 fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -83,7 +87,9 @@ fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
             let o = child.wait_with_output().unwrap();
             let e = stderr(&o);
             assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-            assert!(e.contains("--plot") && e.contains(needle), "{e}");
+            // (A folder that does not exist is named by the path alone.)
+            assert!(e.contains(needle), "{e}");
+            assert!(plot == &missing || e.contains("--plot"), "{e}");
             assert!(!e.contains("p5610009.log"), "the logs were read first: {e}");
             assert_eq!(snapshot(dir.path()), before, "{args:?}");
         }
@@ -104,4 +110,86 @@ fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("p5610009.log"), "{}", stderr(&o));
     assert_eq!(snapshot(dir.path()), before);
+}
+
+/// The comet's segments with no GPS fix, from its segments_summary.csv
+/// (`n_gps_fixes` 0: the short surface-only files between dives).
+const NO_FIX: [&str; 4] = [
+    "comet-2016-174-05-003",
+    "comet-2016-174-05-005",
+    "comet-2016-174-05-007",
+    "comet-2016-174-05-009",
+];
+
+#[test]
+fn slocum_segments_with_no_fix_are_warned_naming_their_files() {
+    let raw = repo().join("tests/data/slocum-comet/raw");
+    let (all, warnings) = read_surfacings(&raw, &ReadOptions::default()).unwrap();
+    // Ten segments, four without a fix: six surfacings, four warnings.
+    assert_eq!(
+        all.len(),
+        6,
+        "{:?}",
+        all.iter().map(|s| &s.file).collect::<Vec<_>>()
+    );
+    assert_eq!(warnings.len(), 4, "{warnings:#?}");
+    for (w, stem) in warnings.iter().zip(NO_FIX) {
+        assert!(
+            w.contains(&format!("{stem}.dbd")) && w.contains("no valid GPS fix"),
+            "{w}"
+        );
+    }
+    // The newest is segment 008's last fix (segments_summary.csv:
+    // gps_last_lat 54.7430367, gps_last_lon 15.1027833), not 009's.
+    let newest = all.last().unwrap();
+    assert!(
+        newest.file.ends_with("comet-2016-174-05-008.dbd"),
+        "{:?}",
+        newest.file
+    );
+    let f = newest.dive.end_fix;
+    assert!((f.lat_deg - 54.7430367).abs() < 1e-6, "{}", f.lat_deg);
+    assert!((f.lon_deg - 15.1027833).abs() < 1e-6, "{}", f.lon_deg);
+    // A Seaglider folder has no such warning.
+    let sg = tempfile::tempdir().unwrap();
+    copy_dive(8, sg.path());
+    let (sg_all, sg_warn) = read_surfacings(sg.path(), &ReadOptions::default()).unwrap();
+    assert_eq!((sg_all.len(), sg_warn.len()), (1, 0));
+
+    // The re-plan and the endurance say them on stderr, and plan.json
+    // carries them among its warnings.
+    let dir = tempfile::tempdir().unwrap();
+    let (vehicle, _) = super::slocum_vehicle::make_vehicle(dir.path());
+    let m = super::slocum_vehicle::mission(dir.path(), vehicle.to_str().unwrap());
+    let o = run(&[
+        "replan",
+        m.to_str().unwrap(),
+        "--logs",
+        raw.to_str().unwrap(),
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let doc: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let listed: Vec<&str> = doc["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|w| w.as_str())
+        .filter(|w| w.contains("no valid GPS fix"))
+        .collect();
+    assert_eq!(listed.len(), 4, "{:#?}", doc["warnings"]);
+    let e = stderr(&o);
+    for stem in NO_FIX {
+        assert!(e.contains(&format!("{stem}.dbd")), "{e}");
+    }
+    let o = run(&[
+        "endurance",
+        raw.to_str().unwrap(),
+        "--vehicle",
+        vehicle.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert_eq!(e.matches("no valid GPS fix").count(), 4, "{e}");
 }

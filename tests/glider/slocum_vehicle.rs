@@ -11,12 +11,12 @@ use serde_json::Value;
 
 use crate::common::*;
 
-fn comet() -> PathBuf {
+pub(super) fn comet() -> PathBuf {
     shared_data().join("slocum-comet/raw")
 }
 
 /// Makes the comet's vehicle in `dir`; (path, stdout).
-fn make_vehicle(dir: &Path) -> (PathBuf, String) {
+pub(super) fn make_vehicle(dir: &Path) -> (PathBuf, String) {
     let out = dir.join("comet.json");
     let o = run(&[
         "vehicle",
@@ -304,7 +304,7 @@ fn metres(lat_a: f64, lon_a: f64, lat_b: f64, lon_b: f64) -> f64 {
 }
 
 /// A mission off Bornholm for `vehicle`, east from the comet's fixes.
-fn mission(dir: &Path, vehicle: &str) -> PathBuf {
+pub(super) fn mission(dir: &Path, vehicle: &str) -> PathBuf {
     let m = serde_json::json!({
         "name": "Bornholm basin",
         "vehicle": vehicle,

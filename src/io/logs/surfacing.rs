@@ -64,11 +64,15 @@ fn packs_of(lf: &LogFile) -> Result<(Option<u32>, Vec<PackCounter>), IoError> {
     Ok((id, packs))
 }
 
-/// Every dive in `dir`, in dive order. A dive with a basestation `.nc` is
-/// read from it, else from its `.eng`/`.log` pair; a folder of Slocum
-/// binary logs gives one surfacing per segment ([`slocum_surfacings`]).
-/// A folder with neither is an error naming it.
-pub fn read_surfacings(dir: &Path, opts: &ReadOptions) -> Result<Vec<Surfacing>, IoError> {
+/// Every dive in `dir`, in dive order, and what the pilot should hear of
+/// the files left out (a Slocum segment with no fix). A dive with a
+/// basestation `.nc` is read from it, else from its `.eng`/`.log` pair; a
+/// folder of Slocum binary logs gives one surfacing per segment
+/// ([`slocum_surfacings`]). A folder with neither is an error naming it.
+pub fn read_surfacings(
+    dir: &Path,
+    opts: &ReadOptions,
+) -> Result<(Vec<Surfacing>, Vec<String>), IoError> {
     let has_slocum = std::fs::read_dir(dir)
         .map(|r| {
             r.filter_map(|e| e.ok())
@@ -132,7 +136,7 @@ pub fn read_surfacings(dir: &Path, opts: &ReadOptions) -> Result<Vec<Surfacing>,
         )));
     }
     out.sort_by_key(|s| s.dive.id);
-    Ok(out)
+    Ok((out, Vec::new()))
 }
 
 /// The name a Slocum's coulomb counter goes by as a pack.
@@ -143,13 +147,24 @@ pub const SLOCUM_PACK: &str = "coulomb";
 /// (`m_coulomb_amphr_total`) against `f_coulomb_battery_capacity`, at the
 /// last `m_battery`. A segment with a dive carries it (its `end_fix` the
 /// segment's last valid fix); a surface-only one a dive of its fixes
-/// alone. No segment with a fix is an error naming the newest file.
-pub fn slocum_surfacings(dir: &Path, cache_dirs: &[PathBuf]) -> Result<Vec<Surfacing>, IoError> {
+/// alone. A segment with no valid fix gives no surfacing and a warning
+/// naming its file (the re-plan starts from an older segment's fix); no
+/// segment with a fix is an error naming the newest file.
+pub fn slocum_surfacings(
+    dir: &Path,
+    cache_dirs: &[PathBuf],
+) -> Result<(Vec<Surfacing>, Vec<String>), IoError> {
     use crate::logs::Dive;
     let segs = super::slocum_facts::read_slocum_surfacings(dir, cache_dirs)?;
     let mut out = Vec::new();
+    let mut warnings = Vec::new();
     for (k, s) in segs.iter().enumerate() {
         let Some((first, last)) = s.fixes else {
+            warnings.push(format!(
+                "{}: segment {} has no valid GPS fix (m_gps_status 0): skipped, no surfacing is taken from it",
+                s.file.display(),
+                s.segment
+            ));
             continue;
         };
         let file = s.file.display().to_string();
@@ -205,5 +220,5 @@ pub fn slocum_surfacings(dir: &Path, cache_dirs: &[PathBuf]) -> Result<Vec<Surfa
             dir.display()
         )));
     }
-    Ok(out)
+    Ok((out, warnings))
 }
