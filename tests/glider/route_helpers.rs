@@ -101,7 +101,10 @@ fn lattice_spacing_water_depths_and_node_currents_are_the_hand_worked_ones() {
     let want1 = (j1 - j0) * per_deg * i0.to_radians().cos();
     assert!((s0 - want0).abs() <= 1e-3 * want0, "{s0} {want0}");
     assert!((s1 - want1).abs() <= 1e-3 * want1, "{s1} {want1}");
-    assert!((4000.0..=5000.0).contains(&s0.min(s1)), "{s0} {s1}");
+    // Near the 5 km asked for (a whole number of steps fits each way).
+    for s in [s0, s1] {
+        assert!((s - 5000.0).abs() <= 0.02 * 5000.0, "{s0} {s1}");
+    }
     // The water depths: the field's own, node by node, and the sea mount
     // makes some nodes shallower than others.
     let ocean = field.ocean();
