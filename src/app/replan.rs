@@ -311,6 +311,7 @@ pub fn replan(req: &ReplanRequest, say: &dyn Fn(&str)) -> Result<Replanned, AppE
                 resolution_km: None,
                 headings: 16,
                 objective: RouteObjective::Energy,
+                turn_penalty_m_per_deg: None,
                 mission_file: file.clone(),
             },
             say,

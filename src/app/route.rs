@@ -23,6 +23,11 @@ use crate::render::map::{Overlays, PlanMap, Track, Walls};
 /// Lattice spacings `route` accepts, km.
 pub const RESOLUTION_KM: (f64, f64) = (0.01, 1000.0);
 
+/// The largest turn penalty `--turn-penalty` accepts, metres per degree:
+/// the mission's `route.turn_penalty_m_per_deg` range (its schema's
+/// maximum) is the same.
+pub const TURN_PENALTY_MAX_M_PER_DEG: f64 = 1000.0;
+
 /// What to route, beside the mission.
 #[derive(Debug, Clone)]
 pub struct RouteRequest {
@@ -34,6 +39,10 @@ pub struct RouteRequest {
     pub headings: usize,
     /// What the route minimises.
     pub objective: RouteObjective,
+    /// The turn penalty, metres of still-water track per degree of heading
+    /// change, in [0, 1000] (`--turn-penalty`); `None`: the mission's
+    /// `route.turn_penalty_m_per_deg`.
+    pub turn_penalty_m_per_deg: Option<f64>,
     /// The mission's name in errors.
     pub mission_file: String,
 }
@@ -128,7 +137,7 @@ pub fn route(
         Ok((r, glider)) => Ok((plan_of(&model, loaded, r, &st)?, *glider)),
         Err(e) => Err(e.clone()),
     };
-    let mut doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, req, &model)?;
+    let mut doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, &st, &model)?;
     doc.ensemble = ensemble_doc;
     Ok(Routed {
         plan,
@@ -161,13 +170,26 @@ fn settings(loaded: &LoadedMission, req: &RouteRequest) -> Result<RouteSettings,
             message: format!("{}: the lattice has 16 or 32 headings", req.headings),
         });
     }
+    // The flag overrides the mission; its range is the mission field's.
+    let turn_penalty_m_per_deg = match req.turn_penalty_m_per_deg {
+        None => loaded.turn_penalty_m_per_deg,
+        Some(p) if p.is_finite() && (0.0..=TURN_PENALTY_MAX_M_PER_DEG).contains(&p) => p,
+        Some(p) => {
+            return Err(AppError::Argument {
+                flag: "--turn-penalty".into(),
+                message: format!(
+                    "{p}: must be metres per degree in [0, {TURN_PENALTY_MAX_M_PER_DEG}]"
+                ),
+            });
+        }
+    };
     Ok(RouteSettings {
         resolution_m,
         headings: req.headings,
         // The lattice's walls keep the clearance the legs keep.
         altitude_m: loaded.mission.ocean.altitude_m,
         objective: req.objective,
-        turn_penalty_m_per_deg: loaded.turn_penalty_m_per_deg,
+        turn_penalty_m_per_deg,
         ..RouteSettings::default()
     })
 }
@@ -297,7 +319,7 @@ fn route_doc(
     fixed: &Result<(Plan, FixedDepthGlider), String>,
     routed: &RoutedMission,
     loaded: &LoadedMission,
-    req: &RouteRequest,
+    st: &RouteSettings,
     model: &AnyCycleModel,
 ) -> Result<PlanDoc, AppError> {
     let mut doc = plan_doc(plan, &loaded.vehicle.name, model.kind().name());
@@ -367,8 +389,8 @@ fn route_doc(
             }),
         },
         free: loaded.mission.route == RouteMode::Free,
-        headings: req.headings,
-        objective: match req.objective {
+        headings: st.headings,
+        objective: match st.objective {
             RouteObjective::Energy => ObjectiveDoc::Energy,
             RouteObjective::Time => ObjectiveDoc::Time,
         },
@@ -380,6 +402,7 @@ fn route_doc(
             time_s: straight.time_s,
         },
         time_saving_percent: saving(straight.time_s, plan.time_s),
+        turn_penalty_m_per_deg: st.turn_penalty_m_per_deg,
         waypoints,
     });
     Ok(doc)

@@ -49,6 +49,11 @@ pub struct RouteArgs {
     /// What the route minimises.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Energy)]
     pub objective: ObjectiveArg,
+    /// Turn penalty, metres per degree (0-1000): each degree of heading
+    /// change costs what this many metres of track cost in still water
+    /// (overrides the mission's `route.turn_penalty_m_per_deg`).
+    #[arg(long, value_name = "M_PER_DEG", allow_negative_numbers = true)]
+    pub turn_penalty: Option<f64>,
     /// Print the plan JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -91,6 +96,7 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
             ObjectiveArg::Energy => RouteObjective::Energy,
             ObjectiveArg::Time => RouteObjective::Time,
         },
+        turn_penalty_m_per_deg: a.turn_penalty,
         mission_file: file.clone(),
     };
     let say = |m: &str| {

@@ -226,3 +226,105 @@ fn the_mission_route_object_sets_the_turn_penalty_and_refuses_bad_values() {
         assert!(e.contains("turns.json"), "{bad}: {e}");
     }
 }
+
+/// `route MISSION -o plan.json` on a 5 km lattice (quick) plus `extra`:
+/// (exit code, plan.json or Null, stderr).
+fn route_cli(
+    mission: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+) -> (i32, serde_json::Value, String) {
+    let _ = std::fs::remove_file(out);
+    let mut args = vec![
+        "route",
+        mission.to_str().unwrap(),
+        "-q",
+        "-o",
+        out.to_str().unwrap(),
+        "--resolution-km",
+        "5",
+    ];
+    args.extend_from_slice(extra);
+    let o = crate::common::run(&args);
+    let doc = std::fs::read_to_string(out)
+        .map(|t| serde_json::from_str(&t).unwrap())
+        .unwrap_or(serde_json::Value::Null);
+    (
+        o.status.code().unwrap_or(-1),
+        doc,
+        crate::common::stderr(&o),
+    )
+}
+
+#[test]
+fn route_turn_penalty_flag_overrides_the_mission_and_is_in_plan_json() {
+    let repo = crate::common::repo();
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo.join("missions/counter-current-grid.json"))
+        .unwrap()
+        .replace(
+            "grids/counter-current.json",
+            &repo
+                .join("missions/grids/counter-current.json")
+                .display()
+                .to_string(),
+        );
+    let plain = dir.path().join("plain.json");
+    std::fs::write(&plain, &text).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["route"] = serde_json::json!({"mode": "waypoints", "turn_penalty_m_per_deg": 50});
+    let penalised = dir.path().join("penalised.json");
+    std::fs::write(&penalised, v.to_string()).unwrap();
+    let out = dir.path().join("plan.json");
+    let penalty = |d: &serde_json::Value| d["route"]["turn_penalty_m_per_deg"].as_f64();
+    // No penalty anywhere: plan.json says 0.
+    let (code, base, e) = route_cli(&plain, &out, &[]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(penalty(&base), Some(0.0));
+    // The mission's 50 m/deg, and the same from the flag: the same route.
+    let (code, m50, e) = route_cli(&penalised, &out, &[]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(penalty(&m50), Some(50.0));
+    let (code, f50, e) = route_cli(&plain, &out, &["--turn-penalty", "50"]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(penalty(&f50), Some(50.0));
+    assert_eq!(f50["legs"], m50["legs"]);
+    assert_eq!(f50["route"]["waypoints"], m50["route"]["waypoints"]);
+    // The flag's 0 overrides the mission's 50: the plain route, bit for bit.
+    let (code, f0, e) = route_cli(&penalised, &out, &["--turn-penalty", "0"]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(penalty(&f0), Some(0.0));
+    assert_eq!(f0["legs"], base["legs"]);
+    assert_eq!(f0["route"], base["route"]);
+    // The penalty changes the search: the penalised lattice path costs
+    // more by the table than the plain one (it trades edge cost for fewer
+    // turns), or it is the same path.
+    let cost = |d: &serde_json::Value| d["route"]["searches"][0]["table_cost"].as_f64().unwrap();
+    assert!(
+        cost(&f50) >= cost(&base) * (1.0 - 1e-12),
+        "{} {}",
+        cost(&f50),
+        cost(&base)
+    );
+    // Out of the mission field's range [0, 1000]: exit 2 naming the flag,
+    // nothing written.
+    for bad in ["1000.5", "-1", "nan", "inf"] {
+        std::fs::write(&out, "before\n").unwrap();
+        let o = crate::common::run(&[
+            "route",
+            plain.to_str().unwrap(),
+            "-q",
+            "-o",
+            out.to_str().unwrap(),
+            "--turn-penalty",
+            bad,
+        ]);
+        let e = crate::common::stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {e}");
+        assert!(
+            e.contains("--turn-penalty") && e.contains("1000"),
+            "{bad}: {e}"
+        );
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "before\n");
+    }
+}

@@ -556,6 +556,11 @@ pub struct RouteDoc {
     /// What the route saves against the straight legs, percent of their
     /// time.
     pub time_saving_percent: Option<f64>,
+    /// The turn penalty the search used, metres of still-water track per
+    /// degree of heading change (`--turn-penalty`, else the mission's
+    /// `route.turn_penalty_m_per_deg`; 0: none).
+    #[serde(default)]
+    pub turn_penalty_m_per_deg: f64,
     /// The routed waypoints in order.
     pub waypoints: Vec<RouteWaypointDoc>,
 }
