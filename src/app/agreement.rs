@@ -48,6 +48,13 @@ pub fn ensemble_of(m: &LoadedMission) -> Result<&Ensemble, AppError> {
     })
 }
 
+/// The shading `optimize --agreement` and `route --agreement` put under
+/// their maps: the members' agreement at the mission's start for its
+/// deepest dive, at the default tolerance (as `currents --agreement`).
+pub fn plan_shade(m: &LoadedMission) -> Result<AgreementShade, AppError> {
+    Ok(agreement(m, &AgreementRequest::default())?.shade())
+}
+
 /// Checks a tolerance: `abs_mps` in [0, 5] m/s, `rel` in [0, 10], not both 0.
 fn check_within(w: &AgreeWithin) -> Result<(), AppError> {
     let bad = |flag: &str, message: String| AppError::Argument {

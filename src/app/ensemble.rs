@@ -6,11 +6,26 @@
 //! statistic among those meeting its chance constraints. This is a choice
 //! among candidates, not an optimum over all plans: docs/routing.md
 //! ("Ensembles") says what it is and is not.
+//!
+//! One code path for one machine and for a cluster (`--members K/N`, then
+//! `merge`): candidates come in *groups*, each made by a generator —
+//! member-independent ones ([`Generators::shared`]: the mean field's plan,
+//! the straight legs, anything that needs the whole ensemble) and one per
+//! member ([`Generators::member`]: its own plan or route, the costly part).
+//! [`generate`] makes the groups a run asks for ([`Which`]), [`judge`]
+//! flies each candidate in every member, [`decide`] chooses among the
+//! judged candidates. A share judges its groups and writes them; `merge`
+//! reads every share's judged candidates, decides as one machine does,
+//! and makes the chosen candidate's group again (the same function on the
+//! same input: the same plan to the bit).
+
+use serde::{Deserialize, Serialize};
 
 use super::{AppError, LoadedMission};
 use crate::model::AnyCycleModel;
 use crate::plan::doc::ensemble::{EnsembleDoc, ensemble_doc};
 use crate::plan::ensemble::{Spread, TIGHTEN, choose, spreads, tightened};
+use crate::plan::route::{RouteSettings, RoutedMission};
 use crate::plan::{Mission, Plan, PlanStatus, SearchSettings, plan_mission};
 
 /// A candidate: what it is (for plan.json), its plan, and what the caller
@@ -22,6 +37,318 @@ pub struct Candidate<T> {
     pub plan: Plan,
     /// The caller's.
     pub extra: T,
+}
+
+/// Which generator made a candidate's group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Origin {
+    /// The `generator`-th member-independent generator
+    /// ([`Generators::shared`]; share 1 of N makes these).
+    Shared {
+        /// Its index in [`Generators::shared`].
+        generator: usize,
+    },
+    /// The generator of `member`'s own candidates.
+    Member {
+        /// The member's index in the ensemble.
+        member: usize,
+    },
+}
+
+/// A group of candidates: a plan and its variants (the budget
+/// tightened), in the order the run lists them.
+pub type Group<'a, T> = Box<dyn Fn() -> Result<Vec<Candidate<T>>, AppError> + 'a>;
+
+/// The generators of a run's candidates. One machine lists the groups
+/// `shared[0], shared[1], ..., member(0), member(1), ...`: that order is
+/// the candidates' order (ties go to the earlier).
+pub struct Generators<'a, T> {
+    /// Member-independent groups (the mean field's plan, the straight
+    /// legs, a search over all members), in order.
+    pub shared: Vec<Group<'a, T>>,
+    /// Member `k`'s own group (its own plan or route and their variants).
+    pub member: Box<dyn Fn(usize) -> Result<Vec<Candidate<T>>, AppError> + 'a>,
+}
+
+/// Share `index` of `count` of an ensemble's members (`--members K/N`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Share {
+    /// Which share, 1..=count.
+    pub index: usize,
+    /// How many shares.
+    pub count: usize,
+}
+
+impl Share {
+    /// Parses `K/N` for an ensemble of `members`: 1 <= K <= N <= members.
+    pub fn parse(text: &str, members: usize) -> Result<Share, AppError> {
+        let bad = |why: String| AppError::Argument {
+            flag: "--members".into(),
+            message: format!("`{text}`: {why}"),
+        };
+        let expected = || bad("expected K/N with 1 <= K <= N".into());
+        let (k, n) = text.split_once('/').ok_or_else(expected)?;
+        let (Ok(k), Ok(n)) = (k.trim().parse::<usize>(), n.trim().parse::<usize>()) else {
+            return Err(expected());
+        };
+        if k == 0 || k > n {
+            return Err(expected());
+        }
+        if n > members {
+            return Err(bad(format!(
+                "{n} shares of an ensemble of {members} members (at most one share per member)"
+            )));
+        }
+        Ok(Share { index: k, count: n })
+    }
+
+    /// The members of this share, a contiguous range: shares 1..=N in
+    /// order tile `0..members` exactly.
+    pub fn members(&self, members: usize) -> std::ops::Range<usize> {
+        let at = |k: usize| k * members / self.count;
+        at(self.index - 1)..at(self.index)
+    }
+
+    /// Whether this share makes the member-independent groups.
+    pub fn is_first(&self) -> bool {
+        self.index == 1
+    }
+}
+
+/// Which groups a run makes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Which {
+    /// Every group (one machine).
+    All,
+    /// A share's: its members' groups, and the shared ones for share 1.
+    Share(Share),
+    /// One group (`merge` making the chosen candidate again).
+    One(Origin),
+}
+
+/// A candidate with where it comes from.
+pub struct Tagged<T> {
+    /// The generator of its group.
+    pub origin: Origin,
+    /// Its place in the group (0: the group's own plan).
+    pub variant: usize,
+    /// The candidate.
+    pub candidate: Candidate<T>,
+}
+
+/// The groups `which` asks for, each tagged, in the one-machine order;
+/// `members` is the ensemble's size.
+pub fn generate<T>(
+    g: &Generators<'_, T>,
+    members: usize,
+    which: Which,
+) -> Result<Vec<Tagged<T>>, AppError> {
+    let mut origins = Vec::new();
+    let shared = (0..g.shared.len()).map(|generator| Origin::Shared { generator });
+    let member = |r: std::ops::Range<usize>| r.map(|member| Origin::Member { member });
+    match which {
+        Which::All => origins.extend(shared.chain(member(0..members))),
+        Which::Share(s) => {
+            if s.is_first() {
+                origins.extend(shared);
+            }
+            origins.extend(member(s.members(members)));
+        }
+        Which::One(o) => origins.push(o),
+    }
+    let mut out = Vec::new();
+    for origin in origins {
+        let group = match origin {
+            Origin::Shared { generator } => match g.shared.get(generator) {
+                Some(f) => f()?,
+                None => Vec::new(),
+            },
+            Origin::Member { member } if member < members => (g.member)(member)?,
+            Origin::Member { .. } => Vec::new(),
+        };
+        out.extend(
+            group
+                .into_iter()
+                .enumerate()
+                .map(|(variant, candidate)| Tagged {
+                    origin,
+                    variant,
+                    candidate,
+                }),
+        );
+    }
+    Ok(out)
+}
+
+/// A candidate flown in every member: where it comes from, what it is
+/// and its members' figures (all the choice needs; what a share writes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judged {
+    /// The generator of its group.
+    pub origin: Origin,
+    /// Its place in the group.
+    pub variant: usize,
+    /// What it is.
+    pub label: String,
+    /// Its flight in every member.
+    pub spread: Spread,
+}
+
+/// Each candidate flown in every member of the loaded ensemble.
+pub fn judge<T>(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    cands: &[Tagged<T>],
+) -> Result<Vec<Judged>, AppError> {
+    let ens = ensemble_of(loaded)?;
+    let plans: Vec<&Plan> = cands.iter().map(|c| &c.candidate.plan).collect();
+    let s = spreads(model, &plans, &loaded.mission.cond, &ens.members, &ens.goal);
+    Ok(cands
+        .iter()
+        .zip(s)
+        .map(|(c, spread)| Judged {
+            origin: c.origin,
+            variant: c.variant,
+            label: c.candidate.label.clone(),
+            spread,
+        })
+        .collect())
+}
+
+fn ensemble_of(loaded: &LoadedMission) -> Result<&super::mission::LoadedEnsemble, AppError> {
+    loaded
+        .ensemble
+        .as_ref()
+        .ok_or_else(|| AppError::Allocation("no ensemble to plan against".into()))
+}
+
+/// The choice among judged candidates (the first: the mean field's own
+/// plan): which, plan.json's `ensemble` section, and when no candidate
+/// meets the chance constraints the status and reason that say so.
+#[derive(Debug, Clone)]
+pub struct Decision {
+    /// The chosen candidate's index among the judged.
+    pub index: usize,
+    /// Its origin and place in its group.
+    pub origin: Origin,
+    /// Its place in its group.
+    pub variant: usize,
+    /// What it is.
+    pub label: String,
+    /// plan.json's `ensemble` section.
+    pub doc: EnsembleDoc,
+    /// The status and reason when no candidate meets the constraints.
+    pub unmet: Option<(PlanStatus, String)>,
+}
+
+/// Chooses among `judged` by the mission's robust goal.
+pub fn decide(loaded: &LoadedMission, judged: &[Judged]) -> Result<Decision, AppError> {
+    let ens = ensemble_of(loaded)?;
+    let Some(first) = judged.first() else {
+        return Err(AppError::Allocation(
+            "no candidate plan to choose from".into(),
+        ));
+    };
+    let goal = &ens.goal;
+    let s: Vec<Spread> = judged.iter().map(|j| j.spread.clone()).collect();
+    let (i, unmet) = choose(&s, goal);
+    let doc = ensemble_doc(
+        &s[i],
+        &ens.names(),
+        &first.spread,
+        goal.robust.name(),
+        &judged[i].label,
+        judged.len(),
+    );
+    let unmet = unmet.map(|why| {
+        let status = if goal.p_arrive_min.is_some_and(|p| s[i].p_arrive < p) {
+            PlanStatus::DeadlineMissed
+        } else {
+            PlanStatus::BatteryShort
+        };
+        (status, why)
+    });
+    Ok(Decision {
+        index: i,
+        origin: judged[i].origin,
+        variant: judged[i].variant,
+        label: judged[i].label.clone(),
+        doc,
+        unmet,
+    })
+}
+
+/// The chosen candidate's plan given the decision's status and reason
+/// (when the plan itself was optimal).
+pub fn settle<T>(mut c: Candidate<T>, d: &Decision) -> Candidate<T> {
+    if let Some((status, why)) = &d.unmet
+        && c.plan.status == PlanStatus::Optimal
+    {
+        c.plan.status = *status;
+        c.plan.reason = Some(why.clone());
+    }
+    c
+}
+
+/// One machine: every group made, flown in every member, the chosen
+/// candidate and plan.json's `ensemble` section.
+pub fn choose_all<T>(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    g: &Generators<'_, T>,
+) -> Result<(Candidate<T>, EnsembleDoc), AppError> {
+    let n = ensemble_of(loaded)?.members.len();
+    let mut cands = generate(g, n, Which::All)?;
+    let judged = judge(model, loaded, &cands)?;
+    let d = decide(loaded, &judged)?;
+    let c = cands.swap_remove(d.index).candidate;
+    Ok((settle(c, &d), d.doc))
+}
+
+/// A share: its groups made and flown in every member.
+pub fn judge_share<T>(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    g: &Generators<'_, T>,
+    share: Share,
+) -> Result<Vec<Judged>, AppError> {
+    let n = ensemble_of(loaded)?.members.len();
+    judge(model, loaded, &generate(g, n, Which::Share(share))?)
+}
+
+/// `merge`: the choice among every share's judged candidates (in the
+/// one-machine order), and the chosen candidate made again by its group's
+/// generator; its label must be the one judged (else the shares came
+/// from another build or mission).
+pub fn choose_merged<T>(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    g: &Generators<'_, T>,
+    judged: &[Judged],
+) -> Result<(Candidate<T>, EnsembleDoc), AppError> {
+    let n = ensemble_of(loaded)?.members.len();
+    let d = decide(loaded, judged)?;
+    let mut group = generate(g, n, Which::One(d.origin))?;
+    let pos = group.iter().position(|t| t.variant == d.variant);
+    let again = |why: String| AppError::Output {
+        file: "merge".into(),
+        message: format!("the chosen candidate `{}` {why}", d.label),
+    };
+    let Some(c) = pos.map(|p| group.swap_remove(p)) else {
+        return Err(again("cannot be made again".into()));
+    };
+    // Made again and flown again in every member, it must be the
+    // candidate the share judged, to the bit (else the shares came from
+    // another build or another mission).
+    let check = judge(model, loaded, std::slice::from_ref(&c))?;
+    if check[0].label != d.label || check[0].spread != judged[d.index].spread {
+        return Err(again(format!(
+            "made again (`{}`) does not fly as the share judged it: shares of another build or mission?",
+            check[0].label
+        )));
+    }
+    Ok((settle(c.candidate, &d), d.doc))
 }
 
 /// The plan of `mission` with its budget tightened by `f` and the
@@ -53,81 +380,6 @@ pub fn tightened_label(what: &str, mission: &Mission, f: f64) -> String {
     format!("{what}, {budget} tightened {:.0} %", 100.0 * (1.0 - f))
 }
 
-/// Chooses among `cands` (the first: the mean field's own plan) by
-/// flying each in every member: the chosen candidate (its plan with the
-/// loader's warnings first and, when no candidate meets the chance
-/// constraints, the status and reason that say so) and plan.json's
-/// `ensemble` section.
-pub fn choose_candidate<T>(
-    model: &AnyCycleModel,
-    loaded: &LoadedMission,
-    mut cands: Vec<Candidate<T>>,
-) -> Result<(Candidate<T>, EnsembleDoc), AppError> {
-    let Some(ens) = &loaded.ensemble else {
-        return Err(AppError::Allocation("no ensemble to plan against".into()));
-    };
-    let plans: Vec<&Plan> = cands.iter().map(|c| &c.plan).collect();
-    let goal = &ens.goal;
-    let s: Vec<Spread> = spreads(model, &plans, &loaded.mission.cond, &ens.members, goal);
-    let (i, unmet) = choose(&s, goal);
-    let doc = ensemble_doc(
-        &s[i],
-        &ens.names(),
-        &s[0],
-        goal.robust.name(),
-        &cands[i].label,
-        cands.len(),
-    );
-    let mut c = cands.swap_remove(i);
-    if let Some(why) = unmet
-        && c.plan.status == PlanStatus::Optimal
-    {
-        c.plan.status = if goal.p_arrive_min.is_some_and(|p| s[i].p_arrive < p) {
-            PlanStatus::DeadlineMissed
-        } else {
-            PlanStatus::BatteryShort
-        };
-        c.plan.reason = Some(why);
-    }
-    Ok((c, doc))
-}
-
-/// `optimize` against an ensemble: the candidates are the mean field's
-/// plan `mean` (first), it with the budget tightened by each of
-/// [`TIGHTEN`], and each member's own plan.
-pub fn optimize_candidates(
-    model: &AnyCycleModel,
-    loaded: &LoadedMission,
-    mean: Plan,
-) -> Result<Vec<Candidate<()>>, AppError> {
-    let mut out = vec![Candidate {
-        label: "the mean field's plan".into(),
-        plan: mean,
-        extra: (),
-    }];
-    for &f in TIGHTEN {
-        if let Some(p) = plan_tightened(model, &loaded.mission, f)? {
-            out.push(Candidate {
-                label: tightened_label("the mean field's plan", &loaded.mission, f),
-                plan: p,
-                extra: (),
-            });
-        }
-    }
-    if let Some(ens) = &loaded.ensemble {
-        for (m, name) in ens.missions.iter().zip(ens.names()) {
-            let p = plan_mission(model, m, &SearchSettings::default(), &|| {})
-                .map_err(|e| AppError::Allocation(e.to_string()))?;
-            out.push(Candidate {
-                label: own_label(&name, "plan"),
-                plan: p,
-                extra: (),
-            });
-        }
-    }
-    Ok(out)
-}
-
 /// "member jets-m5.nc's own plan", "member 3's own route": a member named
 /// `member <k>` (one file's members) is not called "member member <k>".
 fn own_label(name: &str, what: &str) -> String {
@@ -144,55 +396,105 @@ pub fn with_loader_warnings(loaded: &LoadedMission, plan: &mut Plan) {
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
 }
 
-/// `route` against an ensemble: the mean field's route `mean` (first),
-/// the straight legs, and each member's own route (searched and planned
-/// in that member), each also with its budget tightened by each of
-/// [`TIGHTEN`] when the plan allocates a deadline or battery. Every plan
-/// but the mean route's gets the loader's and the routing's warnings.
-pub fn route_candidates(
-    model: &AnyCycleModel,
-    loaded: &LoadedMission,
-    st: &crate::plan::route::RouteSettings,
-    free: bool,
-    mean: Candidate<crate::plan::route::RoutedMission>,
-    straight: Candidate<crate::plan::route::RoutedMission>,
-) -> Result<Vec<Candidate<crate::plan::route::RoutedMission>>, AppError> {
-    use crate::plan::route::{RouteProblem, route_mission};
-    let mut paths = vec![mean, straight];
-    if let Some(ens) = &loaded.ensemble {
-        for (m, name) in ens.missions.iter().zip(ens.names()) {
-            // A member with no route offers no candidate.
-            let Ok(r) = route_mission(&RouteProblem::of_mission(model, m), free, st) else {
-                continue;
-            };
-            let plan = super::route::plan_of(model, loaded, &r, st)?;
-            paths.push(Candidate {
-                label: own_label(&name, "route"),
-                plan,
-                extra: r,
-            });
-        }
-    }
-    let mut out = Vec::new();
-    for c in paths {
-        let mut extra = Vec::new();
-        if super::route::allocates(loaded, st) {
-            for &f in TIGHTEN {
-                if let Some(p) = plan_tightened(model, &c.extra.mission, f)? {
-                    extra.push(Candidate {
-                        label: tightened_label(&c.label, &c.extra.mission, f),
-                        plan: p,
-                        extra: c.extra.clone(),
-                    });
-                }
+/// `optimize`'s generators: shared, the mean field's plan (its progress
+/// told to `progress`) and it with the budget tightened by each of
+/// [`TIGHTEN`]; per member, its own plan. Every plan has the loader's
+/// warnings first.
+pub fn optimize_generators<'a>(
+    model: &'a AnyCycleModel,
+    loaded: &'a LoadedMission,
+    progress: &'a (dyn Fn() + Sync),
+) -> Generators<'a, ()> {
+    let plan = move |m: &Mission, progress: &(dyn Fn() + Sync)| {
+        let mut p = plan_mission(model, m, &SearchSettings::default(), progress)
+            .map_err(|e| AppError::Allocation(e.to_string()))?;
+        with_loader_warnings(loaded, &mut p);
+        Ok::<Plan, AppError>(p)
+    };
+    let mean: Group<'a, ()> = Box::new(move || {
+        let mission = &loaded.mission;
+        let mut out = vec![Candidate {
+            label: "the mean field's plan".into(),
+            plan: plan(mission, progress)?,
+            extra: (),
+        }];
+        for &f in TIGHTEN {
+            if let Some(mut p) = plan_tightened(model, mission, f)? {
+                with_loader_warnings(loaded, &mut p);
+                out.push(Candidate {
+                    label: tightened_label("the mean field's plan", mission, f),
+                    plan: p,
+                    extra: (),
+                });
             }
         }
-        out.push(c);
-        out.extend(extra);
+        Ok(out)
+    });
+    Generators {
+        shared: vec![mean],
+        member: Box::new(move |k| {
+            let ens = ensemble_of(loaded)?;
+            Ok(vec![Candidate {
+                label: own_label(&ens.names()[k], "plan"),
+                plan: plan(&ens.missions[k], &|| {})?,
+                extra: (),
+            }])
+        }),
     }
-    for c in out.iter_mut().skip(1) {
+}
+
+/// A route candidate's group: it, then (when the plan allocates a
+/// deadline or battery) it with the budget tightened by each of
+/// [`TIGHTEN`]; every plan but the first given the loader's warnings
+/// first and the routing's last, and the first too when `warn_first`
+/// (the mean field's route has its own).
+pub fn route_group(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    st: &RouteSettings,
+    base: Candidate<RoutedMission>,
+    warn_first: bool,
+) -> Result<Vec<Candidate<RoutedMission>>, AppError> {
+    let mut out = Vec::new();
+    if super::route::allocates(loaded, st) {
+        for &f in TIGHTEN {
+            if let Some(p) = plan_tightened(model, &base.extra.mission, f)? {
+                out.push(Candidate {
+                    label: tightened_label(&base.label, &base.extra.mission, f),
+                    plan: p,
+                    extra: base.extra.clone(),
+                });
+            }
+        }
+    }
+    out.insert(0, base);
+    for c in out.iter_mut().skip(usize::from(!warn_first)) {
         with_loader_warnings(loaded, &mut c.plan);
         c.plan.warnings.extend(c.extra.warnings.iter().cloned());
     }
     Ok(out)
+}
+
+/// Member `k`'s own route (searched and planned in that member) and its
+/// variants; none when the member has no route.
+pub fn member_route_group(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    st: &RouteSettings,
+    free: bool,
+    k: usize,
+) -> Result<Vec<Candidate<RoutedMission>>, AppError> {
+    use crate::plan::route::{RouteProblem, route_mission};
+    let ens = ensemble_of(loaded)?;
+    // A member with no route offers no candidate.
+    let Ok(r) = route_mission(&RouteProblem::of_mission(model, &ens.missions[k]), free, st) else {
+        return Ok(Vec::new());
+    };
+    let plan = super::route::plan_of(model, loaded, &r, st)?;
+    let base = Candidate {
+        label: own_label(&ens.names()[k], "route"),
+        plan,
+        extra: r,
+    };
+    route_group(model, loaded, st, base, true)
 }

@@ -10,6 +10,7 @@ pub mod diff;
 pub mod ensemble;
 mod error;
 pub mod export;
+pub mod merge;
 pub mod mission;
 pub mod optimize;
 pub mod reach;

@@ -40,31 +40,63 @@ pub fn plan_document(
     model: &AnyCycleModel,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Plan, PlanDoc), AppError> {
-    // A straight leg through a no-go zone is no plan to fly: refused
-    // (exit 3, a result with its reason), nothing planned or written.
-    if let Some(why) =
-        crate::plan::zones::straight_leg_crossing(&loaded.mission.legs, &loaded.mission.zones)
-    {
-        return Err(AppError::NoRoute(why));
+    refuse_crossing(loaded)?;
+    if loaded.ensemble.is_some() {
+        // Against the members: the mean field's plan is one candidate.
+        let g = super::ensemble::optimize_generators(model, loaded, progress);
+        let (chosen, d) = super::ensemble::choose_all(model, loaded, &g)?;
+        return document(loaded, model, chosen.plan, Some(d));
     }
     let mut plan = plan_mission(model, &loaded.mission, &SearchSettings::default(), progress)
         .map_err(|e| AppError::Allocation(e.to_string()))?;
     // The loader's warnings (assumed units, a start past the forecast) first.
-    plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
-    let mut ensemble_doc = None;
-    if loaded.ensemble.is_some() {
-        // Against the members: the mean field's plan is one candidate.
-        let mut cands = super::ensemble::optimize_candidates(model, loaded, plan)?;
-        for c in cands.iter_mut().skip(1) {
-            super::ensemble::with_loader_warnings(loaded, &mut c.plan);
-        }
-        let (chosen, d) = super::ensemble::choose_candidate(model, loaded, cands)?;
-        plan = chosen.plan;
-        ensemble_doc = Some(d);
+    super::ensemble::with_loader_warnings(loaded, &mut plan);
+    document(loaded, model, plan, None)
+}
+
+/// `optimize --members K/N`: the share's candidates flown in every member.
+pub fn plan_share(
+    loaded: &LoadedMission,
+    model: &AnyCycleModel,
+    share: super::ensemble::Share,
+) -> Result<Vec<super::ensemble::Judged>, AppError> {
+    refuse_crossing(loaded)?;
+    let g = super::ensemble::optimize_generators(model, loaded, &|| {});
+    super::ensemble::judge_share(model, loaded, &g, share)
+}
+
+/// `merge` of `optimize` shares: the plan and plan.json [`plan_document`]
+/// gives, from every share's judged candidates.
+pub fn plan_merged(
+    loaded: &LoadedMission,
+    model: &AnyCycleModel,
+    judged: &[super::ensemble::Judged],
+) -> Result<(Plan, PlanDoc), AppError> {
+    refuse_crossing(loaded)?;
+    let g = super::ensemble::optimize_generators(model, loaded, &|| {});
+    let (chosen, d) = super::ensemble::choose_merged(model, loaded, &g, judged)?;
+    document(loaded, model, chosen.plan, Some(d))
+}
+
+/// A straight leg through a no-go zone is no plan to fly: refused (exit
+/// 3, a result with its reason), nothing planned or written.
+fn refuse_crossing(loaded: &LoadedMission) -> Result<(), AppError> {
+    match crate::plan::zones::straight_leg_crossing(&loaded.mission.legs, &loaded.mission.zones) {
+        Some(why) => Err(AppError::NoRoute(why)),
+        None => Ok(()),
     }
+}
+
+/// The plan and its plan.json document.
+fn document(
+    loaded: &LoadedMission,
+    model: &AnyCycleModel,
+    plan: Plan,
+    ensemble: Option<crate::plan::doc::ensemble::EnsembleDoc>,
+) -> Result<(Plan, PlanDoc), AppError> {
     let mut doc = plan_doc(&plan, &loaded.vehicle.name, model.kind().name());
     doc.current_source = Some(loaded.current_source_doc()?);
-    doc.ensemble = ensemble_doc;
+    doc.ensemble = ensemble;
     Ok((plan, doc))
 }
 
@@ -83,6 +115,8 @@ pub struct PlanFiles {
     pub report: Option<PathBuf>,
     /// The mission's name in the report and in errors.
     pub mission_file: String,
+    /// Shade the map where an ensemble's members disagree (`--agreement`).
+    pub agreement: Option<crate::render::map::AgreementShade>,
 }
 
 /// What [`plan_files`] made, in the order it was asked.
@@ -114,6 +148,9 @@ pub fn plan_files(
             zones: map_zones(&loaded.mission),
             ..Default::default()
         });
+    }
+    if let Some(shade) = &want.agreement {
+        map = map.with_agreement(shade.clone());
     }
     map_files(want, loaded, &map, json)
 }

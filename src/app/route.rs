@@ -4,6 +4,10 @@
 //! same leg cost, the plan.json document with its `route` section, and
 //! the route map sampled from the same ocean.
 
+use super::ensemble::{
+    Candidate, Generators, Group, Judged, Origin, Share, choose_all, choose_merged, decide,
+    judge_share, member_route_group, route_group,
+};
 use super::optimize::{PlanFile, PlanFiles, map_files, mission_model};
 use super::{AppError, LoadedMission};
 use crate::current::Ocean;
@@ -64,12 +68,148 @@ pub fn route(
     req: &RouteRequest,
     say: &dyn Fn(&str),
 ) -> Result<Routed, AppError> {
+    route_picked(loaded, req, say, None)
+}
+
+/// `merge` of `route` shares: what [`route`] gives, from every share's
+/// judged candidates.
+pub fn route_merged(
+    loaded: &LoadedMission,
+    req: &RouteRequest,
+    say: &dyn Fn(&str),
+    judged: &[Judged],
+) -> Result<Routed, AppError> {
+    route_picked(loaded, req, say, Some(judged))
+}
+
+/// `route --members K/N`: the share's candidate routes flown in every
+/// member (share 1 also the mean field's route and the straight legs).
+pub fn route_share(
+    loaded: &LoadedMission,
+    req: &RouteRequest,
+    say: &dyn Fn(&str),
+    share: Share,
+) -> Result<Vec<Judged>, AppError> {
+    let model = mission_model(loaded, req.model, &req.mission_file)?;
+    let st = settings(loaded, req)?;
+    let free = loaded.mission.route == RouteMode::Free;
+    let mean = if share.is_first() {
+        say("route: searching the lattice");
+        Some(mean_route(&model, loaded, free, &st, req)?)
+    } else {
+        None
+    };
+    let problem = RouteProblem::of_mission(&model, &loaded.mission);
+    let straight = straight_of(&problem, &st, req)?;
+    let straight_plan = straight_plan(&model, loaded, &straight, &st)?;
+    say("route: the share's candidate routes, flown in every member of the ensemble");
+    let g = generators(&model, loaded, &st, req, mean, &straight, &straight_plan);
+    judge_share(&model, loaded, &g, share)
+}
+
+/// [`route`], or with `merged` its choice among the shares' judged
+/// candidates (the mean field's route searched only when it is needed).
+fn route_picked(
+    loaded: &LoadedMission,
+    req: &RouteRequest,
+    say: &dyn Fn(&str),
+    merged: Option<&[Judged]>,
+) -> Result<Routed, AppError> {
     let model = mission_model(loaded, req.model, &req.mission_file)?;
     let st = settings(loaded, req)?;
     let problem = RouteProblem::of_mission(&model, &loaded.mission);
-    say("route: searching the lattice");
     let free = loaded.mission.route == RouteMode::Free;
-    let routed = route_mission(&problem, free, &st).map_err(|e| match e {
+    let need_mean = match merged {
+        Some(j) => decide(loaded, j)?.origin == Origin::Shared { generator: 0 },
+        None => true,
+    };
+    let mean = if need_mean {
+        say("route: searching the lattice");
+        Some(mean_route(&model, loaded, free, &st, req)?)
+    } else {
+        None
+    };
+    say("route: flying the straight legs for comparison");
+    let straight = straight_of(&problem, &st, req)?;
+    let straight_plan = straight_plan(&model, loaded, &straight, &st)?;
+    let (plan, routed, ensemble_doc) = match (&loaded.ensemble, mean) {
+        (None, Some((plan, routed))) => (plan, routed, None),
+        (_, mean) => {
+            say("route: flying candidate routes in every member of the ensemble");
+            let g = generators(&model, loaded, &st, req, mean, &straight, &straight_plan);
+            let (chosen, d) = match merged {
+                None => choose_all(&model, loaded, &g)?,
+                Some(j) => choose_merged(&model, loaded, &g, j)?,
+            };
+            (chosen.plan, chosen.extra, Some(d))
+        }
+    };
+    say("route: a fixed-depth least-time (GGS2-style) route for comparison");
+    let fixed_route = fixed_depth_route(&problem, loaded, &straight, &st);
+    let fixed = match &fixed_route {
+        Ok((r, glider)) => Ok((plan_of(&model, loaded, r, &st)?, *glider)),
+        Err(e) => Err(e.clone()),
+    };
+    let mut doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, req, &model)?;
+    doc.ensemble = ensemble_doc;
+    Ok(Routed {
+        plan,
+        straight: straight_plan,
+        routed,
+        fixed_route,
+        fixed,
+        doc,
+    })
+}
+
+/// The candidates of a route against an ensemble, in order: shared, the
+/// mean field's route (`mean`, or searched when not given) and the
+/// straight legs, each with its budget-tightened variants; per member,
+/// its own route and variants.
+fn generators<'a>(
+    model: &'a AnyCycleModel,
+    loaded: &'a LoadedMission,
+    st: &'a RouteSettings,
+    req: &'a RouteRequest,
+    mean: Option<(Plan, RoutedMission)>,
+    straight: &'a RoutedMission,
+    straight_plan: &'a Plan,
+) -> Generators<'a, RoutedMission> {
+    let free = loaded.mission.route == RouteMode::Free;
+    let mean: Group<'a, RoutedMission> = Box::new(move || {
+        let (plan, extra) = match &mean {
+            Some(m) => m.clone(),
+            None => mean_route(model, loaded, free, st, req)?,
+        };
+        let label = "the mean field's route".into();
+        route_group(model, loaded, st, Candidate { label, plan, extra }, false)
+    });
+    let straight: Group<'a, RoutedMission> = Box::new(move || {
+        let c = Candidate {
+            label: "the straight legs".into(),
+            plan: straight_plan.clone(),
+            extra: straight.clone(),
+        };
+        route_group(model, loaded, st, c, true)
+    });
+    Generators {
+        shared: vec![mean, straight],
+        member: Box::new(move |k| member_route_group(model, loaded, st, free, k)),
+    }
+}
+
+/// The route searched and planned in the mission's own (or the
+/// ensemble's mean) field, with the loader's warnings first, then the
+/// routing's and, when the straight legs cross a no-go zone, that.
+fn mean_route(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    free: bool,
+    st: &RouteSettings,
+    req: &RouteRequest,
+) -> Result<(Plan, RoutedMission), AppError> {
+    let problem = RouteProblem::of_mission(model, &loaded.mission);
+    let routed = route_mission(&problem, free, st).map_err(|e| match e {
         RouteError::Lattice(message) => AppError::Mission {
             file: req.mission_file.clone(),
             message,
@@ -86,12 +226,7 @@ pub fn route(
         },
         e @ RouteError::NoRoute { .. } => AppError::NoRoute(e.to_string()),
     })?;
-    say("route: flying the straight legs for comparison");
-    let straight = fly_straight(&problem, &st).map_err(|e| AppError::Mission {
-        file: req.mission_file.clone(),
-        message: e.to_string(),
-    })?;
-    let (mut plan, straight_plan) = plans(&model, loaded, &routed, &straight, &st)?;
+    let mut plan = plan_of(model, loaded, &routed, st)?;
     // The loader's warnings (assumed units, a start past the forecast)
     // first, as `optimize` puts them.
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
@@ -103,40 +238,18 @@ pub fn route(
             "the straight legs are compared for reference only: {why}"
         ));
     }
-    let (mut plan, mut routed) = (plan, routed);
-    let mut ensemble_doc = None;
-    if loaded.ensemble.is_some() {
-        say("route: flying candidate routes in every member of the ensemble");
-        let mean = super::ensemble::Candidate {
-            label: "the mean field's route".into(),
-            plan,
-            extra: routed,
-        };
-        let straight_c = super::ensemble::Candidate {
-            label: "the straight legs".into(),
-            plan: straight_plan.clone(),
-            extra: straight.clone(),
-        };
-        let cands = super::ensemble::route_candidates(&model, loaded, &st, free, mean, straight_c)?;
-        let (chosen, d) = super::ensemble::choose_candidate(&model, loaded, cands)?;
-        (plan, routed) = (chosen.plan, chosen.extra);
-        ensemble_doc = Some(d);
-    }
-    say("route: a fixed-depth least-time (GGS2-style) route for comparison");
-    let fixed_route = fixed_depth_route(&problem, loaded, &straight, &st);
-    let fixed = match &fixed_route {
-        Ok((r, glider)) => Ok((plan_of(&model, loaded, r, &st)?, *glider)),
-        Err(e) => Err(e.clone()),
-    };
-    let mut doc = route_doc(&plan, &straight_plan, &fixed, &routed, loaded, req, &model)?;
-    doc.ensemble = ensemble_doc;
-    Ok(Routed {
-        plan,
-        straight: straight_plan,
-        routed,
-        fixed_route,
-        fixed,
-        doc,
+    Ok((plan, routed))
+}
+
+/// The straight legs flown by the leg cost.
+fn straight_of(
+    problem: &RouteProblem<'_, AnyCycleModel, Ocean>,
+    st: &RouteSettings,
+    req: &RouteRequest,
+) -> Result<RoutedMission, AppError> {
+    fly_straight(problem, st).map_err(|e| AppError::Mission {
+        file: req.mission_file.clone(),
+        message: e.to_string(),
     })
 }
 
@@ -172,22 +285,20 @@ fn settings(loaded: &LoadedMission, req: &RouteRequest) -> Result<RouteSettings,
     })
 }
 
-/// The route's plan and the straight legs' plan: flown at the settings the
-/// leg cost chose, or (a deadline or battery with the energy objective)
-/// allocated by `plan_mission` on the routed legs and on the mission's own.
-fn plans(
+/// The straight legs' plan: flown at the settings the leg cost chose, or
+/// (a deadline or battery with the energy objective) allocated by
+/// `plan_mission` on the mission's own legs.
+fn straight_plan(
     model: &AnyCycleModel,
     loaded: &LoadedMission,
-    routed: &RoutedMission,
     straight: &RoutedMission,
     st: &RouteSettings,
-) -> Result<(Plan, Plan), AppError> {
-    let straight = if allocates(loaded, st) {
-        plan_of_mission(model, &loaded.mission)?
+) -> Result<Plan, AppError> {
+    if allocates(loaded, st) {
+        plan_of_mission(model, &loaded.mission)
     } else {
-        plan_routed(model, straight)
-    };
-    Ok((plan_of(model, loaded, routed, st)?, straight))
+        Ok(plan_routed(model, straight))
+    }
 }
 
 /// Whether plans are allocated by `plan_mission` (a deadline or a battery
@@ -396,7 +507,10 @@ pub fn route_files(
     json: &serde_json::Value,
 ) -> Result<Vec<(PlanFile, Vec<u8>)>, AppError> {
     let (names, radii) = routed_tags(&r.routed);
-    let map = route_plan_map(r, loaded, &names, radii);
+    let mut map = route_plan_map(r, loaded, &names, radii);
+    if let Some(shade) = &want.agreement {
+        map = map.with_agreement(shade.clone());
+    }
     map_files(want, loaded, &map, json)
 }
 

@@ -10,6 +10,7 @@ pub mod dac;
 pub mod dive_logs;
 pub mod evaluate;
 pub mod export;
+pub mod merge;
 pub mod optimize;
 pub mod reach;
 pub mod replan;
@@ -45,6 +46,10 @@ pub enum Command {
     /// path, not only the straight legs, as a plan with the saving stated.
     #[command(after_help = exit_help(EXIT_ROUTE))]
     Route(route::RouteArgs),
+    /// Combine the share reports of an ensemble plan (`optimize` or `route`
+    /// with --members K/N) into the plan one machine gives.
+    #[command(after_help = exit_help(EXIT_MERGE))]
+    Merge(merge::MergeArgs),
     /// Where the glider can be by each time (isochrones from a waypoint),
     /// or with --to from where it can reach a point by a time (pickup).
     #[command(after_help = exit_help(EXIT_REACH))]
@@ -168,6 +173,18 @@ const EXIT_ROUTE: &[(Outcome, &str)] = &[
         Infeasible,
         "no route through the field, or the routed plan infeasible, late or short \
          (a plan found is written, with its status and reason)",
+    ),
+    (Output, OUTPUT_FAILED),
+];
+const EXIT_MERGE: &[(Outcome, &str)] = &[
+    (Done, "merged"),
+    (
+        BadInput,
+        "bad input: a share of another mission or run, a share missing or given twice (nothing written)",
+    ),
+    (
+        Infeasible,
+        "the merged plan infeasible, late or short (written, with its status and reason)",
     ),
     (Output, OUTPUT_FAILED),
 ];
@@ -302,6 +319,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Evaluate(a) => evaluate::run(&a),
         Command::Optimize(a) => optimize::run(&a),
         Command::Route(a) => route::run(&a),
+        Command::Merge(a) => merge::run(&a),
         Command::Reach(a) => reach::run(&a),
         Command::Replan(a) => replan::run(&a),
         Command::Endurance(a) => replan::run_endurance(&a),

@@ -57,12 +57,165 @@ pub struct OptimizeArgs {
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
+    /// Shade the map (--plot, --report) where the ensemble's members
+    /// disagree (red) and agree (blue) at the start, for the deepest dive;
+    /// ensemble missions only.
+    #[arg(long)]
+    pub agreement: bool,
+    /// An ensemble mission's share K of N (1 <= K <= N <= members): plan
+    /// only members K's own candidates (share 1 also the mean field's),
+    /// each flown in every member, and write the share report to -o for
+    /// `glider-plan merge` (a cluster job array; docs/sweeps.md).
+    #[arg(long, value_name = "K/N")]
+    pub members: Option<String>,
+}
+
+impl OptimizeArgs {
+    /// The outputs asked for.
+    fn outputs(&self) -> PlanOutputs<'_> {
+        PlanOutputs {
+            mission: &self.mission,
+            output: &self.output,
+            geojson: &self.geojson,
+            kml: &self.kml,
+            gpx: &self.gpx,
+            plot: &self.plot,
+            report: &self.report,
+            json: self.json,
+            quiet: self.quiet,
+            wide: self.wide,
+            agreement: self.agreement,
+        }
+    }
+}
+
+/// The files and prints of a plan, as `optimize`, `route` and `merge`
+/// make them.
+pub(super) struct PlanOutputs<'a> {
+    /// The mission file.
+    pub mission: &'a Path,
+    /// `-o`.
+    pub output: &'a Option<PathBuf>,
+    /// `--geojson`.
+    pub geojson: &'a Option<PathBuf>,
+    /// `--kml`.
+    pub kml: &'a Option<PathBuf>,
+    /// `--gpx`.
+    pub gpx: &'a Option<PathBuf>,
+    /// `--plot`.
+    pub plot: &'a Option<PathBuf>,
+    /// `--report`.
+    pub report: &'a Option<PathBuf>,
+    /// `--json`.
+    pub json: bool,
+    /// `--quiet`.
+    pub quiet: bool,
+    /// `--wide`.
+    pub wide: bool,
+    /// `--agreement`.
+    pub agreement: bool,
+}
+
+/// Outputs reserved before the work: the set and each flag's id.
+pub(super) type Reserved = (Outputs, Vec<(&'static str, crate::io::write::OutputId)>);
+
+impl PlanOutputs<'_> {
+    /// Every output reserved (none may overwrite the mission, its inputs
+    /// or `more`), before any work.
+    pub(super) fn reserve(
+        &self,
+        loaded: &LoadedMission,
+        more: &[PathBuf],
+    ) -> Result<Reserved, CliError> {
+        let mut outs = Outputs::new();
+        outs.input(self.mission);
+        for f in loaded.files.iter().chain(more) {
+            outs.input(f);
+        }
+        let ids = super::reserve_plan_outputs(
+            &mut outs,
+            [
+                ("--output", self.output),
+                ("--geojson", self.geojson),
+                ("--kml", self.kml),
+                ("--gpx", self.gpx),
+                ("--plot", self.plot),
+                ("--report", self.report),
+            ],
+        )?;
+        Ok((outs, ids))
+    }
+
+    /// The side files wanted.
+    pub(super) fn want(&self, loaded: &LoadedMission) -> Result<PlanFiles, CliError> {
+        let shade = if self.agreement && (self.plot.is_some() || self.report.is_some()) {
+            Some(crate::app::agreement::plan_shade(loaded)?)
+        } else {
+            None
+        };
+        Ok(PlanFiles {
+            geojson: self.geojson.is_some(),
+            kml: self.kml.is_some(),
+            gpx: self.gpx.is_some(),
+            plot: self.plot.clone(),
+            report: self.report.clone(),
+            mission_file: display_name(self.mission),
+            agreement: shade,
+        })
+    }
+
+    /// Writes plan.json `text` and `files` (all or none), then prints the
+    /// JSON or `table` and says what was written.
+    pub(super) fn finish(
+        &self,
+        (outs, ids): Reserved,
+        text: &str,
+        files: Vec<(crate::app::optimize::PlanFile, Vec<u8>)>,
+        table: impl FnOnce() -> String,
+    ) -> Result<(), CliError> {
+        let mut outs = outs;
+        let mut all = vec![("--output", text.as_bytes().to_vec())];
+        for (kind, bytes) in files {
+            all.push((super::plan_file_flag(kind), bytes));
+        }
+        for (flag, bytes) in all {
+            if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
+                outs.put(*id, &bytes)?;
+            }
+        }
+        outs.commit()?;
+        if self.json {
+            print_stdout(text)?;
+        } else if !self.quiet {
+            print_stdout(&table())?;
+        }
+        say_wrote(
+            self.quiet,
+            &[
+                self.output,
+                self.geojson,
+                self.kml,
+                self.gpx,
+                self.plot,
+                self.report,
+            ],
+        );
+        Ok(())
+    }
+
+    /// Refuses `--agreement` for a mission with one current source.
+    pub(super) fn check_agreement(&self, loaded: &LoadedMission) -> Result<(), CliError> {
+        if self.agreement {
+            crate::app::agreement::ensemble_of(loaded)?;
+        }
+        Ok(())
+    }
 }
 
 /// Checks the outputs that can be refused before any planning: figure
 /// extensions, and a globe for GeoJSON and KML.
-fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliError> {
-    if let Some(p) = &a.plot {
+pub(super) fn check_outputs(o: &PlanOutputs<'_>, loaded: &LoadedMission) -> Result<(), CliError> {
+    if let Some(p) = o.plot {
         check_figure_path("--plot", p)?;
     }
     let local = loaded
@@ -71,21 +224,17 @@ fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliErro
         .first()
         .is_some_and(|l| matches!(l.start, crate::plan::Position::Local { .. }));
     if local && loaded.mission.origin.is_none() {
-        for (flag, p) in [
-            ("--geojson", &a.geojson),
-            ("--kml", &a.kml),
-            ("--gpx", &a.gpx),
-        ] {
+        for (flag, p) in [("--geojson", o.geojson), ("--kml", o.kml), ("--gpx", o.gpx)] {
             if p.is_some() {
                 return Err(CliError::BadInput(format!(
                     "{flag}: {}: {}",
-                    a.mission.display(),
+                    o.mission.display(),
                     crate::io::route_out::RouteError::NoOrigin
                 )));
             }
         }
     }
-    Ok(())
+    o.check_agreement(loaded)
 }
 
 /// Runs `optimize`.
@@ -94,25 +243,14 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
-    check_outputs(a, &loaded)?;
+    if let Some(spec) = &a.members {
+        return run_share(a, &loaded, spec);
+    }
+    let o = a.outputs();
+    check_outputs(&o, &loaded)?;
     // Every output is checked before the work and all are committed
     // together at the end (or none changes).
-    let mut outs = Outputs::new();
-    outs.input(&a.mission);
-    for f in &loaded.files {
-        outs.input(f);
-    }
-    let ids = super::reserve_plan_outputs(
-        &mut outs,
-        [
-            ("--output", &a.output),
-            ("--geojson", &a.geojson),
-            ("--kml", &a.kml),
-            ("--gpx", &a.gpx),
-            ("--plot", &a.plot),
-            ("--report", &a.report),
-        ],
-    )?;
+    let reserved = o.reserve(&loaded, &[])?;
     let model = mission_model(&loaded, a.model.into(), &a.mission.display().to_string())?;
     let n = loaded.mission.legs.len() as u64;
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
@@ -132,39 +270,38 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    emit(&o, reserved, &loaded, &plan, &doc)
+}
+
+/// Writes and prints a plan as `optimize` does (`merge` too), and exits as
+/// its status says.
+pub(super) fn emit(
+    o: &PlanOutputs<'_>,
+    reserved: Reserved,
+    loaded: &LoadedMission,
+    plan: &crate::plan::Plan,
+    doc: &crate::plan::doc::PlanDoc,
+) -> Result<(), CliError> {
     let text = doc.to_text().map_err(|e| CliError::Output(e.to_string()))?;
-    let json = serde_json::to_value(&doc).map_err(|e| CliError::Output(e.to_string()))?;
-    let want = PlanFiles {
-        geojson: a.geojson.is_some(),
-        kml: a.kml.is_some(),
-        gpx: a.gpx.is_some(),
-        plot: a.plot.clone(),
-        report: a.report.clone(),
-        mission_file: display_name(&a.mission),
-    };
-    let mut files = vec![("--output", text.as_bytes().to_vec())];
-    for (kind, bytes) in plan_files(&want, &loaded, &plan, &json)? {
-        files.push((super::plan_file_flag(kind), bytes));
-    }
-    for (flag, bytes) in files {
-        if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
-            outs.put(*id, &bytes)?;
-        }
-    }
-    outs.commit()?;
-    if a.json {
-        print_stdout(&text)?;
-    } else if !a.quiet {
+    let json = serde_json::to_value(doc).map_err(|e| CliError::Output(e.to_string()))?;
+    let files = plan_files(&o.want(loaded)?, loaded, plan, &json)?;
+    o.finish(reserved, &text, files, || {
         let ens = doc.ensemble.as_ref().map(|e| e.table_lines());
-        print_stdout(
-            &(plan_table(&plan, &loaded.vehicle.name, a.wide) + &ens.unwrap_or_default()),
-        )?;
-    }
-    say_wrote(
-        a.quiet,
-        &[&a.output, &a.geojson, &a.kml, &a.gpx, &a.plot, &a.report],
-    );
+        plan_table(plan, &loaded.vehicle.name, o.wide) + &ens.unwrap_or_default()
+    })?;
     Ok(status_result(plan.status, plan.reason.as_deref())?)
+}
+
+/// `optimize --members K/N`: the share report to -o.
+fn run_share(a: &OptimizeArgs, loaded: &LoadedMission, spec: &str) -> Result<(), CliError> {
+    let share = super::merge::share_of(loaded, spec, &a.outputs())?;
+    let model = mission_model(loaded, a.model.into(), &a.mission.display().to_string())?;
+    let command = crate::app::merge::ShareCommand::Optimize {
+        model: a.model.name().into(),
+    };
+    super::merge::write_share(&a.outputs(), loaded, command, share, |s| {
+        Ok(crate::app::optimize::plan_share(loaded, &model, s)?)
+    })
 }
 
 fn display_name(p: &Path) -> String {

@@ -7,12 +7,11 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::{CliError, ModelKind, print_stdout, say_wrote};
-use crate::app::optimize::PlanFiles;
-use crate::app::route::{RouteRequest, route, route_files, saving};
-use crate::app::{load_mission, status_result};
+use super::optimize::{PlanOutputs, Reserved};
+use super::{CliError, ModelKind};
+use crate::app::route::{RouteRequest, Routed, route, route_files, saving};
+use crate::app::{LoadedMission, load_mission, status_result};
 use crate::cli::table::plan_table;
-use crate::io::write::Outputs;
 use crate::plan::route::{FixedDepthGlider, RouteObjective, RoutedMission};
 use crate::plan::{Plan, PlanStatus, WaterUse};
 use crate::render::plot::check_figure_path;
@@ -77,6 +76,50 @@ pub struct RouteArgs {
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
+    /// Shade the map (--plot, --report) where the ensemble's members
+    /// disagree (red) and agree (blue) at the start, for the deepest dive;
+    /// ensemble missions only.
+    #[arg(long)]
+    pub agreement: bool,
+    /// An ensemble mission's share K of N (1 <= K <= N <= members): route
+    /// only members K's own candidates (share 1 also the mean field's
+    /// route and the straight legs), each flown in every member, and write
+    /// the share report to -o for `glider-plan merge` (docs/sweeps.md).
+    #[arg(long, value_name = "K/N")]
+    pub members: Option<String>,
+}
+
+impl RouteArgs {
+    /// The outputs asked for.
+    fn outputs(&self) -> PlanOutputs<'_> {
+        PlanOutputs {
+            mission: &self.mission,
+            output: &self.output,
+            geojson: &self.geojson,
+            kml: &self.kml,
+            gpx: &self.gpx,
+            plot: &self.plot,
+            report: &self.report,
+            json: self.json,
+            quiet: self.quiet,
+            wide: self.wide,
+            agreement: self.agreement,
+        }
+    }
+
+    /// The request, as a share report records it.
+    pub(super) fn request(&self) -> RouteRequest {
+        RouteRequest {
+            model: self.model.into(),
+            resolution_km: self.resolution_km,
+            headings: self.headings,
+            objective: match self.objective {
+                ObjectiveArg::Energy => RouteObjective::Energy,
+                ObjectiveArg::Time => RouteObjective::Time,
+            },
+            mission_file: self.mission.display().to_string(),
+        }
+    }
 }
 
 /// Runs `route`.
@@ -90,82 +133,52 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
-    // Every output is checked before the work and all are committed
-    // together at the end (or none changes).
-    let mut outs = Outputs::new();
-    outs.input(&a.mission);
-    for f in &loaded.files {
-        outs.input(f);
-    }
-    let ids = super::reserve_plan_outputs(
-        &mut outs,
-        [
-            ("--output", &a.output),
-            ("--geojson", &a.geojson),
-            ("--kml", &a.kml),
-            ("--gpx", &a.gpx),
-            ("--plot", &a.plot),
-            ("--report", &a.report),
-        ],
-    )?;
-    let file = a.mission.display().to_string();
-    let req = RouteRequest {
-        model: a.model.into(),
-        resolution_km: a.resolution_km,
-        headings: a.headings,
-        objective: match a.objective {
-            ObjectiveArg::Energy => RouteObjective::Energy,
-            ObjectiveArg::Time => RouteObjective::Time,
-        },
-        mission_file: file.clone(),
-    };
+    let req = a.request();
     let say = |m: &str| {
         if !a.quiet {
             eprintln!("{m}");
         }
     };
+    if let Some(spec) = &a.members {
+        let share = super::merge::share_of(&loaded, spec, &a.outputs())?;
+        let command = crate::app::merge::route_command(&req);
+        return super::merge::write_share(&a.outputs(), &loaded, command, share, |s| {
+            Ok(crate::app::route::route_share(&loaded, &req, &say, s)?)
+        });
+    }
+    let o = a.outputs();
+    o.check_agreement(&loaded)?;
+    // Every output is checked before the work and all are committed
+    // together at the end (or none changes).
+    let reserved = o.reserve(&loaded, &[])?;
     let r = route(&loaded, &req, &say)?;
+    emit(&o, reserved, &loaded, &r)
+}
+
+/// Writes and prints a route as `route` does (`merge` too), and exits as
+/// its plan's status says.
+pub(super) fn emit(
+    o: &PlanOutputs<'_>,
+    reserved: Reserved,
+    loaded: &LoadedMission,
+    r: &Routed,
+) -> Result<(), CliError> {
     let text = r
         .doc
         .to_text()
         .map_err(|e| CliError::Output(e.to_string()))?;
     let json = serde_json::to_value(&r.doc).map_err(|e| CliError::Output(e.to_string()))?;
-    let want = PlanFiles {
-        geojson: a.geojson.is_some(),
-        kml: a.kml.is_some(),
-        gpx: a.gpx.is_some(),
-        plot: a.plot.clone(),
-        report: a.report.clone(),
-        mission_file: file.clone(),
-    };
-    let mut files = vec![("--output", text.as_bytes().to_vec())];
-    for (kind, bytes) in route_files(&want, &r, &loaded, &json)? {
-        files.push((super::plan_file_flag(kind), bytes));
-    }
-    for (flag, bytes) in files {
-        if let Some((_, id)) = ids.iter().find(|(f, _)| *f == flag) {
-            outs.put(*id, &bytes)?;
-        }
-    }
-    outs.commit()?;
-    if a.json {
-        print_stdout(&text)?;
-    } else if !a.quiet {
-        print_stdout(
-            &(plan_table(&r.plan, &loaded.vehicle.name, a.wide)
-                + &summary(&r.plan, &r.straight, &r.routed)
-                + &fixed_summary(&r.plan, &r.fixed)
-                + &r.doc
-                    .ensemble
-                    .as_ref()
-                    .map(|e| e.table_lines())
-                    .unwrap_or_default()),
-        )?;
-    }
-    say_wrote(
-        a.quiet,
-        &[&a.output, &a.geojson, &a.kml, &a.gpx, &a.plot, &a.report],
-    );
+    let files = route_files(&o.want(loaded)?, r, loaded, &json)?;
+    o.finish(reserved, &text, files, || {
+        plan_table(&r.plan, &loaded.vehicle.name, o.wide)
+            + &summary(&r.plan, &r.straight, &r.routed)
+            + &fixed_summary(&r.plan, &r.fixed)
+            + &r.doc
+                .ensemble
+                .as_ref()
+                .map(|e| e.table_lines())
+                .unwrap_or_default()
+    })?;
     Ok(status_result(r.plan.status, r.plan.reason.as_deref())?)
 }
 

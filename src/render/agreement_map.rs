@@ -38,6 +38,10 @@ pub fn agreement_colour(f: f64) -> RGBColor {
     ramp(&S, f)
 }
 
+/// The route on the agreement map: a dark purple, apart from the scale's
+/// red (no member agrees), yellow and blue and from the black arrows.
+pub const ROUTE: RGBColor = RGBColor(84, 39, 136);
+
 /// The map's bytes in the format `path`'s extension names (.svg or .png).
 pub fn agreement_map_bytes(m: &AgreementMap, path: &Path) -> Result<Vec<u8>, IoError> {
     encode(m, path)
@@ -59,6 +63,7 @@ impl Drawing for AgreementMap {
             cell: &cell,
             bar_top: 1.0,
             bar: &agreement_colour,
+            route: ROUTE,
         };
         render_shaded(&self.dac, root, &shading)
     }

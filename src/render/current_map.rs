@@ -174,6 +174,7 @@ impl Drawing for DacMap {
             cell: &speed,
             bar_top: vmax,
             bar: &viridis,
+            route: ROUTE,
         };
         render_shaded(self, root, &shading)
     }
@@ -187,7 +188,12 @@ pub(super) struct Shading<'a> {
     pub bar_top: f64,
     /// The bar's colour at a fraction 0..1 of its height.
     pub bar: &'a dyn Fn(f64) -> RGBColor,
+    /// The route's and waypoints' colour (one no cell has).
+    pub route: RGBColor,
 }
+
+/// The route on the currents map: red, which viridis never reaches.
+const ROUTE: RGBColor = RGBColor(213, 40, 40);
 
 /// Draws `m` on `root`, its water cells coloured as `shading` says, the
 /// arrows, route and waypoints on top, the colour bar and arrow key beside.
@@ -204,7 +210,7 @@ pub(super) fn render_shaded<DB: DrawingBackend>(
         .map_err(e)?;
     let (main, bar) = body.split_horizontally(w + 110);
     let vmax = speed_top(m);
-    let arrow_len = draw_main(m, &main, xr, yr, vmax, shading.cell).map_err(e)?;
+    let arrow_len = draw_main(m, &main, xr, yr, vmax, shading).map_err(e)?;
     // The arrow key: how long `vmax` is drawn, in pixels of the plot area.
     let key_px = arrow_len * f64::from(h) / (yr.1 - yr.0);
     draw_bar(&bar, vmax, &m.bar_label, key_px, shading).map_err(e)?;
@@ -261,8 +267,9 @@ fn draw_main<DB: DrawingBackend>(
     xr: (f64, f64),
     yr: (f64, f64),
     vmax: f64,
-    shade: &dyn Fn(usize) -> Option<RGBColor>,
+    shading: &Shading<'_>,
 ) -> Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
+    let shade = shading.cell;
     let (xd, yd) = if m.geographic {
         ("longitude, degrees east", "latitude, degrees north")
     } else {
@@ -287,10 +294,10 @@ fn draw_main<DB: DrawingBackend>(
         Some(Rectangle::new([(xa, ya), (xb, yb)], colour.filled()))
     }))?;
     let arrow_len = draw_arrows(m, &mut chart, vmax)?;
-    let red = RGBColor(213, 40, 40);
-    chart.draw_series(LineSeries::new(m.route.clone(), red.stroke_width(3)))?;
+    let route = shading.route;
+    chart.draw_series(LineSeries::new(m.route.clone(), route.stroke_width(3)))?;
     for (x, y, name) in &m.waypoints {
-        chart.draw_series(std::iter::once(Circle::new((*x, *y), 5, red.filled())))?;
+        chart.draw_series(std::iter::once(Circle::new((*x, *y), 5, route.filled())))?;
         if !name.is_empty() {
             chart.draw_series(std::iter::once(
                 EmptyElement::at((*x, *y))

@@ -1,0 +1,184 @@
+//! `glider-plan merge MISSION SHARE...`: the shares of an ensemble plan
+//! (`optimize` or `route` with `--members K/N`) combined into the plan the
+//! one-machine run gives, byte for byte; and the share runs themselves.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use super::optimize::PlanOutputs;
+use crate::app::ensemble::{Judged, Share};
+use crate::app::merge::{ShareCommand, check_shares, model_kind, read_shares, route_request};
+use crate::app::optimize::{mission_model, plan_merged};
+use crate::app::{LoadedMission, load_mission};
+use crate::plan::WaterUse;
+
+/// Flags of `merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// The ensemble mission the shares were made for (read again: the
+    /// members fly the chosen plan; it must be the same file, byte for
+    /// byte, with inputs of the same names and sizes).
+    pub mission: PathBuf,
+    /// The share reports (`optimize` or `route` with `--members K/N -o
+    /// FILE`): every K of one N once, in any order.
+    #[arg(required = true, value_name = "SHARE")]
+    pub shares: Vec<PathBuf>,
+    /// Write the plan as JSON here (atomically).
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Write the route as GeoJSON here.
+    #[arg(long, value_name = "FILE")]
+    pub geojson: Option<PathBuf>,
+    /// Write the route as KML here.
+    #[arg(long, value_name = "FILE")]
+    pub kml: Option<PathBuf>,
+    /// Write the route as GPX 1.1 here.
+    #[arg(long, value_name = "FILE")]
+    pub gpx: Option<PathBuf>,
+    /// Draw the map (.svg or .png), as the shares' command draws it.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Write a self-contained HTML report.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
+    /// Shade the map where the members disagree (as `--agreement` of
+    /// `optimize` and `route`).
+    #[arg(long)]
+    pub agreement: bool,
+    /// Print the plan JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Quiet: no progress messages, no table, no summary line.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Every column of the table.
+    #[arg(long)]
+    pub wide: bool,
+}
+
+impl MergeArgs {
+    fn outputs(&self) -> PlanOutputs<'_> {
+        PlanOutputs {
+            mission: &self.mission,
+            output: &self.output,
+            geojson: &self.geojson,
+            kml: &self.kml,
+            gpx: &self.gpx,
+            plot: &self.plot,
+            report: &self.report,
+            json: self.json,
+            quiet: self.quiet,
+            wide: self.wide,
+            agreement: self.agreement,
+        }
+    }
+}
+
+/// Runs `merge`.
+pub fn run(a: &MergeArgs) -> Result<(), CliError> {
+    if let Some(p) = &a.plot {
+        crate::render::plot::check_figure_path("--plot", p)?;
+    }
+    let shares = read_shares(&a.shares)?;
+    let command = shares
+        .first()
+        .map(|(_, r)| r.command.clone())
+        .ok_or_else(|| CliError::BadInput("merge: no share reports given".into()))?;
+    let file = a.mission.display().to_string();
+    let req = route_request(&command, &file)?;
+    // The mission read as the shares' command read it.
+    let use_ = if req.is_some() {
+        WaterUse::Route
+    } else {
+        WaterUse::Track
+    };
+    let loaded = load_mission(&a.mission, use_)?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {}: {w}", a.mission.display());
+    }
+    let judged = check_shares(&a.mission, &loaded, &shares)?;
+    let o = a.outputs();
+    super::optimize::check_outputs(&o, &loaded)?;
+    let reserved = o.reserve(&loaded, &a.shares)?;
+    match (&command, req) {
+        (_, Some(req)) => {
+            let say = |m: &str| {
+                if !a.quiet {
+                    eprintln!("{m}");
+                }
+            };
+            let r = crate::app::route::route_merged(&loaded, &req, &say, &judged)?;
+            super::route::emit(&o, reserved, &loaded, &r)
+        }
+        (ShareCommand::Optimize { model }, None) => {
+            let model = mission_model(&loaded, model_kind(model)?, &file)?;
+            let (plan, doc) = plan_merged(&loaded, &model, &judged)?;
+            super::optimize::emit(&o, reserved, &loaded, &plan, &doc)
+        }
+        (ShareCommand::Route { .. }, None) => Err(CliError::BadInput(
+            "merge: a route share without its request".into(),
+        )),
+    }
+}
+
+/// The share `spec` (`--members K/N`) of a loaded ensemble mission, with
+/// the outputs a share run takes checked: `-o` for the report and nothing
+/// else (the plan's files come from `merge`).
+pub(super) fn share_of(
+    loaded: &LoadedMission,
+    spec: &str,
+    o: &PlanOutputs<'_>,
+) -> Result<Share, CliError> {
+    let Some(ens) = &loaded.ensemble else {
+        return Err(CliError::BadInput(format!(
+            "--members {spec}: {}: the mission's current is one source, not an ensemble (nothing to share)",
+            o.mission.display()
+        )));
+    };
+    let share = Share::parse(spec, ens.members.len())?;
+    for (flag, given) in [
+        ("--geojson", o.geojson.is_some()),
+        ("--kml", o.kml.is_some()),
+        ("--gpx", o.gpx.is_some()),
+        ("--plot", o.plot.is_some()),
+        ("--report", o.report.is_some()),
+        ("--json", o.json),
+        ("--agreement", o.agreement),
+    ] {
+        if given {
+            return Err(CliError::BadInput(format!(
+                "--members {spec}: {flag} is for the whole plan: give it to `glider-plan merge`"
+            )));
+        }
+    }
+    if o.output.is_none() {
+        return Err(CliError::BadInput(format!(
+            "--members {spec}: -o FILE is needed for the share report"
+        )));
+    }
+    // A mission from standard input cannot be read again by merge.
+    crate::app::merge::mission_id(o.mission, loaded)?;
+    Ok(share)
+}
+
+/// Runs a share: `work` judges its candidates, the report goes to `-o`
+/// (atomically; no file changes when anything fails).
+pub(super) fn write_share(
+    o: &PlanOutputs<'_>,
+    loaded: &LoadedMission,
+    command: ShareCommand,
+    share: Share,
+    work: impl FnOnce(Share) -> Result<Vec<Judged>, CliError>,
+) -> Result<(), CliError> {
+    let (mut outs, ids) = o.reserve(loaded, &[])?;
+    let judged = work(share)?;
+    let text = crate::app::merge::share_report(o.mission, loaded, command, share, &judged)?;
+    for (_, id) in &ids {
+        outs.put(*id, text.as_bytes())?;
+    }
+    outs.commit()?;
+    super::say_wrote(o.quiet, &[o.output]);
+    Ok(())
+}
