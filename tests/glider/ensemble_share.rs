@@ -26,9 +26,10 @@ fn mission(dir: &Path, name: &str, as_: &str, edit: impl FnOnce(&mut Value)) -> 
         let p = v["netcdf"]["path"].as_str().unwrap();
         v["netcdf"]["path"] = json!(repo().join("missions").join(p).to_str().unwrap());
     };
-    match m["current"]["ensemble"].as_array_mut() {
-        Some(list) => list.iter_mut().for_each(abs),
-        None => abs(&mut m["current"]),
+    // `get_mut`: indexing a missing key would insert a null there.
+    match m["current"].get_mut("ensemble") {
+        Some(Value::Array(list)) => list.iter_mut().for_each(abs),
+        _ => abs(&mut m["current"]),
     }
     edit(&mut m);
     let p = dir.join(as_);
@@ -42,30 +43,40 @@ fn go(args: &[&str]) -> (Option<i32>, String) {
     (o.status.code(), stderr(&o))
 }
 
-/// `cmd MISSION` in one run, then in `n` shares merged: both plan.json
-/// texts, and the share files.
-fn one_and_merged(cmd: &str, m: &Path, n: usize, dir: &Path) -> (String, String, Vec<PathBuf>) {
+/// `cmd MISSION` in one run, then for each `n` of `ns` in `n` shares
+/// merged: the one run's plan.json text, and per `n` the merged text and
+/// the share files.
+fn one_and_merged(
+    cmd: &str,
+    m: &Path,
+    ns: &[usize],
+    dir: &Path,
+) -> (String, Vec<(String, Vec<PathBuf>)>) {
     let ms = m.to_str().unwrap();
+    let read = |p: &Path| std::fs::read_to_string(p).unwrap();
     let whole = dir.join(format!("{cmd}-whole.json"));
     let (code, err) = go(&[cmd, ms, "-o", whole.to_str().unwrap(), "-q"]);
     assert_eq!(code, Some(0), "{err}");
-    let mut shares = Vec::new();
-    for k in 1..=n {
-        let s = dir.join(format!("{cmd}-share-{k}-of-{n}.json"));
-        let spec = format!("{k}/{n}");
-        let (code, err) = go(&[cmd, ms, "--members", &spec, "-o", s.to_str().unwrap(), "-q"]);
-        assert_eq!(code, Some(0), "{spec}: {err}");
-        shares.push(s);
+    let mut merges = Vec::new();
+    for &n in ns {
+        let mut shares = Vec::new();
+        for k in 1..=n {
+            let s = dir.join(format!("{cmd}-share-{k}-of-{n}.json"));
+            let spec = format!("{k}/{n}");
+            let (code, err) = go(&[cmd, ms, "--members", &spec, "-o", s.to_str().unwrap(), "-q"]);
+            assert_eq!(code, Some(0), "{spec}: {err}");
+            shares.push(s);
+        }
+        let merged = dir.join(format!("{cmd}-merged-{n}.json"));
+        // Shares in any order: the last first.
+        let mut args = vec!["merge", ms];
+        args.extend(shares.iter().rev().map(|s| s.to_str().unwrap()));
+        args.extend(["-o", merged.to_str().unwrap(), "-q"]);
+        let (code, err) = go(&args);
+        assert_eq!(code, Some(0), "merge of {n}: {err}");
+        merges.push((read(&merged), shares));
     }
-    let merged = dir.join(format!("{cmd}-merged-{n}.json"));
-    // Shares in any order: the last first.
-    let mut args = vec!["merge", ms];
-    args.extend(shares.iter().rev().map(|s| s.to_str().unwrap()));
-    args.extend(["-o", merged.to_str().unwrap(), "-q"]);
-    let (code, err) = go(&args);
-    assert_eq!(code, Some(0), "merge of {n}: {err}");
-    let read = |p: &Path| std::fs::read_to_string(p).unwrap();
-    (read(&whole), read(&merged), shares)
+    (read(&whole), merges)
 }
 
 #[test]
@@ -75,8 +86,9 @@ fn merged_optimize_shares_are_the_one_machine_plan_byte_for_byte() {
     // candidates (the mean field's plan, it tightened 2, 5 and 10 %, the
     // eight members' own plans), the chosen one a member's own.
     let m = mission(dir.path(), "ensemble-jets.json", "jets.json", |_| {});
-    for n in [2, 3] {
-        let (whole, merged, shares) = one_and_merged("optimize", &m, n, dir.path());
+    let (whole, merges) = one_and_merged("optimize", &m, &[2, 3], dir.path());
+    for (merged, shares) in merges {
+        let n = shares.len();
         assert_eq!(merged, whole, "{n} shares");
         let plan: Value = serde_json::from_str(&whole).unwrap();
         assert_eq!(plan["ensemble"]["candidates"], 12);
@@ -102,8 +114,8 @@ fn merged_route_shares_are_the_one_machine_plan_byte_for_byte() {
     // deadline: the mean field's route, the straight legs and the eight
     // members' own routes.
     let m = mission(dir.path(), "ensemble-members.json", "members.json", |_| {});
-    let (whole, merged, _) = one_and_merged("route", &m, 2, dir.path());
-    assert_eq!(merged, whole);
+    let (whole, merges) = one_and_merged("route", &m, &[2], dir.path());
+    assert_eq!(merges[0].0, whole);
     let plan: Value = serde_json::from_str(&whole).unwrap();
     assert_eq!(plan["ensemble"]["candidates"], 10);
     assert!(plan["route"]["waypoints"].as_array().unwrap().len() >= 2);
