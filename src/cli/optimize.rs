@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::args::{PlanOutputArgs, TrackFileArgs};
+use super::args::ReservedOutputs;
 use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::{PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
@@ -40,33 +41,148 @@ pub struct OptimizeArgs {
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
+    /// Shade the map (--plot, --report) where the ensemble's members
+    /// disagree (red) and agree (blue) at the start, for the deepest dive;
+    /// ensemble missions only.
+    #[arg(long)]
+    pub agreement: bool,
+    /// An ensemble mission's share K of N (1 <= K <= N <= members): plan
+    /// only members K's own candidates (share 1 also the mean field's),
+    /// each flown in every member, and write the share report to -o for
+    /// `glider-plan merge` (a cluster job array; docs/sweeps.md).
+    #[arg(long, value_name = "K/N")]
+    pub members: Option<String>,
+}
+
+impl OptimizeArgs {
+    /// The outputs asked for.
+    fn outputs(&self) -> PlanOutputs<'_> {
+        PlanOutputs {
+            mission: &self.mission,
+            out: &self.out,
+            track: &self.track,
+            json: self.json,
+            quiet: self.quiet,
+            wide: self.wide,
+            agreement: self.agreement,
+        }
+    }
+}
+
+/// The files and prints of a plan, as `optimize`, `route` and `merge`
+/// make them.
+pub(super) struct PlanOutputs<'a> {
+    /// The mission file.
+    pub mission: &'a Path,
+    /// `-o`, `--plot`, `--report`.
+    pub out: &'a PlanOutputArgs,
+    /// `--geojson`, `--kml`, `--gpx`.
+    pub track: &'a TrackFileArgs,
+    /// `--json`.
+    pub json: bool,
+    /// `--quiet`.
+    pub quiet: bool,
+    /// `--wide`.
+    pub wide: bool,
+    /// `--agreement`.
+    pub agreement: bool,
+}
+
+/// Outputs reserved before the work: the set and each flag's id.
+pub(super) type Reserved = (Outputs, ReservedOutputs);
+
+impl PlanOutputs<'_> {
+    /// Every output reserved (none may overwrite the mission, its inputs
+    /// or `more`), before any work.
+    pub(super) fn reserve(
+        &self,
+        loaded: &LoadedMission,
+        more: &[PathBuf],
+    ) -> Result<Reserved, CliError> {
+        let mut outs = Outputs::new();
+        outs.input(self.mission);
+        for f in loaded.files.iter().chain(more) {
+            outs.input(f);
+        }
+        let ids = self.out.reserve(&mut outs, Some(self.track))?;
+        Ok((outs, ids))
+    }
+
+    /// The side files wanted.
+    pub(super) fn want(&self, loaded: &LoadedMission) -> Result<PlanFiles, CliError> {
+        let shade = if self.agreement && (self.out.plot.is_some() || self.out.report.is_some()) {
+            Some(crate::app::agreement::plan_shade(loaded)?)
+        } else {
+            None
+        };
+        Ok(PlanFiles {
+            geojson: self.track.geojson.is_some(),
+            kml: self.track.kml.is_some(),
+            gpx: self.track.gpx.is_some(),
+            plot: self.out.plot.clone(),
+            report: self.out.report.clone(),
+            mission_file: display_name(self.mission),
+            agreement: shade,
+        })
+    }
+
+    /// Writes plan.json `text` and `files` (all or none), then prints the
+    /// JSON or `table` and says what was written.
+    pub(super) fn finish(
+        &self,
+        (outs, ids): Reserved,
+        text: &str,
+        files: Vec<(crate::app::optimize::PlanFile, Vec<u8>)>,
+        table: impl FnOnce() -> String,
+    ) -> Result<(), CliError> {
+        let mut outs = outs;
+        let mut all = vec![("--output", text.as_bytes().to_vec())];
+        for (kind, bytes) in files {
+            all.push((super::plan_file_flag(kind), bytes));
+        }
+        for (flag, bytes) in all {
+            ids.put(&mut outs, flag, &bytes)?;
+        }
+        outs.commit()?;
+        if self.json {
+            print_stdout(text)?;
+        } else if !self.quiet {
+            print_stdout(&table())?;
+        }
+        self.out.say_wrote(self.quiet, Some(self.track));
+        Ok(())
+    }
+
+    /// Refuses `--agreement` for a mission with one current source.
+    pub(super) fn check_agreement(&self, loaded: &LoadedMission) -> Result<(), CliError> {
+        if self.agreement {
+            crate::app::agreement::ensemble_of(loaded)?;
+        }
+        Ok(())
+    }
 }
 
 /// Checks the outputs that can be refused before any planning: figure
 /// extensions, and a globe for GeoJSON and KML.
-fn check_outputs(a: &OptimizeArgs, loaded: &LoadedMission) -> Result<(), CliError> {
-    a.out.check()?;
+pub(super) fn check_outputs(o: &PlanOutputs<'_>, loaded: &LoadedMission) -> Result<(), CliError> {
+    o.out.check()?;
     let local = loaded
         .mission
         .legs
         .first()
         .is_some_and(|l| matches!(l.start, crate::plan::Position::Local { .. }));
     if local && loaded.mission.origin.is_none() {
-        for (flag, p) in [
-            ("--geojson", &a.track.geojson),
-            ("--kml", &a.track.kml),
-            ("--gpx", &a.track.gpx),
-        ] {
+        for (flag, p) in [("--geojson", &o.track.geojson), ("--kml", &o.track.kml), ("--gpx", &o.track.gpx)] {
             if p.is_some() {
                 return Err(CliError::BadInput(format!(
                     "{flag}: {}: {}",
-                    a.mission.display(),
+                    o.mission.display(),
                     crate::io::route_out::RouteError::NoOrigin
                 )));
             }
         }
     }
-    Ok(())
+    o.check_agreement(loaded)
 }
 
 /// Runs `optimize`.
@@ -75,15 +191,14 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     for w in &loaded.warnings {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
-    check_outputs(a, &loaded)?;
+    if let Some(spec) = &a.members {
+        return run_share(a, &loaded, spec);
+    }
+    let o = a.outputs();
+    check_outputs(&o, &loaded)?;
     // Every output is checked before the work and all are committed
     // together at the end (or none changes).
-    let mut outs = Outputs::new();
-    outs.input(&a.mission);
-    for f in &loaded.files {
-        outs.input(f);
-    }
-    let ids = a.out.reserve(&mut outs, Some(&a.track))?;
+    let reserved = o.reserve(&loaded, &[])?;
     let model = mission_model(&loaded, a.model.into(), &a.mission.display().to_string())?;
     let n = loaded.mission.legs.len() as u64;
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
@@ -103,34 +218,38 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    emit(&o, reserved, &loaded, &plan, &doc)
+}
+
+/// Writes and prints a plan as `optimize` does (`merge` too), and exits as
+/// its status says.
+pub(super) fn emit(
+    o: &PlanOutputs<'_>,
+    reserved: Reserved,
+    loaded: &LoadedMission,
+    plan: &crate::plan::Plan,
+    doc: &crate::plan::doc::PlanDoc,
+) -> Result<(), CliError> {
     let text = doc.to_text().map_err(|e| CliError::Output(e.to_string()))?;
-    let json = serde_json::to_value(&doc).map_err(|e| CliError::Output(e.to_string()))?;
-    let want = PlanFiles {
-        geojson: a.track.geojson.is_some(),
-        kml: a.track.kml.is_some(),
-        gpx: a.track.gpx.is_some(),
-        plot: a.out.plot.clone(),
-        report: a.out.report.clone(),
-        mission_file: display_name(&a.mission),
-    };
-    let mut files = vec![("--output", text.as_bytes().to_vec())];
-    for (kind, bytes) in plan_files(&want, &loaded, &plan, &json)? {
-        files.push((super::plan_file_flag(kind), bytes));
-    }
-    for (flag, bytes) in files {
-        ids.put(&mut outs, flag, &bytes)?;
-    }
-    outs.commit()?;
-    if a.json {
-        print_stdout(&text)?;
-    } else if !a.quiet {
+    let json = serde_json::to_value(doc).map_err(|e| CliError::Output(e.to_string()))?;
+    let files = plan_files(&o.want(loaded)?, loaded, plan, &json)?;
+    o.finish(reserved, &text, files, || {
         let ens = doc.ensemble.as_ref().map(|e| e.table_lines());
-        print_stdout(
-            &(plan_table(&plan, &loaded.vehicle.name, a.wide) + &ens.unwrap_or_default()),
-        )?;
-    }
-    a.out.say_wrote(a.quiet, Some(&a.track));
+        plan_table(plan, &loaded.vehicle.name, o.wide) + &ens.unwrap_or_default()
+    })?;
     Ok(status_result(plan.status, plan.reason.as_deref())?)
+}
+
+/// `optimize --members K/N`: the share report to -o.
+fn run_share(a: &OptimizeArgs, loaded: &LoadedMission, spec: &str) -> Result<(), CliError> {
+    let share = super::merge::share_of(loaded, spec, &a.outputs())?;
+    let model = mission_model(loaded, a.model.into(), &a.mission.display().to_string())?;
+    let command = crate::app::merge::ShareCommand::Optimize {
+        model: a.model.name().into(),
+    };
+    super::merge::write_share(&a.outputs(), loaded, command, share, |s| {
+        Ok(crate::app::optimize::plan_share(loaded, &model, s)?)
+    })
 }
 
 fn display_name(p: &Path) -> String {
