@@ -2,12 +2,14 @@
 //! nodes, 16 headings) in a depth-varying field that changes in time
 //! (daily grids over 10 days), routed end to end on two threads; and the
 //! parts: the node currents and cost table, the A* search alone, one edge
-//! of the cost table; the A* with a turn penalty; and 72 h of
-//! reachability from the start.
+//! of the cost table; the A* with a turn penalty; 72 h of
+//! reachability from the start; and the search against a 50-member
+//! ensemble on the same lattice.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_plan::current::{CurrentField, CurrentGrid, DepthProfile, FieldSeries, Frame};
 use glider_plan::model::{CycleConditions, CycleSetting, Ecm, Vehicle};
+use glider_plan::plan::ensemble::Robust;
 use glider_plan::plan::route::*;
 use glider_plan::plan::{Mission, Objective, Position, SearchBounds};
 
@@ -16,6 +18,12 @@ const HALF_M: f64 = 1_000_000.0;
 /// Eddies on a 20 km grid over the box plus a margin, drifting east a
 /// little every day, surface-intensified (4 depths), 11 daily steps.
 fn field() -> CurrentField {
+    field_shifted(0.0, 0.0)
+}
+
+/// [`field`] with every eddy's centre moved `dx`, `dy` m: an ensemble
+/// member.
+fn field_shifted(dx: f64, dy: f64) -> CurrentField {
     let axis: Vec<f64> = (0..=120)
         .map(|i| -1_200_000.0 + 20_000.0 * i as f64)
         .collect();
@@ -34,7 +42,7 @@ fn field() -> CurrentField {
                 for &y in &axis {
                     let (mut n, mut e) = (0.0, 0.05);
                     for &(cx, cy, v, r) in &eddies {
-                        let (dn, de) = (x - cx, y - cy - shift);
+                        let (dn, de) = (x - cx - dx, y - cy - dy - shift);
                         let k = v / r * (0.5 * (1.0 - (dn * dn + de * de) / (r * r))).exp();
                         n += k * de;
                         e -= k * dn;
@@ -175,6 +183,7 @@ fn bench(c: &mut Criterion) {
         graph.lattice.node_at(&a).unwrap(),
         graph.lattice.node_at(&b).unwrap(),
     );
+    let t_goal = t;
     g.bench_function("astar_201x201_one_core", |bch| {
         bch.iter(|| one.install(|| search(&graph, &cost, s, t, 0.0, true).unwrap().cost))
     });
@@ -200,6 +209,54 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("route_201x201_time_varying_2_threads", |bch| {
         bch.iter(|| two.install(|| route_mission(&p, true, &st).unwrap().mission.legs.len()))
+    });
+    // 50 members, each the field with its eddies moved up to 60 km
+    // (deterministic), on the same 201 x 201 lattice: the members' node
+    // currents, the cost table and the search against all of them (mean),
+    // on two threads. Building the members' fields is outside the timing;
+    // smoothing (in the mean field, as a single-source route's) is not in.
+    let members: Vec<CurrentField> = (0..50)
+        .map(|k| {
+            let a = k as f64 * 2.399_963; // the golden angle, rad
+            let r = 60_000.0 * ((k as f64 + 0.5) / 50.0).sqrt();
+            field_shifted(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let refs: Vec<&CurrentField> = members.iter().collect();
+    let w = vec![1.0 / 50.0; 50];
+    g.bench_function("ensemble_50_members_201x201_2_threads", |bch| {
+        bch.iter(|| {
+            two.install(|| {
+                let cur = ensemble::member_currents(&refs, &graph, &levels).unwrap();
+                let mut vmax = vec![0.0f64; levels.len()];
+                for c in &cur {
+                    for (a, b) in vmax.iter_mut().zip(&c.max_speed_mps) {
+                        *a = a.max(*b);
+                    }
+                }
+                let t = CostTable::new(
+                    &ecm,
+                    &m.cond,
+                    &m.bounds,
+                    false,
+                    RouteObjective::Energy,
+                    &st.table_grid,
+                    &vmax,
+                    st.table_step_mps,
+                );
+                let costs: Vec<TableCost> = cur
+                    .iter()
+                    .map(|c| TableCost {
+                        table: &t,
+                        currents: c,
+                    })
+                    .collect();
+                let obj = ensemble::MemberObjective::new(w.clone(), Robust::Mean, 0.9);
+                ensemble::search_members(&graph, &costs, &obj, s, t_goal, 0.0, true)
+                    .unwrap()
+                    .score
+            })
+        })
     });
     g.finish();
 }

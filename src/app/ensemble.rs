@@ -10,7 +10,9 @@
 use super::{AppError, LoadedMission};
 use crate::model::AnyCycleModel;
 use crate::plan::doc::ensemble::{EnsembleDoc, ensemble_doc};
-use crate::plan::ensemble::{Spread, TIGHTEN, choose, spreads, tightened};
+use crate::plan::ensemble::{Spread, TIGHTEN, choose, meets, spreads, tightened};
+use crate::plan::route::ensemble::{Members, route_mission_members};
+use crate::plan::route::{RouteProblem, RouteSettings, RoutedMission, route_mission};
 use crate::plan::{Mission, Plan, PlanStatus, SearchSettings, plan_mission};
 
 /// A candidate: what it is (for plan.json), its plan, and what the caller
@@ -144,51 +146,104 @@ pub fn with_loader_warnings(loaded: &LoadedMission, plan: &mut Plan) {
     plan.warnings.splice(0..0, loaded.warnings.iter().cloned());
 }
 
-/// `route` against an ensemble: the mean field's route `mean` (first),
-/// the straight legs, and each member's own route (searched and planned
-/// in that member), each also with its budget tightened by each of
-/// [`TIGHTEN`] when the plan allocates a deadline or battery. Every plan
-/// but the mean route's gets the loader's and the routing's warnings.
+/// The route searched against every member (`plan::route::ensemble`: one
+/// lattice, each member on its own clock, ordered by the mission's robust
+/// statistic), its legs made and its plan allocated in the mean field as
+/// a single-source route's are; `None` when the members cut the goal off.
+pub fn members_route(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    st: &RouteSettings,
+    free: bool,
+) -> Result<Option<Candidate<RoutedMission>>, AppError> {
+    let Some(ens) = &loaded.ensemble else {
+        return Ok(None);
+    };
+    let ms = Members {
+        fields: ens.missions.iter().map(|m| &*m.ocean).collect(),
+        weights: ens.members.members().iter().map(|m| m.weight).collect(),
+        robust: ens.goal.robust,
+        alpha: ens.goal.alpha,
+        p_arrive_min: ens.goal.p_arrive_min,
+    };
+    let problem = RouteProblem::of_mission(model, &loaded.mission);
+    let Ok((r, _)) = route_mission_members(&problem, &ms, free, st) else {
+        return Ok(None);
+    };
+    let plan = super::route::plan_of(model, loaded, &r, st)?;
+    Ok(Some(Candidate {
+        label: "the route searched against the members".into(),
+        plan,
+        extra: r,
+    }))
+}
+
+/// `c` and, when the plan allocates a deadline or battery, it again with
+/// the budget tightened by each of [`TIGHTEN`].
+fn with_tightened(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    st: &RouteSettings,
+    c: Candidate<RoutedMission>,
+) -> Result<Vec<Candidate<RoutedMission>>, AppError> {
+    let mut extra = Vec::new();
+    if super::route::allocates(loaded, st) {
+        for &f in TIGHTEN {
+            if let Some(p) = plan_tightened(model, &c.extra.mission, f)? {
+                extra.push(Candidate {
+                    label: tightened_label(&c.label, &c.extra.mission, f),
+                    plan: p,
+                    extra: c.extra.clone(),
+                });
+            }
+        }
+    }
+    let mut out = vec![c];
+    out.extend(extra);
+    Ok(out)
+}
+
+/// `route` against an ensemble: the mean field's route `mean` (first, the
+/// comparison), the route searched against the members, the straight
+/// legs, each also with its budget tightened by each of [`TIGHTEN`] when
+/// the plan allocates a deadline or battery; and only when no variant of
+/// the members' route meets the goal's chance constraints, each member's
+/// own route (searched and planned in that member) and its variants. Every
+/// plan but the mean route's gets the loader's and the routing's warnings.
 pub fn route_candidates(
     model: &AnyCycleModel,
     loaded: &LoadedMission,
-    st: &crate::plan::route::RouteSettings,
+    st: &RouteSettings,
     free: bool,
-    mean: Candidate<crate::plan::route::RoutedMission>,
-    straight: Candidate<crate::plan::route::RoutedMission>,
-) -> Result<Vec<Candidate<crate::plan::route::RoutedMission>>, AppError> {
-    use crate::plan::route::{RouteProblem, route_mission};
-    let mut paths = vec![mean, straight];
-    if let Some(ens) = &loaded.ensemble {
+    mean: Candidate<RoutedMission>,
+    straight: Candidate<RoutedMission>,
+) -> Result<Vec<Candidate<RoutedMission>>, AppError> {
+    let mut out = with_tightened(model, loaded, st, mean)?;
+    let mut met = false;
+    if let Some(c) = members_route(model, loaded, st, free)? {
+        let lattice = with_tightened(model, loaded, st, c)?;
+        if let Some(ens) = &loaded.ensemble {
+            let plans: Vec<&Plan> = lattice.iter().map(|c| &c.plan).collect();
+            let s = spreads(model, &plans, &loaded.mission.cond, &ens.members, &ens.goal);
+            met = s.iter().any(|s| meets(s, &ens.goal));
+        }
+        out.extend(lattice);
+    }
+    out.extend(with_tightened(model, loaded, st, straight)?);
+    if let Some(ens) = loaded.ensemble.as_ref().filter(|_| !met) {
         for (m, name) in ens.missions.iter().zip(ens.names()) {
             // A member with no route offers no candidate.
             let Ok(r) = route_mission(&RouteProblem::of_mission(model, m), free, st) else {
                 continue;
             };
             let plan = super::route::plan_of(model, loaded, &r, st)?;
-            paths.push(Candidate {
+            let c = Candidate {
                 label: own_label(&name, "route"),
                 plan,
                 extra: r,
-            });
+            };
+            out.extend(with_tightened(model, loaded, st, c)?);
         }
-    }
-    let mut out = Vec::new();
-    for c in paths {
-        let mut extra = Vec::new();
-        if super::route::allocates(loaded, st) {
-            for &f in TIGHTEN {
-                if let Some(p) = plan_tightened(model, &c.extra.mission, f)? {
-                    extra.push(Candidate {
-                        label: tightened_label(&c.label, &c.extra.mission, f),
-                        plan: p,
-                        extra: c.extra.clone(),
-                    });
-                }
-            }
-        }
-        out.push(c);
-        out.extend(extra);
     }
     for c in out.iter_mut().skip(1) {
         with_loader_warnings(loaded, &mut c.plan);

@@ -264,3 +264,190 @@ fn the_robust_route_arrives_in_90_percent_of_members_the_mean_fields_in_half() {
     assert_eq!(plan["current_source"]["names"][7], "jets-m7.nc");
     assert_eq!(plan["status"], "optimal");
 }
+
+/// The lattice search against members (plan::route::ensemble) on the
+/// synthetic fields of tests/glider/route.rs: one member is `search`
+/// exactly; `mean` equals the single-source A* on the members' weighted
+/// mean edge cost (steady fields, where the mean is additive); each
+/// member's figures are its own edges flown on its own clock; the same
+/// on 1 and 2 threads.
+mod lattice {
+    use super::super::route::{LENGTH_M, Setup, mission, settings, setup};
+    use glider_plan::plan::ensemble::Robust;
+    use glider_plan::plan::route::ensemble::{MemberObjective, search_members};
+    use glider_plan::plan::route::synthetic::{self, Synthetic};
+    use glider_plan::plan::route::*;
+
+    /// Each field's lattice set-up (the same lattice: the synthetic
+    /// fields share their grid).
+    fn setups(fields: &[Synthetic]) -> Vec<Setup> {
+        let m = mission(&fields[0], 1000.0);
+        let st = settings(5000.0);
+        fields
+            .iter()
+            .map(|f| setup(f, &m, &st, RouteObjective::Energy))
+            .collect()
+    }
+
+    fn costs(s: &[Setup]) -> Vec<TableCost<'_>> {
+        s.iter()
+            .map(|s| TableCost {
+                table: &s.table,
+                currents: &s.currents,
+            })
+            .collect()
+    }
+
+    /// The weighted mean of the members' edge costs, as one edge cost.
+    struct MeanCost<'a> {
+        members: Vec<TableCost<'a>>,
+        weights: Vec<f64>,
+    }
+
+    impl EdgeCost for MeanCost<'_> {
+        fn cost(&self, e: &EdgeQuery) -> Option<EdgeValue> {
+            let mut out = EdgeValue {
+                cost: 0.0,
+                energy_j: 0.0,
+                time_s: 0.0,
+                setting: None,
+            };
+            for (c, w) in self.members.iter().zip(&self.weights) {
+                let v = c.cost(e)?;
+                out.cost += w * v.cost;
+                out.energy_j += w * v.energy_j;
+                out.time_s += w * v.time_s;
+            }
+            Some(out)
+        }
+        fn lower_bound_per_m(&self) -> f64 {
+            self.members
+                .iter()
+                .map(|c| c.lower_bound_per_m())
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+
+    #[test]
+    fn one_member_is_the_single_source_search_exactly() {
+        for field in [
+            synthetic::drifting_eddy(LENGTH_M, 0.3, -20_000.0, 0.1, 6.0),
+            synthetic::eddy(LENGTH_M, 0.3, 0.0),
+        ] {
+            let s = setups(std::slice::from_ref(&field));
+            let c = costs(&s);
+            for astar in [true, false] {
+                let one = search(&s[0].graph, &c[0], s[0].start, s[0].goal, 3600.0, astar).unwrap();
+                let obj = MemberObjective::new(vec![1.0], Robust::Mean, 0.9);
+                let e =
+                    search_members(&s[0].graph, &c, &obj, s[0].start, s[0].goal, 3600.0, astar)
+                        .unwrap();
+                assert_eq!(e.nodes, one.nodes, "{}", field.name);
+                assert_eq!(e.score, one.cost);
+                assert_eq!(e.cost, [one.cost]);
+                assert_eq!(e.energy_j, [one.energy_j]);
+                assert_eq!(e.time_s, [one.time_s]);
+                assert_eq!(e.arrive_s, [one.arrive_s.clone()]);
+                assert_eq!(e.expanded, one.expanded);
+                assert!(e.nodes.len() > 10);
+            }
+        }
+    }
+
+    /// Five steady eddies, 12 km apart north to south, weights 1..5.
+    fn five_eddies() -> (Vec<Synthetic>, Vec<f64>) {
+        let fields = (0..5)
+            .map(|k| synthetic::eddy(LENGTH_M, 0.3, -24_000.0 + 12_000.0 * k as f64))
+            .collect();
+        let w: Vec<f64> = (1..=5).map(|k| k as f64 / 15.0).collect();
+        (fields, w)
+    }
+
+    #[test]
+    fn the_mean_is_a_search_on_the_mean_edge_cost_and_members_keep_their_own_figures() {
+        let (fields, w) = five_eddies();
+        let s = setups(&fields);
+        let c = costs(&s);
+        let g = &s[0].graph;
+        let obj = MemberObjective::new(w.clone(), Robust::Mean, 0.9);
+        let e = search_members(g, &c, &obj, s[0].start, s[0].goal, 0.0, true).unwrap();
+        let mean = MeanCost {
+            members: costs(&s),
+            weights: w.clone(),
+        };
+        let one = search(g, &mean, s[0].start, s[0].goal, 0.0, true).unwrap();
+        // Exact: the same least cost (the sums in another order).
+        assert!(
+            (e.score - one.cost).abs() <= 1e-12 * one.cost,
+            "{} vs {}",
+            e.score,
+            one.cost
+        );
+        let wsum: f64 = e.cost.iter().zip(&w).map(|(c, w)| c * w).sum();
+        assert!((wsum - e.score).abs() <= 1e-12 * e.score);
+        // Each member's figures are the path's edges flown in that member
+        // alone, on its own clock.
+        let lat = &g.lattice;
+        for (m, cm) in c.iter().enumerate() {
+            let (mut t, mut energy) = (0.0, 0.0);
+            for (k, p) in e.nodes.windows(2).enumerate() {
+                assert_eq!(t, e.arrive_s[m][k]);
+                let mv = (0..lat.moves.len())
+                    .find(|&mv| lat.neighbour(p[0], mv) == Some(p[1]))
+                    .unwrap();
+                let (length_m, bearing_rad) = g.edge_geometry(p[0], mv);
+                let v = cm
+                    .cost(&EdgeQuery {
+                        from: p[0],
+                        to: p[1],
+                        from_pos: lat.position(p[0]),
+                        to_pos: lat.position(p[1]),
+                        length_m,
+                        bearing_rad,
+                        depth_cap_m: g.edge_cap_m(p[0], mv).unwrap(),
+                        depart_s: t,
+                    })
+                    .unwrap();
+                t += v.time_s;
+                energy += v.energy_j;
+            }
+            assert_eq!(e.time_s[m], t);
+            assert_eq!(e.energy_j[m], energy);
+        }
+        // The members disagree: the path is not the heaviest member's own.
+        let own = search(g, &c[4], s[0].start, s[0].goal, 0.0, true).unwrap();
+        assert_ne!(own.nodes, e.nodes);
+        // The worst member's cost under `worst` is at most under `mean`.
+        let worst = MemberObjective::new(w, Robust::Worst, 0.9);
+        let ew = search_members(g, &c, &worst, s[0].start, s[0].goal, 0.0, true).unwrap();
+        let max = |v: &[f64]| v.iter().copied().fold(f64::MIN, f64::max);
+        assert_eq!(ew.score, max(&ew.cost));
+        assert!(ew.score <= max(&e.cost) * (1.0 + 1e-12));
+    }
+
+    #[test]
+    fn the_search_against_members_is_the_same_on_1_and_2_threads() {
+        let fields: Vec<Synthetic> = (0..5)
+            .map(|k| {
+                synthetic::drifting_eddy(LENGTH_M, 0.3, -20_000.0 + 5000.0 * k as f64, 0.1, 6.0)
+            })
+            .collect();
+        let s = setups(&fields);
+        let w = vec![0.2; 5];
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let c = costs(&s);
+                let obj = MemberObjective::new(w.clone(), Robust::P90, 0.9);
+                search_members(&s[0].graph, &c, &obj, s[0].start, s[0].goal, 0.0, true).unwrap()
+            })
+        };
+        let (a, b) = (run(1), run(2));
+        assert_eq!(a, b);
+        assert_eq!(a.cost.len(), 5);
+        assert!(a.score.is_finite() && a.nodes.len() > 10);
+    }
+}

@@ -136,6 +136,35 @@ impl CostTable {
         max_speed_mps: &[f64],
         step_mps: f64,
     ) -> Self {
+        Self::priced(
+            model,
+            cond,
+            bounds,
+            symmetric,
+            objective,
+            grid,
+            max_speed_mps,
+            step_mps,
+            0.0,
+        )
+    }
+
+    /// [`Self::new`] with a price of time `price_w` (W) on the energy
+    /// objective: each entry minimises energy + `price_w` x time (the
+    /// entry's objective column is that sum); ignored for the time
+    /// objective. The ensemble route prices time to meet a deadline.
+    #[allow(clippy::too_many_arguments)]
+    pub fn priced<M: CycleModel + ?Sized>(
+        model: &M,
+        cond: &CycleConditions,
+        bounds: &SearchBounds,
+        symmetric: bool,
+        objective: RouteObjective,
+        grid: &SearchSettings,
+        max_speed_mps: &[f64],
+        step_mps: f64,
+        price_w: f64,
+    ) -> Self {
         let ecm = model.ecm();
         let depths_m = depth_levels(bounds, grid);
         let options = OptionGrid::new(ecm, bounds, grid, cond.current_down_mps);
@@ -145,9 +174,9 @@ impl CostTable {
             RouteObjective::Energy => (
                 PairCost::Energy {
                     control_w: power.control_power_w,
-                    price_w: 0.0,
+                    price_w,
                 },
-                c0_energy,
+                c0_energy + price_w * cond.t_add_s,
             ),
             RouteObjective::Time => (PairCost::Time, cond.t_add_s),
         };

@@ -22,6 +22,7 @@
 
 pub mod compare;
 pub mod cost;
+pub mod ensemble;
 pub mod field;
 pub mod isochrone;
 pub mod lattice;
@@ -246,24 +247,37 @@ pub fn default_resolution_m<F: RouteField + ?Sized>(
     .max(10.0)
 }
 
-/// Routes from `from` to `to` (waypoint indices `ids` for messages),
-/// leaving at `t0_s`, dives capped at `cap_m`.
-pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
-    p: &RouteProblem<'_, M, F>,
+/// A lattice laid between two waypoints, its walls made: the graph, the
+/// start and goal nodes, the search box with its dives capped, the node
+/// spacing along the two axes (m, at the route's mid latitude).
+pub(crate) struct Laid {
+    pub(crate) graph: RouteGraph,
+    pub(crate) start: usize,
+    pub(crate) goal: usize,
+    pub(crate) bounds: crate::plan::SearchBounds,
+    pub(crate) spacing_m: (f64, f64),
+}
+
+/// Lays the lattice from `from` to `to` over `field` (its spacing and
+/// extent) with the water depth `depth_at` gives per node (`None`: no
+/// water), dives capped at `cap_m`; refuses a waypoint on land.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn lay<F: RouteField + ?Sized>(
+    field: &F,
+    depth_at: &(dyn Fn(&Position) -> Option<f64> + Sync),
+    m: &Mission,
     from: Position,
     to: Position,
     ids: (usize, usize),
     cap_m: f64,
-    t0_s: f64,
     st: &RouteSettings,
-) -> Result<RoutedPair, RouteError> {
-    let m = p.mission;
+) -> Result<Laid, RouteError> {
     let (dist, _) = length_and_bearing(&from, &to);
     let res = st
         .resolution_m
-        .unwrap_or_else(|| default_resolution_m(p.field, &from, dist));
+        .unwrap_or_else(|| default_resolution_m(field, &from, dist));
     let margin = st.margin_m.unwrap_or(MARGIN_FRACTION * dist);
-    let lattice = Lattice::between(&from, &to, res, margin, st.headings, p.field.extent())?;
+    let lattice = Lattice::between(&from, &to, res, margin, st.headings, field.extent())?;
     let mut bounds = m.bounds;
     bounds.depth_m.1 = bounds.depth_m.1.min(cap_m);
     let no_route = |reason: String| RouteError::NoRoute {
@@ -279,12 +293,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     }
     let depth: Vec<Option<f64>> = (0..lattice.len())
         .into_par_iter()
-        .map(|n| {
-            let pos = lattice.position(n);
-            p.field
-                .local(&pos)
-                .map(|_| p.field.water_depth_m(&pos).unwrap_or(f64::INFINITY))
-        })
+        .map(|n| depth_at(&lattice.position(n)))
         .collect();
     let spacing_m = {
         let a = lattice.position(0);
@@ -310,6 +319,45 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             )));
         }
     }
+    Ok(Laid {
+        graph,
+        start: s,
+        goal: g,
+        bounds,
+        spacing_m,
+    })
+}
+
+/// Routes from `from` to `to` (waypoint indices `ids` for messages),
+/// leaving at `t0_s`, dives capped at `cap_m`.
+pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
+    p: &RouteProblem<'_, M, F>,
+    from: Position,
+    to: Position,
+    ids: (usize, usize),
+    cap_m: f64,
+    t0_s: f64,
+    st: &RouteSettings,
+) -> Result<RoutedPair, RouteError> {
+    let m = p.mission;
+    let depth_at = |pos: &Position| {
+        p.field
+            .local(pos)
+            .map(|_| p.field.water_depth_m(pos).unwrap_or(f64::INFINITY))
+    };
+    let Laid {
+        graph,
+        start: s,
+        goal: g,
+        bounds,
+        spacing_m,
+    } = lay(p.field, &depth_at, m, from, to, ids, cap_m, st)?;
+    let lat = &graph.lattice;
+    let no_route = |reason: String| RouteError::NoRoute {
+        from: ids.0,
+        to: ids.1,
+        reason,
+    };
     let depths = depth_levels(&bounds, &st.table_grid);
     let currents = NodeCurrents::new(p.field, lat, &graph.water, &depths)?;
     let table = CostTable::new(
@@ -433,6 +481,23 @@ pub fn route_mission<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     free: bool,
     st: &RouteSettings,
 ) -> Result<RoutedMission, RouteError> {
+    route_mission_by(p, free, st, &|from, to, ids, cap, t| {
+        route_between(p, from, to, ids, cap, t, st)
+    })
+}
+
+/// One pair's router: (from, to, waypoint ids, depth cap m, departure s).
+pub type PairRouter<'r> =
+    dyn Fn(Position, Position, (usize, usize), f64, f64) -> Result<RoutedPair, RouteError> + 'r;
+
+/// [`route_mission`] with each pair routed by `pair` (the single-source
+/// search, or the ensemble's); the legs are made and flown in `p`'s field.
+pub fn route_mission_by<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
+    p: &RouteProblem<'_, M, F>,
+    free: bool,
+    st: &RouteSettings,
+    pair: &PairRouter<'_>,
+) -> Result<RoutedMission, RouteError> {
     let m = p.mission;
     let (Some(first), Some(last)) = (m.legs.first(), m.legs.last()) else {
         return Err(RouteError::Lattice("the mission has no legs".into()));
@@ -471,7 +536,7 @@ pub fn route_mission<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     let mut waypoint_of = vec![Some(0)];
     let (mut settings, mut depart_s) = (Vec::new(), Vec::new());
     for (from, to, ids, cap) in pairs {
-        let r = route_between(p, from, to, ids, cap, t, st)?;
+        let r = pair(from, to, ids, cap, t)?;
         let w = &r.route.waypoints;
         for k in 0..w.len() - 1 {
             let leg = real

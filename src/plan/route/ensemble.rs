@@ -1,0 +1,541 @@
+//! The route searched against every member of an ensemble (issue 24): one
+//! lattice, one [`NodeCurrents`] per member on it, and a label per node
+//! that carries, per member, the accumulated cost, energy and arrival
+//! time — each member on its own clock (an edge is costed in member m at
+//! member m's arrival at the edge's start). Labels are ordered by the
+//! mission's robust statistic of the members' partial costs.
+//!
+//! Exactness. With `mean` the statistic is the weighted sum of the
+//! members' costs, which is additive along the path: the search is the
+//! single-source A* on that sum (exact in a steady field, with the same
+//! caveats as [`search`](super::search()) for a changing one), and the
+//! heuristic `lambda * distance` stays admissible and consistent because
+//! every member's edge costs at least lambda per metre and the weights sum
+//! to 1. With `p90`, `cvar` and `worst` the statistic of sums is not a sum
+//! of statistics: keeping one label per node (the least statistic of the
+//! partial costs) is a label-setting heuristic, not an optimum (a label
+//! with a worse statistic now could end better). The heuristic is still a
+//! lower bound: those statistics shift by h when every member's cost
+//! does. Each member flies each edge at its own best setting (the cost
+//! table's), a relaxation of the plan, which sends one setting per leg to
+//! every member; the plan made of the route is flown in every member
+//! afterwards (`plan::ensemble::spreads`).
+//!
+//! Deadline and `p_arrive_min` (the energy objective): a member's partial
+//! cost is energy + `price` x time + [`LATE_PRICE_W`] x (time past the
+//! deadline), and the search is repeated at a ladder of prices of time
+//! ([`PRICES_W`], from 0) until the weighted share of members whose label
+//! arrives within the deadline reaches `p_arrive_min` (the least price
+//! meeting it, as the single-source allocation finds the least price of
+//! time meeting a deadline). Without `p_arrive_min` the route is searched
+//! on energy alone and the deadline allocated afterwards, as the
+//! single-source route does.
+
+use std::cell::RefCell;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use rayon::prelude::*;
+
+use super::cost::{CostTable, EdgeCost, EdgeQuery, EdgeValue, LegCost, RouteObjective, TableCost};
+use super::field::{NodeCurrents, RouteField};
+use super::lattice::RouteGraph;
+use super::smooth::smooth;
+use super::{
+    Laid, RouteError, RouteProblem, RouteSettings, RouteStats, RoutedMission, RoutedPair, lay,
+    route_mission_by,
+};
+use crate::model::CycleModel;
+use crate::plan::Objective;
+use crate::plan::ensemble::{BUDGET_SLACK, Robust, weighted_cvar, weighted_quantile};
+use crate::plan::geometry::{Position, length_and_bearing};
+use crate::plan::search::depth_levels;
+
+/// The price of a second past the deadline in one member, W: an hour late
+/// costs 3.6 MJ, more than a glider's whole transect, so the search avoids
+/// late members before it saves energy.
+pub const LATE_PRICE_W: f64 = 1e3;
+
+/// The prices of time (W) the search tries, in order, with a deadline and
+/// `p_arrive_min`.
+pub const PRICES_W: &[f64] = &[0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0];
+
+/// Most memory the members' node currents may take together, bytes.
+pub const MAX_MEMBER_CURRENT_BYTES: usize = 4 << 30;
+
+/// Members at and above which a node's edges are costed in parallel.
+const PARALLEL_MEMBERS: usize = 4;
+
+/// What the search minimises over the members.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemberObjective {
+    /// The members' weights (sum 1), in member order.
+    pub weights: Vec<f64>,
+    /// The statistic of the members' partial costs.
+    pub robust: Robust,
+    /// CVaR level.
+    pub alpha: f64,
+    /// Deadline, s since 1970 (as the labels' times); `None`: no penalty.
+    pub deadline_s: Option<f64>,
+    /// Price of a second past the deadline per member, W.
+    pub late_price_w: f64,
+}
+
+impl MemberObjective {
+    /// The plain statistic (no deadline) of `weights`.
+    pub fn new(weights: Vec<f64>, robust: Robust, alpha: f64) -> Self {
+        MemberObjective {
+            weights,
+            robust,
+            alpha,
+            deadline_s: None,
+            late_price_w: 0.0,
+        }
+    }
+
+    /// Member m's partial cost: its cost plus the price of its lateness.
+    #[inline]
+    fn partial(&self, cost: f64, arrive_s: f64) -> f64 {
+        match self.deadline_s {
+            Some(d) if arrive_s > d => cost + self.late_price_w * (arrive_s - d),
+            _ => cost,
+        }
+    }
+
+    /// The statistic of the members' partial costs.
+    pub fn score(&self, partial: &[f64]) -> f64 {
+        let w = &self.weights;
+        match self.robust {
+            Robust::Mean => partial.iter().zip(w).map(|(c, w)| w * c).sum(),
+            Robust::Worst => partial.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            Robust::P90 | Robust::Cvar => {
+                let v: Vec<Option<f64>> = partial.iter().map(|&c| Some(c)).collect();
+                if self.robust == Robust::P90 {
+                    weighted_quantile(w, &v, 0.9).unwrap_or(f64::INFINITY)
+                } else {
+                    weighted_cvar(w, &v, self.alpha)
+                }
+            }
+        }
+    }
+}
+
+/// A path found against the members.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MembersPath {
+    /// Node ids from start to goal.
+    pub nodes: Vec<usize>,
+    /// The statistic of the members' partial costs at the goal.
+    pub score: f64,
+    /// Per member: cost under its edge cost (J or s; with a price of time
+    /// energy + price x time).
+    pub cost: Vec<f64>,
+    /// Per member: energy, J.
+    pub energy_j: Vec<f64>,
+    /// Per member: time, s.
+    pub time_s: Vec<f64>,
+    /// Per member: arrival at each node of the path, s.
+    pub arrive_s: Vec<Vec<f64>>,
+    /// Nodes expanded.
+    pub expanded: usize,
+    /// Member edge costs evaluated (edges x members).
+    pub edges_costed: usize,
+    /// The A* heuristic's cost per metre (0: Dijkstra).
+    pub lower_bound_per_m: f64,
+}
+
+/// A heap entry (min on f, then node id: a fixed order on ties).
+#[derive(PartialEq)]
+struct Open {
+    f: f64,
+    node: usize,
+}
+impl Eq for Open {}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.f.total_cmp(&self.f).then_with(|| o.node.cmp(&self.node))
+    }
+}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// Time-dependent label-setting A* (or Dijkstra) from `start` (every
+/// member leaving at `t0_s`) to `goal` against the members' edge costs
+/// `costs` (member order): see the module's notes. An edge is taken only
+/// if every member can fly it. Members' edge costs run in parallel for
+/// four members or more, collected in member order (the same answer for
+/// any thread count). With one member of weight 1 and `mean` it is
+/// [`search`](super::search()) exactly. `None` when the goal is cut off.
+// Long because: the A* loop with its per-member relaxation reads best whole.
+pub fn search_members<C: EdgeCost>(
+    g: &RouteGraph,
+    costs: &[C],
+    obj: &MemberObjective,
+    start: usize,
+    goal: usize,
+    t0_s: f64,
+    astar: bool,
+) -> Option<MembersPath> {
+    let lat = &g.lattice;
+    let (n, k) = (lat.len(), costs.len());
+    if k == 0 || obj.weights.len() != k {
+        return None;
+    }
+    let lambda = if astar {
+        costs
+            .iter()
+            .map(|c| c.lower_bound_per_m())
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0)
+    } else {
+        0.0
+    };
+    let goal_pos = lat.position(goal);
+    let h = |v: usize| {
+        if lambda > 0.0 {
+            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
+        } else {
+            0.0
+        }
+    };
+    let mut score = vec![f64::INFINITY; n];
+    let mut cost = vec![0.0f64; n * k];
+    let mut energy = vec![0.0f64; n * k];
+    let mut arrive = vec![f64::NAN; n * k];
+    let mut parent = vec![usize::MAX; n];
+    let mut closed = vec![false; n];
+    let (mut expanded, mut edges_costed) = (0usize, 0usize);
+    let mut heap = BinaryHeap::new();
+    score[start] = 0.0;
+    arrive[start * k..(start + 1) * k].fill(t0_s);
+    heap.push(Open {
+        f: h(start),
+        node: start,
+    });
+    let mut partial = vec![0.0f64; k];
+    while let Some(Open { node, .. }) = heap.pop() {
+        if closed[node] {
+            continue;
+        }
+        closed[node] = true;
+        expanded += 1;
+        if node == goal {
+            break;
+        }
+        let from_pos = lat.position(node);
+        let edges: Vec<(usize, EdgeQuery)> = (0..lat.moves.len())
+            .filter_map(|m| {
+                let cap = g.edge_cap_m(node, m)?;
+                let nb = lat.neighbour(node, m)?;
+                if closed[nb] {
+                    return None;
+                }
+                let (length_m, bearing_rad) = g.edge_geometry(node, m);
+                Some((
+                    nb,
+                    EdgeQuery {
+                        from: node,
+                        to: nb,
+                        from_pos,
+                        to_pos: lat.position(nb),
+                        length_m,
+                        bearing_rad,
+                        depth_cap_m: cap,
+                        depart_s: t0_s,
+                    },
+                ))
+            })
+            .collect();
+        edges_costed += edges.len() * k;
+        let at: Vec<f64> = arrive[node * k..(node + 1) * k].to_vec();
+        let eval = |(_, q): &(usize, EdgeQuery)| -> Option<Vec<EdgeValue>> {
+            (0..k)
+                .map(|m| {
+                    let q = EdgeQuery {
+                        depart_s: at[m],
+                        ..*q
+                    };
+                    costs[m].cost(&q)
+                })
+                .collect()
+        };
+        let vals: Vec<Option<Vec<EdgeValue>>> = if k >= PARALLEL_MEMBERS {
+            edges.par_iter().map(eval).collect()
+        } else {
+            edges.iter().map(eval).collect()
+        };
+        for ((nb, _), v) in edges.iter().zip(vals) {
+            let Some(v) = v else { continue };
+            let (nb, base) = (*nb, node * k);
+            for m in 0..k {
+                partial[m] = obj.partial(cost[base + m] + v[m].cost, at[m] + v[m].time_s);
+            }
+            let ng = obj.score(&partial);
+            if ng < score[nb] {
+                score[nb] = ng;
+                for m in 0..k {
+                    cost[nb * k + m] = cost[base + m] + v[m].cost;
+                    energy[nb * k + m] = energy[base + m] + v[m].energy_j;
+                    arrive[nb * k + m] = at[m] + v[m].time_s;
+                }
+                parent[nb] = node;
+                heap.push(Open {
+                    f: ng + h(nb),
+                    node: nb,
+                });
+            }
+        }
+    }
+    if !score[goal].is_finite() {
+        return None;
+    }
+    let mut nodes = vec![goal];
+    while let Some(&last) = nodes.last() {
+        let p = parent[last];
+        if p == usize::MAX {
+            break;
+        }
+        nodes.push(p);
+    }
+    nodes.reverse();
+    let member = |v: &[f64], m: usize| v[goal * k + m];
+    Some(MembersPath {
+        score: score[goal],
+        cost: (0..k).map(|m| member(&cost, m)).collect(),
+        energy_j: (0..k).map(|m| member(&energy, m)).collect(),
+        time_s: (0..k).map(|m| member(&arrive, m) - t0_s).collect(),
+        arrive_s: (0..k)
+            .map(|m| nodes.iter().map(|&v| arrive[v * k + m]).collect())
+            .collect(),
+        nodes,
+        expanded,
+        edges_costed,
+        lower_bound_per_m: lambda,
+    })
+}
+
+/// An ensemble's members as the route search asks them.
+#[derive(Debug, Clone)]
+pub struct Members<'a, F: RouteField + ?Sized> {
+    /// Each member's water, in member order.
+    pub fields: Vec<&'a F>,
+    /// The members' weights (sum 1).
+    pub weights: Vec<f64>,
+    /// The statistic minimised.
+    pub robust: Robust,
+    /// CVaR level.
+    pub alpha: f64,
+    /// Least weighted share of members arriving within the deadline.
+    pub p_arrive_min: Option<f64>,
+}
+
+/// What the search against the members found for one pair of waypoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MembersSearch {
+    /// The lattice path and the members' figures along it.
+    pub path: MembersPath,
+    /// The price of time the path was searched at, W.
+    pub price_w: f64,
+    /// Weighted share of members whose label arrives within the deadline
+    /// (1 without one).
+    pub p_arrive: f64,
+    /// Searches run (prices tried).
+    pub searches: usize,
+}
+
+/// The members' node currents on one lattice, refused past
+/// [`MAX_MEMBER_CURRENT_BYTES`] before any is sampled.
+pub fn member_currents<F: RouteField + ?Sized>(
+    fields: &[&F],
+    graph: &RouteGraph,
+    depths_m: &[f64],
+) -> Result<Vec<NodeCurrents>, RouteError> {
+    let steps: usize = fields
+        .iter()
+        .map(|f| f.time_steps_s().len().max(1))
+        .sum();
+    let bytes = steps * graph.lattice.len() * depths_m.len() * 8;
+    if bytes > MAX_MEMBER_CURRENT_BYTES {
+        return Err(RouteError::Lattice(format!(
+            "the currents of {} members at {} nodes x {} depths need {} MB (limit {} MB); use a coarser resolution or fewer members",
+            fields.len(),
+            graph.lattice.len(),
+            depths_m.len(),
+            bytes >> 20,
+            MAX_MEMBER_CURRENT_BYTES >> 20
+        )));
+    }
+    fields
+        .iter()
+        .map(|f| NodeCurrents::new(*f, &graph.lattice, &graph.water, depths_m))
+        .collect()
+}
+
+/// Routes from `from` to `to` against the members (`p`'s field, the mean
+/// field, lays the lattice's extent and spacing and smooths the path; a
+/// node is water where every member has water, its depth the shallowest
+/// member's), every member leaving at `t0_s`, dives capped at `cap_m`,
+/// with the mission's deadline `deadline_s` (s since 1970) if it has one.
+#[allow(clippy::too_many_arguments)]
+pub fn route_between_members<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
+    p: &RouteProblem<'_, M, F>,
+    ms: &Members<'_, F>,
+    from: Position,
+    to: Position,
+    ids: (usize, usize),
+    cap_m: f64,
+    t0_s: f64,
+    st: &RouteSettings,
+) -> Result<(RoutedPair, MembersSearch), RouteError> {
+    let m = p.mission;
+    let depth_at = |pos: &Position| {
+        ms.fields.iter().try_fold(f64::INFINITY, |d, f| {
+            f.local(pos)?;
+            Some(d.min(f.water_depth_m(pos).unwrap_or(f64::INFINITY)))
+        })
+    };
+    let Laid {
+        graph,
+        start,
+        goal,
+        bounds,
+        spacing_m,
+    } = lay(p.field, &depth_at, m, from, to, ids, cap_m, st)?;
+    let no_route = |reason: String| RouteError::NoRoute {
+        from: ids.0,
+        to: ids.1,
+        reason,
+    };
+    let depths = depth_levels(&bounds, &st.table_grid);
+    let currents = member_currents(&ms.fields, &graph, &depths)?;
+    let mut max_speed = vec![0.0f64; depths.len()];
+    for c in &currents {
+        for (a, b) in max_speed.iter_mut().zip(&c.max_speed_mps) {
+            *a = a.max(*b);
+        }
+    }
+    let deadline = match m.objective {
+        Objective::EnergyWithDeadline(d) => Some(m.start_s.unwrap_or(0.0) + d),
+        _ => None,
+    };
+    let priced = st.objective == RouteObjective::Energy && ms.p_arrive_min.is_some();
+    let (deadline, prices) = match deadline {
+        Some(d) if priced => (Some(d), PRICES_W),
+        _ => (None, &PRICES_W[..1]),
+    };
+    let obj = MemberObjective {
+        deadline_s: deadline,
+        late_price_w: LATE_PRICE_W,
+        ..MemberObjective::new(ms.weights.clone(), ms.robust, ms.alpha)
+    };
+    let need = ms.p_arrive_min.unwrap_or(0.0);
+    let mut found: Option<MembersSearch> = None;
+    for (i, &price) in prices.iter().enumerate() {
+        let table = CostTable::priced(
+            p.model,
+            &m.cond,
+            &bounds,
+            m.symmetric,
+            st.objective,
+            &st.table_grid,
+            &max_speed,
+            st.table_step_mps,
+            price,
+        );
+        let costs: Vec<TableCost> = currents
+            .iter()
+            .map(|c| TableCost {
+                table: &table,
+                currents: c,
+            })
+            .collect();
+        let Some(path) = search_members(&graph, &costs, &obj, start, goal, t0_s, st.astar) else {
+            continue;
+        };
+        let p_arrive = deadline.map_or(1.0, |d| {
+            let slack = BUDGET_SLACK * (d - m.start_s.unwrap_or(0.0));
+            path.arrive_s
+                .iter()
+                .zip(&ms.weights)
+                .filter(|(a, _)| a.last().is_some_and(|&t| t <= d + slack))
+                .map(|(_, w)| w)
+                .sum()
+        });
+        let s = MembersSearch {
+            path,
+            price_w: price,
+            p_arrive,
+            searches: i + 1,
+        };
+        let met = p_arrive >= need - 1e-12;
+        if found.as_ref().is_none_or(|f| s.p_arrive > f.p_arrive) {
+            found = Some(s);
+        } else if let Some(f) = &mut found {
+            f.searches = i + 1;
+        }
+        if met {
+            break;
+        }
+    }
+    let found = found.ok_or_else(|| {
+        no_route("land, shallow water, no-go zones or currents stronger than the glider in some member cut the goal off".into())
+    })?;
+    let real = LegCost {
+        model: p.model,
+        field: p.field,
+        cond: m.cond,
+        bounds,
+        symmetric: m.symmetric,
+        objective: st.objective,
+        settings: st.leg_search,
+    };
+    let route = smooth(
+        &graph,
+        &found.path.nodes,
+        from,
+        to,
+        &real,
+        t0_s,
+        st.max_leg_m,
+    )
+    .map_err(no_route)?;
+    let lat = &graph.lattice;
+    let stats = RouteStats {
+        rows: lat.rows,
+        cols: lat.cols,
+        walls: graph.water.iter().filter(|w| !**w).count(),
+        spacing_m,
+        expanded: found.path.expanded,
+        edges_costed: found.path.edges_costed,
+        lattice_edges: found.path.nodes.len() - 1,
+        table_cost: found.path.score,
+        lattice_cost: route.lattice_cost,
+        route_cost: route.cost,
+        lower_bound_per_m: found.path.lower_bound_per_m,
+        smoothed: route.smoothed,
+    };
+    Ok((RoutedPair { route, stats }, found))
+}
+
+/// Routes a whole mission against the members (each pair as
+/// [`route_between_members`], every member leaving a pair when the
+/// smoothed route flown in `p`'s field arrives); the legs are made and
+/// flown in `p`'s field (the mean field) as [`route_mission`](super::route_mission)
+/// makes them. Also what each pair's search found.
+pub fn route_mission_members<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
+    p: &RouteProblem<'_, M, F>,
+    ms: &Members<'_, F>,
+    free: bool,
+    st: &RouteSettings,
+) -> Result<(RoutedMission, Vec<MembersSearch>), RouteError> {
+    let found = RefCell::new(Vec::new());
+    let r = route_mission_by(p, free, st, &|from, to, ids, cap, t| {
+        let (pair, s) = route_between_members(p, ms, from, to, ids, cap, t, st)?;
+        found.borrow_mut().push(s);
+        Ok(pair)
+    })?;
+    Ok((r, found.into_inner()))
+}
