@@ -1,11 +1,12 @@
 //! Planning against an ensemble's members (issue 24): candidate plans —
 //! the mean field's plan, the same with its deadline or battery
-//! tightened, and each member's own plan (for `route`: the straight legs
-//! and each member's own route too) — each flown in every member, and the
+//! tightened, and each member's own plan (for `route`: the route searched
+//! against every member by `plan::route::ensemble`, first choice, and the
+//! straight legs; the members' own routes only when no variant of the
+//! members' route meets the goal) — each flown in every member, and the
 //! one chosen whose members' costs are least by the mission's robust
-//! statistic among those meeting its chance constraints. This is a choice
-//! among candidates, not an optimum over all plans: docs/routing.md
-//! ("Ensembles") says what it is and is not.
+//! statistic among those meeting its chance constraints. docs/routing.md
+//! ("Ensembles") says what is exact and what is not.
 
 use super::{AppError, LoadedMission};
 use crate::model::AnyCycleModel;
