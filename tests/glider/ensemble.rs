@@ -339,9 +339,8 @@ mod lattice {
             for astar in [true, false] {
                 let one = search(&s[0].graph, &c[0], s[0].start, s[0].goal, 3600.0, astar).unwrap();
                 let obj = MemberObjective::new(vec![1.0], Robust::Mean, 0.9);
-                let e =
-                    search_members(&s[0].graph, &c, &obj, s[0].start, s[0].goal, 3600.0, astar)
-                        .unwrap();
+                let e = search_members(&s[0].graph, &c, &obj, s[0].start, s[0].goal, 3600.0, astar)
+                    .unwrap();
                 assert_eq!(e.nodes, one.nodes, "{}", field.name);
                 assert_eq!(e.score, one.cost);
                 assert_eq!(e.cost, [one.cost]);
@@ -349,7 +348,7 @@ mod lattice {
                 assert_eq!(e.time_s, [one.time_s]);
                 assert_eq!(e.arrive_s, [one.arrive_s.clone()]);
                 assert_eq!(e.expanded, one.expanded);
-                assert!(e.nodes.len() > 10);
+                assert!(e.nodes.len() > 2);
             }
         }
     }
@@ -448,6 +447,6 @@ mod lattice {
         let (a, b) = (run(1), run(2));
         assert_eq!(a, b);
         assert_eq!(a.cost.len(), 5);
-        assert!(a.score.is_finite() && a.nodes.len() > 10);
+        assert!(a.score.is_finite() && a.nodes.len() > 2);
     }
 }

@@ -353,10 +353,7 @@ pub fn member_currents<F: RouteField + ?Sized>(
     graph: &RouteGraph,
     depths_m: &[f64],
 ) -> Result<Vec<NodeCurrents>, RouteError> {
-    let steps: usize = fields
-        .iter()
-        .map(|f| f.time_steps_s().len().max(1))
-        .sum();
+    let steps: usize = fields.iter().map(|f| f.time_steps_s().len().max(1)).sum();
     let bytes = steps * graph.lattice.len() * depths_m.len() * 8;
     if bytes > MAX_MEMBER_CURRENT_BYTES {
         return Err(RouteError::Lattice(format!(
