@@ -142,28 +142,8 @@ fn bench(c: &mut Criterion) {
     let depth = (0..lat.len()).map(|_| Some(f64::INFINITY)).collect();
     let graph = RouteGraph::new(lat, depth, m.bounds.depth_m, 20.0);
     let levels: Vec<f64> = (0..16).map(|i| 50.0 + 950.0 * i as f64 / 15.0).collect();
-    let mut g = c.benchmark_group("route");
-    g.sample_size(10);
-    g.bench_function("node_currents_and_table_201x201_2_threads", |bch| {
-        bch.iter(|| {
-            two.install(|| {
-                let cur = NodeCurrents::new(&f, &graph.lattice, &graph.water, &levels).unwrap();
-                let t = CostTable::new(
-                    &ecm,
-                    &m.cond,
-                    &m.bounds,
-                    false,
-                    RouteObjective::Energy,
-                    &st.table_grid,
-                    &cur.max_speed_mps,
-                    st.table_step_mps,
-                );
-                t.min_per_m()
-            })
-        })
-    });
-    let cur = two.install(|| NodeCurrents::new(&f, &graph.lattice, &graph.water, &levels).unwrap());
-    let table = two.install(|| {
+    // The energy cost table for currents up to `vmax` per depth level.
+    let table_of = |vmax: &[f64]| {
         CostTable::new(
             &ecm,
             &m.cond,
@@ -171,10 +151,23 @@ fn bench(c: &mut Criterion) {
             false,
             RouteObjective::Energy,
             &st.table_grid,
-            &cur.max_speed_mps,
+            vmax,
             st.table_step_mps,
         )
+    };
+    let mut g = c.benchmark_group("route");
+    g.sample_size(10);
+    g.bench_function("node_currents_and_table_201x201_2_threads", |bch| {
+        bch.iter(|| {
+            two.install(|| {
+                let cur = NodeCurrents::new(&f, &graph.lattice, &graph.water, &levels).unwrap();
+                let t = table_of(&cur.max_speed_mps);
+                t.min_per_m()
+            })
+        })
     });
+    let cur = two.install(|| NodeCurrents::new(&f, &graph.lattice, &graph.water, &levels).unwrap());
+    let table = two.install(|| table_of(&cur.max_speed_mps));
     let cost = TableCost {
         table: &table,
         currents: &cur,
@@ -234,16 +227,7 @@ fn bench(c: &mut Criterion) {
                         *a = a.max(*b);
                     }
                 }
-                let t = CostTable::new(
-                    &ecm,
-                    &m.cond,
-                    &m.bounds,
-                    false,
-                    RouteObjective::Energy,
-                    &st.table_grid,
-                    &vmax,
-                    st.table_step_mps,
-                );
+                let t = table_of(&vmax);
                 let costs: Vec<TableCost> = cur
                     .iter()
                     .map(|c| TableCost {
