@@ -270,16 +270,16 @@ pub fn search_members<C: EdgeCost>(
         for ((nb, _), v) in edges.iter().zip(vals) {
             let Some(v) = v else { continue };
             let (nb, base) = (*nb, node * k);
-            for m in 0..k {
-                partial[m] = obj.partial(cost[base + m] + v[m].cost, at[m] + v[m].time_s);
+            for (m, (p, vm)) in partial.iter_mut().zip(&v).enumerate() {
+                *p = obj.partial(cost[base + m] + vm.cost, at[m] + vm.time_s);
             }
             let ng = obj.score(&partial);
             if ng < score[nb] {
                 score[nb] = ng;
-                for m in 0..k {
-                    cost[nb * k + m] = cost[base + m] + v[m].cost;
-                    energy[nb * k + m] = energy[base + m] + v[m].energy_j;
-                    arrive[nb * k + m] = at[m] + v[m].time_s;
+                for (m, vm) in v.iter().enumerate() {
+                    cost[nb * k + m] = cost[base + m] + vm.cost;
+                    energy[nb * k + m] = energy[base + m] + vm.energy_j;
+                    arrive[nb * k + m] = at[m] + vm.time_s;
                 }
                 parent[nb] = node;
                 heap.push(Open {
