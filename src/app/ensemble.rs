@@ -498,3 +498,37 @@ pub fn member_route_group(
     };
     route_group(model, loaded, st, base, true)
 }
+
+/// The route searched against every member (`plan::route::ensemble`: one
+/// lattice, each member on its own clock, ordered by the mission's robust
+/// statistic), its legs made and its plan allocated in the mean field as
+/// a single-source route's are; `None` when the members cut the goal off.
+pub fn members_route(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    st: &RouteSettings,
+    free: bool,
+) -> Result<Option<Candidate<RoutedMission>>, AppError> {
+    use crate::plan::route::RouteProblem;
+    use crate::plan::route::ensemble::{Members, route_mission_members};
+    let Some(ens) = &loaded.ensemble else {
+        return Ok(None);
+    };
+    let ms = Members {
+        fields: ens.missions.iter().map(|m| &*m.ocean).collect(),
+        weights: ens.members.members().iter().map(|m| m.weight).collect(),
+        robust: ens.goal.robust,
+        alpha: ens.goal.alpha,
+        p_arrive_min: ens.goal.p_arrive_min,
+    };
+    let problem = RouteProblem::of_mission(model, &loaded.mission);
+    let Ok((r, _)) = route_mission_members(&problem, &ms, free, st) else {
+        return Ok(None);
+    };
+    let plan = super::route::plan_of(model, loaded, &r, st)?;
+    Ok(Some(Candidate {
+        label: "the route searched against the members".into(),
+        plan,
+        extra: r,
+    }))
+}
