@@ -202,6 +202,28 @@ impl PlanOutputArgs {
         Ok(())
     }
 
+    /// Refuses a file whose folder does not exist, naming the flag, with
+    /// no temporary made (so before a `--watch` sets its signal handlers).
+    pub fn check_folders(&self) -> Result<(), CliError> {
+        for (flag, p) in self.files(None) {
+            let Some(p) = p.as_deref().filter(|p| p.as_os_str() != "-") else {
+                continue;
+            };
+            let dir = p
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(std::path::Path::new("."));
+            if !dir.is_dir() {
+                return Err(CliError::Output(format!(
+                    "{flag} {}: the folder {} does not exist",
+                    p.display(),
+                    dir.display()
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// The flags given a file, in the order they are reserved and named:
     /// `--output`, the `track` files (where the command has them),
     /// `--plot`, `--report`.

@@ -92,6 +92,12 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
         previous: None,
         correct: !a.raw_forecast,
     };
+    // A bad output path is found before any planning, and before a watch
+    // starts (not at every surfacing), with no temporary made: a watch
+    // sets its own signal handlers first. Each re-plan reserves its files
+    // before it plans.
+    a.out.check()?;
+    a.out.check_folders()?;
     if !a.watch {
         let (r, text) = replan_once(a, &req)?;
         print_stdout(&text)?;
@@ -102,9 +108,6 @@ pub fn run(a: &ReplanArgs) -> Result<(), CliError> {
             "--watch prints one summary line per surfacing: give --output for the plan JSON, not --json".into(),
         ));
     }
-    // A bad output path is found before the watch starts, not at every
-    // surfacing: a trial reservation, dropped (its temporaries removed).
-    a.out.reserve(&mut Outputs::new(), None)?;
     // One line per surfacing: a change that brings no new dive (half a
     // pair, a file touched) re-plans, but says nothing new.
     let mut last: Option<(u32, PathBuf)> = None;

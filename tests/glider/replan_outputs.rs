@@ -87,9 +87,7 @@ fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
             let o = child.wait_with_output().unwrap();
             let e = stderr(&o);
             assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-            // (A folder that does not exist is named by the path alone.)
-            assert!(e.contains(needle), "{e}");
-            assert!(plot == &missing || e.contains("--plot"), "{e}");
+            assert!(e.contains("--plot") && e.contains(needle), "{e}");
             assert!(!e.contains("p5610009.log"), "the logs were read first: {e}");
             assert_eq!(snapshot(dir.path()), before, "{args:?}");
         }
