@@ -93,8 +93,9 @@ pub fn choose_candidate<T>(
 }
 
 /// `optimize` against an ensemble: the candidates are the mean field's
-/// plan `mean` (first), it with the budget tightened by each of
-/// [`TIGHTEN`], and each member's own plan.
+/// plan `mean` (first), the per-leg allocation against the members
+/// (second, when there is one), the mean field's plan with the budget
+/// tightened by each of [`TIGHTEN`], and each member's own plan.
 pub fn optimize_candidates(
     model: &AnyCycleModel,
     loaded: &LoadedMission,
@@ -125,7 +126,46 @@ pub fn optimize_candidates(
             });
         }
     }
+    if let Some(c) = scenario_candidate(model, loaded, &out)? {
+        out.insert(1, c);
+    }
     Ok(out)
+}
+
+/// The scenario allocation's plan (per-leg settings chosen against every
+/// member, `plan::ensemble_alloc`) as a candidate, started from the mean
+/// field's plan (the first of `cands`) with every candidate's settings
+/// among its own; none when it has no allocation (the choice among the
+/// other candidates then says why the constraints are unmet) or for one
+/// member (whose mean field's plan is the single source's).
+fn scenario_candidate(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    cands: &[Candidate<()>],
+) -> Result<Option<Candidate<()>>, AppError> {
+    use crate::plan::ensemble_alloc::{ScenarioError, scenario_plan};
+    let Some(ens) = loaded.ensemble.as_ref().filter(|e| e.members.len() > 1) else {
+        return Ok(None);
+    };
+    let (m, st) = (&loaded.mission, SearchSettings::default());
+    let plans: Vec<&Plan> = cands.iter().map(|c| &c.plan).collect();
+    match scenario_plan(
+        model,
+        m,
+        &ens.missions,
+        &ens.members,
+        &ens.goal,
+        &plans,
+        &st,
+    ) {
+        Ok(s) => Ok(Some(Candidate {
+            label: "the per-leg allocation against the members".into(),
+            plan: s.plan,
+            extra: (),
+        })),
+        Err(ScenarioError::Solver(e)) => Err(AppError::Allocation(e)),
+        Err(_) => Ok(None),
+    }
 }
 
 /// "member jets-m5.nc's own plan", "member 3's own route": a member named

@@ -129,8 +129,25 @@ pub fn fly_plan_in<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     cond: &CycleConditions,
     ocean: &F,
 ) -> Option<(f64, f64)> {
-    let mut t = plan.start_s.unwrap_or(0.0);
     let (mut energy, mut time) = (0.0, 0.0);
+    for (e, t) in fly_legs_in(model, plan, cond, ocean)? {
+        energy += e;
+        time += t;
+    }
+    Some((energy, time))
+}
+
+/// [`fly_plan_in`] leg by leg: each leg's (energy J, time s) in `ocean`,
+/// the legs departing in turn (a leg's departure is the plan's start plus
+/// the times of the legs before it), or `None` as there.
+pub fn fly_legs_in<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
+    model: &M,
+    plan: &Plan,
+    cond: &CycleConditions,
+    ocean: &F,
+) -> Option<Vec<(f64, f64)>> {
+    let mut t = plan.start_s.unwrap_or(0.0);
+    let mut out = Vec::with_capacity(plan.legs.len());
     for lp in &plan.legs {
         let parts = lp.parts.as_ref().ok()?;
         let l = &lp.leg;
@@ -157,11 +174,10 @@ pub fn fly_plan_in<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             depart_s: t,
             arrive_s: t,
         };
-        energy += lp.energy_j().total;
-        time += lp.time_s();
+        out.push((lp.energy_j().total, lp.time_s()));
         t += lp.time_s();
     }
-    Some((energy, time))
+    Some(out)
 }
 
 /// The weighted p-quantile of `values` (`None` counting as +inf): the

@@ -12,6 +12,7 @@ pub mod allocate;
 pub mod clock;
 pub mod doc;
 pub mod ensemble;
+pub mod ensemble_alloc;
 pub mod envelope;
 pub mod geometry;
 pub mod leg;

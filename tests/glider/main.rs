@@ -10,6 +10,7 @@ mod docs;
 mod dynamics;
 mod ensemble;
 mod ensemble_members;
+mod ensemble_opt;
 mod envelope;
 mod exit_codes;
 mod export;
