@@ -34,9 +34,11 @@
 //!   within the deadline.
 //! * **Reading the answer**: per leg, the settings with a fraction of at
 //!   least 1e-6 are kept; when more than two remain, the two largest
-//!   (ties by candidate order) and the fractions renormalised. The plan is
-//!   then flown in every member ([`super::ensemble::spreads`]) and judged
-//!   by the true statistic and constraints.
+//!   (ties by candidate order) and the fractions renormalised. That plan,
+//!   and (when a leg has two parts) the plan flying each leg's largest
+//!   part alone (an interior-point answer may leave a sliver on a second
+//!   setting), are flown in every member ([`super::ensemble::spreads`])
+//!   and judged by the true statistic and constraints.
 //! * **Currents that change in time**: the members' clocks depend on the
 //!   plan, so the program is re-built with the new plan's clocks and
 //!   solved again, at most [`ROUNDS`] times (stopping when the settings
@@ -96,7 +98,9 @@ pub struct ScenarioPlan {
     /// The chosen round (0-based).
     pub round: usize,
     /// The LP's optimal value in the chosen round, in the cost's units
-    /// (J, or s with a battery): the statistic the program minimised.
+    /// (J, or s with a battery): the statistic the program minimised (the
+    /// plan's own is at least this, less the solver's tolerance, when its
+    /// mix is the LP's; a leg's largest part alone may differ either way).
     pub lp_value: f64,
 }
 
@@ -110,8 +114,9 @@ pub struct LegTable {
     pub flown: Vec<Vec<(f64, f64)>>,
 }
 
-/// One LP round: its plan, tables, mix and LP value.
-type Round = (Plan, Vec<LegTable>, Vec<Vec<(usize, f64)>>, f64);
+/// One LP round's plan (or its one-part-per-leg variant): the plan,
+/// tables, mix, LP value and round.
+type Round = (Plan, Vec<LegTable>, Vec<Vec<(usize, f64)>>, f64, usize);
 
 /// The scenario allocation of `mean` (the mission in the mean field) over
 /// the members of `ens` (`members`: the mission in each member's ocean,
@@ -165,21 +170,31 @@ pub fn scenario_plan<M: CycleModel + Sync + ?Sized>(
             }
         }
     }
-    let mut rounds: Vec<Round> = Vec::new();
+    let (mut rounds, mut n_rounds): (Vec<Round>, usize) = (Vec::new(), 0);
     let mut current = reference.clone();
     let mut last: Option<Vec<Vec<(CycleSetting, f64)>>> = None;
     for _ in 0..if timed { ROUNDS } else { 1 } {
         let clocks = clocks_of(model, &current, &mean.cond, ens);
         let tables = fly_candidates(model, &current, &cands, &clocks[1..], &mean.cond, ens)?;
         let (mix, value) = solve(&tables, ens, goal, mean.objective)?;
-        let sel: Vec<Vec<(CycleSetting, f64)>> = mix
-            .iter()
-            .zip(&tables)
-            .map(|(m, t)| m.iter().map(|&(k, f)| (t.settings[k], f)).collect())
-            .collect();
+        let sel = settings_of(&mix, &tables);
         let plan = plan_of(model, reference, &sel, &mean.cond);
         let repeat = last.as_ref() == Some(&sel);
-        rounds.push((plan.clone(), tables, mix, value));
+        n_rounds += 1;
+        if mix.iter().any(|m| m.len() > 1) {
+            // The interior-point answer may leave a sliver on a second
+            // setting: each leg's largest part alone is judged too.
+            let one: Vec<Vec<(usize, f64)>> = mix
+                .iter()
+                .map(|m| {
+                    let k = m.iter().fold(m[0], |a, &b| if b.1 > a.1 { b } else { a });
+                    vec![(k.0, 1.0)]
+                })
+                .collect();
+            let p1 = plan_of(model, reference, &settings_of(&one, &tables), &mean.cond);
+            rounds.push((p1, tables.clone(), one, value, n_rounds - 1));
+        }
+        rounds.push((plan.clone(), tables, mix, value, n_rounds - 1));
         if repeat {
             break;
         }
@@ -189,16 +204,23 @@ pub fn scenario_plan<M: CycleModel + Sync + ?Sized>(
     let refs: Vec<&Plan> = rounds.iter().map(|p| &p.0).collect();
     let s = spreads(model, &refs, &mean.cond, ens, goal);
     let (i, _) = choose(&s, goal);
-    let n_rounds = rounds.len();
-    let (plan, tables, mix, lp_value) = rounds.swap_remove(i);
+    let (plan, tables, mix, lp_value, round) = rounds.swap_remove(i);
     Ok(ScenarioPlan {
         plan,
         tables,
         mix,
         rounds: n_rounds,
-        round: i,
+        round,
         lp_value,
     })
+}
+
+/// Per leg, the settings and fractions of a mix over `tables`.
+fn settings_of(mix: &[Vec<(usize, f64)>], tables: &[LegTable]) -> Vec<Vec<(CycleSetting, f64)>> {
+    mix.iter()
+        .zip(tables)
+        .map(|(m, t)| m.iter().map(|&(k, f)| (t.settings[k], f)).collect())
+        .collect()
 }
 
 /// Per ocean (the mean field first, then the members in order), each

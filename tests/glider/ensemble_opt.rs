@@ -206,11 +206,14 @@ fn the_lp_is_no_worse_than_every_single_setting_choice_and_meets_the_deadline_in
         assert_eq!(sp[0].p_arrive, 1.0, "{robust:?}");
         let e: Vec<f64> = sp[0].members.iter().map(|r| r.energy_j.unwrap()).collect();
         let got = stat(robust, &w, &e);
+        // At least the LP's value (the plan is one of its points, less the
+        // solver's tolerance) and no worse than the brute force.
         assert!(
-            (got - s.lp_value).abs() <= 1e-5 * got,
+            got >= s.lp_value * (1.0 - 1e-6),
             "{robust:?}: {got} {}",
             s.lp_value
         );
+        assert!(got <= best * (1.0 + 1e-7), "{robust:?}: {got} > {best}");
         eprintln!(
             "{robust:?}: LP {:.1} J, plan {got:.1} J, best single {best:.1} J, bound {bound:.1} J, deadline {:.2} h, settings {sizes:?}",
             s.lp_value,
