@@ -397,7 +397,8 @@ pub fn with_loader_warnings(loaded: &LoadedMission, plan: &mut Plan) {
 }
 
 /// `optimize`'s generators: shared, the mean field's plan (its progress
-/// told to `progress`) and it with the budget tightened by each of
+/// told to `progress`), the per-leg allocation against the members and
+/// the mean field's plan with the budget tightened by each of
 /// [`TIGHTEN`]; per member, its own plan. Every plan has the loader's
 /// warnings first.
 pub fn optimize_generators<'a>(
@@ -428,6 +429,12 @@ pub fn optimize_generators<'a>(
                 });
             }
         }
+        // Second: the per-leg settings chosen against every member, seeded
+        // with this group's plans (so a share and a merge see the same).
+        if let Some(mut c) = scenario_candidate(model, loaded, &out)? {
+            with_loader_warnings(loaded, &mut c.plan);
+            out.insert(1, c);
+        }
         Ok(out)
     });
     Generators {
@@ -440,6 +447,42 @@ pub fn optimize_generators<'a>(
                 extra: (),
             }])
         }),
+    }
+}
+
+/// The scenario allocation's plan (per-leg settings chosen against every
+/// member, `plan::ensemble_alloc`) as a candidate, started from the mean
+/// field's plan (the first of `cands`) with every candidate's settings
+/// among its own; none when it has no allocation (the choice among the
+/// other candidates then says why the constraints are unmet) or for one
+/// member (whose mean field's plan is the single source's).
+fn scenario_candidate(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    cands: &[Candidate<()>],
+) -> Result<Option<Candidate<()>>, AppError> {
+    use crate::plan::ensemble_alloc::{ScenarioError, scenario_plan};
+    let Some(ens) = loaded.ensemble.as_ref().filter(|e| e.members.len() > 1) else {
+        return Ok(None);
+    };
+    let (m, st) = (&loaded.mission, SearchSettings::default());
+    let plans: Vec<&Plan> = cands.iter().map(|c| &c.plan).collect();
+    match scenario_plan(
+        model,
+        m,
+        &ens.missions,
+        &ens.members,
+        &ens.goal,
+        &plans,
+        &st,
+    ) {
+        Ok(s) => Ok(Some(Candidate {
+            label: "the per-leg allocation against the members".into(),
+            plan: s.plan,
+            extra: (),
+        })),
+        Err(ScenarioError::Solver(e)) => Err(AppError::Allocation(e)),
+        Err(_) => Ok(None),
     }
 }
 

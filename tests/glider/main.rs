@@ -12,6 +12,7 @@ mod dynamics;
 mod ensemble;
 mod ensemble_members;
 mod ensemble_share;
+mod ensemble_opt;
 mod envelope;
 mod exit_codes;
 mod export;
