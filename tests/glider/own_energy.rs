@@ -397,6 +397,13 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     // the pilot's $HD_* read with hd_s = -1/4).
     let h = f(&j, "mape_held_out_pct");
     assert!((h - 0.99).abs() < 0.01, "{h}");
+    // The calls before dives 11-12 are in the counters, not the records.
+    assert!(
+        j["warnings"]
+            .to_string()
+            .contains("dive(s) 11, 12: the counters hold 1.5"),
+        "{j}"
+    );
     // --bound says otherwise: its bound, not the records', and named so.
     let (code, j) = calibrate_json(
         logs.to_str().unwrap(),
@@ -426,9 +433,18 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     assert_eq!(code, 0, "{j}");
     assert_within_records(&j);
     // Measured: 13.20 % (23.20 % before the bands, with the control power
-    // at 3.5 times its records); 5 % is not reached.
+    // at 3.5 times its records); 5 % is not reached: the calls outside the
+    // records, the oil volume at depth and the pump's cost per cc, measured
+    // in `sg561_counter_records_and_apogee_pumping_measured`.
     let h = f(&j, "mape_held_out_pct");
     assert!((h - 13.20).abs() < 0.01, "{h}");
+    // Named: the calls the records of dives 3-6 and 9 miss (1.40-2.33 kJ).
+    assert!(
+        j["warnings"]
+            .to_string()
+            .contains("dive(s) 3, 4, 5, 6, 9: the counters hold 1.4"),
+        "{j}"
+    );
 }
 
 #[test]
@@ -461,4 +477,77 @@ fn two_packs_energy_per_pack_matches_the_ah_counters() {
     assert!(rel(rest, ah10 * 10.4) < 1e-4, "{rest} {}", ah10 * 10.4);
     // All at the 24 V pack's volts, the electronics would be 2.3 times theirs.
     assert!(rel(motors + rest, ah24 * 23.8 + ah10 * 23.8) > 0.1);
+}
+
+/// Issue 20, SG561's hold-out (docs/validation.md item 7): where the
+/// energy the model misses is, measured on the glider's own records.
+/// 1. The call before a dive is outside its device records on dives 3-6
+///    and 9 (no Iridium on-time; the call sat between the previous
+///    surfacing fix and `$GPS1`), yet in the counter: counter minus records
+///    is 1.4-2.4 kJ there, and within 0.5 kJ on dives 7-8 whose records
+///    hold the call (447 and 460 s of Iridium).
+/// 2. The glider pumps the same ~293 cc at every apogee (+-146 cc about
+///    `$C_VBD`), while the pump's energy per cc is not a line in depth:
+///    3.7 J/cc at 93 m, 12.9 at 305 m, 17.5 at 605 m, 30 at 903 m.
+#[test]
+fn sg561_counter_records_and_apogee_pumping_measured() {
+    use glider_plan::logs::DeviceRole;
+    let d = shared_data().join("seaglider-sg561/nc");
+    let set =
+        glider_plan::io::logs::read_logs(std::slice::from_ref(&d), &Default::default()).unwrap();
+    let mut per_cc = Vec::new();
+    for dive in set.dives.iter().filter(|d| d.id >= 3) {
+        let log = dive.devices.as_ref().unwrap();
+        let records: f64 = log.devices.iter().map(|u| u.energy_j).sum();
+        let gap = dive.energy.unwrap().energy_j - records;
+        let comms_s = log.on_time_s(DeviceRole::Comms);
+        if dive.id == 7 || dive.id == 8 {
+            assert!(comms_s > 440.0 && comms_s < 470.0, "{} {comms_s}", dive.id);
+            assert!(gap.abs() < 500.0, "dive {}: {gap}", dive.id);
+        } else {
+            assert_eq!(comms_s, 0.0, "dive {}", dive.id);
+            assert!(gap > 1350.0 && gap < 2400.0, "dive {}: {gap}", dive.id);
+        }
+        // The apogee pumping: moves deeper than 10 m.
+        let deep: Vec<_> = log
+            .pump_moves
+            .iter()
+            .filter(|m| m.depth_m > 10.0 && m.volume_m3 > 0.0)
+            .collect();
+        let cc: f64 = deep.iter().map(|m| m.volume_m3 * 1e6).sum();
+        assert!(cc > 288.0 && cc < 297.0, "dive {}: {cc} cc", dive.id);
+        let j: f64 = deep.iter().map(|m| m.power_w * m.duration_s).sum();
+        per_cc.push((dive.max_depth_m(), j / cc));
+    }
+    // J/cc by depth class: (deepest m, J/cc low, high).
+    for (z, lo, hi) in [
+        (97.0, 3.5, 3.9),
+        (308.0, 12.6, 13.2),
+        (608.0, 17.0, 18.0),
+        (901.0, 29.5, 30.6),
+    ] {
+        for &(dz, e) in per_cc.iter().filter(|(dz, _)| (dz - z).abs() < 10.0) {
+            assert!(e > lo && e < hi, "{dz} m: {e} J/cc");
+        }
+    }
+    assert_eq!(per_cc.len(), 7);
+    // SG249 the same: dives 11-12 without their calls, 13-15 with them.
+    let d = shared_data().join("seaglider-sg249/nc");
+    let set =
+        glider_plan::io::logs::read_logs(std::slice::from_ref(&d), &Default::default()).unwrap();
+    for dive in set.dives.iter().filter(|d| d.id >= 11) {
+        let log = dive.devices.as_ref().unwrap();
+        let records: f64 = log.devices.iter().map(|u| u.energy_j).sum();
+        let gap = dive.energy.unwrap().energy_j - records;
+        let comms_s = log.on_time_s(DeviceRole::Comms);
+        if dive.id <= 12 {
+            assert!(
+                comms_s == 0.0 && gap > 1450.0 && gap < 1600.0,
+                "{} {gap}",
+                dive.id
+            );
+        } else {
+            assert!(comms_s > 200.0 && gap.abs() < 50.0, "{} {gap}", dive.id);
+        }
+    }
 }

@@ -438,6 +438,52 @@ fn same_depth_warning(dives: &[&FitDive]) -> Option<String> {
     })
 }
 
+/// Share of a dive's counter energy the device records may leave out
+/// before a dive without a recorded call is named as missing one.
+pub const UNRECORDED_SHARE: f64 = 0.05;
+
+/// The dives whose counters hold more than [`UNRECORDED_SHARE`] of their
+/// energy beyond every device record while the records hold no call (no
+/// comms on-time): a Seaglider that takes a new `$GPS1` after the call
+/// starts its device records there, so the call before the dive is in
+/// the counter, not the records, and the model (whose comms time is the
+/// records') costs none. SG561 dives 3-6 and 9: 1.40-2.33 kJ; SG249 dives
+/// 11-12: 1.52-1.53 kJ (docs/validation.md, item 7).
+fn unrecorded_call_warning(dives: &[&FitDive]) -> Option<String> {
+    let mut hit: Vec<(u32, f64, f64)> = Vec::new();
+    for d in dives {
+        let (Some(log), Some(e)) = (&d.dive.devices, d.dive.energy) else {
+            continue;
+        };
+        let records: f64 = log.devices.iter().map(|u| u.energy_j).sum();
+        let gap = e.energy_j - records;
+        if log.on_time_s(DeviceRole::Comms) == 0.0
+            && e.energy_j > 0.0
+            && gap > UNRECORDED_SHARE * e.energy_j
+        {
+            hit.push((d.dive.id, gap, gap / e.energy_j));
+        }
+    }
+    let lo = hit.iter().map(|h| h.1).fold(f64::INFINITY, f64::min);
+    let hi = hit.iter().map(|h| h.1).fold(0.0, f64::max);
+    let (plo, phi) = hit.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), x| {
+        (l.min(x.2), h.max(x.2))
+    });
+    (!hit.is_empty()).then(|| {
+        format!(
+            "dive(s) {}: the counters hold {:.2}-{:.2} kJ ({:.0}-{:.0} %) more than every device record, and the records hold no call (no Iridium on-time): the call before each dive is outside its records (a Seaglider that takes its $GPS1 after the call starts its records there); the model costs no call on them, and the fit puts that energy in other terms",
+            hit.iter()
+                .map(|h| h.0.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            lo * 1e-3,
+            hi * 1e-3,
+            100.0 * plo,
+            100.0 * phi
+        )
+    })
+}
+
 /// A dive ready for fitting: the log, its flown form, and the |gamma| of
 /// each pitch move (from the nearest gliding record).
 #[derive(Debug, Clone)]
@@ -652,6 +698,7 @@ pub fn calibrate(
         Vec::new()
     };
     let mut warnings: Vec<String> = same_depth_warning(&fitted_on).into_iter().collect();
+    warnings.extend(unrecorded_call_warning(&used));
     let unknown = unknown_sensors(start, used.iter().map(|d| d.dive));
     if !unknown.is_empty() {
         warnings.push(format!(
