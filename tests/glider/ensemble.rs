@@ -346,7 +346,7 @@ mod lattice {
                 assert_eq!(e.cost, [one.cost]);
                 assert_eq!(e.energy_j, [one.energy_j]);
                 assert_eq!(e.time_s, [one.time_s]);
-                assert_eq!(e.arrive_s, [one.arrive_s.clone()]);
+                assert_eq!(e.arrive_s, std::slice::from_ref(&one.arrive_s));
                 assert_eq!(e.expanded, one.expanded);
                 assert!(e.nodes.len() > 2);
             }
