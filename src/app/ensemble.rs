@@ -60,6 +60,9 @@ pub enum Origin {
 /// tightened), in the order the run lists them.
 pub type Group<'a, T> = Box<dyn Fn() -> Result<Vec<Candidate<T>>, AppError> + 'a>;
 
+/// Member `k`'s group, made by one function of `k`.
+pub type MemberGroup<'a, T> = Box<dyn Fn(usize) -> Result<Vec<Candidate<T>>, AppError> + 'a>;
+
 /// The generators of a run's candidates. One machine lists the groups
 /// `shared[0], shared[1], ..., member(0), member(1), ...`: that order is
 /// the candidates' order (ties go to the earlier).
@@ -68,7 +71,7 @@ pub struct Generators<'a, T> {
     /// legs, a search over all members), in order.
     pub shared: Vec<Group<'a, T>>,
     /// Member `k`'s own group (its own plan or route and their variants).
-    pub member: Box<dyn Fn(usize) -> Result<Vec<Candidate<T>>, AppError> + 'a>,
+    pub member: MemberGroup<'a, T>,
 }
 
 /// Share `index` of `count` of an ensemble's members (`--members K/N`).
