@@ -114,9 +114,12 @@ pub struct LegTable {
     pub flown: Vec<Vec<(f64, f64)>>,
 }
 
+/// Per leg, (candidate, fraction).
+type Mix = Vec<Vec<(usize, f64)>>;
+
 /// One LP round's plan (or its one-part-per-leg variant): the plan,
 /// tables, mix, LP value and round.
-type Round = (Plan, Vec<LegTable>, Vec<Vec<(usize, f64)>>, f64, usize);
+type Round = (Plan, Vec<LegTable>, Mix, f64, usize);
 
 /// The scenario allocation of `mean` (the mission in the mean field) over
 /// the members of `ens` (`members`: the mission in each member's ocean,
@@ -184,7 +187,7 @@ pub fn scenario_plan<M: CycleModel + Sync + ?Sized>(
         if mix.iter().any(|m| m.len() > 1) {
             // The interior-point answer may leave a sliver on a second
             // setting: each leg's largest part alone is judged too.
-            let one: Vec<Vec<(usize, f64)>> = mix
+            let one: Mix = mix
                 .iter()
                 .map(|m| {
                     let k = m.iter().fold(m[0], |a, &b| if b.1 > a.1 { b } else { a });
@@ -476,7 +479,7 @@ fn solve(
     ens: &Ensemble,
     goal: &RobustGoal,
     objective: Objective,
-) -> Result<(Vec<Vec<(usize, f64)>>, f64), ScenarioError> {
+) -> Result<(Mix, f64), ScenarioError> {
     let n = ens.len();
     let w: Vec<f64> = ens.members().iter().map(|m| m.weight).collect();
     // Scales: the dearest member's cost of each leg's first setting, and
