@@ -203,11 +203,11 @@ fn generators<'a>(
     });
     // Searched against every member on one lattice (needs them all: a
     // shared group, made by share 1).
-    let members: Group<'a, RoutedMission> = Box::new(move || {
-        match super::ensemble::members_route(model, loaded, st, free)? {
-            Some(c) => route_group(model, loaded, st, c, true),
-            None => Ok(Vec::new()),
-        }
+    let members: Group<'a, RoutedMission> = Box::new(move || match super::ensemble::members_route(
+        model, loaded, st, free,
+    )? {
+        Some(c) => route_group(model, loaded, st, c, true),
+        None => Ok(Vec::new()),
     });
     Generators {
         shared: vec![mean, members, straight],

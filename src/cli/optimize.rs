@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::args::{PlanOutputArgs, TrackFileArgs};
 use super::args::ReservedOutputs;
+use super::args::{PlanOutputArgs, TrackFileArgs};
 use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::{PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
@@ -172,7 +172,11 @@ pub(super) fn check_outputs(o: &PlanOutputs<'_>, loaded: &LoadedMission) -> Resu
         .first()
         .is_some_and(|l| matches!(l.start, crate::plan::Position::Local { .. }));
     if local && loaded.mission.origin.is_none() {
-        for (flag, p) in [("--geojson", &o.track.geojson), ("--kml", &o.track.kml), ("--gpx", &o.track.gpx)] {
+        for (flag, p) in [
+            ("--geojson", &o.track.geojson),
+            ("--kml", &o.track.kml),
+            ("--gpx", &o.track.gpx),
+        ] {
             if p.is_some() {
                 return Err(CliError::BadInput(format!(
                     "{flag}: {}: {}",
