@@ -82,17 +82,22 @@ fn one_and_merged(
 #[test]
 fn merged_optimize_shares_are_the_one_machine_plan_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
-    // The jets ensemble with its 80 h deadline and p_arrive_min 0.9: 12
-    // candidates (the mean field's plan, it tightened 2, 5 and 10 %, the
-    // eight members' own plans), the chosen one a member's own.
+    // The jets ensemble with its 80 h deadline and p_arrive_min 0.9: 13
+    // candidates (the mean field's plan, the per-leg allocation against
+    // the members, the mean field's plan tightened 2, 5 and 10 %, the
+    // eight members' own plans), the chosen one the allocation.
     let m = mission(dir.path(), "ensemble-jets.json", "jets.json", |_| {});
     let (whole, merges) = one_and_merged("optimize", &m, &[2, 3], dir.path());
     for (merged, shares) in merges {
         let n = shares.len();
         assert_eq!(merged, whole, "{n} shares");
         let plan: Value = serde_json::from_str(&whole).unwrap();
-        assert_eq!(plan["ensemble"]["candidates"], 12);
-        // Share 1 holds the mean field's four and its members' own plans;
+        assert_eq!(plan["ensemble"]["candidates"], 13);
+        assert_eq!(
+            plan["ensemble"]["chosen"], "the per-leg allocation against the members",
+            "{n} shares"
+        );
+        // Share 1 holds the mean field's five and its members' own plans;
         // the others only their members'.
         let counts: Vec<usize> = shares
             .iter()
@@ -102,7 +107,7 @@ fn merged_optimize_shares_are_the_one_machine_plan_byte_for_byte() {
                 r["candidates"].as_array().unwrap().len()
             })
             .collect();
-        let want: Vec<usize> = if n == 2 { vec![8, 4] } else { vec![6, 3, 3] };
+        let want: Vec<usize> = if n == 2 { vec![9, 4] } else { vec![7, 3, 3] };
         assert_eq!(counts, want, "{n} shares");
     }
 }
@@ -111,13 +116,13 @@ fn merged_optimize_shares_are_the_one_machine_plan_byte_for_byte() {
 fn merged_route_shares_are_the_one_machine_plan_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     // One NetCDF file with a member dimension (eight members), no
-    // deadline: the mean field's route, the straight legs and the eight
-    // members' own routes.
+    // deadline: the mean field's route, the route searched against the
+    // members, the straight legs and the eight members' own routes.
     let m = mission(dir.path(), "ensemble-members.json", "members.json", |_| {});
     let (whole, merges) = one_and_merged("route", &m, &[2], dir.path());
     assert_eq!(merges[0].0, whole);
     let plan: Value = serde_json::from_str(&whole).unwrap();
-    assert_eq!(plan["ensemble"]["candidates"], 10);
+    assert_eq!(plan["ensemble"]["candidates"], 11);
     assert!(plan["route"]["waypoints"].as_array().unwrap().len() >= 2);
 }
 
