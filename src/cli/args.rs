@@ -143,6 +143,38 @@ pub struct PlanOutputArgs {
     pub report: Option<PathBuf>,
 }
 
+/// What a whole plan writes and prints (`optimize`, `route`, `merge`): its
+/// files, its track files and how the result shows on the terminal. With
+/// the mission's path it makes the command's
+/// [`PlanOutputs`](super::optimize::PlanOutputs).
+#[derive(Debug, Clone, Default, Args)]
+pub struct PlanShowArgs {
+    /// The plan (`-o`), its map (`--plot`: `route`'s also draws the
+    /// straight legs dashed and the GGS2-style route) and its HTML report.
+    #[command(flatten)]
+    pub out: PlanOutputArgs,
+    /// The route as GeoJSON, KML, GPX.
+    #[command(flatten)]
+    pub track: TrackFileArgs,
+    /// Print the plan JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Quiet: no progress bar or messages, no table, no summary line
+    /// (errors and warnings still go to stderr; `--json` still prints the
+    /// plan).
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Every column of the table (default: the columns that fit 100
+    /// characters).
+    #[arg(long)]
+    pub wide: bool,
+    /// Shade the map (--plot, --report) where the ensemble's members
+    /// disagree (red) and agree (blue) at the start, for the deepest dive;
+    /// ensemble missions only.
+    #[arg(long)]
+    pub agreement: bool,
+}
+
 /// A plan's track files (`optimize`, `route`). x/y missions need an
 /// `origin` for them.
 #[derive(Debug, Clone, Default, Args)]

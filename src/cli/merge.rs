@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use super::args::{PlanOutputArgs, TrackFileArgs};
+use super::args::PlanShowArgs;
 use super::optimize::PlanOutputs;
 use crate::app::ensemble::{Judged, Share};
 use crate::app::merge::{ShareCommand, check_shares, model_kind, read_shares, route_request};
@@ -26,45 +26,16 @@ pub struct MergeArgs {
     /// FILE`): every K of one N once, in any order.
     #[arg(required = true, value_name = "SHARE")]
     pub shares: Vec<PathBuf>,
-    /// The plan (`-o`), its map (`--plot`, as the shares' command draws
-    /// it) and its HTML report.
+    /// The plan's files (`-o`, `--plot` as the shares' command draws it,
+    /// `--report`, track files) and prints (`--json`, `--quiet`, `--wide`,
+    /// `--agreement`), as `optimize` and `route` take them.
     #[command(flatten)]
-    pub out: PlanOutputArgs,
-    /// The route as GeoJSON, KML, GPX.
-    #[command(flatten)]
-    pub track: TrackFileArgs,
-    /// Shade the map where the members disagree (as `--agreement` of
-    /// `optimize` and `route`).
-    #[arg(long)]
-    pub agreement: bool,
-    /// Print the plan JSON on stdout instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Quiet: no progress messages, no table, no summary line.
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// Every column of the table.
-    #[arg(long)]
-    pub wide: bool,
-}
-
-impl MergeArgs {
-    fn outputs(&self) -> PlanOutputs<'_> {
-        PlanOutputs {
-            mission: &self.mission,
-            out: &self.out,
-            track: &self.track,
-            json: self.json,
-            quiet: self.quiet,
-            wide: self.wide,
-            agreement: self.agreement,
-        }
-    }
+    pub show: PlanShowArgs,
 }
 
 /// Runs `merge`.
 pub fn run(a: &MergeArgs) -> Result<(), CliError> {
-    if let Some(p) = &a.out.plot {
+    if let Some(p) = &a.show.out.plot {
         crate::render::plot::check_figure_path("--plot", p)?;
     }
     let shares = read_shares(&a.shares)?;
@@ -85,13 +56,13 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
     let judged = check_shares(&a.mission, &loaded, &shares)?;
-    let o = a.outputs();
+    let o = a.show.outputs(&a.mission);
     super::optimize::check_outputs(&o, &loaded)?;
     let reserved = o.reserve(&loaded, &a.shares)?;
     match (&command, req) {
         (_, Some(req)) => {
             let say = |m: &str| {
-                if !a.quiet {
+                if !a.show.quiet {
                     eprintln!("{m}");
                 }
             };

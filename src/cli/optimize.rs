@@ -5,8 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::args::ReservedOutputs;
-use super::args::{PlanOutputArgs, TrackFileArgs};
+use super::args::{PlanShowArgs, ReservedOutputs};
 use super::{CliError, ModelKind, print_stdout};
 use crate::app::optimize::{PlanFiles, mission_model, plan_document, plan_files};
 use crate::app::{LoadedMission, load_mission, status_result};
@@ -21,31 +20,13 @@ pub struct OptimizeArgs {
     /// from standard input (its relative paths then resolve against the
     /// working directory).
     pub mission: PathBuf,
-    /// The plan (`-o`), its map (`--plot`) and its HTML report.
+    /// The plan's files (`-o`, `--plot`, `--report`, track files) and
+    /// prints (`--json`, `--quiet`, `--wide`, `--agreement`).
     #[command(flatten)]
-    pub out: PlanOutputArgs,
-    /// The route as GeoJSON, KML, GPX.
-    #[command(flatten)]
-    pub track: TrackFileArgs,
-    /// Print the plan JSON on stdout instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Quiet: no progress bar, no table, no summary line (errors and
-    /// warnings still go to stderr; `--json` still prints the plan).
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// Every column of the table (default: the columns that fit 100
-    /// characters).
-    #[arg(long)]
-    pub wide: bool,
+    pub show: PlanShowArgs,
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
-    /// Shade the map (--plot, --report) where the ensemble's members
-    /// disagree (red) and agree (blue) at the start, for the deepest dive;
-    /// ensemble missions only.
-    #[arg(long)]
-    pub agreement: bool,
     /// An ensemble mission's share K of N (1 <= K <= N <= members): plan
     /// only members K's own candidates (share 1 also the mean field's),
     /// each flown in every member, and write the share report to -o for
@@ -54,38 +35,31 @@ pub struct OptimizeArgs {
     pub members: Option<String>,
 }
 
-impl OptimizeArgs {
-    /// The outputs asked for.
-    fn outputs(&self) -> PlanOutputs<'_> {
-        PlanOutputs {
-            mission: &self.mission,
-            out: &self.out,
-            track: &self.track,
-            json: self.json,
-            quiet: self.quiet,
-            wide: self.wide,
-            agreement: self.agreement,
-        }
-    }
-}
-
 /// The files and prints of a plan, as `optimize`, `route` and `merge`
-/// make them.
+/// make them: the flags (`o.out`, `o.json`, ... through `Deref`) and the
+/// mission they are for.
 pub(super) struct PlanOutputs<'a> {
     /// The mission file.
     pub mission: &'a Path,
-    /// `-o`, `--plot`, `--report`.
-    pub out: &'a PlanOutputArgs,
-    /// `--geojson`, `--kml`, `--gpx`.
-    pub track: &'a TrackFileArgs,
-    /// `--json`.
-    pub json: bool,
-    /// `--quiet`.
-    pub quiet: bool,
-    /// `--wide`.
-    pub wide: bool,
-    /// `--agreement`.
-    pub agreement: bool,
+    /// The flags.
+    pub flags: &'a PlanShowArgs,
+}
+
+impl std::ops::Deref for PlanOutputs<'_> {
+    type Target = PlanShowArgs;
+    fn deref(&self) -> &PlanShowArgs {
+        self.flags
+    }
+}
+
+impl PlanShowArgs {
+    /// The outputs these flags ask for, of the mission `mission`.
+    pub(super) fn outputs<'a>(&'a self, mission: &'a Path) -> PlanOutputs<'a> {
+        PlanOutputs {
+            mission,
+            flags: self,
+        }
+    }
 }
 
 /// Outputs reserved before the work: the set and each flag's id.
@@ -104,7 +78,7 @@ impl PlanOutputs<'_> {
         for f in loaded.files.iter().chain(more) {
             outs.input(f);
         }
-        let ids = self.out.reserve(&mut outs, Some(self.track))?;
+        let ids = self.out.reserve(&mut outs, Some(&self.track))?;
         Ok((outs, ids))
     }
 
@@ -149,7 +123,7 @@ impl PlanOutputs<'_> {
         } else if !self.quiet {
             print_stdout(&table())?;
         }
-        self.out.say_wrote(self.quiet, Some(self.track));
+        self.out.say_wrote(self.quiet, Some(&self.track));
         Ok(())
     }
 
@@ -198,14 +172,14 @@ pub fn run(a: &OptimizeArgs) -> Result<(), CliError> {
     if let Some(spec) = &a.members {
         return run_share(a, &loaded, spec);
     }
-    let o = a.outputs();
+    let o = a.show.outputs(&a.mission);
     check_outputs(&o, &loaded)?;
     // Every output is checked before the work and all are committed
     // together at the end (or none changes).
     let reserved = o.reserve(&loaded, &[])?;
     let model = mission_model(&loaded, a.model.into(), &a.mission.display().to_string())?;
     let n = loaded.mission.legs.len() as u64;
-    let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
+    let bar = (!a.show.quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(n);
         b.set_style(
             indicatif::ProgressStyle::with_template("{spinner} legs {pos}/{len} [{bar:40}] {eta}")
@@ -246,12 +220,13 @@ pub(super) fn emit(
 
 /// `optimize --members K/N`: the share report to -o.
 fn run_share(a: &OptimizeArgs, loaded: &LoadedMission, spec: &str) -> Result<(), CliError> {
-    let share = super::merge::share_of(loaded, spec, &a.outputs())?;
+    let o = a.show.outputs(&a.mission);
+    let share = super::merge::share_of(loaded, spec, &o)?;
     let model = mission_model(loaded, a.model.into(), &a.mission.display().to_string())?;
     let command = crate::app::merge::ShareCommand::Optimize {
         model: a.model.name().into(),
     };
-    super::merge::write_share(&a.outputs(), loaded, command, share, |s| {
+    super::merge::write_share(&o, loaded, command, share, |s| {
         Ok(crate::app::optimize::plan_share(loaded, &model, s)?)
     })
 }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use super::args::{PlanOutputArgs, TrackFileArgs};
+use super::args::PlanShowArgs;
 use super::optimize::{PlanOutputs, Reserved};
 use super::{CliError, ModelKind};
 use crate::app::route::{RouteRequest, Routed, route, route_files, saving};
@@ -31,14 +31,12 @@ pub struct RouteArgs {
     /// The mission file (JSON; see docs/mission-format.md). With
     /// `"route": "free"` only its first and last waypoints are kept.
     pub mission: PathBuf,
-    /// The plan (`-o`), its map (`--plot`: the route coloured by energy per
+    /// The plan's files (`-o`, `--plot`: the route coloured by energy per
     /// km, the straight legs dashed, the GGS2-style route, land, shoals,
-    /// current arrows) and its HTML report.
+    /// current arrows; `--report`, track files) and prints (`--json`,
+    /// `--quiet`, `--wide`, `--agreement`).
     #[command(flatten)]
-    pub out: PlanOutputArgs,
-    /// The route as GeoJSON, KML, GPX.
-    #[command(flatten)]
-    pub track: TrackFileArgs,
+    pub show: PlanShowArgs,
     /// Lattice spacing, km (default: the field's grid spacing).
     #[arg(long, value_name = "K")]
     pub resolution_km: Option<f64>,
@@ -53,25 +51,9 @@ pub struct RouteArgs {
     /// (overrides the mission's `route.turn_penalty_m_per_deg`).
     #[arg(long, value_name = "M_PER_DEG", allow_negative_numbers = true)]
     pub turn_penalty: Option<f64>,
-    /// Print the plan JSON on stdout instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Quiet: no progress messages, no table, no summary line (`--json`
-    /// still prints the plan).
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// Every column of the table (default: the columns that fit 100
-    /// characters).
-    #[arg(long)]
-    pub wide: bool,
     /// Which cycle model costs the legs: the paper's (final speeds) or depth-resolved.
     #[arg(long, value_enum, default_value_t = ModelKind::Paper)]
     pub model: ModelKind,
-    /// Shade the map (--plot, --report) where the ensemble's members
-    /// disagree (red) and agree (blue) at the start, for the deepest dive;
-    /// ensemble missions only.
-    #[arg(long)]
-    pub agreement: bool,
     /// An ensemble mission's share K of N (1 <= K <= N <= members): route
     /// only members K's own candidates (share 1 also the mean field's
     /// route and the straight legs), each flown in every member, and write
@@ -81,19 +63,6 @@ pub struct RouteArgs {
 }
 
 impl RouteArgs {
-    /// The outputs asked for.
-    fn outputs(&self) -> PlanOutputs<'_> {
-        PlanOutputs {
-            mission: &self.mission,
-            out: &self.out,
-            track: &self.track,
-            json: self.json,
-            quiet: self.quiet,
-            wide: self.wide,
-            agreement: self.agreement,
-        }
-    }
-
     /// The request, as a share report records it.
     pub(super) fn request(&self) -> RouteRequest {
         RouteRequest {
@@ -112,7 +81,7 @@ impl RouteArgs {
 
 /// Runs `route`.
 pub fn run(a: &RouteArgs) -> Result<(), CliError> {
-    a.out.check()?;
+    a.show.out.check()?;
     // A NetCDF field is read over the lattice's area, not only the track,
     // so the route can go round what lies on the track.
     let loaded = load_mission(&a.mission, WaterUse::Route)?;
@@ -121,18 +90,18 @@ pub fn run(a: &RouteArgs) -> Result<(), CliError> {
     }
     let req = a.request();
     let say = |m: &str| {
-        if !a.quiet {
+        if !a.show.quiet {
             eprintln!("{m}");
         }
     };
+    let o = a.show.outputs(&a.mission);
     if let Some(spec) = &a.members {
-        let share = super::merge::share_of(&loaded, spec, &a.outputs())?;
+        let share = super::merge::share_of(&loaded, spec, &o)?;
         let command = crate::app::merge::route_command(&req);
-        return super::merge::write_share(&a.outputs(), &loaded, command, share, |s| {
+        return super::merge::write_share(&o, &loaded, command, share, |s| {
             Ok(crate::app::route::route_share(&loaded, &req, &say, s)?)
         });
     }
-    let o = a.outputs();
     o.check_agreement(&loaded)?;
     // Every output is checked before the work and all are committed
     // together at the end (or none changes).
