@@ -21,18 +21,35 @@ fn json(s: &str) -> serde_json::Value {
     serde_json::from_str(s).unwrap_or_else(|e| panic!("{e}: {s}"))
 }
 
-fn sg561() -> Vec<String> {
-    let d = shared_data().join("seaglider-sg561");
-    vec![
-        d.join("sg_calib_constants.m").display().to_string(),
-        "--log".into(),
-        d.join("nc/p5610009.nc").display().to_string(),
-    ]
+/// SG561's `sg_calib_constants.m`.
+fn sg561_m() -> String {
+    shared_data()
+        .join("seaglider-sg561/sg_calib_constants.m")
+        .display()
+        .to_string()
 }
 
+/// `vehicle from-seaglider`'s inputs for SG561: its `.m` and the dive file
+/// `nc` (in its nc/ folder).
+fn sg561_with(nc: &str) -> Vec<String> {
+    let d = shared_data().join("seaglider-sg561/nc").join(nc);
+    vec![sg561_m(), "--log".into(), d.display().to_string()]
+}
+
+/// SG561 made from its `.m` and dive 9.
+fn sg561() -> Vec<String> {
+    sg561_with("p5610009.nc")
+}
+
+/// `--log` and SG249's dive file `nc` (in its nc/ folder).
+fn sg249_with(nc: &str) -> Vec<String> {
+    let d = shared_data().join("seaglider-sg249/nc").join(nc);
+    vec!["--log".into(), d.display().to_string()]
+}
+
+/// SG249 made from dive 15 alone (it has no `.m`).
 fn sg249() -> Vec<String> {
-    let nc = shared_data().join("seaglider-sg249/nc/p2490015.nc");
-    vec!["--log".into(), nc.display().to_string()]
+    sg249_with("p2490015.nc")
 }
 
 fn logs(glider: &str) -> String {
@@ -41,6 +58,11 @@ fn logs(glider: &str) -> String {
         _ => "seaglider-sg249/nc",
     };
     shared_data().join(d).display().to_string()
+}
+
+/// `glider`'s own files, as the documented table makes its vehicle.
+fn own_files(glider: &str) -> Vec<String> {
+    if glider == "SG561" { sg561() } else { sg249() }
 }
 
 /// `vehicle from-seaglider MAKE --without WITHOUT` into `dir/v.json`.
@@ -82,8 +104,7 @@ fn validate(logs: &str, v: &std::path::Path, extra: &[&str]) -> Row {
 /// The row of `glider` with `without` turned off in the vehicle.
 fn row(glider: &str, without: &str) -> Row {
     let dir = tempfile::tempdir().unwrap();
-    let m = if glider == "SG561" { sg561() } else { sg249() };
-    let v = make(dir.path(), &m, without);
+    let v = make(dir.path(), &own_files(glider), without);
     validate(&logs(glider), &v, &[])
 }
 
@@ -97,79 +118,83 @@ fn assert_row(what: &str, r: &Row, dac: f64, no_dac: f64) {
     assert_eq!((r.code, r.used + 1), (0, r.read), "{what}: {r:?}");
 }
 
-#[test]
-fn sg249_each_fix_turned_off_alone() {
-    for (without, dac, no_dac) in [
-        ("", 7.00, 10.21),
-        ("sensor-duty", 15.81, 19.93),
-        ("own-density", 8.04, 6.80),
-        ("pump-gc", 9.40, 5.85),
-        ("hd-s", 27.22, 28.25),
-        ("nc-flight-model", 14.20, 15.13),
-    ] {
-        assert_row(
-            &format!("SG249 without {without}"),
-            &row("SG249", without),
-            dac,
-            no_dac,
+/// Each `(without, dac, no_dac)` of `rows`: `glider`'s vehicle made with
+/// that fix turned off validates to those MAPEs ([`assert_row`]).
+fn assert_rows(glider: &str, rows: &[(&str, f64, f64)]) {
+    for &(without, dac, no_dac) in rows {
+        let r = row(glider, without);
+        assert_row(&format!("{glider} without {without}"), &r, dac, no_dac);
+    }
+}
+
+/// Each switch of `unchanged` turned off changes `glider`'s MAPEs not at
+/// all, bit for bit (a fix that does not apply to that glider's files).
+fn assert_unchanged(glider: &str, unchanged: &[&str]) {
+    let all = row(glider, "");
+    for without in unchanged {
+        let r = row(glider, without);
+        assert_eq!(
+            (r.dac, r.no_dac),
+            (all.dac, all.no_dac),
+            "{glider} {without}"
         );
     }
+}
+
+#[test]
+fn sg249_each_fix_turned_off_alone() {
+    assert_rows(
+        "SG249",
+        &[
+            ("", 7.00, 10.21),
+            ("sensor-duty", 15.81, 19.93),
+            ("own-density", 8.04, 6.80),
+            ("pump-gc", 9.40, 5.85),
+            ("hd-s", 27.22, 28.25),
+            ("nc-flight-model", 14.20, 15.13),
+        ],
+    );
 }
 
 #[test]
 fn sg249_switches_that_change_nothing_there() {
-    // The switches that change nothing on SG249 change nothing, bit for bit.
-    let all = row("SG249", "");
-    for without in [
-        "two-packs",
-        "own-stall",
-        "own-depth",
-        "neutral-cap",
-        "assignments",
-    ] {
-        let r = row("SG249", without);
-        assert_eq!((r.dac, r.no_dac), (all.dac, all.no_dac), "{without}");
-    }
+    assert_unchanged(
+        "SG249",
+        &[
+            "two-packs",
+            "own-stall",
+            "own-depth",
+            "neutral-cap",
+            "assignments",
+        ],
+    );
 }
 
 #[test]
 fn sg561_each_fix_turned_off_alone() {
-    for (without, dac, no_dac) in [
-        ("", 13.46, 71.16),
-        ("sensor-duty", 13.43, 71.53),
-        ("own-density", 18.43, 99.51),
-        ("assignments", 13.47, 71.11),
-        ("pump-span", 38.74, 139.32),
-        ("sheet-order", 16.46, 96.16),
-    ] {
-        assert_row(
-            &format!("SG561 without {without}"),
-            &row("SG561", without),
-            dac,
-            no_dac,
-        );
-    }
+    assert_rows(
+        "SG561",
+        &[
+            ("", 13.46, 71.16),
+            ("sensor-duty", 13.43, 71.53),
+            ("own-density", 18.43, 99.51),
+            ("assignments", 13.47, 71.11),
+            ("pump-span", 38.74, 139.32),
+            ("sheet-order", 16.46, 96.16),
+        ],
+    );
 }
 
 #[test]
 fn sg561_switches_that_change_nothing_there() {
-    let all = row("SG561", "");
-    for without in ["two-packs", "pump-gc", "hd-s", "neutral-cap"] {
-        let r = row("SG561", without);
-        assert_eq!((r.dac, r.no_dac), (all.dac, all.no_dac), "{without}");
-    }
+    assert_unchanged("SG561", &["two-packs", "pump-gc", "hd-s", "neutral-cap"]);
 }
 
 #[test]
 fn sg249_without_its_own_files_and_all_fixes_off() {
     let dir = tempfile::tempdir().unwrap();
     // Cause 5: before, SG249 borrowed SG561's .m.
-    let mut m = vec![
-        shared_data()
-            .join("seaglider-sg561/sg_calib_constants.m")
-            .display()
-            .to_string(),
-    ];
+    let mut m = vec![sg561_m()];
     m.extend(sg249());
     let v = make(dir.path(), &m, "");
     assert_row(
@@ -183,18 +208,12 @@ fn sg249_without_its_own_files_and_all_fixes_off() {
     assert_row("SG249 all off", &r, 28.49, 32.08);
     // Every switch off is the code before issue 20 (1bc3e03) for real: on
     // the dive files its table was measured on, its very numbers.
-    let d = shared_data().join("seaglider-sg249/nc/p2490012.nc");
-    let m12 = [m[0].clone(), "--log".into(), d.display().to_string()];
+    let mut m12 = vec![sg561_m()];
+    m12.extend(sg249_with("p2490012.nc"));
     let v = make(dir.path(), &m12, "all");
     let r = validate(&logs("SG249"), &v, &["--without", "accounting"]);
     assert_row("SG249 all off, p2490012.nc", &r, 34.00, 36.60);
-    let d = shared_data().join("seaglider-sg561");
-    let m5 = [
-        d.join("sg_calib_constants.m").display().to_string(),
-        "--log".into(),
-        d.join("nc/p5610005.nc").display().to_string(),
-    ];
-    let v = make(dir.path(), &m5, "all");
+    let v = make(dir.path(), &sg561_with("p5610005.nc"), "all");
     let r = validate(&logs("SG561"), &v, &["--without", "accounting"]);
     assert_row("SG561 all off, p5610005.nc", &r, 19.39, 245.95);
     // A name that is not a vehicle's fix is refused, naming the choices.
@@ -244,8 +263,7 @@ fn all_off_and_the_pilots_flight_model() {
 /// `calibrate --train-dives N --json` held-out MAPE and fitted control power.
 fn hold_out(glider: &str, n: &str, without: &[&str]) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
-    let m = if glider == "SG561" { sg561() } else { sg249() };
-    let v = make(dir.path(), &m, "");
+    let v = make(dir.path(), &own_files(glider), "");
     let out = dir.path().join("c.json");
     let mut a = vec![
         "calibrate",
@@ -300,15 +318,12 @@ fn the_bands_turned_off_give_the_unbounded_hold_out() {
     );
 }
 
-#[test]
-fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
-    let dir = tempfile::tempdir().unwrap();
-    let v = make(dir.path(), &sg249(), "");
-    let mut j = json(&std::fs::read_to_string(&v).unwrap());
-    // SG249's table cut after 974.6 m; dives 12-15 fly to 987-989 m.
+/// The vehicle `j` with its density table cut after `max_m` (m), written
+/// to `to`.
+fn cut_density(j: &mut serde_json::Value, max_m: f64, to: &std::path::Path) -> std::path::PathBuf {
     let t = &mut j["environment"]["density"]["table"];
     let keep: Vec<usize> = (0..t["depth_m"].as_array().unwrap().len())
-        .filter(|&i| t["depth_m"][i].as_f64().unwrap() <= 975.0)
+        .filter(|&i| t["depth_m"][i].as_f64().unwrap() <= max_m)
         .collect();
     for k in ["depth_m", "density_kg_per_m3"] {
         t[k] = keep
@@ -317,8 +332,17 @@ fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
             .collect::<Vec<_>>()
             .into();
     }
-    let cut = dir.path().join("cut.json");
-    std::fs::write(&cut, j.to_string()).unwrap();
+    std::fs::write(to, j.to_string()).unwrap();
+    to.to_path_buf()
+}
+
+#[test]
+fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = make(dir.path(), &sg249(), "");
+    let mut j = json(&std::fs::read_to_string(&v).unwrap());
+    // SG249's table cut after 974.6 m; dives 12-15 fly to 987-989 m.
+    let cut = cut_density(&mut j, 975.0, &dir.path().join("cut.json"));
     let with = validate(&logs("SG249"), &cut, &[]);
     assert_row("cut, with the accounting", &with, 7.00, 10.22);
     let without = validate(&logs("SG249"), &cut, &["--without", "accounting"]);
@@ -331,22 +355,7 @@ fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
     );
     assert!((without.dac - 17.08).abs() < 0.006, "{without:?}");
     // With the accounting on, that would have exited 3.
-    let cut960 = {
-        let t = &mut j["environment"]["density"]["table"];
-        let keep: Vec<usize> = (0..t["depth_m"].as_array().unwrap().len())
-            .filter(|&i| t["depth_m"][i].as_f64().unwrap() <= 960.0)
-            .collect();
-        for k in ["depth_m", "density_kg_per_m3"] {
-            t[k] = keep
-                .iter()
-                .map(|&i| t[k][i].clone())
-                .collect::<Vec<_>>()
-                .into();
-        }
-        let p = dir.path().join("cut960.json");
-        std::fs::write(&p, j.to_string()).unwrap();
-        p
-    };
+    let cut960 = cut_density(&mut j, 960.0, &dir.path().join("cut960.json"));
     assert_eq!(validate(&logs("SG249"), &cut960, &[]).code, 3);
     assert_eq!(
         validate(&logs("SG249"), &cut960, &["--without", "accounting"]).code,
