@@ -97,7 +97,30 @@ pub(super) fn copy_dive(id: u32, to: &Path) {
     }
 }
 
-fn replan(m: &Path, logs: &Path, extra: &[&str]) -> std::process::Output {
+/// A new folder `dir/name` holding SG561's dives `ids`.
+pub(super) fn dives_in(dir: &Path, name: &str, ids: &[u32]) -> PathBuf {
+    let logs = dir.join(name);
+    std::fs::create_dir(&logs).unwrap();
+    for &id in ids {
+        copy_dive(id, &logs);
+    }
+    logs
+}
+
+/// Another glider's log: SG561's dive 9 in `dir/other` with its `$ID`
+/// made 562, so reading it is an error naming p5610009.log and SG562.
+pub(super) fn other_gliders_log(dir: &Path) -> PathBuf {
+    let other = dives_in(dir, "other", &[9]);
+    let log = other.join("p5610009.log");
+    let t = std::fs::read_to_string(&log)
+        .unwrap()
+        .replace("$ID,561", "$ID,562");
+    std::fs::write(&log, t).unwrap();
+    other
+}
+
+/// `replan M --logs LOGS --quiet` with `extra` flags.
+pub(super) fn replan(m: &Path, logs: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec![
         "replan",
         m.to_str().unwrap(),
@@ -116,16 +139,29 @@ fn metres(lat_a: f64, lon_a: f64, lat_b: f64, lon_b: f64) -> f64 {
     n.hypot(e)
 }
 
-fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| {
-            let p = e.unwrap().path();
-            (p.display().to_string(), std::fs::read(&p).unwrap())
-        })
+/// Every file under `dir` (its folders walked) with its bytes, sorted: to
+/// show a run changed nothing.
+pub(super) fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = walk(dir)
+        .into_iter()
+        .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
         .collect();
     v.sort();
     v
+}
+
+/// The files under `dir`, its folders walked.
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
 }
 
 #[test]
@@ -251,10 +287,7 @@ fn endurance_after_a_third_against_the_last_dive() {
 #[test]
 fn battery_objective_takes_the_battery_left() {
     let dir = tempfile::tempdir().unwrap();
-    let logs = dir.path().join("logs");
-    std::fs::create_dir(&logs).unwrap();
-    copy_dive(8, &logs);
-    copy_dive(9, &logs);
+    let logs = dives_in(dir.path(), "logs", &[8, 9]);
     let m = mission(dir.path(), r#"{"minimize": "time", "battery_j": 1000000}"#);
     let o = replan(&m, &logs, &["--json", "--reserve", "0.2"]);
     let doc: Value = serde_json::from_str(&stdout(&o)).unwrap();
@@ -271,10 +304,8 @@ fn battery_objective_takes_the_battery_left() {
 #[test]
 fn bad_input_names_the_file_and_changes_no_export() {
     let dir = tempfile::tempdir().unwrap();
-    let logs = dir.path().join("logs");
+    let logs = dives_in(dir.path(), "logs", &[8]);
     let exp = dir.path().join("export");
-    std::fs::create_dir(&logs).unwrap();
-    copy_dive(8, &logs);
     let m = mission(dir.path(), r#"{"minimize": "energy"}"#);
     let ex = ["--export", exp.to_str().unwrap(), "--format", "seaglider"];
     let o = replan(&m, &logs, &ex);
@@ -282,15 +313,7 @@ fn bad_input_names_the_file_and_changes_no_export() {
     let before = snapshot(&exp);
     assert_eq!(before.len(), 5);
 
-    // Another glider's log.
-    let other = dir.path().join("other");
-    std::fs::create_dir(&other).unwrap();
-    copy_dive(9, &other);
-    let log = other.join("p5610009.log");
-    let t = std::fs::read_to_string(&log)
-        .unwrap()
-        .replace("$ID,561", "$ID,562");
-    std::fs::write(&log, t).unwrap();
+    let other = other_gliders_log(dir.path());
     let o = replan(&m, &other, &ex);
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
@@ -316,9 +339,7 @@ fn bad_input_names_the_file_and_changes_no_export() {
 
     // A dive older than the plan.json an earlier re-plan wrote.
     let plan = dir.path().join("plan.json");
-    let newer = dir.path().join("newer");
-    std::fs::create_dir(&newer).unwrap();
-    copy_dive(9, &newer);
+    let newer = dives_in(dir.path(), "newer", &[9]);
     let o = replan(&m, &newer, &["--output", plan.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = replan(&m, &logs, &["--output", plan.to_str().unwrap()]);
@@ -326,9 +347,7 @@ fn bad_input_names_the_file_and_changes_no_export() {
     assert!(stderr(&o).contains("p5610008.log"), "{}", stderr(&o));
 
     // No fix.
-    let nofix = dir.path().join("nofix");
-    std::fs::create_dir(&nofix).unwrap();
-    copy_dive(9, &nofix);
+    let nofix = dives_in(dir.path(), "nofix", &[9]);
     let log = nofix.join("p5610009.log");
     let t: String = std::fs::read_to_string(&log)
         .unwrap()
@@ -421,11 +440,7 @@ fn energy_in(
 fn corrected_forecast_plans_cheaper_legs_in_the_truth() {
     use glider_plan::app::replan::{ReplanRequest, replan};
     let dir = tempfile::tempdir().unwrap();
-    let logs = dir.path().join("logs");
-    std::fs::create_dir(&logs).unwrap();
-    for id in [6, 7, 8] {
-        copy_dive(id, &logs);
-    }
+    let logs = dives_in(dir.path(), "logs", &[6, 7, 8]);
     let truth = |_: f64, _: f64| (-0.168, -0.030);
     // The bias: about 0.15 m/s north-east, turning over ~100 km.
     let bias = |lat: f64, lon: f64| {
@@ -670,11 +685,7 @@ fn currents_with_logs_shows_the_corrected_field() {
 #[test]
 fn replan_writes_the_report_and_map_of_the_replan() {
     let dir = tempfile::tempdir().unwrap();
-    let logs = dir.path().join("logs");
-    std::fs::create_dir(&logs).unwrap();
-    for &(id, ..) in &DIVES {
-        copy_dive(id, &logs);
-    }
+    let logs = dives_in(dir.path(), "logs", &DIVES.map(|d| d.0));
     let m = mission(dir.path(), r#"{"minimize": "energy"}"#);
     let (plan, html, png) = (
         dir.path().join("plan.json"),

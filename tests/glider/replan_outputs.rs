@@ -2,37 +2,13 @@
 //! before the logs are read, nothing changed), and a Slocum segment with
 //! no GPS fix is left out with a warning naming its file.
 
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 use super::common::{bin, repo, run, stderr, stdout};
-use super::replan::{copy_dive, mission};
+use super::replan::{copy_dive, mission, other_gliders_log, replan, snapshot};
 use glider_plan::io::logs::ReadOptions;
 use glider_plan::io::logs::surfacing::read_surfacings;
 use serde_json::Value;
-
-/// Every file under `dir` with its bytes, sorted.
-fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = walk(dir)
-        .into_iter()
-        .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
-        .collect();
-    v.sort();
-    v
-}
-
-fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
-    let mut out = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            out.extend(walk(&p));
-        } else {
-            out.push(p);
-        }
-    }
-    out
-}
 
 #[test]
 fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
@@ -40,31 +16,23 @@ fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
     let m = mission(dir.path(), r#"{"minimize": "energy"}"#);
     // Logs of another glider: reading them is an error naming the log, so
     // an error naming --plot instead shows the outputs came first.
-    let other = dir.path().join("other");
-    std::fs::create_dir(&other).unwrap();
-    copy_dive(9, &other);
-    let log = other.join("p5610009.log");
-    let t = std::fs::read_to_string(&log)
-        .unwrap()
-        .replace("$ID,561", "$ID,562");
-    std::fs::write(&log, t).unwrap();
+    let other = other_gliders_log(dir.path());
     let plan = dir.path().join("plan.json");
     std::fs::write(&plan, "an earlier plan\n").unwrap();
     let before = snapshot(dir.path());
     let missing = dir.path().join("no-such-folder/map.png");
     let as_txt = dir.path().join("map.txt");
+    // `replan M --logs OTHER -o plan.json --plot` and the plot's file.
+    let (m, other, plan_s) = (
+        m.to_str().unwrap(),
+        other.to_str().unwrap(),
+        plan.to_str().unwrap(),
+    );
+    let base = ["replan", m, "--logs", other, "-o", plan_s, "--plot"];
     for (plot, needle) in [(&missing, "no-such-folder"), (&as_txt, ".svg or .png")] {
         for watch in [false, true] {
-            let mut args = vec![
-                "replan",
-                m.to_str().unwrap(),
-                "--logs",
-                other.to_str().unwrap(),
-                "-o",
-                plan.to_str().unwrap(),
-                "--plot",
-                plot.to_str().unwrap(),
-            ];
+            let mut args = base.to_vec();
+            args.push(plot.to_str().unwrap());
             if watch {
                 args.push("--watch");
             }
@@ -95,16 +63,9 @@ fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
     // The same logs with a good --plot: now the logs' error, the plan
     // still as it was.
     let good = dir.path().join("map.png");
-    let o = run(&[
-        "replan",
-        m.to_str().unwrap(),
-        "--logs",
-        other.to_str().unwrap(),
-        "-o",
-        plan.to_str().unwrap(),
-        "--plot",
-        good.to_str().unwrap(),
-    ]);
+    let mut args = base.to_vec();
+    args.push(good.to_str().unwrap());
+    let o = run(&args);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("p5610009.log"), "{}", stderr(&o));
     assert_eq!(snapshot(dir.path()), before);
@@ -159,14 +120,7 @@ fn slocum_segments_with_no_fix_are_warned_naming_their_files() {
     let dir = tempfile::tempdir().unwrap();
     let (vehicle, _) = super::slocum_vehicle::make_vehicle(dir.path());
     let m = super::slocum_vehicle::mission(dir.path(), vehicle.to_str().unwrap());
-    let o = run(&[
-        "replan",
-        m.to_str().unwrap(),
-        "--logs",
-        raw.to_str().unwrap(),
-        "--json",
-        "--quiet",
-    ]);
+    let o = replan(&m, &raw, &["--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let doc: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let listed: Vec<&str> = doc["warnings"]
