@@ -247,19 +247,29 @@ pub fn default_resolution_m<F: RouteField + ?Sized>(
     .max(10.0)
 }
 
-/// The water depth under every node of `lattice`, m: `None` where the
-/// field does not reach (land, or off its grid), infinite where it has no
-/// bathymetry there. Nodes run in parallel, collected in order. Route and
-/// reach lay their graphs on it.
+/// The water depth at `pos`, m: `None` where the field does not reach
+/// (land, or off its grid), infinite where it has no bathymetry there.
+pub fn water_depth_at<F: RouteField + ?Sized>(field: &F, pos: &Position) -> Option<f64> {
+    field
+        .local(pos)
+        .map(|_| field.water_depth_m(pos).unwrap_or(f64::INFINITY))
+}
+
+/// The water depth under every node of `lattice`, m, as [`water_depth_at`]
+/// gives it. Route and reach lay their graphs on it.
 pub fn node_water_depths<F: RouteField + ?Sized>(field: &F, lattice: &Lattice) -> Vec<Option<f64>> {
+    depths_under(lattice, &|pos| water_depth_at(field, pos))
+}
+
+/// `depth_at` (m, `None`: no water) at every node of `lattice`: nodes run
+/// in parallel, collected in order.
+fn depths_under(
+    lattice: &Lattice,
+    depth_at: &(dyn Fn(&Position) -> Option<f64> + Sync),
+) -> Vec<Option<f64>> {
     (0..lattice.len())
         .into_par_iter()
-        .map(|n| {
-            let pos = lattice.position(n);
-            field
-                .local(&pos)
-                .map(|_| field.water_depth_m(&pos).unwrap_or(f64::INFINITY))
-        })
+        .map(|n| depth_at(&lattice.position(n)))
         .collect()
 }
 
@@ -321,10 +331,7 @@ pub(crate) fn lay<F: RouteField + ?Sized>(
             bounds.depth_m.1, bounds.depth_m.0
         )));
     }
-    let depth: Vec<Option<f64>> = (0..lattice.len())
-        .into_par_iter()
-        .map(|n| depth_at(&lattice.position(n)))
-        .collect();
+    let depth = depths_under(&lattice, depth_at);
     let spacing_m = lattice.spacing_m();
     let graph =
         RouteGraph::new(lattice, depth, bounds.depth_m, st.altitude_m).with_zones(m.zones.clone());
@@ -362,11 +369,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     st: &RouteSettings,
 ) -> Result<RoutedPair, RouteError> {
     let m = p.mission;
-    let depth_at = |pos: &Position| {
-        p.field
-            .local(pos)
-            .map(|_| p.field.water_depth_m(pos).unwrap_or(f64::INFINITY))
-    };
+    let depth_at = |pos: &Position| water_depth_at(p.field, pos);
     let Laid {
         graph,
         start: s,
