@@ -44,3 +44,20 @@ pub fn stderr(o: &Output) -> String {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// The number after `label` in `text` (e.g. "MAPE with DAC 23.53 %"; a
+/// trailing `%` or `,` dropped); panics naming the label when it is not
+/// there.
+pub fn number_after(text: &str, label: &str) -> f64 {
+    let i = text
+        .find(label)
+        .unwrap_or_else(|| panic!("no `{label}` in\n{text}"))
+        + label.len();
+    text[i..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .trim_end_matches(['%', ','])
+        .parse()
+        .unwrap()
+}

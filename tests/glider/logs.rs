@@ -45,21 +45,6 @@ fn calibrate_run(logs: &Path, fitted: &Path, extra: &[&str]) -> std::process::Ou
     run(&a)
 }
 
-/// The number after `label` in `text` (e.g. "MAPE with DAC 23.53 %").
-fn number_after(text: &str, label: &str) -> f64 {
-    let i = text
-        .find(label)
-        .unwrap_or_else(|| panic!("no `{label}` in\n{text}"))
-        + label.len();
-    text[i..]
-        .split_whitespace()
-        .next()
-        .unwrap()
-        .trim_end_matches(['%', ','])
-        .parse()
-        .unwrap()
-}
-
 #[test]
 fn seaglider_pair_reads_fixes_counters_and_devices() {
     let set = read("seaglider-sg561");

@@ -23,25 +23,11 @@ fn zermelo_uniform_s(d: (f64, f64), w: (f64, f64), v: f64) -> f64 {
 #[test]
 fn uniform_current_fronts_are_circles_displaced_by_the_drift_within_one_cell() {
     let (w, v, cell) = ((0.1, 0.2), 0.5, 1_000.0);
-    let syn = synthetic::uniform_field(60_000.0, w.0, w.1);
-    let ocean = syn.ocean();
-    let lat = Lattice::between(
-        &local(0.0, 0.0),
-        &local(0.0, 60_000.0),
-        cell,
-        30_000.0,
-        16,
-        ocean.extent(),
-    )
-    .unwrap();
-    let depth = vec![Some(f64::INFINITY); lat.len()];
-    let g = RouteGraph::new(lat, depth, (50.0, 1000.0), 20.0);
-    let currents = NodeCurrents::new(&ocean, &g.lattice, &g.water, &[500.0]).unwrap();
+    let (g, currents, s) = uniform_graph(w);
     let cost = FixedDepthTimeCost {
         currents: &currents,
         speed_mps: v,
     };
-    let s = g.lattice.node_at(&local(0.0, 20_000.0)).unwrap();
     for hours in [6.0, 10.0] {
         let horizon = hours * 3600.0;
         let r = reach(&g, &cost, s, 0.0, horizon);
@@ -78,12 +64,10 @@ fn uniform_current_fronts_are_circles_displaced_by_the_drift_within_one_cell() {
     }
 }
 
-/// The uniform-current lattice of the test above: 1 km nodes over
-/// x in [-30, 30] km, y in [-30, 90] km, start at (0, 20 km).
-fn uniform_graph(w: (f64, f64)) -> (RouteGraph, NodeCurrents, usize) {
-    let syn = synthetic::uniform_field(60_000.0, w.0, w.1);
-    let ocean = syn.ocean();
-    let lat = Lattice::between(
+/// The lattice of these tests over `ocean`: 1 km nodes over x in [-30,
+/// 30] km, y in [-30, 90] km, 16 headings.
+fn uniform_lattice(ocean: &impl RouteField) -> Lattice {
+    Lattice::between(
         &local(0.0, 0.0),
         &local(0.0, 60_000.0),
         1_000.0,
@@ -91,7 +75,16 @@ fn uniform_graph(w: (f64, f64)) -> (RouteGraph, NodeCurrents, usize) {
         16,
         ocean.extent(),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// The lattice of [`uniform_lattice`] in the uniform current `w` (m/s,
+/// east and north), open water everywhere, its currents at 500 m, and the
+/// start node at (0, 20 km).
+fn uniform_graph(w: (f64, f64)) -> (RouteGraph, NodeCurrents, usize) {
+    let syn = synthetic::uniform_field(60_000.0, w.0, w.1);
+    let ocean = syn.ocean();
+    let lat = uniform_lattice(&ocean);
     let depth = vec![Some(f64::INFINITY); lat.len()];
     let g = RouteGraph::new(lat, depth, (50.0, 1000.0), 20.0);
     let currents = NodeCurrents::new(&ocean, &g.lattice, &g.water, &[500.0]).unwrap();
@@ -206,15 +199,7 @@ fn land_and_a_zone_cut_the_set() {
     let (w, v) = ((0.0, 0.0), 0.5);
     let syn = synthetic::uniform_field(60_000.0, w.0, w.1);
     let ocean = syn.ocean();
-    let lat = Lattice::between(
-        &local(0.0, 0.0),
-        &local(0.0, 60_000.0),
-        1_000.0,
-        30_000.0,
-        16,
-        ocean.extent(),
-    )
-    .unwrap();
+    let lat = uniform_lattice(&ocean);
     // An island 3 x 3 km with its centre 8 km north of the start.
     let s_pos = (0.0, 20_000.0);
     let mut depth = vec![Some(f64::INFINITY); lat.len()];

@@ -249,21 +249,6 @@ fn slocum_g2_powers_are_the_comet_logs_fit() {
     assert!((f[8] - 40.3).abs() < 0.5, "{}", f[8]);
 }
 
-/// The number after `label` in `text`.
-fn number_after(text: &str, label: &str) -> f64 {
-    let i = text
-        .find(label)
-        .unwrap_or_else(|| panic!("no `{label}` in\n{text}"))
-        + label.len();
-    text[i..]
-        .split_whitespace()
-        .next()
-        .unwrap()
-        .trim_end_matches(['%', ','])
-        .parse()
-        .unwrap()
-}
-
 #[test]
 fn slocum_g2_validates_the_comet_from_raw_files_and_csv() {
     for logs in ["slocum-comet/raw", "slocum-comet"] {

@@ -140,21 +140,6 @@ fn from_slocum_takes_the_comets_own_numbers() {
     );
 }
 
-/// The number after `label` in `text`.
-fn number_after(text: &str, label: &str) -> f64 {
-    let i = text
-        .find(label)
-        .unwrap_or_else(|| panic!("no `{label}` in\n{text}"))
-        + label.len();
-    text[i..]
-        .split_whitespace()
-        .next()
-        .unwrap()
-        .trim_end_matches(['%', ','])
-        .parse()
-        .unwrap()
-}
-
 #[test]
 fn from_slocum_vehicle_validates_the_comets_dives() {
     let dir = tempfile::tempdir().unwrap();
