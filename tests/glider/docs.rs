@@ -422,3 +422,218 @@ fn the_extractor_tells_commands_from_synopses() {
         ["vehicles/seaglider.json"]
     );
 }
+
+/// A relative link of a document: where it stands, its file part (empty:
+/// the document itself) and its `#anchor` part (empty: none).
+#[derive(Debug, PartialEq)]
+struct DocLink {
+    place: String,
+    path: String,
+    anchor: String,
+}
+
+/// The text of a document with its fenced code blocks blanked and its
+/// backtick spans removed (their links and `#` lines are not markdown),
+/// line for line, so places keep their line numbers.
+fn prose_lines(text: &str) -> Vec<String> {
+    let mut fenced = false;
+    text.lines()
+        .map(|l| {
+            if l.trim_start().starts_with("```") {
+                fenced = !fenced;
+                return String::new();
+            }
+            if fenced {
+                return String::new();
+            }
+            l.split('`').step_by(2).collect()
+        })
+        .collect()
+}
+
+/// The relative links (`[text](target)`, `![alt](target)`) of a document
+/// named `name` with text `text`; web and mail links left out.
+fn links_of(name: &str, text: &str) -> Vec<DocLink> {
+    let mut out = Vec::new();
+    for (i, l) in prose_lines(text).iter().enumerate() {
+        for part in l.split("](").skip(1) {
+            let Some(end) = part.find(')') else {
+                continue;
+            };
+            // `(target "title")` and `(<target>)`.
+            let target = part[..end].split_whitespace().next().unwrap_or("");
+            let target = target.trim_start_matches('<').trim_end_matches('>');
+            if target.contains("://") || target.starts_with("mailto:") || target.is_empty() {
+                continue;
+            }
+            let (path, anchor) = target.split_once('#').unwrap_or((target, ""));
+            out.push(DocLink {
+                place: format!("{name}:{}", i + 1),
+                path: path.to_string(),
+                anchor: anchor.to_string(),
+            });
+        }
+    }
+    out
+}
+
+/// GitHub's anchor for a heading: its text as rendered (code, emphasis and
+/// link marks dropped), lower case, every character but letters, digits,
+/// `_`, `-` and spaces removed, spaces as `-`.
+fn slug(heading: &str) -> String {
+    let mut text = String::new();
+    let mut rest = heading;
+    // A link `[a](b)` renders as `a`.
+    while let Some(open) = rest.find('[') {
+        let Some(mid) = rest[open..].find("](").map(|k| open + k) else {
+            break;
+        };
+        let Some(close) = rest[mid..].find(')').map(|k| mid + k) else {
+            break;
+        };
+        text.push_str(&rest[..open]);
+        text.push_str(&rest[open + 1..mid]);
+        rest = &rest[close + 1..];
+    }
+    text.push_str(rest);
+    text.to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | ' '))
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// The anchors of a document: its headings' slugs (a repeated one with
+/// `-1`, `-2`, ... as GitHub numbers them) and its HTML `id`s and `name`s.
+fn anchors_of(text: &str) -> Vec<String> {
+    let mut fenced = false;
+    let mut out: Vec<String> = Vec::new();
+    // How many headings had each slug before.
+    let mut seen = std::collections::HashMap::new();
+    for l in text.lines() {
+        if l.trim_start().starts_with("```") {
+            fenced = !fenced;
+            continue;
+        }
+        if fenced {
+            continue;
+        }
+        for attr in ["id=\"", "name=\""] {
+            for part in l.split(attr).skip(1) {
+                out.extend(part.split('"').next().map(str::to_string));
+            }
+        }
+        let hashes = l.chars().take_while(|&c| c == '#').count();
+        if !(1..=6).contains(&hashes) || !l[hashes..].starts_with(' ') {
+            continue;
+        }
+        let base = slug(&l[hashes..].trim().replace(['`', '*'], ""));
+        let n = seen.entry(base.clone()).or_insert(0);
+        out.push(if *n == 0 { base } else { format!("{base}-{n}") });
+        *n += 1;
+    }
+    out
+}
+
+/// What is wrong with each link of the documents: a file that is not
+/// there, or an anchor its document does not have.
+fn broken_links(docs: &[(PathBuf, String)]) -> Vec<String> {
+    let mut bad = Vec::new();
+    for (path, text) in docs {
+        let name = path
+            .strip_prefix(repo())
+            .unwrap_or(path)
+            .display()
+            .to_string();
+        for l in links_of(&name, text) {
+            let target = path.parent().unwrap().join(&l.path);
+            if !l.path.is_empty() && !target.exists() {
+                bad.push(format!("{}: {} does not exist", l.place, l.path));
+                continue;
+            }
+            if l.anchor.is_empty() {
+                continue;
+            }
+            // `#anchor` alone: this document's own.
+            let theirs = if l.path.is_empty() {
+                text.clone()
+            } else if target.extension().is_some_and(|x| x == "md") {
+                std::fs::read_to_string(&target).unwrap()
+            } else {
+                bad.push(format!(
+                    "{}: #{} in a file that is not markdown",
+                    l.place, l.anchor
+                ));
+                continue;
+            };
+            if !anchors_of(&theirs).contains(&l.anchor) {
+                bad.push(format!(
+                    "{}: {}#{}: no such heading",
+                    l.place, l.path, l.anchor
+                ));
+            }
+        }
+    }
+    bad
+}
+
+#[test]
+fn every_relative_link_and_anchor_in_the_docs_resolves() {
+    let docs: Vec<(PathBuf, String)> = documents()
+        .into_iter()
+        .map(|p| {
+            let t = std::fs::read_to_string(&p).unwrap();
+            (p, t)
+        })
+        .collect();
+    let bad = broken_links(&docs);
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+    // A floor, so an extractor that finds nothing cannot pass.
+    let (mut links, mut anchored) = (0, 0);
+    for (p, t) in &docs {
+        for l in links_of(&p.display().to_string(), t) {
+            links += 1;
+            anchored += usize::from(!l.anchor.is_empty());
+        }
+    }
+    assert!(
+        links >= 100 && anchored >= 25,
+        "{links} links, {anchored} with anchors"
+    );
+}
+
+#[test]
+fn the_link_checker_finds_what_is_broken() {
+    // GitHub's own anchors for headings of these docs.
+    assert_eq!(
+        slug("Ensembles on a cluster: --members K/N and merge"),
+        "ensembles-on-a-cluster---members-kn-and-merge"
+    );
+    assert_eq!(
+        slug("The Seaglider in the model's terms (vehicles/seaglider.json)"),
+        "the-seaglider-in-the-models-terms-vehiclesseagliderjson"
+    );
+    assert_eq!(slug("See [the model](model.md) here"), "see-the-model-here");
+    let text =
+        "# Top\n## A `b` c\n## A b c\n<a id=\"x\"></a>\n```\n# not a heading\n[no](gone.md)\n```\n";
+    assert_eq!(anchors_of(text), ["top", "a-b-c", "a-b-c-1", "x"]);
+    let doc = repo().join("docs/x.md");
+    let page = "See [a](#a-b-c-1), [b](#a-b-c-2), [c](model.md#the-model), \
+                [d](no-such.md), `[e](no-such.md)`, [f](https://x.org/#y) \
+                and ![g](figures/route-map.png).\n# A b c\n# A b c\n";
+    let links = links_of("x", page);
+    assert_eq!(links.len(), 5, "{links:?}");
+    assert_eq!(
+        links[2],
+        DocLink {
+            place: "x:1".into(),
+            path: "model.md".into(),
+            anchor: "the-model".into()
+        }
+    );
+    let bad = broken_links(&[(doc, page.into())]);
+    assert_eq!(bad.len(), 3, "{bad:#?}");
+    assert!(bad[0].contains("#a-b-c-2: no such heading"), "{}", bad[0]);
+    assert!(bad[1].contains("model.md#the-model"), "{}", bad[1]);
+    assert!(bad[2].contains("no-such.md does not exist"), "{}", bad[2]);
+}
