@@ -90,9 +90,20 @@ impl Share {
             flag: "--members".into(),
             message: format!("`{text}`: {why}"),
         };
-        let expected = || bad("expected K/N with 1 <= K <= N".into());
-        let (k, n) = text.split_once('/').ok_or_else(expected)?;
-        let (Ok(k), Ok(n)) = (k.trim().parse::<usize>(), n.trim().parse::<usize>()) else {
+        let expected = || {
+            bad(format!(
+                "expected K/N with 1 <= K <= N <= {members} (the ensemble's members), K and N whole numbers"
+            ))
+        };
+        // Digits past usize are a number too large (N = 2^64 is "too many
+        // shares", not "not a number").
+        let whole = |s: &str| {
+            let s = s.trim();
+            let digits = !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+            digits.then(|| s.parse::<usize>().unwrap_or(usize::MAX))
+        };
+        let (k, n_text) = text.split_once('/').ok_or_else(expected)?;
+        let (Some(k), Some(n)) = (whole(k), whole(n_text)) else {
             return Err(expected());
         };
         if k == 0 || k > n {
@@ -100,7 +111,8 @@ impl Share {
         }
         if n > members {
             return Err(bad(format!(
-                "{n} shares of an ensemble of {members} members (at most one share per member)"
+                "{} shares of an ensemble of {members} members (at most one share per member)",
+                n_text.trim()
             )));
         }
         Ok(Share { index: k, count: n })

@@ -25,10 +25,36 @@ use serde::{Deserialize, Serialize};
 
 use super::ensemble::{Judged, Origin, Share};
 use super::{AppError, IoError, LoadedMission};
+use crate::io::mission::MAX_MEMBERS;
 use crate::plan::ensemble::{MemberRun, Spread};
 
 /// The `kind` of a share report; the number is its format's version.
 pub const SHARE_KIND: &str = "glider-plan/ensemble-share/1";
+
+/// Largest share report read, bytes. A share of every member of the
+/// largest ensemble ([`MAX_MEMBERS`] members, as many candidates) is about
+/// 130 MB pretty-printed; a larger file is refused before it is read.
+pub const MAX_SHARE_BYTES: u64 = 256 << 20;
+
+/// Most candidates a share report may list: each member's own group and
+/// the member-independent ones, with room for their variants.
+pub const MAX_SHARE_CANDIDATES: usize = 4 * MAX_MEMBERS + 64;
+
+/// `candidates`, at most [`MAX_SHARE_CANDIDATES`].
+fn bounded_candidates<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Vec<CandidateDoc>, D::Error> {
+    crate::io::json::at_most(d, MAX_SHARE_CANDIDATES)
+}
+
+/// A candidate's `members`, at most [`MAX_MEMBERS`].
+fn bounded_members<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<MemberFigures>, D::Error> {
+    crate::io::json::at_most(d, MAX_MEMBERS)
+}
+
+/// One member's figures of a candidate: `[energy_j, time_s, arrives,
+/// reserve_kept]`.
+pub type MemberFigures = (Option<f64>, Option<f64>, bool, bool);
 
 /// What a share report holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -51,6 +77,8 @@ pub struct ShareReport {
     pub members_made: [usize; 2],
     /// The share's candidates in the one-machine order, each flown in
     /// every member.
+    #[serde(deserialize_with = "bounded_candidates")]
+    #[schemars(length(max = 4064))]
     pub candidates: Vec<CandidateDoc>,
 }
 
@@ -116,7 +144,9 @@ pub struct CandidateDoc {
     pub label: String,
     /// Per member: `[energy_j, time_s, arrives, reserve_kept]`, energy and
     /// time `null` where the plan cannot be flown there.
-    pub members: Vec<(Option<f64>, Option<f64>, bool, bool)>,
+    #[serde(deserialize_with = "bounded_members")]
+    #[schemars(length(max = 1000))]
+    pub members: Vec<MemberFigures>,
     /// Weighted mean energy, J.
     pub energy_mean_j: Option<f64>,
     /// Weighted p90 energy, J.
@@ -273,27 +303,24 @@ pub fn share_report(
 }
 
 /// Reads share reports; each must be a share report (its `kind`) of this
-/// version. Their command is checked against each other by [`check_shares`].
+/// version, at most [`MAX_SHARE_BYTES`]. Their command is checked against
+/// each other by [`check_shares`].
 pub fn read_shares(files: &[PathBuf]) -> Result<Vec<(PathBuf, ShareReport)>, AppError> {
     let mut out = Vec::new();
     for f in files {
         let name = f.display().to_string();
-        let text = std::fs::read_to_string(f).map_err(|source| IoError::Read {
-            file: name.clone(),
-            source,
-        })?;
+        let text = crate::io::json::read_text(f, MAX_SHARE_BYTES)?;
         // The kind first, so a plan.json given by mistake is named as such.
-        let kind = serde_json::from_str::<serde_json::Value>(&text)
-            .ok()
-            .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_string));
+        let kind = match kind_of(&text) {
+            Some(k) => k,
+            // Not JSON (or cut short): its syntax error, with its line.
+            None => {
+                crate::io::json::parse::<serde::de::IgnoredAny>(&text, &name)?;
+                None
+            }
+        };
         if kind.as_deref() != Some(SHARE_KIND) {
-            return Err(bad(
-                f,
-                format!(
-                    "not a share report (its `kind` is {}, a share's is `{SHARE_KIND}`; made by `optimize` or `route` with --members K/N)",
-                    kind.map_or_else(|| "missing".into(), |k| format!("`{k}`"))
-                ),
-            ));
+            return Err(bad(f, not_a_share(kind.as_deref())));
         }
         let r: ShareReport = crate::io::json::parse_explained(&text, &name)?;
         if r.version != env!("CARGO_PKG_VERSION") {
@@ -309,6 +336,35 @@ pub fn read_shares(files: &[PathBuf]) -> Result<Vec<(PathBuf, ShareReport)>, App
         out.push((f.clone(), r));
     }
     Ok(out)
+}
+
+/// The `kind` of a JSON document (`Some(None)`: none, or not a string),
+/// read without holding the rest; `None` if the text is not JSON.
+fn kind_of(text: &str) -> Option<Option<String>> {
+    /// Only the kind; every other field skipped unread.
+    #[derive(Deserialize)]
+    struct Kind {
+        kind: Option<serde_json::Value>,
+    }
+    let k: Kind = serde_json::from_str(crate::io::json::strip_bom(text)).ok()?;
+    Some(k.kind.map(|v| match v {
+        serde_json::Value::String(s) => s,
+        other => other.to_string(),
+    }))
+}
+
+/// Why a document of `kind` is not a share report this version reads.
+fn not_a_share(kind: Option<&str>) -> String {
+    let base = SHARE_KIND.trim_end_matches(|c: char| c.is_ascii_digit());
+    match kind {
+        Some(k) if k.starts_with(base) => format!(
+            "a share report of format `{k}`; this glider-plan reads `{SHARE_KIND}`: make every share and the merge with one glider-plan version"
+        ),
+        _ => format!(
+            "not a share report (its `kind` is {}, a share's is `{SHARE_KIND}`; made by `optimize` or `route` with --members K/N)",
+            kind.map_or_else(|| "missing".into(), |k| format!("`{k}`"))
+        ),
+    }
 }
 
 /// A bad share, named.
@@ -342,7 +398,9 @@ pub fn check_shares(
         });
     };
     let n = first.share.count;
-    let mut by_k: Vec<Option<&(PathBuf, ShareReport)>> = vec![None; n];
+    // By K; a map, not a vector of N slots: N is checked per share below
+    // (N <= the member count), and a file's N may be anything.
+    let mut by_k = std::collections::BTreeMap::<usize, &(PathBuf, ShareReport)>::new();
     for s @ (f, r) in shares {
         if r.mission != id {
             return Err(bad(f, mission_mismatch(&r.mission, &id, path)));
@@ -393,8 +451,8 @@ pub fn check_shares(
             ));
         }
         check_candidates(f, r, share)?;
-        let slot = &mut by_k[r.share.index - 1];
-        if let Some((other, _)) = slot {
+        check_figures(f, r, loaded)?;
+        if let Some((other, _)) = by_k.insert(r.share.index, s) {
             return Err(bad(
                 f,
                 format!(
@@ -404,10 +462,9 @@ pub fn check_shares(
                 ),
             ));
         }
-        *slot = Some(s);
     }
     let missing: Vec<String> = (1..=n)
-        .filter(|k| by_k[k - 1].is_none())
+        .filter(|k| !by_k.contains_key(k))
         .map(|k| format!("{k}/{n}"))
         .collect();
     if !missing.is_empty() {
@@ -425,16 +482,134 @@ pub fn check_shares(
         });
     }
     Ok(by_k
-        .into_iter()
-        .flatten()
+        .into_values()
         .flat_map(|(_, r)| r.candidates.iter().map(CandidateDoc::judged))
         .collect())
+}
+
+/// The share file holding candidate `index` of the merged order (the
+/// shares by K, each's candidates in order): the file to name when that
+/// candidate, made again, does not fly as its share said.
+pub fn file_of_candidate(shares: &[(PathBuf, ShareReport)], index: usize) -> Option<&Path> {
+    let mut by_k: Vec<&(PathBuf, ShareReport)> = shares.iter().collect();
+    by_k.sort_by_key(|(_, r)| r.share.index);
+    let mut at = index;
+    for (f, r) in by_k {
+        if at < r.candidates.len() {
+            return Some(f.as_path());
+        }
+        at -= r.candidates.len();
+    }
+    None
+}
+
+/// Each candidate's figures must follow from its members' energies and
+/// times as the planner derives them (arrivals, reserves, means,
+/// percentiles and the score, to the bit, with the mission's weights and
+/// goal): a share edited by hand, or damaged, is refused naming the
+/// candidate and the figure. (Members' energies and times edited together
+/// with every figure derived from them pass here; if that candidate is
+/// chosen, the merge's flight of it again refuses it.)
+fn check_figures(f: &Path, r: &ShareReport, loaded: &LoadedMission) -> Result<(), AppError> {
+    let Some(ens) = &loaded.ensemble else {
+        return Ok(());
+    };
+    for (i, c) in r.candidates.iter().enumerate() {
+        let at = |why: String| bad(f, format!("candidates[{i}] (`{}`): {why}", c.label));
+        let mut flown = Vec::with_capacity(c.members.len());
+        for (k, &(e, t, _, _)) in c.members.iter().enumerate() {
+            flown.push(match (e, t) {
+                (Some(e), Some(t)) if e >= 0.0 && t > 0.0 => Some((e, t)),
+                (None, None) => None,
+                _ => {
+                    return Err(at(format!(
+                        "members[{k}]: energy {e:?} J and time {t:?} s are not a flight (both >= 0, time > 0, or both null)"
+                    )));
+                }
+            });
+        }
+        let want = crate::plan::ensemble::spread_from(
+            &flown,
+            &ens.members,
+            loaded.mission.objective,
+            &ens.goal,
+        );
+        let got = c.judged().spread;
+        if let Some(field) = first_difference(&got, &want) {
+            return Err(at(format!(
+                "its `{field}` does not follow from its members' energies and times (edited or damaged? make the share again)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The first figure in which `got` differs from `want`, by name.
+fn first_difference(got: &Spread, want: &Spread) -> Option<String> {
+    if let Some((k, _)) = got
+        .members
+        .iter()
+        .zip(&want.members)
+        .enumerate()
+        .find(|(_, (a, b))| a != b)
+    {
+        return Some(format!("members[{k}]"));
+    }
+    let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
+    [
+        ("energy_mean_j", same(got.energy_mean_j, want.energy_mean_j)),
+        ("energy_p90_j", same(got.energy_p90_j, want.energy_p90_j)),
+        ("time_mean_s", same(got.time_mean_s, want.time_mean_s)),
+        ("time_p90_s", same(got.time_p90_s, want.time_p90_s)),
+        ("p_arrive", same(Some(got.p_arrive), Some(want.p_arrive))),
+        ("p_reserve", same(Some(got.p_reserve), Some(want.p_reserve))),
+        ("score", same(Some(got.score), Some(want.score))),
+    ]
+    .into_iter()
+    .find(|(_, ok)| !ok)
+    .map(|(f, _)| f.to_string())
 }
 
 /// Each candidate of a share comes from a group the share makes, flown
 /// in every member.
 fn check_candidates(f: &Path, r: &ShareReport, share: Share) -> Result<(), AppError> {
     let made = share.members(r.members);
+    // (group, variant) in the one-machine order: the shared groups by
+    // generator, then the members', each group's variants 0, 1, ...
+    let key = |c: &CandidateDoc| match c.origin {
+        Origin::Shared { generator } => (0, generator, c.variant),
+        Origin::Member { member } => (1, member, c.variant),
+    };
+    for (i, w) in r.candidates.windows(2).enumerate() {
+        let (a, b) = (key(&w[0]), key(&w[1]));
+        let next = if (a.0, a.1) == (b.0, b.1) {
+            b.2 == a.2 + 1
+        } else {
+            (a.0, a.1) < (b.0, b.1) && b.2 == 0
+        };
+        if !next {
+            return Err(bad(
+                f,
+                format!(
+                    "candidates[{}] (`{}`) does not follow candidates[{i}] (`{}`) as a share lists them (a candidate removed, repeated or moved?): make the share again",
+                    i + 1,
+                    w[1].label,
+                    w[0].label
+                ),
+            ));
+        }
+    }
+    if let Some(c) = r.candidates.first()
+        && c.variant != 0
+    {
+        return Err(bad(
+            f,
+            format!(
+                "candidates[0] (`{}`) is variant {} of its group, a share lists variant 0 first",
+                c.label, c.variant
+            ),
+        ));
+    }
     for (i, c) in r.candidates.iter().enumerate() {
         let ours = match c.origin {
             Origin::Shared { .. } => share.is_first(),
@@ -461,13 +636,22 @@ fn check_candidates(f: &Path, r: &ShareReport, share: Share) -> Result<(), AppEr
 /// Why a share's mission is not the merge's, as precisely as the
 /// identities tell.
 fn mission_mismatch(share: &MissionId, now: &MissionId, path: &Path) -> String {
-    let head = format!(
-        "made for another mission than {} (share: {} {}, now {})",
-        path.display(),
-        share.file,
-        share.hash,
-        now.hash
-    );
+    let head = if share.file == now.file && share.inputs == now.inputs {
+        format!(
+            "made for {} as it was before it was edited (share: {}, the file now {}): make the shares again",
+            path.display(),
+            share.hash,
+            now.hash
+        )
+    } else {
+        format!(
+            "made for another mission than {} (share: {} {}, now {})",
+            path.display(),
+            share.file,
+            share.hash,
+            now.hash
+        )
+    };
     let differ: Vec<String> = share
         .inputs
         .iter()

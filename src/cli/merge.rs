@@ -10,7 +10,9 @@ use super::CliError;
 use super::args::{PlanOutputArgs, TrackFileArgs};
 use super::optimize::PlanOutputs;
 use crate::app::ensemble::{Judged, Share};
-use crate::app::merge::{ShareCommand, check_shares, model_kind, read_shares, route_request};
+use crate::app::merge::{
+    ShareCommand, check_shares, file_of_candidate, model_kind, read_shares, route_request,
+};
 use crate::app::optimize::{mission_model, plan_merged};
 use crate::app::{LoadedMission, load_mission};
 use crate::plan::WaterUse;
@@ -73,7 +75,7 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
         .map(|(_, r)| r.command.clone())
         .ok_or_else(|| CliError::BadInput("merge: no share reports given".into()))?;
     let file = a.mission.display().to_string();
-    let req = route_request(&command, &file)?;
+    let req = route_request(&command, &file).map_err(|e| named(&shares[0].0, e))?;
     // The mission read as the shares' command read it.
     let use_ = if req.is_some() {
         WaterUse::Route
@@ -85,6 +87,20 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
         eprintln!("warning: {}: {w}", a.mission.display());
     }
     let judged = check_shares(&a.mission, &loaded, &shares)?;
+    // The chosen candidate, made again, must fly as its share said: if
+    // not, the share that said it is named.
+    let chosen = crate::app::ensemble::decide(&loaded, &judged)?.index;
+    let share_file = file_of_candidate(&shares, chosen).map(|p| p.to_path_buf());
+    // The route's settings are the shares' (checked alike: the first's).
+    let refused = |e: crate::app::AppError| match (&e, &share_file) {
+        (crate::app::AppError::Output { file, .. }, Some(f)) if file == "merge" => named(f, e),
+        (crate::app::AppError::Argument { flag, .. }, _)
+            if ["--resolution-km", "--headings", "--turn-penalty"].contains(&flag.as_str()) =>
+        {
+            named(&shares[0].0, e)
+        }
+        _ => e,
+    };
     let o = a.outputs();
     super::optimize::check_outputs(&o, &loaded)?;
     let reserved = o.reserve(&loaded, &a.shares)?;
@@ -95,17 +111,31 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
                     eprintln!("{m}");
                 }
             };
-            let r = crate::app::route::route_merged(&loaded, &req, &say, &judged)?;
+            let r = crate::app::route::route_merged(&loaded, &req, &say, &judged).map_err(refused)?;
             super::route::emit(&o, reserved, &loaded, &r)
         }
         (ShareCommand::Optimize { model }, None) => {
             let model = mission_model(&loaded, model_kind(model)?, &file)?;
-            let (plan, doc) = plan_merged(&loaded, &model, &judged)?;
+            let (plan, doc) = plan_merged(&loaded, &model, &judged).map_err(refused)?;
             super::optimize::emit(&o, reserved, &loaded, &plan, &doc)
         }
         (ShareCommand::Route { .. }, None) => Err(CliError::BadInput(
             "merge: a route share without its request".into(),
         )),
+    }
+}
+
+/// `e` as an error of the share report `f` (exit 2, the file named).
+fn named(f: &std::path::Path, e: crate::app::AppError) -> crate::app::AppError {
+    use crate::app::AppError;
+    let message = match e {
+        AppError::Argument { flag, message } => format!("command: {flag} {message}"),
+        AppError::Output { message, .. } => message,
+        other => other.to_string(),
+    };
+    AppError::Mission {
+        file: f.display().to_string(),
+        message,
     }
 }
 

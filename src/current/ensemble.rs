@@ -45,6 +45,34 @@ pub enum EnsembleError {
     },
 }
 
+/// Most memory the members' fields may hold together, bytes (the members'
+/// node currents have their own cap, `plan::route::ensemble`): a mission
+/// listing a large forecast a thousand times is refused as its members
+/// are read, not when memory runs out.
+pub const MAX_MEMBER_FIELD_BYTES: usize = 4 << 30;
+
+/// The memory a field's depth profiles hold, bytes: per profile its five
+/// vectors' headers and 40 bytes per depth knot (depth, north, east and
+/// their two integrals).
+pub fn field_bytes(f: &CurrentField) -> usize {
+    let profile = |p: &DepthProfile| 5 * 24 + 40 * p.depths_m().len();
+    match f {
+        CurrentField::Uniform(_) => 0,
+        CurrentField::Profile(p) => profile(p),
+        CurrentField::Grid(g) => g
+            .nodes
+            .iter()
+            .map(profile)
+            .sum::<usize>()
+            .saturating_add(g.land.len()),
+        CurrentField::Series(s) => s
+            .steps()
+            .iter()
+            .map(field_bytes)
+            .fold(0, usize::saturating_add),
+    }
+}
+
 /// One member: a name (for reports), its weight (the members' weights sum
 /// to 1) and its whole ocean (field, floor, clearance).
 #[derive(Debug, Clone, PartialEq)]

@@ -31,13 +31,18 @@ pub fn read_text(path: &Path, cap: u64) -> Result<String, IoError> {
         return Err(fail(std::io::Error::other("is a folder, not a file")));
     }
     let f = std::fs::File::open(path).map_err(fail)?;
+    // A regular file's size refuses it before any byte is read; `take`
+    // still bounds what a pipe or device gives.
+    if let Ok(m) = f.metadata()
+        && m.is_file()
+        && m.len() > cap
+    {
+        return Err(fail(too_large(cap)));
+    }
     let mut bytes = Vec::new();
     f.take(cap + 1).read_to_end(&mut bytes).map_err(fail)?;
     if bytes.len() as u64 > cap {
-        return Err(fail(std::io::Error::other(format!(
-            "larger than {} MiB: not an input glider-plan reads",
-            cap >> 20
-        ))));
+        return Err(fail(too_large(cap)));
     }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
@@ -50,6 +55,46 @@ pub fn read_text(path: &Path, cap: u64) -> Result<String, IoError> {
             message: "not UTF-8 text".into(),
         }
     })
+}
+
+/// Why a file past `cap` bytes is not read.
+fn too_large(cap: u64) -> std::io::Error {
+    std::io::Error::other(format!(
+        "larger than {} MiB: not an input glider-plan reads",
+        cap >> 20
+    ))
+}
+
+/// Deserializes a JSON array of at most `max` items, refusing it as soon
+/// as it runs past (a hostile file listing 10^7 items fails before they
+/// are all held); for `#[serde(deserialize_with)]` wrappers.
+pub fn at_most<'de, D, T>(d: D, max: usize) -> Result<Vec<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    struct Bounded<T>(usize, std::marker::PhantomData<T>);
+    impl<'de, T: serde::Deserialize<'de>> serde::de::Visitor<'de> for Bounded<T> {
+        type Value = Vec<T>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "an array of at most {} items", self.0)
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut a: A) -> Result<Vec<T>, A::Error> {
+            use serde::de::Error as _;
+            let mut out = Vec::with_capacity(a.size_hint().unwrap_or(0).min(self.0).min(1024));
+            while let Some(x) = a.next_element()? {
+                if out.len() == self.0 {
+                    return Err(A::Error::custom(format!(
+                        "more than {} items, more than glider-plan ever writes here",
+                        self.0
+                    )));
+                }
+                out.push(x);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_seq(Bounded(max, std::marker::PhantomData))
 }
 
 /// `text` without a leading UTF-8 byte-order mark.

@@ -335,19 +335,36 @@ impl Without {
     pub fn parse(values: &[String], allowed: impl Fn(Fix) -> bool) -> Result<Self, String> {
         let ok: Vec<Fix> = Fix::ALL.into_iter().filter(|f| allowed(*f)).collect();
         let mut out = Vec::new();
-        for n in values.iter().flat_map(|v| v.split(',')).map(str::trim) {
-            if n == "all" {
-                out.extend(ok.iter().copied());
-                continue;
-            }
-            match ok.iter().find(|f| f.name() == n) {
-                Some(f) => out.push(*f),
-                None => {
+        let listed = || ok.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ");
+        for v in values {
+            for n in v.split(',').map(str::trim) {
+                if n.is_empty() {
                     return Err(format!(
-                        "`{n}` is not a fix this command can turn off; one of: all, {}",
-                        ok.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+                        "`{v}` has an empty name: give fix names separated by commas; one of: all, {}",
+                        listed()
                     ));
                 }
+                if n == "all" {
+                    out.extend(ok.iter().copied());
+                    continue;
+                }
+                if let Some(f) = ok.iter().find(|f| f.name() == n) {
+                    out.push(*f);
+                    continue;
+                }
+                // Why not: another command's fix, or a near miss.
+                let near = n.to_ascii_lowercase().replace('_', "-");
+                let hint = match Fix::ALL.iter().find(|f| f.name() == near) {
+                    Some(f) if !ok.contains(f) => {
+                        " (it is another command's: `validate`/`calibrate` take accounting, `calibrate` bands, `vehicle from-seaglider` the rest)".to_string()
+                    }
+                    Some(f) => format!(" (did you mean `{}`?)", f.name()),
+                    None => String::new(),
+                };
+                return Err(format!(
+                    "`{n}` is not a fix this command can turn off{hint}; one of: all, {}",
+                    listed()
+                ));
             }
         }
         out.sort();

@@ -336,6 +336,25 @@ pub fn spreads<M: CycleModel + Sync + ?Sized>(
         .collect()
 }
 
+/// The figures of a plan whose members flew it to `flown` (energy J, time
+/// s per member in order; `None` where it cannot be flown there), judged
+/// against `objective` and `goal`: exactly what [`spreads`] gives for such
+/// runs. `merge` re-derives a share report's figures with it, so a share
+/// whose summary was edited apart from its members' figures is refused.
+pub fn spread_from(
+    flown: &[Option<(f64, f64)>],
+    ens: &Ensemble,
+    objective: Objective,
+    goal: &RobustGoal,
+) -> Spread {
+    let runs = flown
+        .iter()
+        .enumerate()
+        .map(|(k, f)| member_run(k, *f, objective))
+        .collect();
+    spread_of(runs, ens, objective, goal)
+}
+
 /// Whether a spread meets the goal's chance constraints.
 pub fn meets(s: &Spread, goal: &RobustGoal) -> bool {
     goal.p_arrive_min.is_none_or(|p| s.p_arrive >= p - 1e-12)

@@ -191,7 +191,7 @@ fn bad_weights_exit_2_naming_the_field_the_file_and_the_member() {
 /// A classic file with a member dimension `dim` of `n` members (the
 /// unlimited dimension when `n` is 0), no coordinate variable for it, on a
 /// 3 x 3 grid: member k has k * 0.1 m/s east.
-fn write_member_file(path: &Path, dim: &str, n: usize) {
+pub fn write_member_file(path: &Path, dim: &str, n: usize) {
     let mut ds = DataSet::new();
     if n == 0 {
         ds.set_unlimited_dim(dim, 0).unwrap();

@@ -19,7 +19,7 @@ use glider_plan::plan::route::RouteObjective;
 
 /// `missions/NAME` written into `dir` as `as_`, its NetCDF paths made
 /// absolute and `edit` applied.
-fn mission(dir: &Path, name: &str, as_: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
+pub fn mission(dir: &Path, name: &str, as_: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
     let text = std::fs::read_to_string(repo().join("missions").join(name)).unwrap();
     let mut m: Value = serde_json::from_str(&text).unwrap();
     let abs = |v: &mut Value| {

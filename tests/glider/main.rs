@@ -20,6 +20,7 @@ mod export_checks;
 mod golden;
 mod hardening;
 mod hardening2;
+mod hardening3;
 mod layout;
 mod logs;
 mod logs_hostile;

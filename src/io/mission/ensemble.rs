@@ -8,6 +8,7 @@
 use super::spec::MissionSpec;
 use super::water::MissionWater;
 use super::{CurrentSpec, EnsembleSpec, MAX_MEMBERS};
+use crate::current::ensemble::{MAX_MEMBER_FIELD_BYTES, field_bytes};
 use crate::current::{CurrentField, Ensemble, EnsembleError, Ocean};
 use crate::io::IoError;
 use crate::plan::WaterArea;
@@ -48,6 +49,7 @@ impl MissionSpec {
         let mut members: Vec<MemberRead> = Vec::with_capacity(n);
         let mut sources = Vec::with_capacity(n);
         let mut water: Option<MissionWater> = None;
+        let mut held = 0usize;
         for (k, spec) in e.ensemble.iter().enumerate() {
             let at = format!("current.ensemble[{k}]");
             let name = member_name(spec, k, &members);
@@ -65,6 +67,18 @@ impl MissionSpec {
                 }
                 other => cx.bad(&at, format!("{at} ({name}): {other}")),
             })?;
+            held = held.saturating_add(field_bytes(&read.ocean.field));
+            if held > MAX_MEMBER_FIELD_BYTES {
+                return Err(cx.bad(
+                    &at,
+                    format!(
+                        "{at} ({name}): the {} members read so far hold {} MB of currents, more than the {} MB an ensemble may: fewer members, or a shorter route or time window (each member is read over the mission's box and window)",
+                        k + 1,
+                        held >> 20,
+                        MAX_MEMBER_FIELD_BYTES >> 20
+                    ),
+                ));
+            }
             sources.push(read.source.clone());
             let all = water.get_or_insert_with(|| MissionWater {
                 warnings: Vec::new(),

@@ -210,6 +210,13 @@ fn member_dim(
             "the member dimension `{name}` has size 0: the file holds no members"
         ));
     }
+    // Before its coordinate is read or its names compared (pairwise).
+    let most = crate::io::mission::MAX_MEMBERS;
+    if size > most {
+        return Err(format!(
+            "the member dimension `{name}` has {size} members, more than the {most} an ensemble may have: give a file of fewer members (or list some members' files in current.ensemble)"
+        ));
+    }
     let values: Vec<f64> = match coord {
         None => (0..size).map(|k| k as f64).collect(),
         Some(c) => file
