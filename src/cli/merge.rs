@@ -111,7 +111,8 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
                     eprintln!("{m}");
                 }
             };
-            let r = crate::app::route::route_merged(&loaded, &req, &say, &judged).map_err(refused)?;
+            let r =
+                crate::app::route::route_merged(&loaded, &req, &say, &judged).map_err(refused)?;
             super::route::emit(&o, reserved, &loaded, &r)
         }
         (ShareCommand::Optimize { model }, None) => {

@@ -82,7 +82,10 @@ fn members_k_of_n_that_is_no_share_exits_2_and_writes_nothing() {
     ] {
         let mut args = vec!["optimize", ms, "--members", "1/2", "-o", os, "-q"];
         args.extend(&extra);
-        let want = format!("{} is for the whole plan: give it to `glider-plan merge`", extra[0]);
+        let want = format!(
+            "{} is for the whole plan: give it to `glider-plan merge`",
+            extra[0]
+        );
         refused(&args, &["--members 1/2", &want], &out);
         assert!(!side.exists(), "{extra:?}");
     }
@@ -98,7 +101,14 @@ fn members_k_of_n_that_is_no_share_exits_2_and_writes_nothing() {
         v["objective"] = json!({"minimize": "energy"});
     });
     for extra in [None, Some("--agreement")] {
-        let mut args = vec!["route", single.to_str().unwrap(), "--members", "1/1", "-o", os];
+        let mut args = vec![
+            "route",
+            single.to_str().unwrap(),
+            "--members",
+            "1/1",
+            "-o",
+            os,
+        ];
         args.extend(extra);
         refused(&args, &["--members 1/1", "single.json", "one source"], &out);
     }
@@ -129,7 +139,9 @@ fn jets_shares(d: &Path) -> (PathBuf, PathBuf, PathBuf) {
 
 /// The 1-based line of the first `needle` in `text`.
 fn line_of(text: &str, needle: &str) -> usize {
-    let at = text.find(needle).unwrap_or_else(|| panic!("{needle} not in the share"));
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle} not in the share"));
     text[..at].matches('\n').count() + 1
 }
 
@@ -161,7 +173,10 @@ fn hostile_share_reports_exit_2_naming_the_file_and_change_no_file() {
     };
     // Syntax: the file and the line.
     let cut = &text1[..text1.len() / 2];
-    merge_with(cut, &[&format!("bad.json:{}:", cut.matches('\n').count() + 1)]);
+    merge_with(
+        cut,
+        &[&format!("bad.json:{}:", cut.matches('\n').count() + 1)],
+    );
     let num = "\"energy_mean_j\": ";
     let line = line_of(&text1, num);
     let at = text1.find(num).unwrap() + num.len();
@@ -171,16 +186,29 @@ fn hostile_share_reports_exit_2_naming_the_file_and_change_no_file() {
         merge_with(&t, &[&format!("bad.json:{line}:")]);
     }
     let t = format!("{}\"NaN\"{}", &text1[..at], &text1[end..]);
-    merge_with(&t, &[&format!("bad.json:{line}:"), "candidates[0].energy_mean_j"]);
+    merge_with(
+        &t,
+        &[&format!("bad.json:{line}:"), "candidates[0].energy_mean_j"],
+    );
     // Not a share of this format or version (fixed: the format's version
     // was "not a share report").
     let kind = |k: &str| edited(&|v| v["kind"] = json!(k));
-    merge_with(&kind("glider-plan/plan/1"), &["bad.json", "not a share report"]);
+    merge_with(
+        &kind("glider-plan/plan/1"),
+        &["bad.json", "not a share report"],
+    );
     merge_with(
         &kind("glider-plan/ensemble-share/2"),
-        &["bad.json", "format `glider-plan/ensemble-share/2`", "one glider-plan version"],
+        &[
+            "bad.json",
+            "format `glider-plan/ensemble-share/2`",
+            "one glider-plan version",
+        ],
     );
-    merge_with(&edited(&|v| v["version"] = json!("0.0.1")), &["bad.json", "glider-plan 0.0.1"]);
+    merge_with(
+        &edited(&|v| v["version"] = json!("0.0.1")),
+        &["bad.json", "glider-plan 0.0.1"],
+    );
     merge_with("[]", &["bad.json", "not a share report"]);
     // (fixed) A summary edited apart from its members' figures was taken
     // as written: the choice among candidates could be steered.
@@ -188,13 +216,23 @@ fn hostile_share_reports_exit_2_naming_the_file_and_change_no_file() {
         let e = v["candidates"][3]["energy_mean_j"].as_f64().unwrap();
         v["candidates"][3]["energy_mean_j"] = json!(e / 2.0);
     });
-    merge_with(&half, &["bad.json", "candidates[3]", "`energy_mean_j` does not follow"]);
+    merge_with(
+        &half,
+        &[
+            "bad.json",
+            "candidates[3]",
+            "`energy_mean_j` does not follow",
+        ],
+    );
     let score = edited(&|v| v["candidates"][4]["score"] = json!(1.0));
     merge_with(&score, &["bad.json", "candidates[4]", "`score`"]);
     let arrive = edited(&|v| v["candidates"][0]["members"][2][2] = json!(false));
     merge_with(&arrive, &["bad.json", "candidates[0]", "`members[2]`"]);
     let negative = edited(&|v| v["candidates"][0]["members"][5][0] = json!(-1.0));
-    merge_with(&negative, &["bad.json", "candidates[0]", "members[5]", "not a flight"]);
+    merge_with(
+        &negative,
+        &["bad.json", "candidates[0]", "members[5]", "not a flight"],
+    );
     let half_null = edited(&|v| v["candidates"][0]["members"][5][1] = Value::Null);
     merge_with(&half_null, &["bad.json", "members[5]", "not a flight"]);
     // (fixed) Candidates repeated, removed or moved changed the count and
@@ -203,7 +241,10 @@ fn hostile_share_reports_exit_2_naming_the_file_and_change_no_file() {
         let c = v["candidates"][5].clone();
         v["candidates"].as_array_mut().unwrap().insert(5, c);
     });
-    merge_with(&twice, &["bad.json", "candidates[6]", "does not follow candidates[5]"]);
+    merge_with(
+        &twice,
+        &["bad.json", "candidates[6]", "does not follow candidates[5]"],
+    );
     let removed = edited(&|v| {
         v["candidates"].as_array_mut().unwrap().remove(2);
     });
@@ -228,32 +269,52 @@ fn hostile_share_reports_exit_2_naming_the_file_and_change_no_file() {
     });
     merge_with(
         &swapped,
-        &["bad.json", "the mean field's plan", "does not fly as the share judged it"],
+        &[
+            "bad.json",
+            "the mean field's plan",
+            "does not fly as the share judged it",
+        ],
     );
     let label = edited(&|v| v["candidates"][1]["label"] = json!("my own plan"));
     merge_with(&label, &["bad.json", "my own plan"]);
     // (fixed) N = 2^63 allocated N slots: a capacity overflow, a panic.
     let huge_n = edited(&|v| v["share"]["count"] = json!(1u64 << 63));
-    merge_with(&huge_n, &["bad.json", "9223372036854775808 shares of an ensemble of 8"]);
+    merge_with(
+        &huge_n,
+        &["bad.json", "9223372036854775808 shares of an ensemble of 8"],
+    );
     let members = edited(&|v| v["members"] = json!(1_000_000));
-    merge_with(&members, &["bad.json", "made for 1000000 members, the mission has 8"]);
+    merge_with(
+        &members,
+        &["bad.json", "made for 1000000 members, the mission has 8"],
+    );
     // (fixed) Lists past what any share holds are refused as they are read.
     let long_members = edited(&|v| {
         let m = v["candidates"][0]["members"][0].clone();
         v["candidates"][0]["members"] = Value::Array(vec![m; 1001]);
     });
-    merge_with(&long_members, &["bad.json", "candidates[0].members", "more than 1000 items"]);
+    merge_with(
+        &long_members,
+        &["bad.json", "candidates[0].members", "more than 1000 items"],
+    );
     let many = {
         let c = share1["candidates"][0].to_string();
         let list = vec![c; 4065].join(",");
-        let head = share1.as_object().unwrap().iter().filter(|(k, _)| *k != "candidates");
+        let head = share1
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(k, _)| *k != "candidates");
         let head: Vec<String> = head.map(|(k, v)| format!("{}:{v}", json!(k))).collect();
         format!("{{{},\"candidates\":[{list}]}}", head.join(","))
     };
     merge_with(&many, &["bad.json", "candidates", "more than 4064 items"]);
     // (fixed) A 1 GB file was read whole before anything was checked.
     let big = d.join("big.json");
-    std::fs::File::create(&big).unwrap().set_len(1 << 30).unwrap();
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(1 << 30)
+        .unwrap();
     refused(
         &["merge", ms, big.to_str().unwrap(), s2s, "-o", ps],
         &["big.json", "larger than 256 MiB"],
@@ -306,7 +367,11 @@ fn hostile_share_reports_exit_2_naming_the_file_and_change_no_file() {
     std::fs::write(&m, format!("{text}\n")).unwrap();
     refused(
         &["merge", ms, s1s, s2s, "-o", ps],
-        &[s1s, "jets.json as it was before it was edited", "make the shares again"],
+        &[
+            s1s,
+            "jets.json as it was before it was edited",
+            "make the shares again",
+        ],
         &plan,
     );
 }
@@ -353,7 +418,11 @@ fn hostile_ensemble_sources_exit_2_naming_the_member_before_reading_it_all() {
     ];
     for (current, want) in cases {
         let m = jets_with(d, "bad.json", current);
-        refused(&["optimize", m.to_str().unwrap(), "-o", os, "-q"], &want, &out);
+        refused(
+            &["optimize", m.to_str().unwrap(), "-o", os, "-q"],
+            &want,
+            &out,
+        );
     }
     // A million members pass the 16 MiB of a mission file; 300 000 fit
     // and are refused by their count.
@@ -362,11 +431,17 @@ fn hostile_ensemble_sources_exit_2_naming_the_member_before_reading_it_all() {
         (1_000_000, "larger than 16 MiB"),
         (300_000, "1 to 1000 members, got 300000"),
     ] {
-        let mut v: Value = serde_json::from_str(&std::fs::read_to_string(jets_with(d, "m.json", json!("X"))).unwrap()).unwrap();
+        let mut v: Value = serde_json::from_str(
+            &std::fs::read_to_string(jets_with(d, "m.json", json!("X"))).unwrap(),
+        )
+        .unwrap();
         v["objective"] = json!({"minimize": "energy"});
         let text = v.to_string().replace(
             "\"current\":\"X\"",
-            &format!("\"current\":{{\"ensemble\":[{}]}}", vec![member; n].join(",")),
+            &format!(
+                "\"current\":{{\"ensemble\":[{}]}}",
+                vec![member; n].join(",")
+            ),
         );
         let mm = d.join("members.json");
         std::fs::write(&mm, text).unwrap();
@@ -404,20 +479,43 @@ fn without_lists_that_name_no_fix_exit_2_saying_which() {
     let os = out.to_str().unwrap();
     let log = d.join("p0001.log");
     let ls = log.to_str().unwrap();
-    let vehicle = |w: &str| vec!["vehicle", "from-seaglider", "--log", ls, "--without", w, "--output", os]
+    let vehicle = |w: &str| {
+        vec![
+            "vehicle",
+            "from-seaglider",
+            "--log",
+            ls,
+            "--without",
+            w,
+            "--output",
+            os,
+        ]
         .into_iter()
         .map(String::from)
-        .collect::<Vec<_>>();
+        .collect::<Vec<_>>()
+    };
     let check = |args: Vec<String>, want: &[&str]| {
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
         refused(&a, want, &out);
     };
     // (fixed) An empty name was "`` is not a fix".
     check(vehicle(""), &["--without", "`` has an empty name"]);
-    check(vehicle("hd-s,,own-stall"), &["`hd-s,,own-stall` has an empty name"]);
-    check(vehicle("nope"), &["`nope` is not a fix this command can turn off", "one of: all, sensor-duty"]);
+    check(
+        vehicle("hd-s,,own-stall"),
+        &["`hd-s,,own-stall` has an empty name"],
+    );
+    check(
+        vehicle("nope"),
+        &[
+            "`nope` is not a fix this command can turn off",
+            "one of: all, sensor-duty",
+        ],
+    );
     // (fixed) No hint for another command's fix or a near miss.
-    check(vehicle("accounting"), &["`accounting`", "another command's"]);
+    check(
+        vehicle("accounting"),
+        &["`accounting`", "another command's"],
+    );
     check(vehicle("all,bands"), &["`bands`", "another command's"]);
     check(vehicle("HD_S"), &["`HD_S`", "did you mean `hd-s`?"]);
     let logs = |cmd: &str, w: &str| {
@@ -428,9 +526,22 @@ fn without_lists_that_name_no_fix_exit_2_saying_which() {
         a.into_iter().map(String::from).collect::<Vec<_>>()
     };
     check(logs("validate", "bands"), &["`bands`", "another command's"]);
-    check(logs("validate", "sensor-duty"), &["`sensor-duty`", "another command's", "one of: all, accounting"]);
-    check(logs("calibrate", ""), &["has an empty name", "one of: all, accounting, bands"]);
-    check(logs("calibrate", "Accounting"), &["did you mean `accounting`?"]);
+    check(
+        logs("validate", "sensor-duty"),
+        &[
+            "`sensor-duty`",
+            "another command's",
+            "one of: all, accounting",
+        ],
+    );
+    check(
+        logs("calibrate", ""),
+        &["has an empty name", "one of: all, accounting, bands"],
+    );
+    check(
+        logs("calibrate", "Accounting"),
+        &["did you mean `accounting`?"],
+    );
 }
 
 #[test]
@@ -445,19 +556,48 @@ fn agreement_of_steady_uniform_members_is_by_hand_and_a_zero_tolerance_is_refuse
     // Mean 0.2 m/s east; each member 0.1 m/s from it: none agrees within
     // 0.05 m/s (the default), both within 0.11.
     for (tol, want) in [("0.05", "0"), ("0.11", "1")] {
-        let (code, err) = go(&["currents", ms, "--agreement", "--agree-mps", tol, "--agree-rel", "0", "--output", cs]);
+        let (code, err) = go(&[
+            "currents",
+            ms,
+            "--agreement",
+            "--agree-mps",
+            tol,
+            "--agree-rel",
+            "0",
+            "--output",
+            cs,
+        ]);
         assert_eq!(code, Some(0), "{err}");
         let text = std::fs::read_to_string(&csv).unwrap();
         let mut lines = text.lines();
         let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-        let col = head.iter().position(|h| *h == "agreement").expect("agreement column");
-        let rows: Vec<&str> = lines.map(|l| l.split(',').nth(col).unwrap()).collect();
-        assert!(rows.len() >= 25, "{} rows", rows.len());
-        assert!(rows.iter().all(|a| a.parse::<f64>().unwrap() == want.parse::<f64>().unwrap()), "{tol}: {rows:?}");
+        let col = |name: &str| head.iter().position(|h| *h == name).expect(name);
+        let (agree, spread) = (col("agree_fraction"), col("speed_spread_mps"));
+        let cells: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+        // The 25 x 25 lattice over the route's box; the speed spread the
+        // weighted standard deviation of 0.1 and 0.3 m/s: 0.1.
+        assert_eq!(cells.len(), 625);
+        assert!(cells.iter().all(|c| c[spread] == "0.10000"), "{cells:?}");
+        let rows: Vec<&str> = cells.iter().map(|c| c[agree]).collect();
+        assert!(
+            rows.iter()
+                .all(|a| a.parse::<f64>().unwrap() == want.parse::<f64>().unwrap()),
+            "{tol}: {rows:?}"
+        );
     }
     // A zero tolerance: no member could agree.
     refused(
-        &["currents", ms, "--agreement", "--agree-mps", "0", "--agree-rel", "0", "--output", cs],
+        &[
+            "currents",
+            ms,
+            "--agreement",
+            "--agree-mps",
+            "0",
+            "--agree-rel",
+            "0",
+            "--output",
+            cs,
+        ],
         &["--agree-mps", "no member could agree"],
         &csv,
     );
@@ -470,7 +610,14 @@ fn agreement_of_steady_uniform_members_is_by_hand_and_a_zero_tolerance_is_refuse
         json!({"ensemble": [u(0.1), {"netcdf": {"path": jet.to_str().unwrap()}}]}),
     );
     let png = d.join("map.png");
-    let (code, err) = go(&["optimize", mixed.to_str().unwrap(), "--agreement", "--plot", png.to_str().unwrap(), "-q"]);
+    let (code, err) = go(&[
+        "optimize",
+        mixed.to_str().unwrap(),
+        "--agreement",
+        "--plot",
+        png.to_str().unwrap(),
+        "-q",
+    ]);
     assert_eq!(code, Some(0), "{err}");
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
 }
