@@ -96,7 +96,7 @@ fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
 // JSON) and the written vehicle come from the one calibration, in order,
 // before the exit code is decided.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
-    let old = super::dive_logs::without_accounting(&a.without, true)?;
+    let (old, no_calls) = super::dive_logs::without_accounting(&a.without, true)?;
     let no_bands = crate::logs::own_vehicle::Without::parse(&a.without, |_| true)
         .is_ok_and(|w| w.has(crate::logs::own_vehicle::Fix::Bands));
     let start = load_vehicle(&a.vehicle, None)?;
@@ -131,7 +131,9 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         use_devices: !a.no_devices,
         train_dives: a.train_dives,
     };
-    let (est, skipped) = a.logs.estimate(Some(&start))?;
+    let (mut est, skipped) = a.logs.estimate(Some(&start))?;
+    let mut calls_warning = String::new();
+    let calls = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (start.clone(), None)
@@ -144,6 +146,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     if let Some(w) = &reach {
         let _ = writeln!(out, "warning: {w}");
     }
+    out.push_str(&calls_warning);
     // Every dive read is used or skipped with its reason.
     let mut skips: Vec<(u32, String)> =
         skipped.iter().map(|s| (s.dive, s.reason.clone())).collect();
@@ -186,7 +189,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let too_few = 2 * used < read && !old;
     if !r.status.is_solved() || too_few {
         if a.json {
-            out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;
+            out = json_report(&start.name, &r, used, read, &skips, reach.as_deref(), &calls)?;
         }
         print_stdout(&out)?;
         return Err(CliError::Infeasible(if too_few {
@@ -219,7 +222,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     outs.put(out_vehicle, (json + "\n").as_bytes())?;
     outs.commit()?;
     if a.json {
-        out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;
+        out = json_report(&start.name, &r, used, read, &skips, reach.as_deref(), &calls)?;
     } else {
         let _ = writeln!(out, "wrote {}", a.output.display());
     }
@@ -311,6 +314,7 @@ fn json_report(
     read: usize,
     skips: &[(u32, String)],
     extrapolated: Option<&str>,
+    calls: &serde_json::Value,
 ) -> Result<String, CliError> {
     let num = super::dive_logs::json_num;
     let doc = serde_json::json!({
@@ -323,6 +327,7 @@ fn json_report(
             .map(|(d, why)| serde_json::json!({"dive": d, "reason": why}))
             .collect::<Vec<_>>(),
         "extrapolated": extrapolated,
+        "calls_costed": calls,
         "fitted_on": r.dives,
         "hold_out": r.hold_out,
         "params": r.params.iter().map(|p| serde_json::json!({

@@ -195,15 +195,36 @@ pub fn extended(
         .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))
 }
 
-/// The `--without` of `validate` (`bands` false) or `calibrate`: true
-/// when `accounting` is turned off; an unknown name is bad input.
-pub fn without_accounting(values: &[String], bands: bool) -> Result<bool, CliError> {
+/// The `--without` of `validate` (`bands` false) or `calibrate`: whether
+/// `accounting` and `calls` are turned off; an unknown name is bad input.
+pub fn without_accounting(values: &[String], bands: bool) -> Result<(bool, bool), CliError> {
     use crate::logs::own_vehicle::{Fix, Without};
     let w = Without::parse(values, |f| {
-        f == Fix::Accounting || (bands && f == Fix::Bands)
+        f == Fix::Accounting || f == Fix::Calls || (bands && f == Fix::Bands)
     })
     .map_err(|e| CliError::BadInput(format!("--without: {e}")))?;
-    Ok(w.has(Fix::Accounting))
+    Ok((w.has(Fix::Accounting), w.has(Fix::Calls)))
+}
+
+/// Costs the calls the dives' records miss (unless `off`), the warning
+/// added to `out`; what was costed, for `--json`.
+pub fn unrecorded_calls(
+    est: &mut [Estimated],
+    off: bool,
+    out: &mut String,
+) -> serde_json::Value {
+    let c = if off {
+        None
+    } else {
+        crate::logs::validate::cost_unrecorded_calls(est.iter_mut().map(|e| &mut e.dive))
+    };
+    match c {
+        Some(c) => {
+            out.push_str(&format!("warning: {}\n", c.warning()));
+            serde_json::json!({"dives": c.dives, "call_s": c.call_s, "from_dives": c.from_dives})
+        }
+        None => serde_json::Value::Null,
+    }
 }
 
 /// A number for a JSON report: `null` where it is not finite (a MAPE over

@@ -57,9 +57,11 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
-    let old = super::dive_logs::without_accounting(&a.without, false)?;
+    let (old, no_calls) = super::dive_logs::without_accounting(&a.without, false)?;
     let vehicle = load_vehicle(&a.vehicle, None)?;
-    let (est, skipped) = a.logs.estimate(Some(&vehicle))?;
+    let (mut est, skipped) = a.logs.estimate(Some(&vehicle))?;
+    let mut calls_warning = String::new();
+    let calls = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (vehicle.clone(), None)
@@ -110,6 +112,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     if let Some(w) = &reach {
         let _ = writeln!(out, "warning: {w}");
     }
+    out.push_str(&calls_warning);
     for (id, why) in &v.skipped {
         let _ = writeln!(out, "dive {id}: not validated: {why}");
     }
@@ -131,7 +134,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     skips.sort_by_key(|s| s.0);
     let total = v.dives.len() + skips.len();
     if a.json {
-        out = json_report(&vehicle.name, &v, &skips, reach.as_deref())?;
+        out = json_report(&vehicle.name, &v, &skips, reach.as_deref(), calls)?;
     }
     if v.dives.is_empty() {
         print_stdout(&out)?;
@@ -224,6 +227,7 @@ fn json_report(
     v: &crate::logs::ValidationSummary,
     skips: &[(u32, String)],
     extrapolated: Option<&str>,
+    calls: serde_json::Value,
 ) -> Result<String, CliError> {
     let dives: Vec<_> = v
         .dives
@@ -263,6 +267,7 @@ fn json_report(
             .map(|(d, r)| serde_json::json!({"dive": d, "reason": r}))
             .collect::<Vec<_>>(),
         "extrapolated": extrapolated,
+        "calls_costed": calls,
         "mape_dac_pct": num(v.mape_water_pct()),
         "mape_no_dac_pct": num(v.mape_ground_pct()),
         "dives": dives,

@@ -7,7 +7,7 @@
 
 use super::{DeviceRole, PumpMove};
 use crate::model::ocean::DensityTable;
-use crate::model::vehicle::{PumpFlowLine, PumpPowerLine};
+use crate::model::vehicle::{PumpFlowLine, PumpPowerLine, PumpTableRow};
 
 /// The pump's lines fitted on a dive's pumping moves, with what they rest on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,6 +81,50 @@ pub fn pump_lines(moves: &[PumpMove]) -> Option<PumpLines> {
         moves: used.len(),
         depth_range_m: (lo, hi),
     })
+}
+
+/// Depth bins of [`pump_table`], m.
+pub const PUMP_TABLE_BIN_M: f64 = 50.0;
+
+/// Moves shallower than this are surface pumping (the antenna lift the
+/// ECM has no term for), left out of the pump table, m.
+pub const PUMP_TABLE_MIN_DEPTH_M: f64 = 10.0;
+
+/// The pump's power and flow at each depth it pumped at, from a glider's
+/// pumping moves (oil pumped out, at least 1 s and 1 cc, deeper than
+/// [`PUMP_TABLE_MIN_DEPTH_M`]): the moves binned every `bin_m` metres,
+/// each bin's row at its duration-weighted mean depth, its power the
+/// energy over the time (the duration-weighted mean) and its flow the
+/// volume over the time, so that a row's power over its flow is the
+/// energy per cc the moves spent. `None` with fewer than two rows or rows
+/// spanning under `min_span_m` (one depth says nothing of another).
+pub fn pump_table(moves: &[PumpMove], bin_m: f64, min_span_m: f64) -> Option<Vec<PumpTableRow>> {
+    let mut bins: std::collections::BTreeMap<i64, (f64, f64, f64, f64)> = Default::default();
+    for m in moves.iter().filter(|m| {
+        m.volume_m3 >= 1e-6
+            && m.duration_s >= 1.0
+            && m.power_w > 0.0
+            && m.depth_m.is_finite()
+            && m.depth_m >= PUMP_TABLE_MIN_DEPTH_M
+    }) {
+        let e = bins
+            .entry((m.depth_m / bin_m).floor() as i64)
+            .or_insert((0.0, 0.0, 0.0, 0.0));
+        e.0 += m.depth_m * m.duration_s;
+        e.1 += m.power_w * m.duration_s;
+        e.2 += m.volume_m3;
+        e.3 += m.duration_s;
+    }
+    let rows: Vec<PumpTableRow> = bins
+        .values()
+        .map(|&(zt, et, v, t)| PumpTableRow {
+            depth_m: zt / t,
+            power_w: et / t,
+            flow_m3_per_s: v / t,
+        })
+        .collect();
+    let span = rows.last()?.depth_m - rows.first()?.depth_m;
+    (rows.len() >= 2 && span >= min_span_m).then_some(rows)
 }
 
 /// A density profile from CTD records (depth m, density kg/m^3): the mean
@@ -255,11 +299,24 @@ pub enum Fix {
     /// Issue 21: `$MAX_BUOY` counted from the neutral point, the VBD range
     /// from the `vbdCC` flown. Off: `$MAX_BUOY` from zero, SG561's range.
     NeutralCap,
+    /// Issue 20 (round 5): the pump's power and flow per depth from the
+    /// glider's own `$GC` moves ([`pump_table`]), in place of Eq. 69's
+    /// lines. Off: the lines.
+    PumpTable,
+    /// Issue 20 (round 5): the hull compressibility the basestation flies
+    /// with (the `.nc`'s `sg_cal_abs_compress`, the pair of its
+    /// `density_insitu`) before the sheet's commented-out line. Off: the
+    /// sheet's.
+    NcCompress,
+    /// Issue 20 (round 5): a dive whose device records hold no call (no
+    /// Iridium on-time) is costed the glider's own mean recorded call
+    /// (`validate`, `calibrate`). Off: no call costed there.
+    Calls,
 }
 
 impl Fix {
     /// Every fix, in the order of the issue's causes.
-    pub const ALL: [Fix; 15] = [
+    pub const ALL: [Fix; 18] = [
         Fix::SensorDuty,
         Fix::TwoPacks,
         Fix::OwnDensity,
@@ -275,6 +332,9 @@ impl Fix {
         Fix::HdS,
         Fix::NcFlightModel,
         Fix::NeutralCap,
+        Fix::PumpTable,
+        Fix::NcCompress,
+        Fix::Calls,
     ];
 
     /// The switch's name (`--without NAME`).
@@ -295,13 +355,16 @@ impl Fix {
             Fix::HdS => "hd-s",
             Fix::NcFlightModel => "nc-flight-model",
             Fix::NeutralCap => "neutral-cap",
+            Fix::PumpTable => "pump-table",
+            Fix::NcCompress => "nc-compress",
+            Fix::Calls => "calls",
         }
     }
 
     /// True for the fixes in how a vehicle is made (`vehicle
     /// from-seaglider`); the others live in `validate` / `calibrate`.
     pub fn in_vehicle(self) -> bool {
-        !matches!(self, Fix::Accounting | Fix::Bands)
+        !matches!(self, Fix::Accounting | Fix::Bands | Fix::Calls)
     }
 }
 
@@ -395,6 +458,51 @@ mod tests {
         assert!((one.power.intercept_w - 25.0).abs() < 1e-9);
         // Bleeds are not pumping.
         assert!(pump_lines(&[m(0.0, 20.0, -1.0)]).is_none());
+    }
+
+    #[test]
+    fn pump_table_bins_by_depth_and_weights_by_duration() {
+        let m = |z: f64, p: f64, t: f64, cc: f64| PumpMove {
+            depth_m: z,
+            duration_s: t,
+            volume_m3: cc * 1e-6,
+            power_w: p,
+        };
+        // Two moves at ~300 m (100 s at 10 W, 300 s at 20 W: 17.5 W over
+        // 400 s, 500 cc), one at 900 m; surface pumping and bleeds out.
+        let t = pump_table(
+            &[
+                m(302.0, 10.0, 100.0, 150.0),
+                m(306.0, 20.0, 300.0, 350.0),
+                m(903.0, 34.0, 100.0, 113.0),
+                m(2.0, 50.0, 100.0, 200.0),
+                m(500.0, 5.0, 100.0, -100.0),
+            ],
+            PUMP_TABLE_BIN_M,
+            200.0,
+        )
+        .unwrap();
+        assert_eq!(t.len(), 2);
+        assert!((t[0].depth_m - 305.0).abs() < 1e-12);
+        assert!((t[0].power_w - 17.5).abs() < 1e-12);
+        assert!((t[0].flow_m3_per_s - 1.25e-6).abs() < 1e-18);
+        assert!((t[1].power_w / t[1].flow_m3_per_s * 1e-6 - 34.0 / 1.13).abs() < 1e-9);
+        // One depth (or under the span) gives no table.
+        assert!(pump_table(&[m(903.0, 34.0, 100.0, 113.0)], 50.0, 200.0).is_none());
+        assert!(pump_table(&[m(300.0, 9.0, 9.0, 9.0), m(420.0, 9.0, 9.0, 9.0)], 50.0, 200.0).is_none());
+        // Through the model's rule: interpolated, the first row above it,
+        // the last segment continued below.
+        use crate::model::vehicle::pump_table_at;
+        let r = |z: f64, p: f64, q: f64| PumpTableRow {
+            depth_m: z,
+            power_w: p,
+            flow_m3_per_s: q,
+        };
+        let t = [r(100.0, 10.0, 2e-6), r(300.0, 20.0, 1e-6)];
+        assert_eq!(pump_table_at(&t, 200.0), (15.0, 1.5e-6));
+        assert_eq!(pump_table_at(&t, 0.0), (10.0, 2e-6));
+        assert_eq!(pump_table_at(&t, 400.0), (25.0, 0.5e-6));
+        assert_eq!(pump_table_at(&t, 900.0), (55.0, 0.5e-6));
     }
 
     #[test]

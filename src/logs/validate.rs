@@ -18,6 +18,71 @@ pub enum SpeedMode {
     Ground,
 }
 
+/// The calls [`cost_unrecorded_calls`] costed: on which dives, how long,
+/// and from which dives' records.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CallsCosted {
+    /// Dives whose records hold no call, now costed `call_s` of comms.
+    pub dives: Vec<u32>,
+    /// The glider's mean recorded call, s.
+    pub call_s: f64,
+    /// Dives whose records hold a call, the mean's source.
+    pub from_dives: Vec<u32>,
+}
+
+impl CallsCosted {
+    /// The warning naming what was costed.
+    pub fn warning(&self) -> String {
+        let ids = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
+        format!(
+            "dive(s) {}: the device records hold no call (no Iridium on-time), though a Seaglider calls at every surfacing: each is costed the glider's own mean recorded call, {:.0} s (the Iridium on-time of dive(s) {}); `--without calls` costs none",
+            ids(&self.dives),
+            self.call_s,
+            ids(&self.from_dives)
+        )
+    }
+}
+
+/// A Seaglider calls home at every surfacing, but one that takes a new
+/// `$GPS1` after the call starts its device records there, so the call
+/// before the dive is in its counter and not in its records (SG561 dives
+/// 3-6 and 9: 1.40-2.33 kJ past every record; SG249 dives 11-12). Each
+/// dive with device records holding no comms on-time (and no comms time
+/// of its own) is given the mean comms on-time of the dives whose records
+/// hold one; `None` (nothing changed) where no dive lacks a call or none
+/// records one.
+pub fn cost_unrecorded_calls<'a>(
+    dives: impl IntoIterator<Item = &'a mut Dive>,
+) -> Option<CallsCosted> {
+    let mut dives: Vec<&mut Dive> = dives.into_iter().collect();
+    let call_of = |d: &Dive| {
+        d.devices
+            .as_ref()
+            .filter(|l| !l.devices.is_empty())
+            .map(|l| l.on_time_s(DeviceRole::Comms))
+    };
+    let rec: Vec<(u32, f64)> = dives
+        .iter()
+        .filter_map(|d| call_of(d).filter(|t| *t > 0.0).map(|t| (d.id, t)))
+        .collect();
+    if rec.is_empty() {
+        return None;
+    }
+    let call_s = rec.iter().map(|r| r.1).sum::<f64>() / rec.len() as f64;
+    let mut hit = Vec::new();
+    for d in dives.iter_mut() {
+        if call_of(d) == Some(0.0) && d.comms_time_s == 0.0 {
+            d.comms_time_s = call_s;
+            hit.push(d.id);
+        }
+    }
+    (!hit.is_empty()).then(|| CallsCosted {
+        dives: hit,
+        call_s,
+        from_dives: rec.iter().map(|r| r.0).collect(),
+    })
+}
+
 /// Energy the model gives for a flown dive, J, or why it gives none.
 pub fn model_energy_j(ecm: &Ecm, flown: &FlownDive, mode: SpeedMode) -> Result<f64, DiveSkip> {
     model_energy(ecm, flown, mode).map(|e| e.total)

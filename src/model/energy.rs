@@ -182,6 +182,8 @@ pub struct Ecm {
     pub(super) pump_p1: f64,
     pub(super) pump_q0: f64,
     pub(super) pump_q1: f64,
+    /// The vehicle's pump table, empty where it flies the lines.
+    pub(super) pump_table: Vec<super::vehicle::PumpTableRow>,
     pub(super) valve_cost_j_per_m3: f64,
     pub(super) pitch_p0: f64,
     pub(super) pitch_p1_per_rad: f64,
@@ -249,6 +251,7 @@ impl Ecm {
             pump_p1: p.pump_power.slope_w_per_m,
             pump_q0: p.pump_flow.intercept_m3_per_s,
             pump_q1: p.pump_flow.slope_m3_per_s_per_m,
+            pump_table: p.pump_table.clone().unwrap_or_default(),
             valve_cost_j_per_m3: p.valve_power_w / p.valve_flow_m3_per_s,
             pitch_p0: p.pitch_motor_power.intercept_w,
             // P_p takes |gamma| in degrees: fold the conversion into the slope.
@@ -292,16 +295,26 @@ impl Ecm {
             .map(|s| MarginsKept::of(&self.vehicle.limits, &s, depth_m))
     }
 
-    /// Pump power P_pump(z), W.
+    /// Pump power P_pump(z), W: the vehicle's pump table where it has
+    /// one, else the line.
     #[inline]
     pub fn pump_power_w(&self, depth_m: f64) -> f64 {
-        self.pump_p0 + self.pump_p1 * depth_m
+        if self.pump_table.is_empty() {
+            self.pump_p0 + self.pump_p1 * depth_m
+        } else {
+            super::vehicle::pump_table_at(&self.pump_table, depth_m).0
+        }
     }
 
-    /// Pump flow q_pump(z), m^3/s.
+    /// Pump flow q_pump(z), m^3/s: the vehicle's pump table where it has
+    /// one, else the line.
     #[inline]
     pub fn pump_flow_m3_per_s(&self, depth_m: f64) -> f64 {
-        self.pump_q0 + self.pump_q1 * depth_m
+        if self.pump_table.is_empty() {
+            self.pump_q0 + self.pump_q1 * depth_m
+        } else {
+            super::vehicle::pump_table_at(&self.pump_table, depth_m).1
+        }
     }
 
     /// Pitch motor power P_p(|gamma|), W, for |gamma| in radians.

@@ -196,6 +196,54 @@ pub struct PumpFlowLine {
     pub slope_m3_per_s_per_m: f64,
 }
 
+/// One row of a pump table: the pump's electrical power and oil flow
+/// measured at one depth (a Seaglider's `$GC` moves binned by depth).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PumpTableRow {
+    /// Depth of the row, m.
+    #[schemars(range(min = 0.0, max = 12_000.0))]
+    pub depth_m: f64,
+    /// Electrical power while pumping there, W.
+    #[schemars(range(min = 1e-3, max = 1e4))]
+    pub power_w: f64,
+    /// Oil flow there, m^3/s.
+    #[schemars(range(min = 1e-9, max = 1e-2))]
+    pub flow_m3_per_s: f64,
+}
+
+/// The pump's power and flow at `depth_m` from a table (rows in
+/// increasing depth, at least one): piecewise linear between rows; deeper
+/// than the last row the last segment continues (the pump's work grows
+/// with the pressure, as Eq. 69's lines continue), power and flow no lower
+/// than half the last row's; shallower than the first row the first row's
+/// values (the pump works against no less than the surface pressure).
+/// Returns (power W, flow m^3/s).
+#[inline]
+pub fn pump_table_at(rows: &[PumpTableRow], depth_m: f64) -> (f64, f64) {
+    let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
+        return (0.0, 0.0);
+    };
+    if rows.len() == 1 || depth_m <= first.depth_m {
+        return (first.power_w, first.flow_m3_per_s);
+    }
+    // The segment holding depth_m, or the last one past the end.
+    let i = rows
+        .iter()
+        .position(|r| r.depth_m >= depth_m)
+        .unwrap_or(rows.len() - 1)
+        .max(1);
+    let (a, b) = (&rows[i - 1], &rows[i]);
+    let t = (depth_m - a.depth_m) / (b.depth_m - a.depth_m);
+    let power = a.power_w + t * (b.power_w - a.power_w);
+    let flow = a.flow_m3_per_s + t * (b.flow_m3_per_s - a.flow_m3_per_s);
+    if depth_m > last.depth_m {
+        (power.max(last.power_w * 0.5), flow.max(last.flow_m3_per_s * 0.5))
+    } else {
+        (power, flow)
+    }
+}
+
 /// Pitch motor input power as a line in |gamma| (degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -216,6 +264,13 @@ pub struct Power {
     pub pump_power: PumpPowerLine,
     /// q_pump(z).
     pub pump_flow: PumpFlowLine,
+    /// The pump's power and flow measured at several depths, used in
+    /// place of `pump_power` and `pump_flow` where given (piecewise linear
+    /// in depth, [`pump_table_at`]'s rule past its ends): a Seaglider's
+    /// energy per cc is not what two lines give (SG561: 3.7, 12.9, 17.5,
+    /// 30.0 J/cc at 93, 305, 605, 903 m). Absent: the lines.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pump_table: Option<Vec<PumpTableRow>>,
     /// Solenoid valve power P_v, W.
     #[schemars(range(min = 0.0, max = 1e3))]
     pub valve_power_w: f64,
@@ -426,6 +481,32 @@ impl Vehicle {
             "power.pump_flow.slope_m3_per_s_per_m",
             p.pump_flow.slope_m3_per_s_per_m,
         );
+        if let Some(t) = &p.pump_table {
+            if t.is_empty() || t.len() > 10_000 {
+                c.fail(
+                    "power.pump_table",
+                    format!("must have 1 to 10000 rows, got {}", t.len()),
+                );
+            }
+            for (i, r) in t.iter().enumerate() {
+                c.non_negative(&format!("power.pump_table[{i}].depth_m"), r.depth_m);
+                c.positive(&format!("power.pump_table[{i}].power_w"), r.power_w);
+                c.positive(
+                    &format!("power.pump_table[{i}].flow_m3_per_s"),
+                    r.flow_m3_per_s,
+                );
+                if i > 0 && !(r.depth_m > t[i - 1].depth_m) {
+                    c.fail(
+                        &format!("power.pump_table[{i}].depth_m"),
+                        format!(
+                            "rows must be in increasing depth ({} after {})",
+                            r.depth_m,
+                            t[i - 1].depth_m
+                        ),
+                    );
+                }
+            }
+        }
         c.non_negative("power.valve_power_w", p.valve_power_w);
         c.positive("power.valve_flow_m3_per_s", p.valve_flow_m3_per_s);
         c.non_negative(

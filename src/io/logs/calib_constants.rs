@@ -207,8 +207,10 @@ impl CalibConstants {
 /// What a dive's log says about the vehicle (from `--log`).
 #[derive(Debug, Clone, Default)]
 pub struct LogFacts {
-    /// The log file.
+    /// The log file (with any further dives', for messages).
     pub file: String,
+    /// The first dive's file, whose `.log` the envelope is read from.
+    pub path: std::path::PathBuf,
     /// `$DEVICES` names with their mean currents, mA.
     pub device_ma: Vec<(String, f64)>,
     /// `$SENSORS` names with mean current (mA) and on-time (s).
@@ -298,6 +300,7 @@ impl LogFacts {
         }
         Ok(Self {
             file: path.display().to_string(),
+            path: path.to_path_buf(),
             device_ma: table("DEVICES", "DEVICE_MAMPS")?
                 .into_iter()
                 .map(|(n, a, _)| (n, a))
@@ -369,6 +372,7 @@ pub fn seaglider_vehicle(
     hydrodynamics(&mut cs, &mut v, &base, rho0, l, flight)?;
     mass_and_ballast(&mut cs, &mut v, &base, mass, rho0)?;
     pumps(&mut cs, &mut v, &base)?;
+    pump_table(&mut cs, &mut v);
     let volmax = cs.get("volmax")?;
     if let Some(t) = cs.get("therm_expan")? {
         cs.notes.push(format!(
@@ -381,7 +385,7 @@ pub fn seaglider_vehicle(
     if let Some(l) = log {
         let neutral = crate::logs::envelope::neutral_vbd_cc(&l.glider.vbd_buoyancy)
             .filter(|_| !cs.off(Fix::NeutralCap));
-        super::pilot::envelope_from_log(&mut v, Path::new(&l.file), rho0, neutral, &mut cs.notes)?;
+        super::pilot::envelope_from_log(&mut v, &l.path, rho0, neutral, &mut cs.notes)?;
     }
     if !without.is_empty() {
         cs.notes.push(format!(
@@ -510,7 +514,19 @@ fn mass_and_ballast(
         }
         None => cs.defaulted("mass.stationary_mass_kg", base.mass.stationary_mass_kg),
     }
-    match (cs.get("volmax")?, cs.get("abs_compress")?) {
+    // The basestation's abs_compress pairs with its density_insitu (no
+    // pressure term); the sheet's commented-out value does not.
+    let nc_k = cs
+        .sg_cal("abs_compress")
+        .filter(|_| !cs.off(crate::logs::own_vehicle::Fix::NcCompress) && cs.c.is_some_and(|c| !c.active.contains_key("abs_compress")));
+    let k = match nc_k {
+        Some(k) => {
+            cs.from_nc.push(format!("abs_compress = {k}"));
+            Some(k)
+        }
+        None => cs.get("abs_compress")?,
+    };
+    match (cs.get("volmax")?, k) {
         (Some(vol), Some(k)) => {
             // cc x 1/dbar, a dbar taken as a metre.
             v.mass.hull_compressibility_m3_per_m = cs.range("volmax", vol, 1e3, 1e6)?
@@ -612,6 +628,41 @@ fn pumps(
         _ => cs.defaulted("power.pump_flow", format!("{:?}", base.power.pump_flow)),
     }
     Ok(())
+}
+
+/// The pump's power and flow per depth from the dives' own `$GC` moves
+/// (`own_vehicle::pump_table`), the lines kept as the fallback.
+fn pump_table(cs: &mut Constants, v: &mut crate::model::Vehicle) {
+    use crate::logs::own_vehicle::{Fix, PUMP_TABLE_BIN_M, pump_table};
+    if cs.off(Fix::PumpTable) {
+        return;
+    }
+    let moves = cs.log.map(|l| l.pump_moves.as_slice()).unwrap_or_default();
+    match pump_table(moves, PUMP_TABLE_BIN_M, 200.0) {
+        Some(t) => {
+            let rows: Vec<String> = t
+                .iter()
+                .map(|r| {
+                    format!(
+                        "{:.0} m {:.1} W {:.2} cc/s ({:.1} J/cc)",
+                        r.depth_m,
+                        r.power_w,
+                        r.flow_m3_per_s * 1e6,
+                        r.power_w / r.flow_m3_per_s * 1e-6
+                    )
+                })
+                .collect();
+            cs.notes.push(format!(
+                "power.pump_table from the dives' own $GC moves ({} m bins): {}; the lines above are kept, unused",
+                PUMP_TABLE_BIN_M,
+                rows.join(", ")
+            ));
+            v.power.pump_table = Some(t);
+        }
+        None => cs.notes.push(
+            "no power.pump_table: the dives' $GC moves deeper than 10 m do not span 200 m in two or more 50 m bins (give more dives' files as --log); the pump lines are used".into(),
+        ),
+    }
 }
 
 /// The density profile from the glider's own CTD (the `.nc`), and the

@@ -320,7 +320,17 @@ pub(super) fn fit(
     } else {
         Vec::new()
     };
-    fit_pump_lines(&mut f, &inflection_pumps(&dev), max_depth);
+    let pumps = inflection_pumps(&dev);
+    fit_pump_lines(&mut f, &pumps, max_depth);
+    // A vehicle that flies a pump table gets the one the dives fitted on
+    // give (their moves binned by depth), where they span enough depth;
+    // else it keeps its own. One without a table keeps the lines.
+    if f.v.power.pump_table.is_some() {
+        use crate::logs::own_vehicle::{PUMP_TABLE_BIN_M, pump_table};
+        if let Some(t) = pump_table(&pumps, PUMP_TABLE_BIN_M, 200.0) {
+            f.v.power.pump_table = Some(t);
+        }
+    }
     fit_valve(&mut f, &dev);
     fit_pitch_line(&mut f, &dev);
     // Sensitivities with the stage-1 vehicle.

@@ -458,6 +458,7 @@ fn unrecorded_call_warning(dives: &[&FitDive]) -> Option<String> {
         let records: f64 = log.devices.iter().map(|u| u.energy_j).sum();
         let gap = e.energy_j - records;
         if log.on_time_s(DeviceRole::Comms) == 0.0
+            && d.dive.comms_time_s == 0.0
             && e.energy_j > 0.0
             && gap > UNRECORDED_SHARE * e.energy_j
         {

@@ -201,8 +201,6 @@ pub enum SimError {
 pub struct Simulator {
     dynamics: Dynamics,
     ecm: Ecm,
-    pump_p: (f64, f64),
-    pump_q: (f64, f64),
     valve_w: f64,
     valve_q: f64,
     v_p: f64,
@@ -247,11 +245,6 @@ impl Simulator {
         Ok(Self {
             dynamics,
             ecm,
-            pump_p: (p.pump_power.intercept_w, p.pump_power.slope_w_per_m),
-            pump_q: (
-                p.pump_flow.intercept_m3_per_s,
-                p.pump_flow.slope_m3_per_s_per_m,
-            ),
             valve_w: p.valve_power_w,
             valve_q: p.valve_flow_m3_per_s,
             v_p: p.pitch_mass_speed_mps,
@@ -532,11 +525,11 @@ impl Simulator {
         };
         if run.mode == SimMode::Inflection {
             if run.m_b > fl.mb2 {
-                let q = self.pump_q.0 + self.pump_q.1 * z0;
+                let q = self.ecm.pump_flow_m3_per_s(z0);
                 let rate = -self.dynamics.density_kg_per_m3(z0) * q.max(1e-12);
                 r.mb.rate = rate;
                 r.h_max = r.h_max.min((fl.mb2 - run.m_b) / rate);
-                r.pump_w = self.pump_p.0 + self.pump_p.1 * z0;
+                r.pump_w = self.ecm.pump_power_w(z0);
             }
             if run.batt_leg < 2 {
                 let (target, p) = run.batt_path[run.batt_leg];
