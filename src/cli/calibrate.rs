@@ -124,7 +124,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
             }
         }
     }
-    let opts = CalibrationOptions {
+    let mut opts = CalibrationOptions {
         bounds,
         prior_weight: a.prior_weight,
         folds: a.folds,
@@ -133,7 +133,33 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     };
     let (mut est, skipped) = a.logs.estimate(Some(&start))?;
     let mut calls_warning = String::new();
-    let calls = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
+    let (calls, call_w) =
+        super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
+    // Where the dives fitted on (the first --train-dives in time) record
+    // no call, the calls costed on them are other dives' records: their
+    // power is bounded by those records' band, as a recorded call's would be.
+    let comms = "power.comms_power_w";
+    let fitted_record_a_call = a.train_dives.is_none_or(|n| {
+        let mut t: Vec<&crate::logs::Dive> = est
+            .iter()
+            .map(|e| &e.dive)
+            .filter(|d| d.energy.is_some_and(|e| e.energy_j > 0.0))
+            .collect();
+        t.sort_by(|x, y| x.start_fix.time_s.total_cmp(&y.start_fix.time_s));
+        t.iter().take(n).any(|d| {
+            d.devices
+                .as_ref()
+                .is_some_and(|l| l.on_time_s(crate::logs::DeviceRole::Comms) > 0.0)
+        })
+    });
+    if let Some(w) = call_w.filter(|w| w.is_finite() && *w > 0.0)
+        && !fitted_record_a_call
+        && !opts.bounds.iter().any(|b| b.0 == comms)
+    {
+        let band = crate::logs::calibrate::RECORD_POWER_BAND;
+        opts.bounds
+            .push((comms.to_string(), w * (1.0 - band), w * (1.0 + band)));
+    }
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (start.clone(), None)
@@ -189,7 +215,15 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let too_few = 2 * used < read && !old;
     if !r.status.is_solved() || too_few {
         if a.json {
-            out = json_report(&start.name, &r, used, read, &skips, reach.as_deref(), &calls)?;
+            out = json_report(
+                &start.name,
+                &r,
+                used,
+                read,
+                &skips,
+                reach.as_deref(),
+                &calls,
+            )?;
         }
         print_stdout(&out)?;
         return Err(CliError::Infeasible(if too_few {
@@ -222,7 +256,15 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     outs.put(out_vehicle, (json + "\n").as_bytes())?;
     outs.commit()?;
     if a.json {
-        out = json_report(&start.name, &r, used, read, &skips, reach.as_deref(), &calls)?;
+        out = json_report(
+            &start.name,
+            &r,
+            used,
+            read,
+            &skips,
+            reach.as_deref(),
+            &calls,
+        )?;
     } else {
         let _ = writeln!(out, "wrote {}", a.output.display());
     }

@@ -207,12 +207,13 @@ pub fn without_accounting(values: &[String], bands: bool) -> Result<(bool, bool)
 }
 
 /// Costs the calls the dives' records miss (unless `off`), the warning
-/// added to `out`; what was costed, for `--json`.
+/// added to `out`; what was costed, for `--json`, and the calls' power in
+/// their records, W.
 pub fn unrecorded_calls(
     est: &mut [Estimated],
     off: bool,
     out: &mut String,
-) -> serde_json::Value {
+) -> (serde_json::Value, Option<f64>) {
     let c = if off {
         None
     } else {
@@ -221,9 +222,12 @@ pub fn unrecorded_calls(
     match c {
         Some(c) => {
             out.push_str(&format!("warning: {}\n", c.warning()));
-            serde_json::json!({"dives": c.dives, "call_s": c.call_s, "from_dives": c.from_dives})
+            (
+                serde_json::json!({"dives": c.dives, "call_s": c.call_s, "from_dives": c.from_dives, "power_w": c.power_w}),
+                Some(c.power_w),
+            )
         }
-        None => serde_json::Value::Null,
+        None => (serde_json::Value::Null, None),
     }
 }
 

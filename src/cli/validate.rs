@@ -61,7 +61,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     let vehicle = load_vehicle(&a.vehicle, None)?;
     let (mut est, skipped) = a.logs.estimate(Some(&vehicle))?;
     let mut calls_warning = String::new();
-    let calls = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
+    let (calls, _) = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (vehicle.clone(), None)

@@ -489,7 +489,14 @@ mod tests {
         assert!((t[1].power_w / t[1].flow_m3_per_s * 1e-6 - 34.0 / 1.13).abs() < 1e-9);
         // One depth (or under the span) gives no table.
         assert!(pump_table(&[m(903.0, 34.0, 100.0, 113.0)], 50.0, 200.0).is_none());
-        assert!(pump_table(&[m(300.0, 9.0, 9.0, 9.0), m(420.0, 9.0, 9.0, 9.0)], 50.0, 200.0).is_none());
+        assert!(
+            pump_table(
+                &[m(300.0, 9.0, 9.0, 9.0), m(420.0, 9.0, 9.0, 9.0)],
+                50.0,
+                200.0
+            )
+            .is_none()
+        );
         // Through the model's rule: interpolated, the first row above it,
         // the last segment continued below.
         use crate::model::vehicle::pump_table_at;

@@ -28,6 +28,8 @@ pub struct CallsCosted {
     pub call_s: f64,
     /// Dives whose records hold a call, the mean's source.
     pub from_dives: Vec<u32>,
+    /// The comms power of those calls in their records, W.
+    pub power_w: f64,
 }
 
 impl CallsCosted {
@@ -35,9 +37,10 @@ impl CallsCosted {
     pub fn warning(&self) -> String {
         let ids = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
         format!(
-            "dive(s) {}: the device records hold no call (no Iridium on-time), though a Seaglider calls at every surfacing: each is costed the glider's own mean recorded call, {:.0} s (the Iridium on-time of dive(s) {}); `--without calls` costs none",
+            "dive(s) {}: the device records hold no call (no Iridium on-time), though a Seaglider calls at every surfacing: each is costed the glider's own mean recorded call, {:.0} s at {:.2} W (the Iridium records of dive(s) {}); `--without calls` costs none",
             ids(&self.dives),
             self.call_s,
+            self.power_w,
             ids(&self.from_dives)
         )
     }
@@ -69,6 +72,12 @@ pub fn cost_unrecorded_calls<'a>(
         return None;
     }
     let call_s = rec.iter().map(|r| r.1).sum::<f64>() / rec.len() as f64;
+    let energy_j: f64 = dives
+        .iter()
+        .filter(|d| rec.iter().any(|r| r.0 == d.id))
+        .filter_map(|d| d.devices.as_ref().map(|l| l.energy_j(DeviceRole::Comms)))
+        .sum();
+    let power_w = energy_j / (call_s * rec.len() as f64);
     let mut hit = Vec::new();
     for d in dives.iter_mut() {
         if call_of(d) == Some(0.0) && d.comms_time_s == 0.0 {
@@ -80,6 +89,7 @@ pub fn cost_unrecorded_calls<'a>(
         dives: hit,
         call_s,
         from_dives: rec.iter().map(|r| r.0).collect(),
+        power_w,
     })
 }
 

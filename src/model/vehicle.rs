@@ -238,7 +238,10 @@ pub fn pump_table_at(rows: &[PumpTableRow], depth_m: f64) -> (f64, f64) {
     let power = a.power_w + t * (b.power_w - a.power_w);
     let flow = a.flow_m3_per_s + t * (b.flow_m3_per_s - a.flow_m3_per_s);
     if depth_m > last.depth_m {
-        (power.max(last.power_w * 0.5), flow.max(last.flow_m3_per_s * 0.5))
+        (
+            power.max(last.power_w * 0.5),
+            flow.max(last.flow_m3_per_s * 0.5),
+        )
     } else {
         (power, flow)
     }

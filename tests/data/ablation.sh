@@ -14,7 +14,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 sg561=tests/data/seaglider-sg561
 sg249=tests/data/seaglider-sg249/nc
-fixes="sensor-duty two-packs own-density own-stall own-depth pilot-hd assignments pump-gc pump-span sheet-order hd-s nc-flight-model neutral-cap"
+fixes="sensor-duty two-packs own-density own-stall own-depth pilot-hd assignments pump-gc pump-span sheet-order hd-s nc-flight-model neutral-cap pump-table nc-compress"
 
 # row GLIDER NAME VEHICLE-ARGS... -- VALIDATE-ARGS...
 row() {
@@ -36,7 +36,10 @@ row() {
     "$tmp/j.json" 2> /dev/null || echo "$glider | $name | validate: $(tail -1 "$tmp/err.txt")"
 }
 
-m561=("$sg561/sg_calib_constants.m" --log "$sg561/nc/p5610009.nc")
+# SG561 from its .m and every dive's .nc (the newest first: its devices
+# and envelope; the others add their CTD, $GC moves and $D_ABORT), so
+# that its pump table spans the 93-903 m it pumped at.
+m561=("$sg561/sg_calib_constants.m" --log "$sg561/nc/p5610009.nc" "$sg561"/nc/p561000[2-8].nc)
 m249=(--log "$sg249/p2490015.nc")
 for g in SG561 SG249; do
   if [ $g = SG561 ]; then mk=("${m561[@]}"); logs="$sg561/nc"; else mk=("${m249[@]}"); logs="$sg249"; fi
@@ -45,19 +48,28 @@ for g in SG561 SG249; do
     row $g "without $f" "${mk[@]}" --without "$f" -- "$logs"
   done
   row $g "without accounting" "${mk[@]}" -- "$logs" --without accounting
+  row $g "without calls" "${mk[@]}" -- "$logs" --without calls
+  row $g "without pump-table,nc-compress" "${mk[@]}" --without pump-table,nc-compress -- "$logs"
+  row $g "without pump-table,calls" "${mk[@]}" --without pump-table -- "$logs" --without calls
+  row $g "without nc-compress,calls" "${mk[@]}" --without nc-compress -- "$logs" --without calls
+  row $g "without pump-table,nc-compress,calls" "${mk[@]}" --without pump-table,nc-compress -- "$logs" --without calls
   [ $g = SG561 ] && row $g "without pilot-hd,assignments" "${mk[@]}" --without pilot-hd,assignments -- "$logs"
   if [ $g = SG249 ]; then
     # Cause 5 (.nc alone): before, SG249 had to borrow SG561's .m.
     row $g "without nc-alone (SG561's .m + SG249's .nc)" "$sg561/sg_calib_constants.m" "${mk[@]}" -- "$logs"
-    row $g "all off (SG561's .m + SG249's .nc)" "$sg561/sg_calib_constants.m" "${mk[@]}" --without all -- "$logs" --without accounting
+    row $g "all off (SG561's .m + SG249's .nc)" "$sg561/sg_calib_constants.m" "${mk[@]}" --without all -- "$logs" --without accounting,calls
   fi
-  row $g "all off" "${mk[@]}" --without all -- "$logs" --without accounting
+  row $g "all off" "${mk[@]}" --without all -- "$logs" --without accounting,calls
 done
+# SG561 from its newest dive's file alone (the protocol before round 5):
+# its $GC moves are all at 903 m, so no pump table.
+row SG561 "all fixes, --log p5610009.nc alone" "$sg561/sg_calib_constants.m" --log "$sg561/nc/p5610009.nc" -- "$sg561/nc"
+row SG561 "without pump-table,nc-compress,calls, --log p5610009.nc alone" "$sg561/sg_calib_constants.m" --log "$sg561/nc/p5610009.nc" --without pump-table,nc-compress -- "$sg561/nc" --without calls
 # "All off" with the dive files the old table's "before" was measured on
 # (19.39 % / 245.95 % and 34.00 % / 36.60 % with the code at 1bc3e03).
-row SG561 "all off, --log p5610005.nc" "$sg561/sg_calib_constants.m" --log "$sg561/nc/p5610005.nc" --without all -- "$sg561/nc" --without accounting
+row SG561 "all off, --log p5610005.nc" "$sg561/sg_calib_constants.m" --log "$sg561/nc/p5610005.nc" --without all -- "$sg561/nc" --without accounting,calls
 for d in 12 15; do
-  row SG249 "all off, SG561's .m + p24900$d.nc" "$sg561/sg_calib_constants.m" --log "$sg249/p24900$d.nc" --without all -- "$sg249" --without accounting
+  row SG249 "all off, SG561's .m + p24900$d.nc" "$sg561/sg_calib_constants.m" --log "$sg249/p24900$d.nc" --without all -- "$sg249" --without accounting,calls
 done
 
 # Cause 4 on SG249 with its density table cut at 974.6 m (dives 12-15 fly
@@ -85,7 +97,7 @@ done
 for g in SG561 SG249; do
   if [ $g = SG561 ]; then mk=("${m561[@]}"); logs="$sg561/nc"; n=4; else mk=("${m249[@]}"); logs="$sg249"; n=3; fi
   "$bin" vehicle from-seaglider "${mk[@]}" -o "$tmp/v.json" > /dev/null
-  for w in "" bands; do
+  for w in "" bands calls; do
     "$bin" calibrate "$logs" --vehicle "$tmp/v.json" --train-dives $n -o "$tmp/c.json" --json ${w:+--without $w} > "$tmp/j.json" 2> /dev/null
     code=$?
     jq -r --arg g $g --arg w "${w:-none}" --arg c "$code" \

@@ -21,13 +21,17 @@ fn json(s: &str) -> serde_json::Value {
     serde_json::from_str(s).unwrap_or_else(|e| panic!("{e}: {s}"))
 }
 
+/// SG561 from its `.m` and every dive's `.nc`, the newest first (its
+/// pump table then spans the 93-903 m it pumped at).
 fn sg561() -> Vec<String> {
     let d = shared_data().join("seaglider-sg561");
-    vec![
+    let mut a = vec![
         d.join("sg_calib_constants.m").display().to_string(),
         "--log".into(),
         d.join("nc/p5610009.nc").display().to_string(),
-    ]
+    ];
+    a.extend((2..=8).map(|n| d.join(format!("nc/p561000{n}.nc")).display().to_string()));
+    a
 }
 
 fn sg249() -> Vec<String> {
@@ -84,7 +88,13 @@ fn row(glider: &str, without: &str) -> Row {
     let dir = tempfile::tempdir().unwrap();
     let m = if glider == "SG561" { sg561() } else { sg249() };
     let v = make(dir.path(), &m, without);
-    validate(&logs(glider), &v, &[])
+    // Every fix off is validate's `calls` off too.
+    let extra: &[&str] = if without == "all" {
+        &["--without", "calls"]
+    } else {
+        &[]
+    };
+    validate(&logs(glider), &v, extra)
 }
 
 /// `r`'s MAPEs are (dac, no_dac) to 0.01 % (the table's rounding), with
@@ -100,12 +110,12 @@ fn assert_row(what: &str, r: &Row, dac: f64, no_dac: f64) {
 #[test]
 fn sg249_each_fix_turned_off_alone() {
     for (without, dac, no_dac) in [
-        ("", 7.00, 10.21),
-        ("sensor-duty", 15.81, 19.93),
-        ("own-density", 8.04, 6.80),
-        ("pump-gc", 9.40, 5.85),
-        ("hd-s", 27.22, 28.25),
-        ("nc-flight-model", 14.20, 15.13),
+        ("", 4.88, 8.05),
+        ("sensor-duty", 13.70, 17.76),
+        ("own-density", 6.25, 3.53),
+        ("pump-table", 4.95, 8.17),
+        ("hd-s", 25.12, 26.13),
+        ("nc-flight-model", 12.09, 12.98),
     ] {
         assert_row(
             &format!("SG249 without {without}"),
@@ -126,6 +136,11 @@ fn sg249_switches_that_change_nothing_there() {
         "own-depth",
         "neutral-cap",
         "assignments",
+        // Its pump table replaces the lines these chose between.
+        "pump-gc",
+        "pump-span",
+        // A .nc alone: the basestation's abs_compress already.
+        "nc-compress",
     ] {
         let r = row("SG249", without);
         assert_eq!((r.dac, r.no_dac), (all.dac, all.no_dac), "{without}");
@@ -135,12 +150,14 @@ fn sg249_switches_that_change_nothing_there() {
 #[test]
 fn sg561_each_fix_turned_off_alone() {
     for (without, dac, no_dac) in [
-        ("", 13.46, 71.16),
-        ("sensor-duty", 13.43, 71.53),
-        ("own-density", 18.43, 99.51),
-        ("assignments", 13.47, 71.11),
-        ("pump-span", 38.74, 139.32),
-        ("sheet-order", 16.46, 96.16),
+        ("", 7.07, 61.40),
+        ("sensor-duty", 7.08, 61.73),
+        ("own-density", 26.41, 83.08),
+        ("assignments", 7.07, 61.39),
+        ("sheet-order", 7.07, 61.38),
+        ("pump-table", 10.85, 56.58),
+        ("nc-compress", 21.66, 42.59),
+        ("pump-table,nc-compress", 23.19, 37.79),
     ] {
         assert_row(
             &format!("SG561 without {without}"),
@@ -154,10 +171,54 @@ fn sg561_each_fix_turned_off_alone() {
 #[test]
 fn sg561_switches_that_change_nothing_there() {
     let all = row("SG561", "");
-    for without in ["two-packs", "pump-gc", "hd-s", "neutral-cap"] {
+    // The pump table replaces the lines pump-gc and pump-span chose between.
+    for without in ["two-packs", "pump-gc", "pump-span", "hd-s", "neutral-cap"] {
         let r = row("SG561", without);
         assert_eq!((r.dac, r.no_dac), (all.dac, all.no_dac), "{without}");
     }
+}
+
+#[test]
+fn the_unrecorded_calls_costed_and_with_the_pump_table_and_compressibility() {
+    // `validate --without calls` (and with the vehicle's two fixes off):
+    // the three are worth most together on SG561.
+    let dir = tempfile::tempdir().unwrap();
+    for (glider, without, dac, no_dac) in [
+        ("SG561", "", 21.49, 55.94),
+        ("SG561", "pump-table", 25.41, 54.21),
+        ("SG561", "nc-compress", 36.96, 37.13),
+        ("SG561", "pump-table,nc-compress", 38.49, 40.37),
+        ("SG249", "", 6.93, 10.10),
+        ("SG249", "pump-table", 7.00, 10.21),
+    ] {
+        let m = if glider == "SG561" { sg561() } else { sg249() };
+        let v = make(dir.path(), &m, without);
+        let r = validate(&logs(glider), &v, &["--without", "calls"]);
+        assert_row(
+            &format!("{glider} without {without},calls"),
+            &r,
+            dac,
+            no_dac,
+        );
+    }
+    // SG561 from its newest dive alone: its $GC moves all at 903 m, no
+    // table; the compressibility and the calls alone then make it worse.
+    let d = shared_data().join("seaglider-sg561");
+    let m9 = [
+        d.join("sg_calib_constants.m").display().to_string(),
+        "--log".into(),
+        d.join("nc/p5610009.nc").display().to_string(),
+    ];
+    let v = make(dir.path(), &m9, "");
+    assert_row(
+        "SG561 p5610009.nc alone",
+        &validate(&logs("SG561"), &v, &[]),
+        28.64,
+        111.48,
+    );
+    let v = make(dir.path(), &m9, "pump-table,nc-compress");
+    let r = validate(&logs("SG561"), &v, &["--without", "calls"]);
+    assert_row("SG561 p5610009.nc alone, before", &r, 13.46, 71.16);
 }
 
 #[test]
@@ -175,18 +236,18 @@ fn sg249_without_its_own_files_and_all_fixes_off() {
     assert_row(
         "SG249 with SG561's .m",
         &validate(&logs("SG249"), &v, &[]),
-        45.18,
-        46.12,
+        18.75,
+        19.64,
     );
     let v = make(dir.path(), &m, "all");
-    let r = validate(&logs("SG249"), &v, &["--without", "accounting"]);
+    let r = validate(&logs("SG249"), &v, &["--without", "accounting,calls"]);
     assert_row("SG249 all off", &r, 28.49, 32.08);
     // Every switch off is the code before issue 20 (1bc3e03) for real: on
     // the dive files its table was measured on, its very numbers.
     let d = shared_data().join("seaglider-sg249/nc/p2490012.nc");
     let m12 = [m[0].clone(), "--log".into(), d.display().to_string()];
     let v = make(dir.path(), &m12, "all");
-    let r = validate(&logs("SG249"), &v, &["--without", "accounting"]);
+    let r = validate(&logs("SG249"), &v, &["--without", "accounting,calls"]);
     assert_row("SG249 all off, p2490012.nc", &r, 34.00, 36.60);
     let d = shared_data().join("seaglider-sg561");
     let m5 = [
@@ -195,7 +256,7 @@ fn sg249_without_its_own_files_and_all_fixes_off() {
         d.join("nc/p5610005.nc").display().to_string(),
     ];
     let v = make(dir.path(), &m5, "all");
-    let r = validate(&logs("SG561"), &v, &["--without", "accounting"]);
+    let r = validate(&logs("SG561"), &v, &["--without", "accounting,calls"]);
     assert_row("SG561 all off, p5610005.nc", &r, 19.39, 245.95);
     // A name that is not a vehicle's fix is refused, naming the choices.
     let o = run(&[
@@ -236,8 +297,8 @@ fn all_off_and_the_pilots_flight_model() {
     assert_row(
         "SG561 without pilot-hd,assignments",
         &validate(&logs("SG561"), &v, &[]),
-        13.47,
-        71.11,
+        7.07,
+        61.39,
     );
 }
 
@@ -278,24 +339,31 @@ fn hold_out(glider: &str, n: &str, without: &[&str]) -> (f64, f64) {
 
 #[test]
 fn the_bands_turned_off_give_the_unbounded_hold_out() {
-    // SG561 fit on dives 3-6, predicting 7-9: 13.20 % within the bands,
-    // 23.20 % without (control 0.397 W where its records say 0.112 W).
+    // SG561 fit on dives 3-6, predicting 7-9: 12.32 % within the bands
+    // (the calls' comms power binds at its records' +20 %), 12.33 %
+    // without (control 0.020 W where its records say 0.112 W), 16.28 %
+    // without the calls costed (control 0.134 W, its band's top).
     let (h, c) = hold_out("SG561", "4", &[]);
     assert!(
-        (h - 13.20).abs() < 0.006 && (c - 0.134).abs() < 0.0006,
+        (h - 12.32).abs() < 0.006 && (c - 0.103).abs() < 0.0006,
         "{h} {c}"
     );
     let (h, c) = hold_out("SG561", "4", &["--without", "bands"]);
     assert!(
-        (h - 23.20).abs() < 0.006 && (c - 0.397).abs() < 0.0006,
+        (h - 12.33).abs() < 0.006 && (c - 0.020).abs() < 0.0006,
         "{h} {c}"
     );
-    // SG249 fit on 11-13, predicting 14-15: 0.99 % and 4.76 %.
+    let (h, c) = hold_out("SG561", "4", &["--without", "calls"]);
+    assert!(
+        (h - 16.28).abs() < 0.006 && (c - 0.134).abs() < 0.0006,
+        "{h} {c}"
+    );
+    // SG249 fit on 11-13, predicting 14-15: 1.06 % and 3.67 %.
     let (h, _) = hold_out("SG249", "3", &[]);
-    assert!((h - 0.99).abs() < 0.006, "{h}");
+    assert!((h - 1.06).abs() < 0.006, "{h}");
     let (h, c) = hold_out("SG249", "3", &["--without", "bands"]);
     assert!(
-        (h - 4.76).abs() < 0.006 && (c - 0.135).abs() < 0.0006,
+        (h - 3.67).abs() < 0.006 && (c - 0.104).abs() < 0.0006,
         "{h} {c}"
     );
 }
@@ -320,7 +388,7 @@ fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
     let cut = dir.path().join("cut.json");
     std::fs::write(&cut, j.to_string()).unwrap();
     let with = validate(&logs("SG249"), &cut, &[]);
-    assert_row("cut, with the accounting", &with, 7.00, 10.22);
+    assert_row("cut, with the accounting", &with, 4.89, 8.05);
     let without = validate(&logs("SG249"), &cut, &["--without", "accounting"]);
     // Before: 4 of the 5 measured dives skipped, the MAPE over dive 11
     // alone, and exit 0.
@@ -329,7 +397,7 @@ fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
         (1, 6, 0),
         "{without:?}"
     );
-    assert!((without.dac - 17.08).abs() < 0.006, "{without:?}");
+    assert!((without.dac - 7.70).abs() < 0.006, "{without:?}");
     // With the accounting on, that would have exited 3.
     let cut960 = {
         let t = &mut j["environment"]["density"]["table"];

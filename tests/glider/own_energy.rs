@@ -71,9 +71,20 @@ fn sg561_from_its_own_files_predicts_its_dives() {
     let d = shared_data().join("seaglider-sg561");
     let nc = d.join("nc/p5610009.nc");
     let m = d.join("sg_calib_constants.m");
-    let (made, v) = vehicle_and_validate(
-        &[m.to_str().unwrap(), "--log", nc.to_str().unwrap()],
-        d.join("nc").to_str().unwrap(),
+    // Every dive's file, the newest first: the pump table spans 93-903 m.
+    let more: Vec<String> = (2..=8)
+        .map(|n| d.join(format!("nc/p561000{n}.nc")).display().to_string())
+        .collect();
+    let mut a = vec![m.to_str().unwrap(), "--log", nc.to_str().unwrap()];
+    a.extend(more.iter().map(String::as_str));
+    let (made, v) = vehicle_and_validate(&a, d.join("nc").to_str().unwrap());
+    assert!(
+        made.contains("power.pump_table from the dives' own $GC moves"),
+        "{made}"
+    );
+    assert!(
+        made.contains("904 m 34.0 W 1.13 cc/s (30.1 J/cc)"),
+        "{made}"
     );
     assert!(
         made.contains("Seaglider SG561 (provolo_lofoten_may2016)"),
@@ -254,8 +265,8 @@ fn dives_a_few_metres_past_the_density_profile_are_extrapolated_not_skipped() {
     let w = j["extrapolated"].as_str().unwrap();
     assert!(w.contains("12, 13, 14, 15") && w.contains("20 m"), "{w}");
     // The gradient continued is SG249's own: the MAPE is that of the whole
-    // table (7.00 %) to 0.05 %.
-    assert!((f(&j, "mape_dac_pct") - 7.00).abs() < 0.05, "{j}");
+    // table (4.88 %) to 0.05 %.
+    assert!((f(&j, "mape_dac_pct") - 4.88).abs() < 0.05, "{j}");
     // The text says it too.
     let o = run(&["validate", logs, "--vehicle", v.to_str().unwrap()]);
     assert!(
@@ -394,14 +405,19 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     // Measured: 6.60 % on the two later dives (5 % is not reached; the
     // unbounded fit reached 3.8 % with the comms power far past its records).
     // Measured 0.99 % with SG249's own flight model (hd_s = 0; 6.60 % with
-    // the pilot's $HD_* read with hd_s = -1/4).
+    // the pilot's $HD_* read with hd_s = -1/4), 1.06 % with the calls
+    // before dives 11-12 (in the counters, not the records) costed at the
+    // mean of dives 13-15's.
     let h = f(&j, "mape_held_out_pct");
-    assert!((h - 0.99).abs() < 0.01, "{h}");
-    // The calls before dives 11-12 are in the counters, not the records.
-    assert!(
-        j["warnings"]
-            .to_string()
-            .contains("dive(s) 11, 12: the counters hold 1.5"),
+    assert!((h - 1.06).abs() < 0.01, "{h}");
+    assert_eq!(
+        j["calls_costed"]["dives"],
+        serde_json::json!([10, 11, 12]),
+        "{j}"
+    );
+    assert_eq!(
+        j["calls_costed"]["from_dives"],
+        serde_json::json!([13, 14, 15]),
         "{j}"
     );
     // --bound says otherwise: its bound, not the records', and named so.
@@ -421,6 +437,13 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
             d.join("sg_calib_constants.m").to_str().unwrap(),
             "--log",
             d.join("nc/p5610009.nc").to_str().unwrap(),
+            d.join("nc/p5610003.nc").to_str().unwrap(),
+            d.join("nc/p5610004.nc").to_str().unwrap(),
+            d.join("nc/p5610005.nc").to_str().unwrap(),
+            d.join("nc/p5610006.nc").to_str().unwrap(),
+            d.join("nc/p5610007.nc").to_str().unwrap(),
+            d.join("nc/p5610008.nc").to_str().unwrap(),
+            d.join("nc/p5610002.nc").to_str().unwrap(),
         ],
         dir.path(),
         "561.json",
@@ -437,12 +460,17 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     // records, the oil volume at depth and the pump's cost per cc, measured
     // in `sg561_counter_records_and_apogee_pumping_measured`.
     let h = f(&j, "mape_held_out_pct");
-    assert!((h - 13.20).abs() < 0.01, "{h}");
-    // Named: the calls the records of dives 3-6 and 9 miss (1.40-2.33 kJ).
-    assert!(
-        j["warnings"]
-            .to_string()
-            .contains("dive(s) 3, 4, 5, 6, 9: the counters hold 1.4"),
+    assert!((h - 12.32).abs() < 0.01, "{h}");
+    // Named: the calls the records of dives 3-6 and 9 miss (1.40-2.33 kJ),
+    // costed at dives 7-8's mean recorded call.
+    assert_eq!(
+        j["calls_costed"]["dives"],
+        serde_json::json!([2, 3, 4, 5, 6, 9]),
+        "{j}"
+    );
+    assert_eq!(
+        j["calls_costed"]["from_dives"],
+        serde_json::json!([7, 8]),
         "{j}"
     );
 }

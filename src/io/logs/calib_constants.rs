@@ -516,9 +516,10 @@ fn mass_and_ballast(
     }
     // The basestation's abs_compress pairs with its density_insitu (no
     // pressure term); the sheet's commented-out value does not.
-    let nc_k = cs
-        .sg_cal("abs_compress")
-        .filter(|_| !cs.off(crate::logs::own_vehicle::Fix::NcCompress) && cs.c.is_some_and(|c| !c.active.contains_key("abs_compress")));
+    let nc_k = cs.sg_cal("abs_compress").filter(|_| {
+        !cs.off(crate::logs::own_vehicle::Fix::NcCompress)
+            && cs.c.is_some_and(|c| !c.active.contains_key("abs_compress"))
+    });
     let k = match nc_k {
         Some(k) => {
             cs.from_nc.push(format!("abs_compress = {k}"));
