@@ -57,7 +57,8 @@ pub struct CalibrateArgs {
     /// however little past, and a fit on however few dives) and `bands`
     /// (the fitted powers not held within 20 % of the device records:
     /// every control, comms and sensor power --bound does not set gets an
-    /// open bound), restoring the behaviour before issue 20.
+    /// open bound), restoring the behaviour before issue 20; `calls` (no
+    /// call costed on a dive whose device records hold none).
     #[arg(long, value_name = "FIX[,FIX]")]
     pub without: Vec<String>,
 }

@@ -40,7 +40,9 @@ pub struct ValidateArgs {
     pub quiet: bool,
     /// Research: `accounting` restores the behaviour before issue 20
     /// (dives past the density profile skipped however little past, and
-    /// exit 0 however few dives are used). Not for judging a vehicle.
+    /// exit 0 however few dives are used); `calls` costs no call on a dive
+    /// whose device records hold none (by default: the glider's mean
+    /// recorded call). Not for judging a vehicle.
     #[arg(long, value_name = "FIX")]
     pub without: Vec<String>,
 }

@@ -67,7 +67,8 @@ pub struct FromSeagliderArgs {
     /// Research: turn fixes of issues 20 and 21 off, restoring the
     /// behaviour each replaced (sensor-duty, two-packs, own-density,
     /// own-stall, own-depth, pilot-hd, assignments, pump-gc, pump-span, sheet-order,
-    /// hd-s, nc-flight-model, neutral-cap, or all; comma separated). For
+    /// hd-s, nc-flight-model, neutral-cap, pump-table, nc-compress, or all;
+    /// comma separated). For
     /// measuring what each was worth (docs/validation.md), not for planning.
     #[arg(long, value_name = "FIX[,FIX]")]
     pub without: Vec<String>,
