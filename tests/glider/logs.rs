@@ -261,8 +261,11 @@ fn validate_reports_mape_with_and_without_dac() {
     // Figures of docs/validation.md, to a tenth of their size.
     let with = number_after(&out, "MAPE with DAC");
     let without = number_after(&out, "without DAC");
-    assert!((with - 23.53).abs() < 2.4, "{out}");
-    assert!((without - 105.57).abs() < 10.0, "{out}");
+    // With the calls the records miss costed (issue 20, round 5; 23.53 %
+    // and 105.57 % `--without calls`): the built-in's sheet pump lines
+    // over-cost the shallow dives by about those calls.
+    assert!((with - 37.36).abs() < 2.4, "{out}");
+    assert!((without - 120.87).abs() < 10.0, "{out}");
     assert!(without > 2.0 * with);
     assert!(
         out.contains("dive 2: not validated: no measured energy"),
@@ -324,7 +327,7 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        (number_after(&out, "fitted on held-out dives") - 46.72).abs() < 1.0,
+        (number_after(&out, "fitted on held-out dives") - 44.18).abs() < 1.0,
         "{out}"
     );
     assert!(
@@ -575,7 +578,8 @@ fn validate_with_the_fitted_vehicle_gives_the_fit_s_in_sample_mape() {
     let in_sample = number_after(&out, "fitted (in sample)");
     // docs/validation.md: 8.75 % on held-out dives, 5.90 % in sample.
     assert!(
-        (number_after(&out, "fitted on held-out dives") - 8.75).abs() < 0.9,
+        // 7.87 % with the calls costed (8.75 % `--without calls`).
+        (number_after(&out, "fitted on held-out dives") - 7.87).abs() < 0.9,
         "{out}"
     );
     let o = run(&[
