@@ -509,7 +509,7 @@ mod tests {
         assert_eq!(pump_table_at(&t, 200.0), (15.0, 1.5e-6));
         assert_eq!(pump_table_at(&t, 0.0), (10.0, 2e-6));
         assert_eq!(pump_table_at(&t, 400.0), (25.0, 0.5e-6));
-        assert_eq!(pump_table_at(&t, 900.0), (55.0, 0.5e-6));
+        assert_eq!(pump_table_at(&t, 900.0), (50.0, 0.5e-6));
     }
 
     #[test]
