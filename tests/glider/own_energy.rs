@@ -132,7 +132,9 @@ fn the_warnings_are_grouped_and_a_nc_in_place_of_the_m_is_named() {
         .filter(|l| !l.contains("envelope") && !l.contains('$'))
         .count();
     assert!(constants <= 6, "{constants}: {text}");
-    assert!(warnings.len() <= 11, "{}: {text}", warnings.len());
+    // (12 with the one naming the pump lines used where one dive's moves
+    // give no pump table.)
+    assert!(warnings.len() <= 12, "{}: {text}", warnings.len());
     assert_eq!(
         text.lines()
             .filter(|l| l.starts_with("warning: defaulted"))
