@@ -485,30 +485,7 @@ impl Vehicle {
             p.pump_flow.slope_m3_per_s_per_m,
         );
         if let Some(t) = &p.pump_table {
-            if t.is_empty() || t.len() > 10_000 {
-                c.fail(
-                    "power.pump_table",
-                    format!("must have 1 to 10000 rows, got {}", t.len()),
-                );
-            }
-            for (i, r) in t.iter().enumerate() {
-                c.non_negative(&format!("power.pump_table[{i}].depth_m"), r.depth_m);
-                c.positive(&format!("power.pump_table[{i}].power_w"), r.power_w);
-                c.positive(
-                    &format!("power.pump_table[{i}].flow_m3_per_s"),
-                    r.flow_m3_per_s,
-                );
-                if i > 0 && !(r.depth_m > t[i - 1].depth_m) {
-                    c.fail(
-                        &format!("power.pump_table[{i}].depth_m"),
-                        format!(
-                            "rows must be in increasing depth ({} after {})",
-                            r.depth_m,
-                            t[i - 1].depth_m
-                        ),
-                    );
-                }
-            }
+            check_pump_table(&mut c, t);
         }
         c.non_negative("power.valve_power_w", p.valve_power_w);
         c.positive("power.valve_flow_m3_per_s", p.valve_flow_m3_per_s);
@@ -547,6 +524,35 @@ impl Vehicle {
             .density
             .validate()
             .map_err(|e| e.prefixed("environment.density"))
+    }
+}
+
+/// The rows of a pump table: 1 to 10000, in increasing depth, each power
+/// and flow positive.
+fn check_pump_table(c: &mut Checker, t: &[PumpTableRow]) {
+    if t.is_empty() || t.len() > 10_000 {
+        c.fail(
+            "power.pump_table",
+            format!("must have 1 to 10000 rows, got {}", t.len()),
+        );
+    }
+    for (i, r) in t.iter().enumerate() {
+        c.non_negative(&format!("power.pump_table[{i}].depth_m"), r.depth_m);
+        c.positive(&format!("power.pump_table[{i}].power_w"), r.power_w);
+        c.positive(
+            &format!("power.pump_table[{i}].flow_m3_per_s"),
+            r.flow_m3_per_s,
+        );
+        if i > 0 && !(r.depth_m > t[i - 1].depth_m) {
+            c.fail(
+                &format!("power.pump_table[{i}].depth_m"),
+                format!(
+                    "rows must be in increasing depth ({} after {})",
+                    r.depth_m,
+                    t[i - 1].depth_m
+                ),
+            );
+        }
     }
 }
 
