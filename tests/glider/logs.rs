@@ -335,7 +335,7 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
             .any(|l| l.contains("power.comms_power_w") && l.trim_end().ends_with("upper")),
         "{out}"
     );
-    // `--bound` lifting the records' bands: the fit of before (5.77 %).
+    // `--bound` lifting the records' bands: the fit of before (5.77 %; 4.76 % with the calls costed).
     let o = calibrate_run(
         &data("seaglider-sg249"),
         &fitted,
@@ -350,7 +350,7 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     let out = stdout(&o);
     let held = number_after(&out, "fitted on held-out dives");
     let start = number_after(&out, "start vehicle");
-    assert!((held - 5.77).abs() < 1.0, "{out}");
+    assert!((held - 4.76).abs() < 1.0, "{out}");
     assert!(held < start / 3.0, "{out}");
     assert!(out.contains("device records") && out.contains("dive totals"));
     let v: Vehicle = serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
