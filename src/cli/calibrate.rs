@@ -57,7 +57,8 @@ pub struct CalibrateArgs {
     /// however little past, and a fit on however few dives) and `bands`
     /// (the fitted powers not held within 20 % of the device records:
     /// every control, comms and sensor power --bound does not set gets an
-    /// open bound), restoring the behaviour before issue 20.
+    /// open bound), restoring the behaviour before issue 20; `calls` (no
+    /// call costed on a dive whose device records hold none).
     #[arg(long, value_name = "FIX[,FIX]")]
     pub without: Vec<String>,
 }
@@ -96,7 +97,7 @@ fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
 // JSON) and the written vehicle come from the one calibration, in order,
 // before the exit code is decided.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
-    let old = super::dive_logs::without_accounting(&a.without, true)?;
+    let (old, no_calls) = super::dive_logs::without_accounting(&a.without, true)?;
     let no_bands = crate::logs::own_vehicle::Without::parse(&a.without, |_| true)
         .is_ok_and(|w| w.has(crate::logs::own_vehicle::Fix::Bands));
     let start = load_vehicle(&a.vehicle, None)?;
@@ -124,14 +125,42 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
             }
         }
     }
-    let opts = CalibrationOptions {
+    let mut opts = CalibrationOptions {
         bounds,
         prior_weight: a.prior_weight,
         folds: a.folds,
         use_devices: !a.no_devices,
         train_dives: a.train_dives,
     };
-    let (est, skipped) = a.logs.estimate(Some(&start))?;
+    let (mut est, skipped) = a.logs.estimate(Some(&start))?;
+    let mut calls_warning = String::new();
+    let (calls, call_w) =
+        super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
+    // Where the dives fitted on (the first --train-dives in time) record
+    // no call, the calls costed on them are other dives' records: their
+    // power is bounded by those records' band, as a recorded call's would be.
+    let comms = "power.comms_power_w";
+    let fitted_record_a_call = a.train_dives.is_none_or(|n| {
+        let mut t: Vec<&crate::logs::Dive> = est
+            .iter()
+            .map(|e| &e.dive)
+            .filter(|d| d.energy.is_some_and(|e| e.energy_j > 0.0))
+            .collect();
+        t.sort_by(|x, y| x.start_fix.time_s.total_cmp(&y.start_fix.time_s));
+        t.iter().take(n).any(|d| {
+            d.devices
+                .as_ref()
+                .is_some_and(|l| l.on_time_s(crate::logs::DeviceRole::Comms) > 0.0)
+        })
+    });
+    if let Some(w) = call_w.filter(|w| w.is_finite() && *w > 0.0)
+        && !fitted_record_a_call
+        && !opts.bounds.iter().any(|b| b.0 == comms)
+    {
+        let band = crate::logs::calibrate::RECORD_POWER_BAND;
+        opts.bounds
+            .push((comms.to_string(), w * (1.0 - band), w * (1.0 + band)));
+    }
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (start.clone(), None)
@@ -144,6 +173,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     if let Some(w) = &reach {
         let _ = writeln!(out, "warning: {w}");
     }
+    out.push_str(&calls_warning);
     // Every dive read is used or skipped with its reason.
     let mut skips: Vec<(u32, String)> =
         skipped.iter().map(|s| (s.dive, s.reason.clone())).collect();
@@ -186,7 +216,15 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let too_few = 2 * used < read && !old;
     if !r.status.is_solved() || too_few {
         if a.json {
-            out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;
+            out = json_report(
+                &start.name,
+                &r,
+                used,
+                read,
+                &skips,
+                reach.as_deref(),
+                &calls,
+            )?;
         }
         print_stdout(&out)?;
         return Err(CliError::Infeasible(if too_few {
@@ -219,7 +257,15 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     outs.put(out_vehicle, (json + "\n").as_bytes())?;
     outs.commit()?;
     if a.json {
-        out = json_report(&start.name, &r, used, read, &skips, reach.as_deref())?;
+        out = json_report(
+            &start.name,
+            &r,
+            used,
+            read,
+            &skips,
+            reach.as_deref(),
+            &calls,
+        )?;
     } else {
         let _ = writeln!(out, "wrote {}", a.output.display());
     }
@@ -311,6 +357,7 @@ fn json_report(
     read: usize,
     skips: &[(u32, String)],
     extrapolated: Option<&str>,
+    calls: &serde_json::Value,
 ) -> Result<String, CliError> {
     let num = super::dive_logs::json_num;
     let doc = serde_json::json!({
@@ -323,6 +370,7 @@ fn json_report(
             .map(|(d, why)| serde_json::json!({"dive": d, "reason": why}))
             .collect::<Vec<_>>(),
         "extrapolated": extrapolated,
+        "calls_costed": calls,
         "fitted_on": r.dives,
         "hold_out": r.hold_out,
         "params": r.params.iter().map(|p| serde_json::json!({

@@ -40,7 +40,9 @@ pub struct ValidateArgs {
     pub quiet: bool,
     /// Research: `accounting` restores the behaviour before issue 20
     /// (dives past the density profile skipped however little past, and
-    /// exit 0 however few dives are used). Not for judging a vehicle.
+    /// exit 0 however few dives are used); `calls` costs no call on a dive
+    /// whose device records hold none (by default: the glider's mean
+    /// recorded call). Not for judging a vehicle.
     #[arg(long, value_name = "FIX")]
     pub without: Vec<String>,
 }
@@ -57,9 +59,11 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
-    let old = super::dive_logs::without_accounting(&a.without, false)?;
+    let (old, no_calls) = super::dive_logs::without_accounting(&a.without, false)?;
     let vehicle = load_vehicle(&a.vehicle, None)?;
-    let (est, skipped) = a.logs.estimate(Some(&vehicle))?;
+    let (mut est, skipped) = a.logs.estimate(Some(&vehicle))?;
+    let mut calls_warning = String::new();
+    let (calls, _) = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (vehicle.clone(), None)
@@ -110,6 +114,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     if let Some(w) = &reach {
         let _ = writeln!(out, "warning: {w}");
     }
+    out.push_str(&calls_warning);
     for (id, why) in &v.skipped {
         let _ = writeln!(out, "dive {id}: not validated: {why}");
     }
@@ -131,7 +136,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     skips.sort_by_key(|s| s.0);
     let total = v.dives.len() + skips.len();
     if a.json {
-        out = json_report(&vehicle.name, &v, &skips, reach.as_deref())?;
+        out = json_report(&vehicle.name, &v, &skips, reach.as_deref(), calls)?;
     }
     if v.dives.is_empty() {
         print_stdout(&out)?;
@@ -224,6 +229,7 @@ fn json_report(
     v: &crate::logs::ValidationSummary,
     skips: &[(u32, String)],
     extrapolated: Option<&str>,
+    calls: serde_json::Value,
 ) -> Result<String, CliError> {
     let dives: Vec<_> = v
         .dives
@@ -263,6 +269,7 @@ fn json_report(
             .map(|(d, r)| serde_json::json!({"dive": d, "reason": r}))
             .collect::<Vec<_>>(),
         "extrapolated": extrapolated,
+        "calls_costed": calls,
         "mape_dac_pct": num(v.mape_water_pct()),
         "mape_no_dac_pct": num(v.mape_ground_pct()),
         "dives": dives,
