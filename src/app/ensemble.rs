@@ -545,6 +545,80 @@ pub fn member_route_group(
     route_group(model, loaded, st, base, true)
 }
 
+/// The legs of `mission` (its own, in the mean field) built again in each
+/// member's ocean, departing as they do there; `None` when some member
+/// does not cover them.
+fn member_missions_of(
+    loaded: &LoadedMission,
+    mission: &Mission,
+) -> Result<Option<Vec<Mission>>, AppError> {
+    use crate::plan::route::RouteField;
+    let ens = ensemble_of(loaded)?;
+    let mut out = Vec::with_capacity(ens.missions.len());
+    for own in &ens.missions {
+        let legs: Option<Vec<crate::plan::Leg>> = mission
+            .legs
+            .iter()
+            .map(|l| {
+                let mut g = own.ocean.leg(l.index, l.start, l.end, l.depth_cap_m, l.depart_s)?;
+                (g.from, g.to) = (l.from.clone(), l.to.clone());
+                Some(g)
+            })
+            .collect();
+        let Some(legs) = legs else {
+            return Ok(None);
+        };
+        out.push(Mission {
+            legs,
+            leg_caps_m: mission.leg_caps_m.clone(),
+            ..own.clone()
+        });
+    }
+    Ok(Some(out))
+}
+
+/// A route's legs with their settings chosen against every member
+/// (`plan::ensemble_alloc`, the per-leg program `optimize` solves), seeded
+/// with the plans of the route's group (`group`: the route as planned in
+/// the mean field and its budget-tightened variants, the first the
+/// reference); labelled `label`. `None` for one member, when a member does
+/// not cover the legs, or when no allocation meets the constraints (the
+/// choice among the other candidates then says why).
+pub fn route_scenario_candidate(
+    model: &AnyCycleModel,
+    loaded: &LoadedMission,
+    group: &[Candidate<RoutedMission>],
+    label: &str,
+) -> Result<Option<Candidate<RoutedMission>>, AppError> {
+    use crate::plan::ensemble_alloc::{ScenarioError, scenario_plan};
+    let Some(ens) = loaded.ensemble.as_ref().filter(|e| e.members.len() > 1) else {
+        return Ok(None);
+    };
+    let Some(first) = group.first() else {
+        return Ok(None);
+    };
+    let mean = &first.extra.mission;
+    let Some(members) = member_missions_of(loaded, mean)? else {
+        return Ok(None);
+    };
+    let plans: Vec<&Plan> = group.iter().map(|c| &c.plan).collect();
+    let st = SearchSettings::default();
+    match scenario_plan(model, mean, &members, &ens.members, &ens.goal, &plans, &st) {
+        Ok(s) => {
+            let mut plan = s.plan;
+            with_loader_warnings(loaded, &mut plan);
+            plan.warnings.extend(first.extra.warnings.iter().cloned());
+            Ok(Some(Candidate {
+                label: label.into(),
+                plan,
+                extra: first.extra.clone(),
+            }))
+        }
+        Err(ScenarioError::Solver(e)) => Err(AppError::Allocation(e)),
+        Err(_) => Ok(None),
+    }
+}
+
 /// The route searched against every member (`plan::route::ensemble`: one
 /// lattice, each member on its own clock, ordered by the mission's robust
 /// statistic), its legs made and its plan allocated in the mean field as

@@ -203,11 +203,18 @@ fn generators<'a>(
     });
     // Searched against every member on one lattice (needs them all: a
     // shared group, made by share 1).
-    let members: Group<'a, RoutedMission> = Box::new(move || match super::ensemble::members_route(
-        model, loaded, st, free,
-    )? {
-        Some(c) => route_group(model, loaded, st, c, true),
-        None => Ok(Vec::new()),
+    // Second in the group: its legs' settings chosen against the members
+    // (seeded with the group's plans, so a share and a merge see the same).
+    let members: Group<'a, RoutedMission> = Box::new(move || {
+        let Some(c) = super::ensemble::members_route(model, loaded, st, free)? else {
+            return Ok(Vec::new());
+        };
+        let mut out = route_group(model, loaded, st, c, true)?;
+        let label = "the route searched against the members, settings against the members";
+        if let Some(s) = super::ensemble::route_scenario_candidate(model, loaded, &out, label)? {
+            out.insert(1, s);
+        }
+        Ok(out)
     });
     Generators {
         shared: vec![mean, members, straight],
