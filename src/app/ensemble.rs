@@ -560,7 +560,9 @@ fn member_missions_of(
             .legs
             .iter()
             .map(|l| {
-                let mut g = own.ocean.leg(l.index, l.start, l.end, l.depth_cap_m, l.depart_s)?;
+                let mut g = own
+                    .ocean
+                    .leg(l.index, l.start, l.end, l.depth_cap_m, l.depart_s)?;
                 (g.from, g.to) = (l.from.clone(), l.to.clone());
                 Some(g)
             })

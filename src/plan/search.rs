@@ -558,7 +558,7 @@ pub(crate) enum PairCost {
 
 impl PairCost {
     #[inline]
-    fn of(self, o: &PhaseOption) -> f64 {
+    pub(crate) fn of(self, o: &PhaseOption) -> f64 {
         match self {
             PairCost::Energy { control_w, price_w } => o.base_j + (control_w + price_w) * o.time_s,
             PairCost::Time => o.time_s,

@@ -239,6 +239,20 @@ fn the_robust_route_arrives_in_90_percent_of_members_the_mean_fields_in_half() {
     assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
     let plan: Value = serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap();
     let e = &plan["ensemble"];
+    // The route searched against the members wins by itself once its
+    // legs' settings are chosen against the members too (docs/routing.md:
+    // 1176.4 kJ mean, every member arriving; the straight leg tightened
+    // 2 %, the best before, 1261.5 kJ).
+    assert_eq!(
+        e["chosen"], "the route searched against the members, settings against the members",
+        "{e}"
+    );
+    assert_eq!(e["p_arrive"], 1.0, "{e}");
+    let straight_2 = 1261.5e3;
+    assert!(
+        e["energy_mean_j"].as_f64().unwrap() < 0.95 * straight_2,
+        "{e}"
+    );
     let members = e["members"].as_array().unwrap();
     assert_eq!(members.len(), 8);
     let arrive = members.iter().filter(|m| m["arrives"] == true).count();
@@ -274,7 +288,9 @@ fn the_robust_route_arrives_in_90_percent_of_members_the_mean_fields_in_half() {
 mod lattice {
     use super::super::route::{LENGTH_M, Setup, mission, settings, setup};
     use glider_plan::plan::ensemble::Robust;
-    use glider_plan::plan::route::ensemble::{MemberObjective, search_members};
+    use glider_plan::plan::route::ensemble::{
+        MemberCosts, MemberObjective, SharedTableCost, search_members,
+    };
     use glider_plan::plan::route::synthetic::{self, Synthetic};
     use glider_plan::plan::route::*;
 
@@ -349,6 +365,19 @@ mod lattice {
                 assert_eq!(e.arrive_s, std::slice::from_ref(&one.arrive_s));
                 assert_eq!(e.expanded, one.expanded);
                 assert!(e.nodes.len() > 2);
+                // One setting shared by one member is its own best.
+                let shared = SharedTableCost { members: costs(&s) };
+                let sh = search_members(
+                    &s[0].graph,
+                    &shared,
+                    &obj,
+                    s[0].start,
+                    s[0].goal,
+                    3600.0,
+                    astar,
+                )
+                .unwrap();
+                assert_eq!(sh, e);
             }
         }
     }
@@ -422,6 +451,102 @@ mod lattice {
         let max = |v: &[f64]| v.iter().copied().fold(f64::MIN, f64::max);
         assert_eq!(ew.score, max(&ew.cost));
         assert!(ew.score <= max(&e.cost) * (1.0 + 1e-12));
+    }
+
+    /// A lattice edge out of `from` by move `mv`, leaving at `t`.
+    fn edge_query(g: &RouteGraph, from: usize, mv: usize, t: f64) -> Option<EdgeQuery> {
+        let lat = &g.lattice;
+        let to = lat.neighbour(from, mv)?;
+        let (length_m, bearing_rad) = g.edge_geometry(from, mv);
+        Some(EdgeQuery {
+            from,
+            to,
+            from_pos: lat.position(from),
+            to_pos: lat.position(to),
+            length_m,
+            bearing_rad,
+            depth_cap_m: g.edge_cap_m(from, mv)?,
+            depart_s: t,
+        })
+    }
+
+    #[test]
+    fn a_shared_edge_flies_the_one_member_setting_best_for_all_members() {
+        // Brute force over the candidates (each member's own best pair,
+        // flown exactly in every member): the edge's values are one
+        // candidate's in every member, the one with the least statistic
+        // of the members' partial costs.
+        let (fields, w) = five_eddies();
+        let s = setups(&fields);
+        let c = costs(&s);
+        let g = &s[0].graph;
+        let shared = SharedTableCost { members: costs(&s) };
+        let so_far = [1e5, 2e5, 0.0, 3e5, 5e4];
+        let at = [0.0, 600.0, 1200.0, 0.0, 300.0];
+        let (mut edges, mut compromises) = (0, 0);
+        for robust in [Robust::Mean, Robust::Worst] {
+            let obj = MemberObjective::new(w.clone(), robust, 0.9);
+            for from in (0..g.lattice.len()).step_by(97) {
+                for mv in 0..g.lattice.moves.len() {
+                    let Some(q) = edge_query(g, from, mv, 0.0) else {
+                        continue;
+                    };
+                    let got = shared.edge(&q, &at, &so_far, &obj);
+                    let qs: Vec<EdgeQuery> =
+                        at.iter().map(|&t| EdgeQuery { depart_s: t, ..q }).collect();
+                    let own: Option<Vec<_>> =
+                        c.iter().zip(&qs).map(|(cm, q)| cm.best_pair(q)).collect();
+                    let Some(own) = own else {
+                        assert!(got.is_none());
+                        continue;
+                    };
+                    let mut best: Option<(f64, Vec<f64>)> = None;
+                    for (p, _) in &own {
+                        let v: Option<Vec<f64>> = c
+                            .iter()
+                            .zip(&qs)
+                            .map(|(cm, q)| {
+                                let (ca, cc) = cm.along_cross(q, p.level);
+                                Some(q.length_m * cm.table.fly_pair(*p, ca, cc)?[0])
+                            })
+                            .collect();
+                        let Some(v) = v else { continue };
+                        let part: Vec<f64> = v.iter().zip(&so_far).map(|(a, b)| a + b).collect();
+                        let sc = obj.score(&part);
+                        if best.as_ref().is_none_or(|b| sc < b.0) {
+                            best = Some((sc, v));
+                        }
+                    }
+                    let got: Option<Vec<f64>> = got.map(|g| g.iter().map(|v| v.cost).collect());
+                    assert_eq!(got, best.as_ref().map(|b| b.1.clone()), "edge {from} {mv}");
+                    if let Some((_, v)) = best {
+                        edges += 1;
+                        // Some member flies another member's setting.
+                        let other = (0..c.len()).any(|m| {
+                            let (p, q) = (own[m].0, &qs[m]);
+                            let (ca, cc) = c[m].along_cross(q, p.level);
+                            c[m].table.fly_pair(p, ca, cc).map(|x| q.length_m * x[0]) != Some(v[m])
+                        });
+                        compromises += usize::from(other);
+                    }
+                }
+            }
+        }
+        assert!(edges > 100, "{edges}");
+        assert!(compromises > 0, "{compromises} of {edges}");
+        // A path against the shared setting: each member's cost at least
+        // the members' relaxed (own best per edge) path's statistic, less
+        // the table's interpolation (1 %).
+        let obj = MemberObjective::new(w.clone(), Robust::Mean, 0.9);
+        let sh = search_members(g, &shared, &obj, s[0].start, s[0].goal, 0.0, true).unwrap();
+        let relaxed = search_members(g, &c, &obj, s[0].start, s[0].goal, 0.0, true).unwrap();
+        assert!(
+            sh.score >= 0.99 * relaxed.score,
+            "{} vs {}",
+            sh.score,
+            relaxed.score
+        );
+        assert!(sh.nodes.len() > 2);
     }
 
     #[test]

@@ -117,12 +117,17 @@ fn merged_route_shares_are_the_one_machine_plan_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     // One NetCDF file with a member dimension (eight members), no
     // deadline: the mean field's route, the route searched against the
+    // members and the same with its legs' settings chosen against the
     // members, the straight legs and the eight members' own routes.
     let m = mission(dir.path(), "ensemble-members.json", "members.json", |_| {});
     let (whole, merges) = one_and_merged("route", &m, &[2], dir.path());
     assert_eq!(merges[0].0, whole);
     let plan: Value = serde_json::from_str(&whole).unwrap();
-    assert_eq!(plan["ensemble"]["candidates"], 11);
+    assert_eq!(plan["ensemble"]["candidates"], 12);
+    assert_eq!(
+        plan["ensemble"]["chosen"],
+        "the route searched against the members, settings against the members"
+    );
     assert!(plan["route"]["waypoints"].as_array().unwrap().len() >= 2);
 }
 

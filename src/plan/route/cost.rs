@@ -11,7 +11,7 @@ use crate::current::Current;
 use crate::model::{CycleConditions, CycleModel, CycleSetting};
 use crate::plan::geometry::Position;
 use crate::plan::search::{
-    DepthOptions, OptionGrid, PairCost, best_option_pair, depth_levels, depth_options,
+    DepthOptions, OptionGrid, PairCost, PhaseOption, best_option_pair, depth_levels, depth_options,
 };
 use crate::plan::{
     Leg, LegFlight, LegProblem, SearchBounds, SearchSettings, fly_leg, optimize_leg,
@@ -103,6 +103,36 @@ struct DepthTable {
     n_cross: usize,
     /// (objective, energy J/m, time s/m); infinite where infeasible.
     vals: Vec<[f64; 3]>,
+    /// Each entry's best (descent, ascent) option ids ([`NO_PAIR`] where
+    /// infeasible): the settings an edge shared by several members tries.
+    pairs: Vec<[u32; 2]>,
+    /// The level's phase options (empty where the pump cannot work).
+    phases: [Vec<Option<PhaseOption>>; 2],
+}
+
+/// A table entry with no feasible pair.
+const NO_PAIR: [u32; 2] = [u32::MAX; 2];
+
+/// What a table entry's objective adds up (the terms of [`per_metre`]).
+#[derive(Debug, Clone, Copy)]
+struct Pricing {
+    pair: PairCost,
+    c0: f64,
+    c0_energy: f64,
+    control_w: f64,
+    t_add_s: f64,
+}
+
+/// One setting of a cost table: depth level and (descent, ascent) option
+/// ids, flown at any current by [`CostTable::fly_pair`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TablePair {
+    /// Depth level.
+    pub level: usize,
+    /// Descent option id.
+    pub descent: u32,
+    /// Ascent option id.
+    pub ascent: u32,
 }
 
 /// The leg cost precomputed per depth level on a grid of along- and
@@ -119,6 +149,7 @@ pub struct CostTable {
     /// What the table minimises.
     pub objective: RouteObjective,
     tables: Vec<DepthTable>,
+    pricing: Pricing,
 }
 
 impl CostTable {
@@ -191,12 +222,12 @@ impl CostTable {
                 let c_mps = (n_cross - 1) as f64 * step_mps;
                 let n_along = 2 * n_cross - 1;
                 let opts = depth_options(ecm, &options, z, cond.current_down_mps);
-                let vals: Vec<[f64; 3]> = (0..n_along * n_cross)
+                let found: Vec<([f64; 3], [u32; 2])> = (0..n_along * n_cross)
                     .into_par_iter()
                     .map(|id| {
                         let ca = -c_mps + (id / n_cross) as f64 * step_mps;
                         let cc = (id % n_cross) as f64 * step_mps;
-                        opts.as_ref().map_or([f64::INFINITY; 3], |o| {
+                        opts.as_ref().map_or(([f64::INFINITY; 3], NO_PAIR), |o| {
                             per_metre(
                                 o,
                                 ca,
@@ -215,7 +246,9 @@ impl CostTable {
                     c_mps,
                     n_along,
                     n_cross,
-                    vals,
+                    vals: found.iter().map(|f| f.0).collect(),
+                    pairs: found.iter().map(|f| f.1).collect(),
+                    phases: opts.map_or([Vec::new(), Vec::new()], |o| o.phases),
                 }
             })
             .collect();
@@ -224,7 +257,51 @@ impl CostTable {
             step_mps,
             objective,
             tables,
+            pricing: Pricing {
+                pair,
+                c0,
+                c0_energy,
+                control_w: power.control_power_w,
+                t_add_s: cond.t_add_s,
+            },
         }
+    }
+
+    /// The best pair of the table entry nearest to (`ca`, `cc`) at depth
+    /// level `k` (the setting a member's own best edge flies, to the
+    /// table's step); `None` where that entry is infeasible.
+    pub fn pair_near(&self, k: usize, ca: f64, cc: f64) -> Option<TablePair> {
+        let t = &self.tables[k];
+        let x = ((ca + t.c_mps) / self.step_mps).clamp(0.0, (t.n_along - 1) as f64);
+        let y = (cc.abs() / self.step_mps).min((t.n_cross - 1) as f64);
+        let [d, a] = t.pairs[x.round() as usize * t.n_cross + y.round() as usize];
+        (d != u32::MAX).then_some(TablePair {
+            level: k,
+            descent: d,
+            ascent: a,
+        })
+    }
+
+    /// (objective, energy J/m, time s/m) of the setting `p` flown exactly
+    /// (no table interpolation) under along-track `ca` and cross-track
+    /// `cc` currents, m/s; `None` where it cannot hold the track.
+    pub fn fly_pair(&self, p: TablePair, ca: f64, cc: f64) -> Option<[f64; 3]> {
+        let ph = &self.tables.get(p.level)?.phases;
+        let d = ph[0].get(p.descent as usize).copied().flatten()?;
+        let a = ph[1].get(p.ascent as usize).copied().flatten()?;
+        let u_need = if ca >= 0.0 { cc.abs() } else { ca.hypot(cc) };
+        let ground = |u: f64| (u * u - cc * cc).max(0.0).sqrt() + ca;
+        if d.u_mps <= u_need
+            || a.u_mps <= u_need
+            || ground(d.u_mps) <= 0.0
+            || ground(a.u_mps) <= 0.0
+        {
+            return None;
+        }
+        let q = &self.pricing;
+        let (dist, energy, time) = flown(&d, &a, ca, cc, q.control_w, q.c0_energy, q.t_add_s);
+        let r = (q.pair.of(&d) + q.pair.of(&a) + q.c0) / dist;
+        Some([r, energy / dist, time / dist])
     }
 
     /// (objective, energy J/m, time s/m) at depth level `k` under along-track
@@ -273,7 +350,25 @@ impl CostTable {
     }
 }
 
-/// The best pair's (objective, energy, time) per metre at one table entry.
+/// A pair of phase options flown under (`ca`, `cc`): ground distance m,
+/// energy J and time s of one cycle.
+fn flown(
+    d: &PhaseOption,
+    a: &PhaseOption,
+    ca: f64,
+    cc: f64,
+    control_w: f64,
+    c0_energy: f64,
+    t_add_s: f64,
+) -> (f64, f64, f64) {
+    let ground = |u: f64| (u * u - cc * cc).max(0.0).sqrt() + ca;
+    let dist = ground(d.u_mps) * d.time_s + ground(a.u_mps) * a.time_s;
+    let energy = d.base_j + a.base_j + control_w * (d.time_s + a.time_s) + c0_energy;
+    (dist, energy, d.time_s + a.time_s + t_add_s)
+}
+
+/// The best pair's (objective, energy, time) per metre at one table
+/// entry, and its (descent, ascent) option ids.
 #[allow(clippy::too_many_arguments)]
 fn per_metre(
     o: &DepthOptions,
@@ -285,19 +380,17 @@ fn per_metre(
     control_w: f64,
     t_add_s: f64,
     symmetric: bool,
-) -> [f64; 3] {
+) -> ([f64; 3], [u32; 2]) {
+    let none = ([f64::INFINITY; 3], NO_PAIR);
     let u_need = if ca >= 0.0 { cc.abs() } else { ca.hypot(cc) };
     let Some((i, j, r)) = best_option_pair(o, ca, cc, u_need, pair, c0, symmetric) else {
-        return [f64::INFINITY; 3];
+        return none;
     };
     let (Some(d), Some(a)) = (o.phases[0][i], o.phases[1][j]) else {
-        return [f64::INFINITY; 3];
+        return none;
     };
-    let ground = |u: f64| (u * u - cc * cc).max(0.0).sqrt() + ca;
-    let dist = ground(d.u_mps) * d.time_s + ground(a.u_mps) * a.time_s;
-    let energy = d.base_j + a.base_j + control_w * (d.time_s + a.time_s) + c0_energy;
-    let time = d.time_s + a.time_s + t_add_s;
-    [r, energy / dist, time / dist]
+    let (dist, energy, time) = flown(&d, &a, ca, cc, control_w, c0_energy, t_add_s);
+    ([r, energy / dist, time / dist], [i as u32, j as u32])
 }
 
 /// The table cost: each edge flown at the table's best depth level under
@@ -311,26 +404,59 @@ pub struct TableCost<'a> {
 }
 
 impl TableCost<'_> {
+    /// The edge's mean (along-track, cross-track) current at depth level
+    /// `k`, m/s: the trapezoid over its two nodes at the departure time.
+    #[inline]
+    pub fn along_cross(&self, e: &EdgeQuery, k: usize) -> (f64, f64) {
+        let (s, c) = e.bearing_rad.sin_cos();
+        let a = self.currents.at(e.from, k, e.depart_s);
+        let b = self.currents.at(e.to, k, e.depart_s);
+        let m = Current {
+            north_mps: 0.5 * (a.north_mps + b.north_mps),
+            east_mps: 0.5 * (a.east_mps + b.east_mps),
+        };
+        (
+            m.north_mps * c + m.east_mps * s,
+            -m.north_mps * s + m.east_mps * c,
+        )
+    }
+
+    /// The table's best setting for the edge: its depth level and pair
+    /// (nearest table entry) with the interpolated value; `None` as
+    /// [`EdgeCost::cost`].
+    pub fn best_pair(&self, e: &EdgeQuery) -> Option<(TablePair, [f64; 3])> {
+        if e.from == usize::MAX || e.to == usize::MAX {
+            return None;
+        }
+        let table = self.table;
+        let mut best: Option<(usize, f64, f64, [f64; 3])> = None;
+        for (k, &z) in table.depths_m.iter().enumerate() {
+            if z > e.depth_cap_m + 1e-9 {
+                break;
+            }
+            let (ca, cc) = self.along_cross(e, k);
+            if let Some(v) = table.lookup(k, ca, cc)
+                && best.is_none_or(|b| v[0] < b.3[0])
+            {
+                best = Some((k, ca, cc, v));
+            }
+        }
+        let (k, ca, cc, v) = best?;
+        Some((table.pair_near(k, ca, cc)?, v))
+    }
+
     fn best(&self, e: &EdgeQuery) -> Option<[f64; 3]> {
         // Node costs know lattice edges only.
         if e.from == usize::MAX || e.to == usize::MAX {
             return None;
         }
         let table = self.table;
-        let (s, c) = e.bearing_rad.sin_cos();
         let mut best: Option<[f64; 3]> = None;
         for (k, &z) in table.depths_m.iter().enumerate() {
             if z > e.depth_cap_m + 1e-9 {
                 break;
             }
-            let a = self.currents.at(e.from, k, e.depart_s);
-            let b = self.currents.at(e.to, k, e.depart_s);
-            let m = Current {
-                north_mps: 0.5 * (a.north_mps + b.north_mps),
-                east_mps: 0.5 * (a.east_mps + b.east_mps),
-            };
-            let ca = m.north_mps * c + m.east_mps * s;
-            let cc = -m.north_mps * s + m.east_mps * c;
+            let (ca, cc) = self.along_cross(e, k);
             if let Some(v) = table.lookup(k, ca, cc)
                 && best.is_none_or(|b| v[0] < b[0])
             {

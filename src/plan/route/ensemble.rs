@@ -16,10 +16,13 @@
 //! partial costs) is a label-setting heuristic, not an optimum (a label
 //! with a worse statistic now could end better). The heuristic is still a
 //! lower bound: those statistics shift by h when every member's cost
-//! does. Each member flies each edge at its own best setting (the cost
-//! table's), a relaxation of the plan, which sends one setting per leg to
-//! every member; the plan made of the route is flown in every member
-//! afterwards (`plan::ensemble::spreads`).
+//! does. The edge costs come through [`MemberCosts`]: the route uses
+//! [`SharedTableCost`], one setting per edge shared by every member (as a
+//! plan sends one setting to every member), chosen among the members' own
+//! best settings by the partial statistic (a heuristic); a slice of
+//! per-member [`EdgeCost`]s lets each member fly each edge at its own best
+//! setting (a relaxation). The plan made of the route is flown in every
+//! member afterwards (`plan::ensemble::spreads`).
 //!
 //! Deadline and `p_arrive_min` (the energy objective): a member's partial
 //! cost is energy + `price` x time + [`LATE_PRICE_W`] x (time past the
@@ -37,7 +40,9 @@ use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use super::cost::{CostTable, EdgeCost, EdgeQuery, EdgeValue, LegCost, RouteObjective, TableCost};
+use super::cost::{
+    CostTable, EdgeCost, EdgeQuery, EdgeValue, LegCost, RouteObjective, TableCost, TablePair,
+};
 use super::field::{NodeCurrents, RouteField};
 use super::lattice::RouteGraph;
 use super::smooth::smooth;
@@ -120,6 +125,154 @@ impl MemberObjective {
     }
 }
 
+/// The members' edge costs as the members' search asks them: every
+/// member's value of one edge, each departing at its own clock. The
+/// boundary between the search's loop (which edges, in which order, in
+/// parallel or not) and what an edge costs the members.
+pub trait MemberCosts: Sync {
+    /// How many members.
+    fn members(&self) -> usize;
+
+    /// A lower bound on any member's cost per metre of any edge (the A*
+    /// heuristic's; 0: Dijkstra).
+    fn lower_bound_per_m(&self) -> f64;
+
+    /// Each member's value of edge `q` leaving at `at[m]` (member order),
+    /// given the members' costs so far `so_far` and the objective `obj`
+    /// (a cost that chooses one setting for all members chooses by them);
+    /// `None` when some member cannot fly it.
+    fn edge(
+        &self,
+        q: &EdgeQuery,
+        at: &[f64],
+        so_far: &[f64],
+        obj: &MemberObjective,
+    ) -> Option<Vec<EdgeValue>>;
+}
+
+/// Each member flies each edge at its own best setting (a relaxation of a
+/// plan, which sends one setting to every member).
+impl<C: EdgeCost> MemberCosts for [C] {
+    fn members(&self) -> usize {
+        self.len()
+    }
+
+    fn lower_bound_per_m(&self) -> f64 {
+        self.iter()
+            .map(|c| c.lower_bound_per_m())
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0)
+    }
+
+    fn edge(
+        &self,
+        q: &EdgeQuery,
+        at: &[f64],
+        _: &[f64],
+        _: &MemberObjective,
+    ) -> Option<Vec<EdgeValue>> {
+        self.iter()
+            .zip(at)
+            .map(|(c, &t)| c.cost(&EdgeQuery { depart_s: t, ..*q }))
+            .collect()
+    }
+}
+
+impl<C: EdgeCost> MemberCosts for Vec<C> {
+    fn members(&self) -> usize {
+        self.len()
+    }
+    fn lower_bound_per_m(&self) -> f64 {
+        self[..].lower_bound_per_m()
+    }
+    fn edge(
+        &self,
+        q: &EdgeQuery,
+        at: &[f64],
+        so_far: &[f64],
+        obj: &MemberObjective,
+    ) -> Option<Vec<EdgeValue>> {
+        self[..].edge(q, at, so_far, obj)
+    }
+}
+
+/// One setting per edge shared by every member (as a plan sends one
+/// setting to every member): the candidates are each member's own best
+/// setting of the edge (the table's, at its nearest entry), each flown
+/// exactly in every member under that member's current at its clock, and
+/// the edge takes the candidate whose members' partial costs (so far plus
+/// this edge, late-member price included) have the least robust
+/// statistic; ties go to the earlier member's. A heuristic: the best
+/// shared setting need not be some member's own. One member is its own
+/// table cost (`search` exactly).
+pub struct SharedTableCost<'a> {
+    /// Each member's table cost (one table, the member's currents).
+    pub members: Vec<TableCost<'a>>,
+}
+
+impl MemberCosts for SharedTableCost<'_> {
+    fn members(&self) -> usize {
+        self.members.len()
+    }
+
+    fn lower_bound_per_m(&self) -> f64 {
+        // No pair flown exactly beats the table's least entry: that entry
+        // has the strongest along-track current and no cross-track.
+        self.members.lower_bound_per_m()
+    }
+
+    fn edge(
+        &self,
+        q: &EdgeQuery,
+        at: &[f64],
+        so_far: &[f64],
+        obj: &MemberObjective,
+    ) -> Option<Vec<EdgeValue>> {
+        if self.members.len() == 1 {
+            return self.members.edge(q, at, so_far, obj);
+        }
+        let qs: Vec<EdgeQuery> = at
+            .iter()
+            .map(|&t| EdgeQuery { depart_s: t, ..*q })
+            .collect();
+        let mut cands: Vec<TablePair> = Vec::with_capacity(at.len());
+        for (c, q) in self.members.iter().zip(&qs) {
+            let (p, _) = c.best_pair(q)?;
+            if !cands.contains(&p) {
+                cands.push(p);
+            }
+        }
+        let mut partial = vec![0.0; at.len()];
+        let mut best: Option<(f64, Vec<EdgeValue>)> = None;
+        for p in cands {
+            let vals: Option<Vec<EdgeValue>> = self
+                .members
+                .iter()
+                .zip(&qs)
+                .map(|(c, q)| {
+                    let (ca, cc) = c.along_cross(q, p.level);
+                    let v = c.table.fly_pair(p, ca, cc)?;
+                    Some(EdgeValue {
+                        cost: q.length_m * v[0],
+                        energy_j: q.length_m * v[1],
+                        time_s: q.length_m * v[2],
+                        setting: None,
+                    })
+                })
+                .collect();
+            let Some(vals) = vals else { continue };
+            for (m, (p, v)) in partial.iter_mut().zip(&vals).enumerate() {
+                *p = obj.partial(so_far[m] + v.cost, at[m] + v.time_s);
+            }
+            let score = obj.score(&partial);
+            if best.as_ref().is_none_or(|b| score < b.0) {
+                best = Some((score, vals));
+            }
+        }
+        best.map(|b| b.1)
+    }
+}
+
 /// A path found against the members.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MembersPath {
@@ -170,9 +323,9 @@ impl PartialOrd for Open {
 /// any thread count). With one member of weight 1 and `mean` it is
 /// [`search`](super::search()) exactly. `None` when the goal is cut off.
 // Long because: the A* loop with its per-member relaxation reads best whole.
-pub fn search_members<C: EdgeCost>(
+pub fn search_members<S: MemberCosts + ?Sized>(
     g: &RouteGraph,
-    costs: &[C],
+    costs: &S,
     obj: &MemberObjective,
     start: usize,
     goal: usize,
@@ -180,16 +333,12 @@ pub fn search_members<C: EdgeCost>(
     astar: bool,
 ) -> Option<MembersPath> {
     let lat = &g.lattice;
-    let (n, k) = (lat.len(), costs.len());
+    let (n, k) = (lat.len(), costs.members());
     if k == 0 || obj.weights.len() != k {
         return None;
     }
     let lambda = if astar {
-        costs
-            .iter()
-            .map(|c| c.lower_bound_per_m())
-            .fold(f64::INFINITY, f64::min)
-            .max(0.0)
+        costs.lower_bound_per_m()
     } else {
         0.0
     };
@@ -251,16 +400,9 @@ pub fn search_members<C: EdgeCost>(
             .collect();
         edges_costed += edges.len() * k;
         let at: Vec<f64> = arrive[node * k..(node + 1) * k].to_vec();
+        let so_far = &cost[node * k..(node + 1) * k];
         let eval = |(_, q): &(usize, EdgeQuery)| -> Option<Vec<EdgeValue>> {
-            (0..k)
-                .map(|m| {
-                    let q = EdgeQuery {
-                        depart_s: at[m],
-                        ..*q
-                    };
-                    costs[m].cost(&q)
-                })
-                .collect()
+            costs.edge(q, &at, so_far, obj)
         };
         let vals: Vec<Option<Vec<EdgeValue>>> = if k >= PARALLEL_MEMBERS {
             edges.par_iter().map(eval).collect()
@@ -442,13 +584,15 @@ pub fn route_between_members<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
             st.table_step_mps,
             price,
         );
-        let costs: Vec<TableCost> = currents
-            .iter()
-            .map(|c| TableCost {
-                table: &table,
-                currents: c,
-            })
-            .collect();
+        let costs = SharedTableCost {
+            members: currents
+                .iter()
+                .map(|c| TableCost {
+                    table: &table,
+                    currents: c,
+                })
+                .collect(),
+        };
         let Some(path) = search_members(&graph, &costs, &obj, start, goal, t0_s, st.astar) else {
             continue;
         };
