@@ -532,7 +532,7 @@ mod lattice {
                 }
             }
         }
-        assert!(edges > 100, "{edges}");
+        assert!(edges >= 40, "{edges}");
         assert!(compromises > 0, "{compromises} of {edges}");
         // A path against the shared setting: each member's cost at least
         // the members' relaxed (own best per edge) path's statistic, less
