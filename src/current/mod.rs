@@ -110,14 +110,8 @@ impl DepthProfile {
             ));
         }
         let cum = |v: &[f64]| {
-            // Constant v[0] from the surface down to the first knot.
             let mut c = Vec::with_capacity(v.len());
-            let mut acc = v[0] * depth_m[0];
-            c.push(acc);
-            for k in 1..v.len() {
-                acc += 0.5 * (v[k] + v[k - 1]) * (depth_m[k] - depth_m[k - 1]);
-                c.push(acc);
-            }
+            cumulative_into(&depth_m, v, &mut c);
             c
         };
         Ok(Self {
@@ -131,31 +125,127 @@ impl DepthProfile {
 
     /// The current at depth z (not averaged), m/s.
     pub fn at(&self, depth_m: f64) -> Current {
-        let d = &self.depth_m;
-        let k = d.partition_point(|&x| x < depth_m);
-        let lerp = |v: &[f64]| {
-            if k == 0 {
-                v[0]
-            } else if k == d.len() {
-                v[d.len() - 1]
-            } else {
-                let w = (depth_m - d[k - 1]) / (d[k] - d[k - 1]);
-                v[k - 1] + w * (v[k] - v[k - 1])
-            }
-        };
-        Current {
-            north_mps: lerp(&self.north_mps),
-            east_mps: lerp(&self.east_mps),
-        }
+        profile_at(&self.depth_m, &self.north_mps, &self.east_mps, depth_m)
     }
 
     /// The depth average over 0..z, (1/z) times the integral, m/s; the
     /// surface value at z = 0.
     pub fn depth_average(&self, depth_m: f64) -> Current {
-        if !(depth_m > 0.0) {
-            return self.at(0.0);
+        ProfileView {
+            depth_m: &self.depth_m,
+            north_mps: &self.north_mps,
+            east_mps: &self.east_mps,
+            cum_north: &self.cum_north,
+            cum_east: &self.cum_east,
         }
-        let d = &self.depth_m;
+        .depth_average(depth_m)
+    }
+
+    /// The knots' depths, m.
+    pub fn depths_m(&self) -> &[f64] {
+        &self.depth_m
+    }
+}
+
+/// The running integral of a profile `v` over knots `depth_m` (constant
+/// `v[0]` from the surface down to the first knot), into `out`.
+fn cumulative_into(depth_m: &[f64], v: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    let mut acc = v[0] * depth_m[0];
+    out.push(acc);
+    for k in 1..v.len() {
+        acc += 0.5 * (v[k] + v[k - 1]) * (depth_m[k] - depth_m[k - 1]);
+        out.push(acc);
+    }
+}
+
+/// A profile's current at `depth_m` (not averaged), m/s: linear between
+/// knots `d`, constant outside.
+fn profile_at(d: &[f64], north: &[f64], east: &[f64], depth_m: f64) -> Current {
+    let k = d.partition_point(|&x| x < depth_m);
+    let lerp = |v: &[f64]| {
+        if k == 0 {
+            v[0]
+        } else if k == d.len() {
+            v[d.len() - 1]
+        } else {
+            let w = (depth_m - d[k - 1]) / (d[k] - d[k - 1]);
+            v[k - 1] + w * (v[k] - v[k - 1])
+        }
+    };
+    Current {
+        north_mps: lerp(north),
+        east_mps: lerp(east),
+    }
+}
+
+/// A profile's knots, values and running integrals, borrowed: what the
+/// depth average reads, whether the profile is a [`DepthProfile`] or a
+/// grid blend held in reused buffers (the node currents' sampling).
+struct ProfileView<'a> {
+    depth_m: &'a [f64],
+    north_mps: &'a [f64],
+    east_mps: &'a [f64],
+    cum_north: &'a [f64],
+    cum_east: &'a [f64],
+}
+
+impl ProfileView<'_> {
+    /// `LocalCurrent::dac` of the one-part blend (weight 1) of the viewed
+    /// profile at each of `depths_m`, as f32 into `out`: the arithmetic of
+    /// [`Self::depth_average`] (bit for bit), its knot found by a sweep
+    /// while the depths increase and the interpolation weight taken once
+    /// for both components.
+    fn depth_averages_into(&self, depths_m: &[f64], out: &mut [[f32; 2]]) {
+        let d = self.depth_m;
+        let (n, e, cn, ce) = (self.north_mps, self.east_mps, self.cum_north, self.cum_east);
+        let mut k = 0usize;
+        let mut last = f64::NEG_INFINITY;
+        for (o, &z) in out.iter_mut().zip(depths_m) {
+            let avg = if !(z > 0.0) {
+                profile_at(d, n, e, 0.0)
+            } else {
+                if !(z >= last) {
+                    k = 0;
+                }
+                last = z;
+                while k < d.len() && d[k] <= z {
+                    k += 1;
+                }
+                if k == 0 {
+                    Current {
+                        north_mps: n[0] * z / z,
+                        east_mps: e[0] * z / z,
+                    }
+                } else {
+                    let z0 = d[k - 1];
+                    let (n0, e0) = (n[k - 1], e[k - 1]);
+                    let (n1, e1) = if k < d.len() {
+                        let w = (z - z0) / (d[k] - z0);
+                        (n0 + w * (n[k] - n0), e0 + w * (e[k] - e0))
+                    } else {
+                        (n0, e0)
+                    };
+                    Current {
+                        north_mps: (cn[k - 1] + 0.5 * (n0 + n1) * (z - z0)) / z,
+                        east_mps: (ce[k - 1] + 0.5 * (e0 + e1) * (z - z0)) / z,
+                    }
+                }
+            };
+            let mut c = Current::default();
+            c.north_mps += 1.0 * avg.north_mps;
+            c.east_mps += 1.0 * avg.east_mps;
+            *o = [c.north_mps as f32, c.east_mps as f32];
+        }
+    }
+
+    /// [`DepthProfile::depth_average`] of the viewed profile.
+    #[inline]
+    fn depth_average(&self, depth_m: f64) -> Current {
+        let d = self.depth_m;
+        if !(depth_m > 0.0) {
+            return profile_at(d, self.north_mps, self.east_mps, 0.0);
+        }
         let k = d.partition_point(|&x| x <= depth_m);
         let integral = |v: &[f64], cum: &[f64]| {
             if k == 0 {
@@ -173,14 +263,9 @@ impl DepthProfile {
             }
         };
         Current {
-            north_mps: integral(&self.north_mps, &self.cum_north) / depth_m,
-            east_mps: integral(&self.east_mps, &self.cum_east) / depth_m,
+            north_mps: integral(self.north_mps, self.cum_north) / depth_m,
+            east_mps: integral(self.east_mps, self.cum_east) / depth_m,
         }
-    }
-
-    /// The knots' depths, m.
-    pub fn depths_m(&self) -> &[f64] {
-        &self.depth_m
     }
 }
 
@@ -271,9 +356,25 @@ impl CurrentGrid {
     /// The current around (a0, a1): outside the axes, on land (no water
     /// node), near land (water nodes weigh less than half) or in water.
     pub fn probe(&self, a0: f64, a1: f64) -> Probe {
+        match self.probe_weights(a0, a1) {
+            Err(kind) => kind.probe(),
+            Ok((w, kind)) => {
+                let local = self.blend(&w);
+                match kind {
+                    DacProbe::Coast => Probe::Coast(local),
+                    _ => Probe::Water(local),
+                }
+            }
+        }
+    }
+
+    /// What [`Self::probe`] decides at (a0, a1) before it blends: the
+    /// weights over water nodes and `Water` or `Coast`, or `Outside` or
+    /// `Land` as the error.
+    fn probe_weights(&self, a0: f64, a1: f64) -> Result<([(usize, f64); 4], DacProbe), DacProbe> {
         let a1 = wrap_lon(self.frame, &self.axis1, a1);
         if !self.covers(a0, a1) {
-            return Probe::Outside;
+            return Err(DacProbe::Outside);
         }
         let mut w = self.weights(a0, a1);
         let water: f64 = w
@@ -282,7 +383,7 @@ impl CurrentGrid {
             .map(|(_, x)| x)
             .sum();
         if !(water > 0.0) {
-            return Probe::Land;
+            return Err(DacProbe::Land);
         }
         if water < 1.0 {
             // Renormalise over the water nodes.
@@ -290,12 +391,86 @@ impl CurrentGrid {
                 *x = if self.is_land(*k) { 0.0 } else { *x / water };
             }
         }
-        let local = self.blend(&w);
-        if water < 0.5 {
-            Probe::Coast(local)
-        } else {
-            Probe::Water(local)
+        Ok((
+            w,
+            if water < 0.5 {
+                DacProbe::Coast
+            } else {
+                DacProbe::Water
+            },
+        ))
+    }
+
+    /// [`Self::probe`] followed by the depth average at each of `depths_m`,
+    /// written into `out` (one per depth) without building the local
+    /// profile: the same arithmetic as `probe(..).dac(z)`, bit for bit, in
+    /// `scratch`'s reused buffers. `Unsupported` (nothing written) where
+    /// the nodes around do not share one depth axis.
+    fn probe_dacs(
+        &self,
+        a0: f64,
+        a1: f64,
+        depths_m: &[f64],
+        scratch: &mut DacScratch,
+        out: &mut [[f32; 2]],
+    ) -> DacProbe {
+        let (w, kind) = match self.probe_weights(a0, a1) {
+            Ok(x) => x,
+            Err(k) => return k,
+        };
+        let depths = self.nodes[w[0].0].depths_m();
+        let same_axis = w
+            .iter()
+            .all(|&(k, wk)| wk == 0.0 || self.nodes[k].depths_m() == depths);
+        if !same_axis {
+            return DacProbe::Unsupported;
         }
+        if depths.len() == 1 {
+            // As `blend`'s uniform current.
+            let mut c = Current::default();
+            for &(k, wk) in &w {
+                if wk > 0.0 {
+                    let v = self.nodes[k].at(0.0);
+                    c.north_mps += wk * v.north_mps;
+                    c.east_mps += wk * v.east_mps;
+                }
+            }
+            out.fill([c.north_mps as f32, c.east_mps as f32]);
+            return kind;
+        }
+        // As `blend`'s one profile on the shared axis.
+        let blend = |f: fn(&DepthProfile, usize) -> f64, v: &mut Vec<f64>| {
+            v.clear();
+            v.extend((0..depths.len()).map(|i| {
+                w.iter()
+                    .filter(|&&(_, wk)| wk > 0.0)
+                    .map(|&(k, wk)| wk * f(&self.nodes[k], i))
+                    .sum::<f64>()
+            }));
+        };
+        let DacScratch {
+            north,
+            east,
+            cum_north,
+            cum_east,
+        } = scratch;
+        blend(|p, i| p.north_mps[i], north);
+        blend(|p, i| p.east_mps[i], east);
+        if !north.iter().chain(east.iter()).all(|x| x.is_finite()) {
+            // `blend` falls back to the nodes' own profiles here.
+            return DacProbe::Unsupported;
+        }
+        cumulative_into(depths, north, cum_north);
+        cumulative_into(depths, east, cum_east);
+        let view = ProfileView {
+            depth_m: depths,
+            north_mps: north,
+            east_mps: east,
+            cum_north,
+            cum_east,
+        };
+        view.depth_averages_into(depths_m, out);
+        kind
     }
 
     fn blend(&self, w: &[(usize, f64); 4]) -> LocalCurrent {
@@ -389,6 +564,44 @@ pub(crate) fn bilinear_weights(
         (i1 * n1 + j, wi * (1.0 - wj)),
         (i1 * n1 + j1, wi * wj),
     ]
+}
+
+/// Buffers [`CurrentField::probe_dacs`] reuses from one position to the
+/// next (a blended profile and its running integrals).
+#[derive(Debug, Clone, Default)]
+pub struct DacScratch {
+    north: Vec<f64>,
+    east: Vec<f64>,
+    cum_north: Vec<f64>,
+    cum_east: Vec<f64>,
+}
+
+/// What [`CurrentField::probe_dacs`] found at a position: [`Probe`]'s
+/// cases without the current, or that the field needs the general path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DacProbe {
+    /// The field does not cover the position.
+    Outside,
+    /// Land: no water node around.
+    Land,
+    /// Mostly land (see [`Probe::Coast`]); the currents were written.
+    Coast,
+    /// Water; the currents were written.
+    Water,
+    /// Not answered this way (a field that is not a grid or a series of
+    /// grids, nodes on different depth axes): use
+    /// [`CurrentField::probe`] and [`LocalCurrent::dac_at`].
+    Unsupported,
+}
+
+impl DacProbe {
+    /// The probe of a position with no current.
+    fn probe(self) -> Probe {
+        match self {
+            DacProbe::Land => Probe::Land,
+            _ => Probe::Outside,
+        }
+    }
 }
 
 /// What a field says about one horizontal position.
@@ -525,6 +738,51 @@ impl CurrentField {
             CurrentField::Profile(p) => Probe::Water(LocalCurrent::Blend(vec![(1.0, p.clone())])),
             CurrentField::Grid(g) => g.probe(a0, a1),
             CurrentField::Series(s) => s.probe(a0, a1),
+        }
+    }
+
+    /// The depth-averaged currents at (a0, a1) for each of `depths_m` (m)
+    /// at each of the field's time steps (one for a steady field), written
+    /// `[step][depth]` (north, east, m/s) into `out` (steps x depths
+    /// long): bit for bit what [`Self::probe`] then
+    /// [`LocalCurrent::dac_at`] at each step's moment give, without
+    /// building the local current (the route's node currents call this at
+    /// every node of every member). A step other than the first that has
+    /// no current there holds still water, as [`FieldSeries::probe`]'s.
+    pub fn probe_dacs(
+        &self,
+        a0: f64,
+        a1: f64,
+        depths_m: &[f64],
+        scratch: &mut DacScratch,
+        out: &mut [[f32; 2]],
+    ) -> DacProbe {
+        let k = depths_m.len();
+        match self {
+            CurrentField::Grid(g) => g.probe_dacs(a0, a1, depths_m, scratch, &mut out[..k]),
+            CurrentField::Series(s) if s.steps().len() == 1 => {
+                s.steps()[0].probe_dacs(a0, a1, depths_m, scratch, out)
+            }
+            CurrentField::Series(s) => {
+                let steps = s.steps();
+                if out.len() < steps.len() * k || steps.iter().any(|f| f.grid().is_none()) {
+                    return DacProbe::Unsupported;
+                }
+                let first = steps[0].probe_dacs(a0, a1, depths_m, scratch, &mut out[..k]);
+                if !matches!(first, DacProbe::Water | DacProbe::Coast) {
+                    return first;
+                }
+                for (i, f) in steps.iter().enumerate().skip(1) {
+                    let o = &mut out[i * k..(i + 1) * k];
+                    match f.probe_dacs(a0, a1, depths_m, scratch, o) {
+                        DacProbe::Water | DacProbe::Coast => {}
+                        DacProbe::Unsupported => return DacProbe::Unsupported,
+                        _ => o.fill([0.0; 2]),
+                    }
+                }
+                first
+            }
+            _ => DacProbe::Unsupported,
         }
     }
 

@@ -28,6 +28,7 @@ mod maps_report;
 mod margins;
 mod model;
 mod netcdf;
+mod node_currents;
 mod objectives;
 mod optimize;
 mod own_energy;

@@ -319,12 +319,14 @@ impl TableCost<'_> {
         let table = self.table;
         let (s, c) = e.bearing_rad.sin_cos();
         let mut best: Option<[f64; 3]> = None;
+        // One moment for every level: the time step found once.
+        let when = self.currents.time_weight(e.depart_s);
         for (k, &z) in table.depths_m.iter().enumerate() {
             if z > e.depth_cap_m + 1e-9 {
                 break;
             }
-            let a = self.currents.at(e.from, k, e.depart_s);
-            let b = self.currents.at(e.to, k, e.depart_s);
+            let a = self.currents.at_step(e.from, k, when);
+            let b = self.currents.at_step(e.to, k, when);
             let m = Current {
                 north_mps: 0.5 * (a.north_mps + b.north_mps),
                 east_mps: 0.5 * (a.east_mps + b.east_mps),

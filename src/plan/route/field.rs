@@ -6,7 +6,9 @@ use rayon::prelude::*;
 
 use super::RouteError;
 use super::lattice::{Extent, Lattice};
-use crate::current::{Current, CurrentField, LocalCurrent, Ocean, Probe, SeaFloor, Water};
+use crate::current::{
+    Current, CurrentField, DacProbe, DacScratch, LocalCurrent, Ocean, Probe, SeaFloor, Water,
+};
 use crate::plan::Leg;
 use crate::plan::geometry::Position;
 
@@ -54,6 +56,45 @@ pub trait RouteField: Sync {
             .ok()
             .map(|l| l.departing_at(depart_s))
     }
+
+    /// The depth-averaged currents (north, east, m/s) at `pos` for each of
+    /// `times_s` (the field's [`Self::time_steps_s`], or `[0]`) and each
+    /// of `depths_m`, written `[time][depth]` into `out`; `false` (and
+    /// `out` to be ignored) where [`Self::local`] has no water. What
+    /// [`NodeCurrents`] samples at each node; a field may answer faster
+    /// (the gridded fields do, without building the local current) but
+    /// must give these values bit for bit.
+    fn node_dacs(
+        &self,
+        pos: &Position,
+        times_s: &[f64],
+        depths_m: &[f64],
+        scratch: &mut DacScratch,
+        out: &mut [[f32; 2]],
+    ) -> bool {
+        let _ = scratch;
+        self.local(pos)
+            .map(|l| sample_local(&l, times_s, depths_m, out))
+            .is_some()
+    }
+}
+
+/// The depth-averaged currents of a local current at each of `times_s`
+/// and `depths_m`, `[time][depth]`, into `out`.
+fn sample_local(l: &LocalCurrent, times_s: &[f64], depths_m: &[f64], out: &mut [[f32; 2]]) {
+    let k = depths_m.len();
+    for (ti, &t) in times_s.iter().enumerate() {
+        // At the field's own moments a changing current is its step: one
+        // depth average, not two.
+        let step = match l {
+            LocalCurrent::Timed(tl) if tl.times_s.get(ti) == Some(&t) => &tl.steps[ti],
+            other => other,
+        };
+        for (zi, &z) in depths_m.iter().enumerate() {
+            let c = step.dac_at(z, t);
+            out[ti * k + zi] = [c.north_mps as f32, c.east_mps as f32];
+        }
+    }
 }
 
 /// A borrowed view of an ocean: a current field and, if known, its sea
@@ -100,6 +141,16 @@ impl RouteField for Ocean {
     }
     fn leg(&self, index: usize, from: Position, to: Position, cap: f64, t: f64) -> Option<Leg> {
         OceanView::from(self).leg(index, from, to, cap, t)
+    }
+    fn node_dacs(
+        &self,
+        pos: &Position,
+        t: &[f64],
+        z: &[f64],
+        s: &mut DacScratch,
+        out: &mut [[f32; 2]],
+    ) -> bool {
+        OceanView::from(self).node_dacs(pos, t, z, s, out)
     }
 }
 
@@ -168,6 +219,37 @@ impl RouteField for OceanView<'_> {
         .ok()
         .map(|l| l.departing_at(depart_s))
     }
+
+    fn node_dacs(
+        &self,
+        pos: &Position,
+        times_s: &[f64],
+        depths_m: &[f64],
+        scratch: &mut DacScratch,
+        out: &mut [[f32; 2]],
+    ) -> bool {
+        let (a0, a1) = pos.coords();
+        // The field's own time steps only (what `time_steps_s` gives).
+        let own = match self.field {
+            CurrentField::Series(s) if s.times_s().len() > 1 => s.times_s() == times_s,
+            _ => times_s.len() < 2,
+        };
+        let found = if own {
+            self.field.probe_dacs(a0, a1, depths_m, scratch, out)
+        } else {
+            DacProbe::Unsupported
+        };
+        match found {
+            DacProbe::Water => true,
+            // As `local`: mostly land in the field, water where the floor says so.
+            DacProbe::Coast => matches!(self.water(pos), Some(Water::Depth(_))),
+            DacProbe::Outside | DacProbe::Land => false,
+            DacProbe::Unsupported => self
+                .local(pos)
+                .map(|l| sample_local(&l, times_s, depths_m, out))
+                .is_some(),
+        }
+    }
 }
 
 impl OceanView<'_> {
@@ -193,6 +275,16 @@ impl RouteField for CurrentField {
     }
     fn leg(&self, index: usize, from: Position, to: Position, cap: f64, t: f64) -> Option<Leg> {
         self.ocean().leg(index, from, to, cap, t)
+    }
+    fn node_dacs(
+        &self,
+        pos: &Position,
+        t: &[f64],
+        z: &[f64],
+        s: &mut DacScratch,
+        out: &mut [[f32; 2]],
+    ) -> bool {
+        self.ocean().node_dacs(pos, t, z, s, out)
     }
 }
 
@@ -226,8 +318,7 @@ pub struct NodeCurrents {
     /// Strongest depth-averaged current per depth level over every node
     /// and time, m/s.
     pub max_speed_mps: Vec<f64>,
-    nodes: usize,
-    /// [time][node][depth] (north, east), m/s.
+    /// [node][time][depth] (north, east), m/s.
     dac: Vec<[f32; 2]>,
 }
 
@@ -261,54 +352,25 @@ impl NodeCurrents {
                 MAX_NODE_CURRENT_BYTES >> 20
             )));
         }
-        let k = depths_m.len();
-        let nt = times_s.len();
-        // One lookup per node (a changing field answers for every moment).
-        let per_node: Vec<Vec<[f32; 2]>> = (0..lattice.len())
-            .into_par_iter()
-            .map(|n| {
-                let local = if water[n] {
-                    field.local(&lattice.position(n))
-                } else {
-                    None
-                };
-                let mut v = vec![[0.0f32; 2]; nt * k];
-                if let Some(l) = local {
-                    for (ti, &t) in times_s.iter().enumerate() {
-                        // At the field's own moments a changing current is
-                        // its step: one depth average, not two.
-                        let step = match &l {
-                            LocalCurrent::Timed(tl) if tl.times_s.get(ti) == Some(&t) => {
-                                &tl.steps[ti]
-                            }
-                            other => other,
-                        };
-                        for (zi, &z) in depths_m.iter().enumerate() {
-                            let c = step.dac_at(z, t);
-                            v[ti * k + zi] = [c.north_mps as f32, c.east_mps as f32];
-                        }
-                    }
+        let (k, nt, nodes) = (depths_m.len(), times_s.len(), lattice.len());
+        // Node-major, each node's block written in place by whichever
+        // thread samples it (its values depend on the node alone).
+        let mut dac = vec![[0.0f32; 2]; nodes * nt * k];
+        dac.par_chunks_mut(nt * k).enumerate().for_each_init(
+            DacScratch::default,
+            |scratch, (n, v)| {
+                if water[n]
+                    && !field.node_dacs(&lattice.position(n), &times_s, depths_m, scratch, v)
+                {
+                    v.fill([0.0; 2]);
                 }
-                v
-            })
-            .collect();
-        let mut dac = vec![[0.0f32; 2]; nt * lattice.len() * k];
-        for (n, v) in per_node.iter().enumerate() {
-            for ti in 0..nt {
-                let at = (ti * lattice.len() + n) * k;
-                dac[at..at + k].copy_from_slice(&v[ti * k..(ti + 1) * k]);
-            }
-        }
-        let mut max_speed_mps = vec![0.0f64; k];
-        for (i, c) in dac.iter().enumerate() {
-            let s = (c[0] as f64).hypot(c[1] as f64);
-            max_speed_mps[i % k] = max_speed_mps[i % k].max(s);
-        }
+            },
+        );
+        let max_speed_mps = max_speeds(&dac, k);
         Ok(Self {
             times_s,
             depths_m: depths_m.to_vec(),
             max_speed_mps,
-            nodes: lattice.len(),
             dac,
         })
     }
@@ -319,9 +381,10 @@ impl NodeCurrents {
     }
 
     /// The time step before `time_s` and the weight of the next one
-    /// (linear in time; held constant before the first and after the last).
+    /// (linear in time; held constant before the first and after the
+    /// last): what [`Self::at_step`] takes.
     #[inline]
-    fn time_weight(&self, time_s: f64) -> (usize, f64) {
+    pub fn time_weight(&self, time_s: f64) -> (usize, f64) {
         let t = &self.times_s;
         if t.len() < 2 || !(time_s > t[0]) {
             return (0, 0.0);
@@ -337,13 +400,19 @@ impl NodeCurrents {
     /// `k`, m/s.
     #[inline]
     pub fn at(&self, n: usize, k: usize, time_s: f64) -> Current {
-        let (s, w) = self.time_weight(time_s);
+        self.at_step(n, k, self.time_weight(time_s))
+    }
+
+    /// [`Self::at`] with the moment given as [`Self::time_weight`]'s step
+    /// and weight (an edge reads every depth level at one moment), m/s.
+    #[inline]
+    pub fn at_step(&self, n: usize, k: usize, (s, w): (usize, f64)) -> Current {
         let nk = self.depths_m.len();
-        let i = (s * self.nodes + n) * nk + k;
+        let i = (n * self.times_s.len() + s) * nk + k;
         let a = self.dac[i];
         let (mut north, mut east) = (a[0] as f64, a[1] as f64);
         if w > 0.0 {
-            let b = self.dac[i + self.nodes * nk];
+            let b = self.dac[i + nk];
             north += w * (b[0] as f64 - north);
             east += w * (b[1] as f64 - east);
         }
@@ -352,4 +421,52 @@ impl NodeCurrents {
             east_mps: east,
         }
     }
+}
+
+/// Nodes per block of the strongest-current fold.
+const SPEED_BLOCK_NODES: usize = 1024;
+
+/// The strongest current per depth level over `dac` (levels of `k`),
+/// m/s: the largest `hypot` of any entry, found by screening on the
+/// squared speed and taking `hypot` only of entries within 1e-9 of the
+/// largest square (any other entry's `hypot` is smaller, `hypot` being
+/// within an ulp of the true speed), so the value is the full fold's bit
+/// for bit at a few `hypot` calls per level. Blocks run in parallel;
+/// `max` is exact, so the answer is the same in any order.
+fn max_speeds(dac: &[[f32; 2]], k: usize) -> Vec<f64> {
+    let sq = |c: &[f32; 2]| {
+        let (a, b) = (c[0] as f64, c[1] as f64);
+        a * a + b * b
+    };
+    let top = fold_levels(dac, k, |_, c| sq(c));
+    fold_levels(dac, k, |z, c| {
+        if top[z] > 0.0 && sq(c) >= top[z] * (1.0 - 1e-9) {
+            (c[0] as f64).hypot(c[1] as f64)
+        } else {
+            0.0
+        }
+    })
+}
+
+/// The largest `f(level, entry)` per level over `dac` (0 at least), in
+/// parallel blocks of whole nodes.
+fn fold_levels<F: Fn(usize, &[f32; 2]) -> f64 + Sync>(
+    dac: &[[f32; 2]],
+    k: usize,
+    f: F,
+) -> Vec<f64> {
+    dac.par_chunks(SPEED_BLOCK_NODES * k)
+        .map(|block| {
+            let mut m = vec![0.0f64; k];
+            for node in block.chunks_exact(k) {
+                for (z, (m, c)) in m.iter_mut().zip(node).enumerate() {
+                    *m = m.max(f(z, c));
+                }
+            }
+            m
+        })
+        .reduce(
+            || vec![0.0f64; k],
+            |a, b| a.iter().zip(&b).map(|(x, y)| x.max(*y)).collect(),
+        )
 }
