@@ -408,9 +408,17 @@ impl TableCost<'_> {
     /// `k`, m/s: the trapezoid over its two nodes at the departure time.
     #[inline]
     pub fn along_cross(&self, e: &EdgeQuery, k: usize) -> (f64, f64) {
+        self.along_cross_at(e, k, self.currents.time_weight(e.depart_s))
+    }
+
+    /// [`Self::along_cross`] with the departure time given as
+    /// [`NodeCurrents::time_weight`]'s step and weight `when` (found once
+    /// for every level of an edge), m/s.
+    #[inline]
+    pub fn along_cross_at(&self, e: &EdgeQuery, k: usize, when: (usize, f64)) -> (f64, f64) {
         let (s, c) = e.bearing_rad.sin_cos();
-        let a = self.currents.at(e.from, k, e.depart_s);
-        let b = self.currents.at(e.to, k, e.depart_s);
+        let a = self.currents.at_step(e.from, k, when);
+        let b = self.currents.at_step(e.to, k, when);
         let m = Current {
             north_mps: 0.5 * (a.north_mps + b.north_mps),
             east_mps: 0.5 * (a.east_mps + b.east_mps),
@@ -430,11 +438,12 @@ impl TableCost<'_> {
         }
         let table = self.table;
         let mut best: Option<(usize, f64, f64, [f64; 3])> = None;
+        let when = self.currents.time_weight(e.depart_s);
         for (k, &z) in table.depths_m.iter().enumerate() {
             if z > e.depth_cap_m + 1e-9 {
                 break;
             }
-            let (ca, cc) = self.along_cross(e, k);
+            let (ca, cc) = self.along_cross_at(e, k, when);
             if let Some(v) = table.lookup(k, ca, cc)
                 && best.is_none_or(|b| v[0] < b.3[0])
             {
@@ -452,11 +461,13 @@ impl TableCost<'_> {
         }
         let table = self.table;
         let mut best: Option<[f64; 3]> = None;
+        // One moment for every level: the time step found once.
+        let when = self.currents.time_weight(e.depart_s);
         for (k, &z) in table.depths_m.iter().enumerate() {
             if z > e.depth_cap_m + 1e-9 {
                 break;
             }
-            let (ca, cc) = self.along_cross(e, k);
+            let (ca, cc) = self.along_cross_at(e, k, when);
             if let Some(v) = table.lookup(k, ca, cc)
                 && best.is_none_or(|b| v[0] < b[0])
             {
