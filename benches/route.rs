@@ -205,7 +205,8 @@ fn bench(c: &mut Criterion) {
     });
     // 50 members, each the field with its eddies moved up to 60 km
     // (deterministic), on the same 201 x 201 lattice: the members' node
-    // currents, the cost table and the search against all of them (mean),
+    // currents, the cost table and the search against all of them (mean,
+    // one setting per edge shared by the members, as `route` searches),
     // on two threads. Building the members' fields is outside the timing;
     // smoothing (in the mean field, as a single-source route's) is not in.
     let members: Vec<CurrentField> = (0..50)
@@ -228,13 +229,17 @@ fn bench(c: &mut Criterion) {
                     }
                 }
                 let t = table_of(&vmax);
-                let costs: Vec<TableCost> = cur
-                    .iter()
-                    .map(|c| TableCost {
-                        table: &t,
-                        currents: c,
-                    })
-                    .collect();
+                // One setting per edge shared by every member, as `route`
+                // searches (not each member's own best: the relaxation).
+                let costs = ensemble::SharedTableCost {
+                    members: cur
+                        .iter()
+                        .map(|c| TableCost {
+                            table: &t,
+                            currents: c,
+                        })
+                        .collect(),
+                };
                 let obj = ensemble::MemberObjective::new(w.clone(), Robust::Mean, 0.9);
                 ensemble::search_members(&graph, &costs, &obj, s, t_goal, 0.0, true)
                     .unwrap()
