@@ -368,7 +368,16 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(!out.contains("device records"), "{out}");
+    // No coefficient is fitted on or bounded by the device records (the
+    // calls warning may still name them).
+    assert!(
+        !out.lines()
+            .filter(
+                |l| l.trim_start().starts_with("power.") || l.trim_start().starts_with("sensors[")
+            )
+            .any(|l| l.contains("device records")),
+        "{out}"
+    );
     let v: Vehicle = serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
     assert!(
         (0.05..=0.5 + 1e-9).contains(&v.power.control_power_w),

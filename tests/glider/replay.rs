@@ -178,7 +178,8 @@ fn sg561_replay_measures_the_counters_and_models_the_flown_settings() {
     let t = &r["totals"];
     assert_eq!(t["legs"], 7);
     assert!((f(t, &["measured_j"]) - 54_870.0).abs() < 20.0, "{t}");
-    assert!((f(t, &["model_mape_pct"]) - 13.5).abs() < 0.1, "{t}");
+    // 13.5 % before the calls the records miss were costed (issue 20).
+    assert!((f(t, &["model_mape_pct"]) - 16.47).abs() < 0.1, "{t}");
     assert!(f(t, &["plan_j"]) < f(t, &["model_j"]), "{t}");
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(text.lines().count(), 8);
