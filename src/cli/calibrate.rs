@@ -213,18 +213,21 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         skips.len()
     );
     out.push_str(&report_text(&start.name, &r));
+    let report = || {
+        json_report(
+            &start.name,
+            &r,
+            used,
+            read,
+            &skips,
+            reach.as_deref(),
+            &calls,
+        )
+    };
     let too_few = 2 * used < read && !old;
     if !r.status.is_solved() || too_few {
         if a.json {
-            out = json_report(
-                &start.name,
-                &r,
-                used,
-                read,
-                &skips,
-                reach.as_deref(),
-                &calls,
-            )?;
+            out = report()?;
         }
         print_stdout(&out)?;
         return Err(CliError::Infeasible(if too_few {
@@ -257,15 +260,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     outs.put(out_vehicle, (json + "\n").as_bytes())?;
     outs.commit()?;
     if a.json {
-        out = json_report(
-            &start.name,
-            &r,
-            used,
-            read,
-            &skips,
-            reach.as_deref(),
-            &calls,
-        )?;
+        out = report()?;
     } else {
         let _ = writeln!(out, "wrote {}", a.output.display());
     }

@@ -433,11 +433,24 @@ impl TableCost<'_> {
     /// (nearest table entry) with the interpolated value; `None` as
     /// [`EdgeCost::cost`].
     pub fn best_pair(&self, e: &EdgeQuery) -> Option<(TablePair, [f64; 3])> {
+        let (k, ca, cc, v) = self.best_level(e)?;
+        Some((self.table.pair_near(k, ca, cc)?, v))
+    }
+
+    fn best(&self, e: &EdgeQuery) -> Option<[f64; 3]> {
+        self.best_level(e).map(|b| b.3)
+    }
+
+    /// The edge's cheapest depth level within its cap: the level, the
+    /// (along, cross) current there, m/s, and the table's value.
+    fn best_level(&self, e: &EdgeQuery) -> Option<(usize, f64, f64, [f64; 3])> {
+        // Node costs know lattice edges only.
         if e.from == usize::MAX || e.to == usize::MAX {
             return None;
         }
         let table = self.table;
         let mut best: Option<(usize, f64, f64, [f64; 3])> = None;
+        // One moment for every level: the time step found once.
         let when = self.currents.time_weight(e.depart_s);
         for (k, &z) in table.depths_m.iter().enumerate() {
             if z > e.depth_cap_m + 1e-9 {
@@ -448,30 +461,6 @@ impl TableCost<'_> {
                 && best.is_none_or(|b| v[0] < b.3[0])
             {
                 best = Some((k, ca, cc, v));
-            }
-        }
-        let (k, ca, cc, v) = best?;
-        Some((table.pair_near(k, ca, cc)?, v))
-    }
-
-    fn best(&self, e: &EdgeQuery) -> Option<[f64; 3]> {
-        // Node costs know lattice edges only.
-        if e.from == usize::MAX || e.to == usize::MAX {
-            return None;
-        }
-        let table = self.table;
-        let mut best: Option<[f64; 3]> = None;
-        // One moment for every level: the time step found once.
-        let when = self.currents.time_weight(e.depart_s);
-        for (k, &z) in table.depths_m.iter().enumerate() {
-            if z > e.depth_cap_m + 1e-9 {
-                break;
-            }
-            let (ca, cc) = self.along_cross_at(e, k, when);
-            if let Some(v) = table.lookup(k, ca, cc)
-                && best.is_none_or(|b| v[0] < b[0])
-            {
-                best = Some(v);
             }
         }
         best
