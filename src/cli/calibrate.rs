@@ -58,7 +58,10 @@ pub struct CalibrateArgs {
     /// (the fitted powers not held within 20 % of the device records:
     /// every control, comms and sensor power --bound does not set gets an
     /// open bound), restoring the behaviour before issue 20; `calls` (no
-    /// call costed on a dive whose device records hold none).
+    /// call costed on a dive whose device records hold none); `call-gap`
+    /// (the mean recorded call on every such dive, not one from its own
+    /// surface period); `pump-deep` (the fitted pump table's last segment
+    /// continued past its deepest row, not the pump's hydraulic work).
     #[arg(long, value_name = "FIX[,FIX]")]
     pub without: Vec<String>,
 }
@@ -97,7 +100,8 @@ fn parse_bound(s: &str) -> Result<(String, f64, f64), CliError> {
 // JSON) and the written vehicle come from the one calibration, in order,
 // before the exit code is decided.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
-    let (old, no_calls) = super::dive_logs::without_accounting(&a.without, true)?;
+    let lw = super::dive_logs::without_logs(&a.without, true)?;
+    let old = lw.accounting;
     let no_bands = crate::logs::own_vehicle::Without::parse(&a.without, |_| true)
         .is_ok_and(|w| w.has(crate::logs::own_vehicle::Fix::Bands));
     let start = load_vehicle(&a.vehicle, None)?;
@@ -131,11 +135,11 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         folds: a.folds,
         use_devices: !a.no_devices,
         train_dives: a.train_dives,
+        pump_deep: !lw.pump_deep,
     };
     let (mut est, skipped) = a.logs.estimate(Some(&start))?;
     let mut calls_warning = String::new();
-    let (calls, call_w) =
-        super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
+    let (calls, call_w) = super::dive_logs::unrecorded_calls(&mut est, lw, &mut calls_warning);
     // Where the dives fitted on (the first --train-dives in time) record
     // no call, the calls costed on them are other dives' records: their
     // power is bounded by those records' band, as a recorded call's would be.

@@ -195,35 +195,74 @@ pub fn extended(
         .map_err(|e| CliError::BadInput(format!("vehicle: {e}")))
 }
 
-/// The `--without` of `validate` (`bands` false) or `calibrate`: whether
-/// `accounting` and `calls` are turned off; an unknown name is bad input.
-pub fn without_accounting(values: &[String], bands: bool) -> Result<(bool, bool), CliError> {
-    use crate::logs::own_vehicle::{Fix, Without};
-    let w = Without::parse(values, |f| {
-        f == Fix::Accounting || f == Fix::Calls || (bands && f == Fix::Bands)
-    })
-    .map_err(|e| CliError::BadInput(format!("--without: {e}")))?;
-    Ok((w.has(Fix::Accounting), w.has(Fix::Calls)))
+/// The `--without` of `validate` and `calibrate` that turns off how the
+/// dives are read and costed.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LogsWithout {
+    /// `accounting`: dives past the profile skipped, exit 0 however few used.
+    pub accounting: bool,
+    /// `calls`: no call costed where the records hold none.
+    pub calls: bool,
+    /// `call-gap`: the mean recorded call on every such dive.
+    pub call_gap: bool,
+    /// `pump-deep` (`calibrate`): the fitted table's last segment continued.
+    pub pump_deep: bool,
 }
 
-/// Costs the calls the dives' records miss (unless `off`), the warning
-/// added to `out`; what was costed, for `--json`, and the calls' power in
-/// their records, W.
+/// The `--without` of `validate` (`calibrate` false) or `calibrate`
+/// (which also takes `bands` and `pump-deep`); an unknown name is bad input.
+pub fn without_logs(values: &[String], calibrate: bool) -> Result<LogsWithout, CliError> {
+    use crate::logs::own_vehicle::{Fix, Without};
+    let w = Without::parse(values, |f| {
+        matches!(f, Fix::Accounting | Fix::Calls | Fix::CallGap)
+            || (calibrate && matches!(f, Fix::Bands | Fix::PumpDeep))
+    })
+    .map_err(|e| CliError::BadInput(format!("--without: {e}")))?;
+    Ok(LogsWithout {
+        accounting: w.has(Fix::Accounting),
+        calls: w.has(Fix::Calls),
+        call_gap: w.has(Fix::CallGap),
+        pump_deep: w.has(Fix::PumpDeep),
+    })
+}
+
+/// Costs the calls the dives' records miss (unless `w.calls`; from each
+/// dive's own surface period unless `w.call_gap`), the warning added to
+/// `out`; what was costed, for `--json`, and the calls' power in their
+/// records, W.
 pub fn unrecorded_calls(
     est: &mut [Estimated],
-    off: bool,
+    w: LogsWithout,
     out: &mut String,
 ) -> (serde_json::Value, Option<f64>) {
-    let c = if off {
+    use crate::logs::validate::{CallRule, cost_unrecorded_calls};
+    let rule = if w.call_gap {
+        CallRule::MeanCall
+    } else {
+        CallRule::SurfaceGap
+    };
+    let c = if w.calls {
         None
     } else {
-        crate::logs::validate::cost_unrecorded_calls(est.iter_mut().map(|e| &mut e.dive))
+        cost_unrecorded_calls(est.iter_mut().map(|e| &mut e.dive), rule)
     };
     match c {
         Some(c) => {
             out.push_str(&format!("warning: {}\n", c.warning()));
+            let per: Vec<serde_json::Value> = c
+                .costed
+                .iter()
+                .map(|k| {
+                    serde_json::json!({
+                        "dive": k.dive,
+                        "call_s": k.call_s,
+                        "source": if k.gap_s.is_some() { "surface_gap" } else { "mean_call" },
+                        "gap_s": k.gap_s,
+                    })
+                })
+                .collect();
             (
-                serde_json::json!({"dives": c.dives, "call_s": c.call_s, "from_dives": c.from_dives, "power_w": c.power_w}),
+                serde_json::json!({"dives": c.dives(), "call_s": c.call_s, "call_share": c.call_share, "per_dive": per, "from_dives": c.from_dives, "power_w": c.power_w}),
                 Some(c.power_w),
             )
         }

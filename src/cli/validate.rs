@@ -41,8 +41,10 @@ pub struct ValidateArgs {
     /// Research: `accounting` restores the behaviour before issue 20
     /// (dives past the density profile skipped however little past, and
     /// exit 0 however few dives are used); `calls` costs no call on a dive
-    /// whose device records hold none (by default: the glider's mean
-    /// recorded call). Not for judging a vehicle.
+    /// whose device records hold none (by default: its own surface period
+    /// the records miss times the recorded calls' share of theirs, else the
+    /// glider's mean recorded call); `call-gap` the mean recorded call on
+    /// every such dive. Not for judging a vehicle.
     #[arg(long, value_name = "FIX")]
     pub without: Vec<String>,
 }
@@ -59,11 +61,12 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     }
     let out_csv = outs.reserve_opt("--output", a.output.as_deref())?;
     let out_plot = outs.reserve_opt("--plot", a.plot.as_deref())?;
-    let (old, no_calls) = super::dive_logs::without_accounting(&a.without, false)?;
+    let lw = super::dive_logs::without_logs(&a.without, false)?;
+    let old = lw.accounting;
     let vehicle = load_vehicle(&a.vehicle, None)?;
     let (mut est, skipped) = a.logs.estimate(Some(&vehicle))?;
     let mut calls_warning = String::new();
-    let (calls, _) = super::dive_logs::unrecorded_calls(&mut est, no_calls, &mut calls_warning);
+    let (calls, _) = super::dive_logs::unrecorded_calls(&mut est, lw, &mut calls_warning);
     let fl = flown(&est);
     let (modelled, reach) = if old {
         (vehicle.clone(), None)

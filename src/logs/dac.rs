@@ -367,6 +367,7 @@ mod tests {
             energy: None,
             own_dac: None,
             own_dac_qc: None,
+            first_fix_time_s: None,
             comms_time_s: 0.0,
             devices: None,
         };

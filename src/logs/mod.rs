@@ -167,6 +167,12 @@ pub struct Dive {
     pub start_fix: Fix,
     /// First fix after surfacing.
     pub end_fix: Fix,
+    /// Time of the first fix of the surfacing before the dive (a
+    /// Seaglider's `$GPS1`, taken after it reaches the surface and before
+    /// its call), s since 1970-01-01 UTC; `None` where the log has none.
+    /// With the previous dive's `end_fix` it bounds the surface period the
+    /// device records miss ([`validate::cost_unrecorded_calls`]).
+    pub first_fix_time_s: Option<f64>,
     /// Measured energy, where the log's counters give it.
     pub energy: Option<MeasuredEnergy>,
     /// The glider's own DAC estimate, when the log has one (whatever its flag).

@@ -127,6 +127,35 @@ pub fn pump_table(moves: &[PumpMove], bin_m: f64, min_span_m: f64) -> Option<Vec
     (rows.len() >= 2 && span >= min_span_m).then_some(rows)
 }
 
+/// The row a pump table gets at `depth_m` past its deepest row: the cost
+/// per cc in proportion to the pressure (the pump's hydraulic work at one
+/// efficiency: J/m^3 = k z, k fitted through the origin on the rows' power
+/// over flow, least squares), the flow the last segment continued
+/// ([`crate::model::vehicle::pump_table_at`]'s rule), the power their
+/// product. SG561's dives 3-6 rows (94-606 m, 3.7-17.5 J/cc) give k = 0.032
+/// J/cc per m, 29 J/cc at 903 m where dive 9's moves spent 30.1 (the last
+/// segment continued: 23.4). `None` where `depth_m` is not past the last
+/// row or the rows give no positive k.
+pub fn pump_row_past_table(rows: &[PumpTableRow], depth_m: f64) -> Option<PumpTableRow> {
+    let last = rows.last()?;
+    if !(depth_m > last.depth_m) {
+        return None;
+    }
+    let (zc, zz) = rows.iter().fold((0.0, 0.0), |(a, b), r| {
+        (
+            a + r.depth_m * r.power_w / r.flow_m3_per_s,
+            b + r.depth_m * r.depth_m,
+        )
+    });
+    let k = zc / zz;
+    let flow = crate::model::vehicle::pump_table_at(rows, depth_m).1;
+    (k.is_finite() && k > 0.0 && flow > 0.0).then_some(PumpTableRow {
+        depth_m,
+        power_w: k * depth_m * flow,
+        flow_m3_per_s: flow,
+    })
+}
+
 /// A density profile from CTD records (depth m, density kg/m^3): the mean
 /// depth and density of each `bin_m` bin from the surface to the deepest record, the surface
 /// row the shallowest bin's, then one row at `extend_to_m` (when deeper)
@@ -312,11 +341,23 @@ pub enum Fix {
     /// Iridium on-time) is costed the glider's own mean recorded call
     /// (`validate`, `calibrate`). Off: no call costed there.
     Calls,
+    /// Issue 20 (round 6): such a dive's call costed from its own surface
+    /// period the records miss (the previous dive's `$GPS` to its `$GPS1`)
+    /// times the recorded calls' share of their surface period
+    /// (`validate`, `calibrate`; [`crate::logs::validate::CallRule`]). Off:
+    /// the mean recorded call on every one.
+    CallGap,
+    /// Issue 20 (round 6): `calibrate`'s pump table (from the fitted
+    /// dives' moves) continued past its deepest row to the rated depth
+    /// with a cost per cc in proportion to the pressure (the pump's
+    /// hydraulic work at one efficiency, fitted on the table's rows). Off:
+    /// the last segment continued.
+    PumpDeep,
 }
 
 impl Fix {
     /// Every fix, in the order of the issue's causes.
-    pub const ALL: [Fix; 18] = [
+    pub const ALL: [Fix; 20] = [
         Fix::SensorDuty,
         Fix::TwoPacks,
         Fix::OwnDensity,
@@ -335,6 +376,8 @@ impl Fix {
         Fix::PumpTable,
         Fix::NcCompress,
         Fix::Calls,
+        Fix::CallGap,
+        Fix::PumpDeep,
     ];
 
     /// The switch's name (`--without NAME`).
@@ -358,13 +401,18 @@ impl Fix {
             Fix::PumpTable => "pump-table",
             Fix::NcCompress => "nc-compress",
             Fix::Calls => "calls",
+            Fix::CallGap => "call-gap",
+            Fix::PumpDeep => "pump-deep",
         }
     }
 
     /// True for the fixes in how a vehicle is made (`vehicle
     /// from-seaglider`); the others live in `validate` / `calibrate`.
     pub fn in_vehicle(self) -> bool {
-        !matches!(self, Fix::Accounting | Fix::Bands | Fix::Calls)
+        !matches!(
+            self,
+            Fix::Accounting | Fix::Bands | Fix::Calls | Fix::CallGap | Fix::PumpDeep
+        )
     }
 }
 

@@ -18,14 +18,41 @@ pub enum SpeedMode {
     Ground,
 }
 
+/// How [`cost_unrecorded_calls`] costs a call the records miss.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CallRule {
+    /// The glider's own mean recorded call on every such dive.
+    MeanCall,
+    /// Where the log gives the surface period the records miss (the
+    /// previous dive's `$GPS` to this dive's `$GPS1`), that period times
+    /// the share of their surface period (`$GPS1` to `$GPS2`) the recorded
+    /// calls spent on the phone; else the mean call.
+    SurfaceGap,
+}
+
+/// One call [`cost_unrecorded_calls`] costed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CallCosted {
+    /// Dive number.
+    pub dive: u32,
+    /// Comms time costed, s.
+    pub call_s: f64,
+    /// The surface period the records miss it was costed from (previous
+    /// dive's `$GPS` to this dive's `$GPS1`), s; `None`: the mean call.
+    pub gap_s: Option<f64>,
+}
+
 /// The calls [`cost_unrecorded_calls`] costed: on which dives, how long,
 /// and from which dives' records.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CallsCosted {
-    /// Dives whose records hold no call, now costed `call_s` of comms.
-    pub dives: Vec<u32>,
+    /// Each dive whose records hold no call, with the comms time costed.
+    pub costed: Vec<CallCosted>,
     /// The glider's mean recorded call, s.
     pub call_s: f64,
+    /// The recorded calls' Iridium on-time over their surface periods
+    /// (`$GPS1` to `$GPS2`), where the logs give those periods.
+    pub call_share: Option<f64>,
     /// Dives whose records hold a call, the mean's source.
     pub from_dives: Vec<u32>,
     /// The comms power of those calls in their records, W.
@@ -33,15 +60,48 @@ pub struct CallsCosted {
 }
 
 impl CallsCosted {
+    /// The dives costed a call.
+    pub fn dives(&self) -> Vec<u32> {
+        self.costed.iter().map(|c| c.dive).collect()
+    }
+
     /// The warning naming what was costed.
     pub fn warning(&self) -> String {
         let ids = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
+        let gap: Vec<String> = self
+            .costed
+            .iter()
+            .filter_map(|c| {
+                c.gap_s
+                    .map(|g| format!("{} {:.0} s of {g:.0}", c.dive, c.call_s))
+            })
+            .collect();
+        let mean: Vec<u32> = self
+            .costed
+            .iter()
+            .filter(|c| c.gap_s.is_none())
+            .map(|c| c.dive)
+            .collect();
+        let mut parts = Vec::new();
+        if let (false, Some(share)) = (gap.is_empty(), self.call_share) {
+            parts.push(format!(
+                "from the glider's own fixes, the surface period before each dive its records miss (the previous dive's $GPS to its $GPS1) times {share:.3}, the share of their surface period ($GPS1 to $GPS2) the recorded calls spent on the phone: dive {}",
+                gap.join(", dive ")
+            ));
+        }
+        if !mean.is_empty() {
+            parts.push(format!(
+                "dive(s) {}: the glider's own mean recorded call, {:.0} s",
+                ids(&mean),
+                self.call_s
+            ));
+        }
         format!(
-            "dive(s) {}: the device records hold no call (no Iridium on-time), though a Seaglider calls at every surfacing: each is costed the glider's own mean recorded call, {:.0} s at {:.2} W (the Iridium records of dive(s) {}); `--without calls` costs none",
-            ids(&self.dives),
-            self.call_s,
+            "dive(s) {}: the device records hold no call (no Iridium on-time), though a Seaglider calls at every surfacing: each is costed a call at {:.2} W (the Iridium records of dive(s) {}), {}; `--without calls` costs none, `--without call-gap` the mean call on every one",
+            ids(&self.dives()),
             self.power_w,
-            ids(&self.from_dives)
+            ids(&self.from_dives),
+            parts.join("; ")
         )
     }
 }
@@ -51,11 +111,15 @@ impl CallsCosted {
 /// before the dive is in its counter and not in its records (SG561 dives
 /// 3-6 and 9: 1.40-2.33 kJ past every record; SG249 dives 11-12). Each
 /// dive with device records holding no comms on-time (and no comms time
-/// of its own) is given the mean comms on-time of the dives whose records
-/// hold one; `None` (nothing changed) where no dive lacks a call or none
-/// records one.
+/// of its own) is given a call, by `rule` ([`CallRule`]): the surface
+/// period its records miss (the previous dive's end fix to its
+/// `first_fix_time_s`, where the dive before it is among `dives`) times
+/// the recorded calls' share of their own surface periods, or the mean
+/// comms on-time of the dives whose records hold one. `None` (nothing
+/// changed) where no dive lacks a call or none records one.
 pub fn cost_unrecorded_calls<'a>(
     dives: impl IntoIterator<Item = &'a mut Dive>,
+    rule: CallRule,
 ) -> Option<CallsCosted> {
     let mut dives: Vec<&mut Dive> = dives.into_iter().collect();
     let call_of = |d: &Dive| {
@@ -72,22 +136,57 @@ pub fn cost_unrecorded_calls<'a>(
         return None;
     }
     let call_s = rec.iter().map(|r| r.1).sum::<f64>() / rec.len() as f64;
+    let recorded = |d: &&&mut Dive| rec.iter().any(|r| r.0 == d.id);
     let energy_j: f64 = dives
         .iter()
-        .filter(|d| rec.iter().any(|r| r.0 == d.id))
+        .filter(&recorded)
         .filter_map(|d| d.devices.as_ref().map(|l| l.energy_j(DeviceRole::Comms)))
         .sum();
     let power_w = energy_j / (call_s * rec.len() as f64);
-    let mut hit = Vec::new();
+    // The recorded calls' share of their surface periods ($GPS1 to $GPS2).
+    let period = |d: &Dive| {
+        d.first_fix_time_s
+            .map(|t| d.start_fix.time_s - t)
+            .filter(|p| *p > 0.0)
+    };
+    let periods: Vec<f64> = dives
+        .iter()
+        .filter(&recorded)
+        .filter_map(|d| period(d))
+        .collect();
+    let call_share = (periods.len() == rec.len())
+        .then(|| rec.iter().map(|r| r.1).sum::<f64>() / periods.iter().sum::<f64>())
+        .filter(|s| s.is_finite() && *s > 0.0 && *s <= 1.0);
+    // Each dive's surface period its records miss: the previous dive's
+    // end fix to its first fix.
+    let ends: Vec<(u32, f64)> = dives.iter().map(|d| (d.id, d.end_fix.time_s)).collect();
+    let gap_of = |d: &Dive| {
+        let prev = ends.iter().find(|e| e.0 + 1 == d.id)?.1;
+        d.first_fix_time_s.map(|t| t - prev).filter(|g| *g > 0.0)
+    };
+    let mut costed = Vec::new();
     for d in dives.iter_mut() {
         if call_of(d) == Some(0.0) && d.comms_time_s == 0.0 {
-            d.comms_time_s = call_s;
-            hit.push(d.id);
+            let gap_s = match (rule, call_share) {
+                (CallRule::SurfaceGap, Some(_)) => gap_of(d),
+                _ => None,
+            };
+            let s = match (gap_s, call_share) {
+                (Some(g), Some(share)) => g * share,
+                _ => call_s,
+            };
+            d.comms_time_s = s;
+            costed.push(CallCosted {
+                dive: d.id,
+                call_s: s,
+                gap_s,
+            });
         }
     }
-    (!hit.is_empty()).then(|| CallsCosted {
-        dives: hit,
+    (!costed.is_empty()).then(|| CallsCosted {
+        costed,
         call_s,
+        call_share,
         from_dives: rec.iter().map(|r| r.0).collect(),
         power_w,
     })

@@ -63,6 +63,7 @@ fn dive(id: u32, z: f64, w1: f64, g1: f64, w2: f64, g2: f64, surface_s: f64) -> 
         }),
         own_dac: None,
         own_dac_qc: None,
+        first_fix_time_s: None,
         comms_time_s: 0.0,
         devices: None,
     }
@@ -183,6 +184,7 @@ fn calibration_recovers_the_coefficients_the_dives_were_made_with() {
         folds: 3,
         use_devices: true,
         train_dives: None,
+        pump_deep: true,
     };
     let r = calibrate(&start, &fit, &opts).unwrap();
     assert!(r.status.is_solved(), "{}", r.status);

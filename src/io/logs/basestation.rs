@@ -303,7 +303,8 @@ fn dive_of(f: &Nc, opts: &ReadOptions) -> Result<RawDive, IoError> {
     let samples = samples(f, opts)?;
     let mut raw =
         dive_from_log(&lf, id as u32, samples, f.file.clone()).map_err(|e| as_variable(f, e))?;
-    if let Some((start, end)) = gps_fixes(f)? {
+    if let Some((first_s, start, end)) = gps_fixes(f)? {
+        raw.dive.first_fix_time_s = first_s;
         raw.dive.start_fix = start;
         raw.dive.end_fix = end;
         if let Some(c) = &mut raw.counter {
@@ -458,8 +459,13 @@ fn glide_angles(f: &Nc, time: &[f64]) -> Result<Vec<Option<f64>>, IoError> {
         .collect())
 }
 
-/// GPS2 and the final fix from the `log_gps_*` arrays (GPS1, GPS2, GPS).
-fn gps_fixes(f: &Nc) -> Result<Option<(Fix, Fix)>, IoError> {
+/// GPS1's time, s, GPS2 and the final fix.
+type GpsFixes = (Option<f64>, Fix, Fix);
+
+/// GPS1's time (where it is a time no later than GPS2's: it only bounds
+/// the surface period), GPS2 and the final fix from the `log_gps_*` arrays
+/// (GPS1, GPS2, GPS).
+fn gps_fixes(f: &Nc) -> Result<Option<GpsFixes>, IoError> {
     let (Some(t), Some(la), Some(lo)) = (
         f.opt_values("log_gps_time")?,
         f.opt_values("log_gps_lat")?,
@@ -481,7 +487,8 @@ fn gps_fixes(f: &Nc) -> Result<Option<(Fix, Fix)>, IoError> {
             None => Ok(fx),
         }
     };
-    Ok(Some((fix(1)?, fix(2)?)))
+    let first = Some(t[0]).filter(|x| x.is_finite() && *x <= t[1]);
+    Ok(Some((first, fix(1)?, fix(2)?)))
 }
 
 /// The `$GC` table's pump, bleed and pitch moves from the `gc_*` variables.

@@ -253,6 +253,7 @@ pub fn read(samples: &Path, dives: &Path, devices: Option<&Path>) -> Result<Dive
             energy,
             own_dac: own,
             own_dac_qc: own_qc,
+            first_fix_time_s: None,
             comms_time_s: opt(r, kcom)?.unwrap_or(0.0),
             devices: devs.remove(&id).map(|devices| DeviceLog {
                 devices,

@@ -420,6 +420,7 @@ pub(crate) fn dive_from_log(
             energy: None,
             own_dac: None,
             own_dac_qc: None,
+            first_fix_time_s: lf.fix("GPS1")?.map(|f| f.time_s),
             comms_time_s: comms,
             devices: (!devices.is_empty()).then(|| DeviceLog {
                 devices,

@@ -247,6 +247,7 @@ pub fn read(
                 energy: None,
                 own_dac: own,
                 own_dac_qc: own_qc,
+                first_fix_time_s: None,
                 comms_time_s: comms,
                 devices: (!devices.is_empty()).then_some(DeviceLog {
                     devices,

@@ -279,6 +279,7 @@ pub fn dives(segments: &[Segment]) -> Result<DiveSet, IoError> {
             energy,
             own_dac: own,
             own_dac_qc: None,
+            first_fix_time_s: None,
             comms_time_s: 0.0,
             devices: None,
         });

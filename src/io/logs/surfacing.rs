@@ -187,6 +187,7 @@ pub fn slocum_surfacings(
             energy: None,
             own_dac: None,
             own_dac_qc: None,
+            first_fix_time_s: None,
             comms_time_s: 0.0,
             devices: None,
         });

@@ -327,7 +327,18 @@ pub(super) fn fit(
     // else it keeps its own. One without a table keeps the lines.
     if f.v.power.pump_table.is_some() {
         use crate::logs::own_vehicle::{PUMP_TABLE_BIN_M, pump_table};
-        if let Some(t) = pump_table(&pumps, PUMP_TABLE_BIN_M, 200.0) {
+        if let Some(mut t) = pump_table(&pumps, PUMP_TABLE_BIN_M, 200.0) {
+            // Past the fitted dives' deepest move, to the rated depth, the
+            // pump's hydraulic work (not the last segment, which under-costs
+            // it: 23.4 J/cc at 903 m on SG561 where it spent 30.1).
+            let rated = f.v.limits.rated_depth_m.unwrap_or(0.0);
+            if let Some(r) = opts
+                .pump_deep
+                .then(|| crate::logs::own_vehicle::pump_row_past_table(&t, rated))
+                .flatten()
+            {
+                t.push(r);
+            }
             f.v.power.pump_table = Some(t);
         }
     }

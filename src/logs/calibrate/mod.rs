@@ -195,6 +195,11 @@ pub struct CalibrationOptions {
     /// Chronological hold-out instead of folds: fit on the first N dives
     /// (in time), predict the rest; the vehicle written is that fit.
     pub train_dives: Option<usize>,
+    /// A pump table rebuilt from the fitted dives' moves is continued past
+    /// its deepest row to the rated depth with the pump's hydraulic work
+    /// ([`crate::logs::own_vehicle::pump_row_past_table`]); false: the last
+    /// segment continued (`--without pump-deep`).
+    pub pump_deep: bool,
 }
 
 impl Default for CalibrationOptions {
@@ -205,6 +210,7 @@ impl Default for CalibrationOptions {
             folds: 0,
             use_devices: true,
             train_dives: None,
+            pump_deep: true,
         }
     }
 }
