@@ -526,6 +526,26 @@ mod tests {
     }
 
     #[test]
+    fn pump_row_past_the_table_is_the_hydraulic_work() {
+        // 3 and 9 J/cc at 100 and 300 m: k = (100 x 3 + 300 x 9) / (100^2
+        // + 300^2) = 0.03 J/cc per m, 18 J/cc at 600 m; the flow (1 cc/s
+        // on both rows) the last segment continued, so 18 W.
+        let r = |z: f64, p: f64| PumpTableRow {
+            depth_m: z,
+            power_w: p,
+            flow_m3_per_s: 1e-6,
+        };
+        let t = [r(100.0, 3.0), r(300.0, 9.0)];
+        let row = pump_row_past_table(&t, 600.0).unwrap();
+        assert!((row.power_w - 18.0).abs() < 1e-9, "{row:?}");
+        assert!((row.flow_m3_per_s - 1e-6).abs() < 1e-18, "{row:?}");
+        assert_eq!(row.depth_m, 600.0);
+        // Not past the table: nothing.
+        assert!(pump_row_past_table(&t, 300.0).is_none());
+        assert!(pump_row_past_table(&[], 600.0).is_none());
+    }
+
+    #[test]
     fn pump_table_bins_by_depth_and_weights_by_duration() {
         let m = |z: f64, p: f64, t: f64, cc: f64| PumpMove {
             depth_m: z,

@@ -432,3 +432,92 @@ pub fn extend_to_dives(
     );
     Ok((v, Some(warning)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logs::{DeviceLog, DeviceUse, Fix};
+
+    /// Dive `id` ending at `end_s`, its first fix at `first_s`, `start_s`
+    /// its last before diving, with `call_s` of Iridium at 3 W in its records.
+    fn dive(id: u32, first_s: f64, start_s: f64, end_s: f64, call_s: f64) -> Dive {
+        let fix = |t| Fix {
+            time_s: t,
+            lat_deg: 50.0,
+            lon_deg: 0.0,
+        };
+        let dev = |name: &str, role, t: f64| DeviceUse {
+            name: name.into(),
+            role,
+            on_time_s: t,
+            energy_j: 3.0 * t,
+        };
+        Dive {
+            id,
+            source: "synthetic".into(),
+            samples: Vec::new(),
+            start_fix: fix(start_s),
+            end_fix: fix(end_s),
+            first_fix_time_s: Some(first_s),
+            energy: None,
+            own_dac: None,
+            own_dac_qc: None,
+            comms_time_s: call_s,
+            devices: Some(DeviceLog {
+                devices: vec![
+                    dev("Iridium", DeviceRole::Comms, call_s),
+                    dev("CTD", DeviceRole::Sensor, 100.0),
+                ],
+                ..Default::default()
+            }),
+        }
+    }
+
+    #[test]
+    fn a_call_the_records_miss_is_costed_from_its_own_surface_gap() {
+        // Dive 1 records its call: 400 s of its 500 s surface period
+        // ($GPS1 at 0, $GPS2 at 500): share 0.8. Dive 2's $GPS1 comes
+        // 1000 s after dive 1's $GPS (at 10500): 800 s costed. Dive 4 has
+        // no dive 3 before it: the mean call, 400 s.
+        let mut d = vec![
+            dive(1, 0.0, 500.0, 10_500.0, 400.0),
+            dive(2, 11_500.0, 11_700.0, 20_000.0, 0.0),
+            dive(4, 40_000.0, 40_200.0, 50_000.0, 0.0),
+        ];
+        let c = cost_unrecorded_calls(d.iter_mut(), CallRule::SurfaceGap).unwrap();
+        assert_eq!(c.call_share, Some(0.8));
+        assert_eq!(
+            (c.call_s, c.power_w, c.from_dives.clone()),
+            (400.0, 3.0, vec![1])
+        );
+        assert_eq!(
+            c.costed,
+            vec![
+                CallCosted {
+                    dive: 2,
+                    call_s: 800.0,
+                    gap_s: Some(1000.0)
+                },
+                CallCosted {
+                    dive: 4,
+                    call_s: 400.0,
+                    gap_s: None
+                },
+            ]
+        );
+        assert_eq!((d[1].comms_time_s, d[2].comms_time_s), (800.0, 400.0));
+        assert!(
+            c.warning().contains("dive 2 800 s of 1000"),
+            "{}",
+            c.warning()
+        );
+        // The mean-call rule (`--without call-gap`): 400 s on both.
+        let mut d2 = vec![
+            dive(1, 0.0, 500.0, 10_500.0, 400.0),
+            dive(2, 11_500.0, 11_700.0, 20_000.0, 0.0),
+        ];
+        let c = cost_unrecorded_calls(d2.iter_mut(), CallRule::MeanCall).unwrap();
+        assert_eq!(c.costed[0].gap_s, None);
+        assert_eq!(d2[1].comms_time_s, 400.0);
+    }
+}

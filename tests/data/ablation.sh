@@ -49,6 +49,7 @@ for g in SG561 SG249; do
   done
   row $g "without accounting" "${mk[@]}" -- "$logs" --without accounting
   row $g "without calls" "${mk[@]}" -- "$logs" --without calls
+  row $g "without call-gap" "${mk[@]}" -- "$logs" --without call-gap
   row $g "without pump-table,nc-compress" "${mk[@]}" --without pump-table,nc-compress -- "$logs"
   row $g "without pump-table,calls" "${mk[@]}" --without pump-table -- "$logs" --without calls
   row $g "without nc-compress,calls" "${mk[@]}" --without nc-compress -- "$logs" --without calls
@@ -93,15 +94,17 @@ done
 
 # Cause 7: the calibrated chronological hold-out, within the bands of the
 # device records and without them (SG561 fit on dives 3-6, predicting 7-9;
-# SG249 fit on 11-13, predicting 14-15).
+# SG249 fit on 11-13, predicting 14-15); and without round 6's two rules
+# (the calls from each dive's own surface gap, the fitted pump table
+# continued with the pump's hydraulic work), each alone and both.
 for g in SG561 SG249; do
   if [ $g = SG561 ]; then mk=("${m561[@]}"); logs="$sg561/nc"; n=4; else mk=("${m249[@]}"); logs="$sg249"; n=3; fi
   "$bin" vehicle from-seaglider "${mk[@]}" -o "$tmp/v.json" > /dev/null
-  for w in "" bands calls; do
+  for w in "" bands calls call-gap pump-deep call-gap,pump-deep; do
     "$bin" calibrate "$logs" --vehicle "$tmp/v.json" --train-dives $n -o "$tmp/c.json" --json ${w:+--without $w} > "$tmp/j.json" 2> /dev/null
     code=$?
     jq -r --arg g $g --arg w "${w:-none}" --arg c "$code" \
-      '"\($g) calibrated | without \($w) | held-out \(.mape_held_out_pct * 100 | round / 100) % | control \(.params[] | select(.path == "power.control_power_w") | .fitted * 1000 | round / 1000) W | exit \($c)"' "$tmp/j.json" 2> /dev/null || echo "$g calibrated | without ${w:-none} | exit $code"
+      '"\($g) calibrated | without \($w) | held-out \(.mape_held_out_pct * 100 | round / 100) % (\([.held_out[] | "\(.dive) \((.fitted_j - .measured_j) / .measured_j * 1000 | round / 10)"] | join(", "))) | control \(.params[] | select(.path == "power.control_power_w") | .fitted * 1000 | round / 1000) W | exit \($c)"' "$tmp/j.json" 2> /dev/null || echo "$g calibrated | without ${w:-none} | exit $code"
   done
 done
 

@@ -87,13 +87,14 @@ fn validate(logs: &str, v: &std::path::Path, extra: &[&str]) -> Row {
 fn row(glider: &str, without: &str) -> Row {
     let dir = tempfile::tempdir().unwrap();
     let m = if glider == "SG561" { sg561() } else { sg249() };
-    let v = make(dir.path(), &m, without);
-    // Every fix off is validate's `calls` off too.
-    let extra: &[&str] = if without == "all" {
-        &["--without", "calls"]
-    } else {
-        &[]
+    // Every fix off is validate's `calls` off too; `call-gap` is
+    // validate's alone.
+    let (made, extra): (&str, &[&str]) = match without {
+        "all" => (without, &["--without", "calls"]),
+        "call-gap" => ("", &["--without", "call-gap"]),
+        _ => (without, &[]),
     };
+    let v = make(dir.path(), &m, made);
     validate(&logs(glider), &v, extra)
 }
 
@@ -110,12 +111,14 @@ fn assert_row(what: &str, r: &Row, dac: f64, no_dac: f64) {
 #[test]
 fn sg249_each_fix_turned_off_alone() {
     for (without, dac, no_dac) in [
-        ("", 4.88, 8.05),
-        ("sensor-duty", 13.70, 17.76),
-        ("own-density", 6.25, 3.53),
-        ("pump-table", 4.95, 8.17),
-        ("hd-s", 25.12, 26.13),
-        ("nc-flight-model", 12.09, 12.98),
+        ("", 2.69, 5.58),
+        ("sensor-duty", 11.23, 15.30),
+        ("own-density", 6.46, 3.31),
+        ("pump-table", 2.49, 5.70),
+        ("hd-s", 22.66, 23.66),
+        ("nc-flight-model", 9.62, 10.51),
+        // Round 6: the calls the records miss at the mean recorded call.
+        ("call-gap", 4.88, 8.05),
     ] {
         assert_row(
             &format!("SG249 without {without}"),
@@ -150,14 +153,15 @@ fn sg249_switches_that_change_nothing_there() {
 #[test]
 fn sg561_each_fix_turned_off_alone() {
     for (without, dac, no_dac) in [
-        ("", 7.07, 61.40),
-        ("sensor-duty", 7.08, 61.73),
-        ("own-density", 26.41, 83.08),
-        ("assignments", 7.07, 61.39),
-        ("sheet-order", 7.07, 61.38),
-        ("pump-table", 10.85, 56.58),
-        ("nc-compress", 21.66, 42.59),
-        ("pump-table,nc-compress", 23.19, 37.79),
+        ("", 8.35, 68.84),
+        ("sensor-duty", 8.40, 69.21),
+        ("own-density", 30.64, 91.07),
+        ("assignments", 8.35, 68.83),
+        ("sheet-order", 8.34, 68.83),
+        ("pump-table", 10.90, 67.51),
+        ("nc-compress", 14.69, 49.55),
+        ("pump-table,nc-compress", 18.34, 48.09),
+        ("call-gap", 7.07, 61.40),
     ] {
         assert_row(
             &format!("SG561 without {without}"),
@@ -213,8 +217,8 @@ fn the_unrecorded_calls_costed_and_with_the_pump_table_and_compressibility() {
     assert_row(
         "SG561 p5610009.nc alone",
         &validate(&logs("SG561"), &v, &[]),
-        28.64,
-        111.48,
+        38.96,
+        123.93,
     );
     let v = make(dir.path(), &m9, "pump-table,nc-compress");
     let r = validate(&logs("SG561"), &v, &["--without", "calls"]);
@@ -236,8 +240,8 @@ fn sg249_without_its_own_files_and_all_fixes_off() {
     assert_row(
         "SG249 with SG561's .m",
         &validate(&logs("SG249"), &v, &[]),
-        18.75,
-        19.64,
+        16.28,
+        17.17,
     );
     let v = make(dir.path(), &m, "all");
     let r = validate(&logs("SG249"), &v, &["--without", "accounting,calls"]);
@@ -297,8 +301,8 @@ fn all_off_and_the_pilots_flight_model() {
     assert_row(
         "SG561 without pilot-hd,assignments",
         &validate(&logs("SG561"), &v, &[]),
-        7.07,
-        61.39,
+        8.35,
+        68.83,
     );
 }
 
@@ -339,32 +343,51 @@ fn hold_out(glider: &str, n: &str, without: &[&str]) -> (f64, f64) {
 
 #[test]
 fn the_bands_turned_off_give_the_unbounded_hold_out() {
-    // SG561 fit on dives 3-6, predicting 7-9: 12.32 % within the bands
-    // (the calls' comms power binds at its records' +20 %), 12.33 %
-    // without (control 0.020 W where its records say 0.112 W), 16.28 %
-    // without the calls costed (control 0.134 W, its band's top).
-    let (h, c) = hold_out("SG561", "4", &[]);
+    // SG561 fit on dives 3-6, predicting 7-9: 3.26 % within the bands
+    // (control 0.089 W and the calls' comms power at their bands' foot),
+    // 3.87 % without (control 0.076 W where its records say 0.112 W),
+    // 12.78 % without the calls costed (control 0.134 W, its band's top).
+    // SG249 fit on 11-13, predicting 14-15: 0.50 % and 0.43 %. Each as
+    // (held-out %, fitted control W) to the table's rounding.
+    for (glider, n, without, held, control) in [
+        ("SG561", "4", "", 3.26, 0.089),
+        ("SG561", "4", "bands", 3.87, 0.076),
+        ("SG561", "4", "calls", 12.78, 0.134),
+        ("SG249", "3", "", 0.50, 0.074),
+        ("SG249", "3", "bands", 0.43, 0.078),
+    ] {
+        assert_hold_out(glider, n, without, held, control);
+    }
+}
+
+#[test]
+fn round_six_rules_turned_off_alone_and_together() {
+    // The calls from each dive's own surface gap (`call-gap`) and the
+    // fitted pump table continued with the pump's hydraulic work
+    // (`pump-deep`): SG561's 12.32 % before round 6 is both off.
+    for (glider, n, without, held, control) in [
+        ("SG561", "4", "call-gap", 8.82, 0.103),
+        ("SG561", "4", "pump-deep", 6.76, 0.089),
+        ("SG561", "4", "call-gap,pump-deep", 12.32, 0.103),
+        ("SG249", "3", "call-gap", 1.06, 0.074),
+        ("SG249", "3", "pump-deep", 0.50, 0.074),
+    ] {
+        assert_hold_out(glider, n, without, held, control);
+    }
+}
+
+/// [`hold_out`] with `--without without` (none when empty) gives
+/// `held` % and a control power of `control` W, to 0.01 % and 0.001 W.
+fn assert_hold_out(glider: &str, n: &str, without: &str, held: f64, control: f64) {
+    let w: &[&str] = if without.is_empty() {
+        &[]
+    } else {
+        &["--without", without]
+    };
+    let (h, c) = hold_out(glider, n, w);
     assert!(
-        (h - 12.32).abs() < 0.006 && (c - 0.103).abs() < 0.0006,
-        "{h} {c}"
-    );
-    let (h, c) = hold_out("SG561", "4", &["--without", "bands"]);
-    assert!(
-        (h - 12.33).abs() < 0.006 && (c - 0.020).abs() < 0.0006,
-        "{h} {c}"
-    );
-    let (h, c) = hold_out("SG561", "4", &["--without", "calls"]);
-    assert!(
-        (h - 16.28).abs() < 0.006 && (c - 0.134).abs() < 0.0006,
-        "{h} {c}"
-    );
-    // SG249 fit on 11-13, predicting 14-15: 1.06 % and 3.67 %.
-    let (h, _) = hold_out("SG249", "3", &[]);
-    assert!((h - 1.06).abs() < 0.006, "{h}");
-    let (h, c) = hold_out("SG249", "3", &["--without", "bands"]);
-    assert!(
-        (h - 3.67).abs() < 0.006 && (c - 0.104).abs() < 0.0006,
-        "{h} {c}"
+        (h - held).abs() < 0.006 && (c - control).abs() < 0.0006,
+        "{glider} without {without}: {h} % {c} W, documented {held} % {control} W"
     );
 }
 
@@ -388,7 +411,7 @@ fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
     let cut = dir.path().join("cut.json");
     std::fs::write(&cut, j.to_string()).unwrap();
     let with = validate(&logs("SG249"), &cut, &[]);
-    assert_row("cut, with the accounting", &with, 4.89, 8.05);
+    assert_row("cut, with the accounting", &with, 2.69, 5.59);
     let without = validate(&logs("SG249"), &cut, &["--without", "accounting"]);
     // Before: 4 of the 5 measured dives skipped, the MAPE over dive 11
     // alone, and exit 0.
@@ -397,7 +420,7 @@ fn accounting_turned_off_skips_the_dives_just_past_the_density_table() {
         (1, 6, 0),
         "{without:?}"
     );
-    assert!((without.dac - 7.70).abs() < 0.006, "{without:?}");
+    assert!((without.dac - 0.68).abs() < 0.006, "{without:?}");
     // With the accounting on, that would have exited 3.
     let cut960 = {
         let t = &mut j["environment"]["density"]["table"];

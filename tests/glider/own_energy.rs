@@ -267,8 +267,8 @@ fn dives_a_few_metres_past_the_density_profile_are_extrapolated_not_skipped() {
     let w = j["extrapolated"].as_str().unwrap();
     assert!(w.contains("12, 13, 14, 15") && w.contains("20 m"), "{w}");
     // The gradient continued is SG249's own: the MAPE is that of the whole
-    // table (4.88 %) to 0.05 %.
-    assert!((f(&j, "mape_dac_pct") - 4.88).abs() < 0.05, "{j}");
+    // table (2.69 %) to 0.05 %.
+    assert!((f(&j, "mape_dac_pct") - 2.69).abs() < 0.05, "{j}");
     // The text says it too.
     let o = run(&["validate", logs, "--vehicle", v.to_str().unwrap()]);
     assert!(
@@ -409,9 +409,12 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     // Measured 0.99 % with SG249's own flight model (hd_s = 0; 6.60 % with
     // the pilot's $HD_* read with hd_s = -1/4), 1.06 % with the calls
     // before dives 11-12 (in the counters, not the records) costed at the
-    // mean of dives 13-15's.
+    // mean of dives 13-15's, 0.50 % with each costed from its own surface
+    // gap (the previous $GPS to its $GPS1: 977 and 688 s) times the
+    // recorded calls' share of theirs (0.785).
     let h = f(&j, "mape_held_out_pct");
-    assert!((h - 1.06).abs() < 0.01, "{h}");
+    assert!((h - 0.50).abs() < 0.01, "{h}");
+    assert_call_from_gap(&j, 11, 977.0, 0.785);
     assert_eq!(
         j["calls_costed"]["dives"],
         serde_json::json!([10, 11, 12]),
@@ -461,10 +464,22 @@ fn calibration_stays_within_the_device_records_and_the_chronological_hold_out_is
     // at 3.5 times its records); 5 % is not reached: the calls outside the
     // records, the oil volume at depth and the pump's cost per cc, measured
     // in `sg561_counter_records_and_apogee_pumping_measured`.
+    // 12.32 % with the calls the records miss costed at the mean recorded
+    // call and the fitted table's last segment continued past 608 m; 3.26 %
+    // with each call from its own surface gap and the pump's hydraulic
+    // work to the rated depth: every held-out dive within 5 %.
     let h = f(&j, "mape_held_out_pct");
-    assert!((h - 12.32).abs() < 0.01, "{h}");
+    assert!((h - 3.26).abs() < 0.01, "{h}");
+    for d in j["held_out"].as_array().unwrap() {
+        let m = d["measured_j"].as_f64().unwrap();
+        let e = 100.0 * (d["fitted_j"].as_f64().unwrap() - m) / m;
+        assert!(e.abs() < 5.0, "dive {}: {e} %", d["dive"]);
+    }
     // Named: the calls the records of dives 3-6 and 9 miss (1.40-2.33 kJ),
-    // costed at dives 7-8's mean recorded call.
+    // each from its surface gap (dive 3: 1367 s; share 447+460 s of
+    // 541+555 s), dive 2 (no dive before it read) the mean recorded call.
+    assert_call_from_gap(&j, 3, 1367.0, 0.828);
+    assert_eq!(j["calls_costed"]["per_dive"][0]["source"], "mean_call");
     assert_eq!(
         j["calls_costed"]["dives"],
         serde_json::json!([2, 3, 4, 5, 6, 9]),
@@ -580,4 +595,22 @@ fn sg561_counter_records_and_apogee_pumping_measured() {
             assert!(comms_s > 200.0 && gap.abs() < 50.0, "{} {gap}", dive.id);
         }
     }
+}
+
+/// `j`'s `calls_costed` costs dive `dive` from its surface gap `gap_s`
+/// times the recorded calls' share `share` (both to 0.001).
+fn assert_call_from_gap(j: &serde_json::Value, dive: u64, gap_s: f64, share: f64) {
+    let c = &j["calls_costed"];
+    let k = c["per_dive"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|k| k["dive"] == dive)
+        .unwrap_or_else(|| panic!("dive {dive} not costed: {c}"));
+    assert_eq!(k["source"], "surface_gap", "{k}");
+    let got_share = c["call_share"].as_f64().unwrap();
+    assert!((got_share - share).abs() < 0.001, "{c}");
+    assert!((k["gap_s"].as_f64().unwrap() - gap_s).abs() < 0.5, "{k}");
+    let want = gap_s * got_share;
+    assert!((k["call_s"].as_f64().unwrap() - want).abs() < 0.5, "{k}");
 }

@@ -138,6 +138,7 @@ pub fn read(
         c("GPSE_lat")?,
         c("GPSE_lon")?,
     );
+    let k1t = d.find("GPS1_t");
     let (kvar, kdn, kde, kqc) = (
         c("magnetic_variation")?,
         c("depth_avg_curr_north")?,
@@ -165,6 +166,14 @@ pub fn read(
         };
         let start_fix = fix(k2t, k2la, k2lo)?;
         let end_fix = fix(ket, kela, kelo)?;
+        // GPS1 only bounds the surface period the records miss: a time no
+        // later than GPS2's, else none.
+        let first_fix_time_s = match k1t {
+            Some(k) => d
+                .opt_num(r, k)?
+                .filter(|t| t.is_finite() && *t <= start_fix.time_s),
+            None => None,
+        };
         let var = match opts.magnetic_variation_deg {
             Some(v) => v,
             None => d.num(r, kvar)?,
@@ -247,7 +256,7 @@ pub fn read(
                 energy: None,
                 own_dac: own,
                 own_dac_qc: own_qc,
-                first_fix_time_s: None,
+                first_fix_time_s,
                 comms_time_s: comms,
                 devices: (!devices.is_empty()).then_some(DeviceLog {
                     devices,
