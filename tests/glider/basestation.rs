@@ -157,7 +157,7 @@ fn dac_validate_calibrate_take_a_folder_of_netcdf() {
     assert!(o.status.success(), "{}", stderr(&o));
     // The same dives and numbers as the CSV export (docs/validation.md).
     assert!(
-        stdout(&o).contains("5 dives; MAPE with DAC 33.42 %, without DAC 36.73 %"),
+        stdout(&o).contains("5 dives; MAPE with DAC 30.85 %, without DAC 34.16 %"),
         "{}",
         stdout(&o)
     );

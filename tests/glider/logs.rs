@@ -246,11 +246,12 @@ fn validate_reports_mape_with_and_without_dac() {
     // Figures of docs/validation.md, to a tenth of their size.
     let with = number_after(&out, "MAPE with DAC");
     let without = number_after(&out, "without DAC");
-    // With the calls the records miss costed (issue 20, round 5; 23.53 %
+    // With the calls the records miss costed, each from its own surface
+    // gap (issue 20, round 6; 37.36 % / 120.87 % at the mean call, 23.53 %
     // and 105.57 % `--without calls`): the built-in's sheet pump lines
     // over-cost the shallow dives by about those calls.
-    assert!((with - 37.36).abs() < 2.4, "{out}");
-    assert!((without - 120.87).abs() < 10.0, "{out}");
+    assert!((with - 49.81).abs() < 2.4, "{out}");
+    assert!((without - 133.32).abs() < 10.0, "{out}");
     assert!(without > 2.0 * with);
     assert!(
         out.contains("dive 2: not validated: no measured energy"),
@@ -269,11 +270,11 @@ fn validate_reports_mape_with_and_without_dac() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        (number_after(&out, "MAPE with DAC") - 35.56).abs() < 3.6,
+        (number_after(&out, "MAPE with DAC") - 30.85).abs() < 3.1,
         "{out}"
     );
     assert!(
-        (number_after(&out, "without DAC") - 38.87).abs() < 3.9,
+        (number_after(&out, "without DAC") - 34.16).abs() < 3.4,
         "{out}"
     );
 }
@@ -312,7 +313,7 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        (number_after(&out, "fitted on held-out dives") - 44.18).abs() < 1.0,
+        (number_after(&out, "fitted on held-out dives") - 41.12).abs() < 1.0,
         "{out}"
     );
     assert!(
@@ -320,7 +321,8 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
             .any(|l| l.contains("power.comms_power_w") && l.trim_end().ends_with("upper")),
         "{out}"
     );
-    // `--bound` lifting the records' bands: the fit of before (5.77 %; 4.76 % with the calls costed).
+    // `--bound` lifting the records' bands: the fit of before (5.77 %; 4.76 % with the calls costed
+    // at the mean call, 4.18 % from each one's surface gap).
     let o = calibrate_run(
         &data("seaglider-sg249"),
         &fitted,
@@ -335,7 +337,7 @@ fn calibrate_fits_holds_out_and_writes_a_vehicle_evaluate_accepts() {
     let out = stdout(&o);
     let held = number_after(&out, "fitted on held-out dives");
     let start = number_after(&out, "start vehicle");
-    assert!((held - 4.76).abs() < 1.0, "{out}");
+    assert!((held - 4.18).abs() < 1.0, "{out}");
     assert!(held < start / 3.0, "{out}");
     assert!(out.contains("device records") && out.contains("dive totals"));
     let v: Vehicle = serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
@@ -572,8 +574,10 @@ fn validate_with_the_fitted_vehicle_gives_the_fit_s_in_sample_mape() {
     let in_sample = number_after(&out, "fitted (in sample)");
     // docs/validation.md: 8.75 % on held-out dives, 5.90 % in sample.
     assert!(
-        // 7.87 % with the calls costed (8.75 % `--without calls`).
-        (number_after(&out, "fitted on held-out dives") - 7.87).abs() < 0.9,
+        // 16.02 % with the calls costed from their surface gaps (7.87 % at
+        // the mean call, 8.75 % `--without calls`): the built-in's sheet
+        // pump lines take the calls' energy on the shallow dives.
+        (number_after(&out, "fitted on held-out dives") - 16.02).abs() < 0.9,
         "{out}"
     );
     let o = run(&[
