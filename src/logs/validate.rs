@@ -479,7 +479,7 @@ mod tests {
         // ($GPS1 at 0, $GPS2 at 500): share 0.8. Dive 2's $GPS1 comes
         // 1000 s after dive 1's $GPS (at 10500): 800 s costed. Dive 4 has
         // no dive 3 before it: the mean call, 400 s.
-        let mut d = vec![
+        let mut d = [
             dive(1, 0.0, 500.0, 10_500.0, 400.0),
             dive(2, 11_500.0, 11_700.0, 20_000.0, 0.0),
             dive(4, 40_000.0, 40_200.0, 50_000.0, 0.0),
@@ -512,7 +512,7 @@ mod tests {
             c.warning()
         );
         // The mean-call rule (`--without call-gap`): 400 s on both.
-        let mut d2 = vec![
+        let mut d2 = [
             dive(1, 0.0, 500.0, 10_500.0, 400.0),
             dive(2, 11_500.0, 11_700.0, 20_000.0, 0.0),
         ];

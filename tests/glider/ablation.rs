@@ -341,44 +341,47 @@ fn hold_out(glider: &str, n: &str, without: &[&str]) -> (f64, f64) {
     (j["mape_held_out_pct"].as_f64().unwrap(), control)
 }
 
+/// The calibrated chronological hold-outs of docs/validation.md: glider,
+/// `--train-dives`, `--without`, held-out MAPE %, fitted control W.
+type HoldOut = (&'static str, &'static str, &'static str, f64, f64);
+
+/// SG561 fit on dives 3-6, predicting 7-9: 3.26 % within the bands
+/// (control 0.089 W and the calls' comms power at their bands' foot),
+/// 3.87 % without (control 0.076 W where its records say 0.112 W), 12.78 %
+/// without the calls costed (control 0.134 W, its band's top). SG249 fit
+/// on 11-13, predicting 14-15: 0.50 % and 0.43 %.
+const BANDS: [HoldOut; 5] = [
+    ("SG561", "4", "", 3.26, 0.089),
+    ("SG561", "4", "bands", 3.87, 0.076),
+    ("SG561", "4", "calls", 12.78, 0.134),
+    ("SG249", "3", "", 0.50, 0.074),
+    ("SG249", "3", "bands", 0.43, 0.078),
+];
+
+/// Round 6's rules turned off: the calls from each dive's own surface gap
+/// (`call-gap`) and the fitted pump table continued with the pump's
+/// hydraulic work (`pump-deep`); SG561's 12.32 % of round 5 is both off.
+const ROUND_SIX: [HoldOut; 5] = [
+    ("SG561", "4", "call-gap", 8.82, 0.103),
+    ("SG561", "4", "pump-deep", 6.76, 0.089),
+    ("SG561", "4", "call-gap,pump-deep", 12.32, 0.103),
+    ("SG249", "3", "call-gap", 1.06, 0.074),
+    ("SG249", "3", "pump-deep", 0.50, 0.074),
+];
+
 #[test]
 fn the_bands_turned_off_give_the_unbounded_hold_out() {
-    // SG561 fit on dives 3-6, predicting 7-9: 3.26 % within the bands
-    // (control 0.089 W and the calls' comms power at their bands' foot),
-    // 3.87 % without (control 0.076 W where its records say 0.112 W),
-    // 12.78 % without the calls costed (control 0.134 W, its band's top).
-    // SG249 fit on 11-13, predicting 14-15: 0.50 % and 0.43 %. Each as
-    // (held-out %, fitted control W) to the table's rounding.
-    for (glider, n, without, held, control) in [
-        ("SG561", "4", "", 3.26, 0.089),
-        ("SG561", "4", "bands", 3.87, 0.076),
-        ("SG561", "4", "calls", 12.78, 0.134),
-        ("SG249", "3", "", 0.50, 0.074),
-        ("SG249", "3", "bands", 0.43, 0.078),
-    ] {
-        assert_hold_out(glider, n, without, held, control);
-    }
+    BANDS.iter().for_each(assert_hold_out);
 }
 
 #[test]
 fn round_six_rules_turned_off_alone_and_together() {
-    // The calls from each dive's own surface gap (`call-gap`) and the
-    // fitted pump table continued with the pump's hydraulic work
-    // (`pump-deep`): SG561's 12.32 % before round 6 is both off.
-    for (glider, n, without, held, control) in [
-        ("SG561", "4", "call-gap", 8.82, 0.103),
-        ("SG561", "4", "pump-deep", 6.76, 0.089),
-        ("SG561", "4", "call-gap,pump-deep", 12.32, 0.103),
-        ("SG249", "3", "call-gap", 1.06, 0.074),
-        ("SG249", "3", "pump-deep", 0.50, 0.074),
-    ] {
-        assert_hold_out(glider, n, without, held, control);
-    }
+    ROUND_SIX.iter().for_each(assert_hold_out);
 }
 
-/// [`hold_out`] with `--without without` (none when empty) gives
-/// `held` % and a control power of `control` W, to 0.01 % and 0.001 W.
-fn assert_hold_out(glider: &str, n: &str, without: &str, held: f64, control: f64) {
+/// [`hold_out`] with `--without` the row's (none when empty) gives its
+/// held-out % and control W, to 0.01 % and 0.001 W.
+fn assert_hold_out(&(glider, n, without, held, control): &HoldOut) {
     let w: &[&str] = if without.is_empty() {
         &[]
     } else {
