@@ -166,14 +166,7 @@ pub fn read(
         };
         let start_fix = fix(k2t, k2la, k2lo)?;
         let end_fix = fix(ket, kela, kelo)?;
-        // GPS1 only bounds the surface period the records miss: a time no
-        // later than GPS2's, else none.
-        let first_fix_time_s = match k1t {
-            Some(k) => d
-                .opt_num(r, k)?
-                .filter(|t| t.is_finite() && *t <= start_fix.time_s),
-            None => None,
-        };
+        let first_fix_time_s = first_fix_time(&d, r, k1t, start_fix.time_s)?;
         let var = match opts.magnetic_variation_deg {
             Some(v) => v,
             None => d.num(r, kvar)?,
@@ -268,4 +261,19 @@ pub fn read(
         });
     }
     Ok(assemble(raw))
+}
+
+/// `GPS1_t` of row `r` (column `k`, where the table has one), where it is
+/// a time no later than GPS2's `start_s`, s: it only bounds the surface
+/// period the device records miss, so anything else is none.
+fn first_fix_time(
+    d: &CsvTable,
+    r: &(usize, Vec<String>),
+    k: Option<usize>,
+    start_s: f64,
+) -> Result<Option<f64>, IoError> {
+    Ok(match k {
+        Some(k) => d.opt_num(r, k)?.filter(|t| t.is_finite() && *t <= start_s),
+        None => None,
+    })
 }
