@@ -187,8 +187,7 @@ impl PlanMap<'_> {
                 chart.draw_series(std::iter::once(Circle::new(c(q), 3, BLACK.filled())))?;
                 continue;
             }
-            chart.draw_series(std::iter::once(Circle::new(c(q), 6, WHITE.filled())))?;
-            chart.draw_series(std::iter::once(Circle::new(c(q), 6, BLACK.stroke_width(2))))?;
+            super::overlay::disc(chart, c(q), 6, WHITE.filled(), BLACK.stroke_width(2))?;
             let label = waypoint_label(self.names, i);
             let (tw, th) = chart
                 .plotting_area()

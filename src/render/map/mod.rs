@@ -161,6 +161,16 @@ impl Projection {
         }
     }
 
+    /// Chart units ([`Projection::chart`]) of a position.
+    fn at(&self, p: &Position) -> (f64, f64) {
+        self.chart(self.km(p))
+    }
+
+    /// Chart units of each position of a ring or track, in order.
+    fn path(&self, ps: &[Position]) -> Vec<(f64, f64)> {
+        ps.iter().map(|p| self.at(p)).collect()
+    }
+
     /// The frame coordinates (lat, lon) or (x_m, y_m) of a map point; the
     /// longitude unwrapped about the centre (may leave [-180, 360]).
     fn frame(&self, x_km: f64, y_km: f64) -> (f64, f64) {

@@ -3,8 +3,9 @@
 //! and water too shallow to dive sampled from the ocean, the waypoints'
 //! arrival circles and the legs' numbers.
 
-use plotters::element::DashedPathElement;
+use plotters::element::{DashedPathElement, Drawable, PointCollection};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::draw::{Chart2d, DrawResult, LAND};
 use super::{PlanMap, Projection};
@@ -194,22 +195,19 @@ impl PlanMap<'_> {
         chart: &mut Chart2d<'_, DB>,
     ) -> DrawResult<DB> {
         let proj = self.layout.proj;
-        let pts = |r: &[Position]| -> Vec<(f64, f64)> {
-            r.iter().map(|p| proj.chart(proj.km(p))).collect()
-        };
         for z in &self.overlays.zones {
             for poly in &z.polygons {
                 if let Some(outer) = poly.first() {
-                    chart.draw_series(std::iter::once(Polygon::new(
-                        pts(outer),
-                        ZONE.mix(0.18).filled(),
-                    )))?;
+                    one(
+                        chart,
+                        Polygon::new(proj.path(outer), ZONE.mix(0.18).filled()),
+                    )?;
                 }
                 for ring in poly {
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        pts(ring),
-                        ZONE.stroke_width(2),
-                    )))?;
+                    one(
+                        chart,
+                        PathElement::new(proj.path(ring), ZONE.stroke_width(2)),
+                    )?;
                 }
             }
         }
@@ -223,46 +221,41 @@ impl PlanMap<'_> {
         chart: &mut Chart2d<'_, DB>,
     ) -> DrawResult<DB> {
         let proj = self.layout.proj;
-        let pts = |r: &[Position]| -> Vec<(f64, f64)> {
-            r.iter().map(|p| proj.chart(proj.km(p))).collect()
-        };
         let n = self.isochrones.len();
         // Outermost first, so the inner fills show over the outer ones.
         for (k, iso) in self.isochrones.iter().enumerate().rev() {
             let colour = isochrone_colour(k, n);
-            for poly in &iso.polygons {
-                if let Some(outer) = poly.first() {
-                    chart.draw_series(std::iter::once(Polygon::new(
-                        pts(outer),
-                        colour.mix(0.10).filled(),
-                    )))?;
-                }
+            for outer in iso.polygons.iter().filter_map(|poly| poly.first()) {
+                one(
+                    chart,
+                    Polygon::new(proj.path(outer), colour.mix(0.10).filled()),
+                )?;
             }
         }
         for (k, iso) in self.isochrones.iter().enumerate() {
             let colour = isochrone_colour(k, n);
             for ring in iso.polygons.iter().flatten() {
-                chart.draw_series(std::iter::once(PathElement::new(
-                    pts(ring),
-                    colour.stroke_width(3),
-                )))?;
+                one(
+                    chart,
+                    PathElement::new(proj.path(ring), colour.stroke_width(3)),
+                )?;
             }
         }
         for (p, label) in &self.marks {
-            let c = proj.chart(proj.km(p));
-            chart.draw_series(std::iter::once(Circle::new(c, 7, WHITE.filled())))?;
-            chart.draw_series(std::iter::once(Circle::new(c, 7, BLACK.stroke_width(2))))?;
-            chart.draw_series(std::iter::once(Circle::new(c, 3, BLACK.filled())))?;
-            chart.draw_series(std::iter::once(Text::new(
-                label.clone(),
-                (c.0, c.1),
-                ("sans-serif", 15).into_font().color(&BLACK).pos(
-                    plotters::style::text_anchor::Pos::new(
-                        plotters::style::text_anchor::HPos::Left,
-                        plotters::style::text_anchor::VPos::Bottom,
-                    ),
+            let c = proj.at(p);
+            disc(chart, c, 7, WHITE.filled(), BLACK.stroke_width(2))?;
+            one(chart, Circle::new(c, 3, BLACK.filled()))?;
+            one(
+                chart,
+                Text::new(
+                    label.clone(),
+                    c,
+                    ("sans-serif", 15)
+                        .into_font()
+                        .color(&BLACK)
+                        .pos(Pos::new(HPos::Left, VPos::Bottom)),
                 ),
-            )))?;
+            )?;
         }
         Ok(())
     }
@@ -276,20 +269,17 @@ impl PlanMap<'_> {
         let proj = self.layout.proj;
         // Solid ones first: the dashes stay on top.
         for t in self.overlays.tracks.iter().filter(|t| !t.dashed) {
-            let pts: Vec<(f64, f64)> = t.points.iter().map(|p| proj.chart(proj.km(p))).collect();
-            chart.draw_series(std::iter::once(PathElement::new(
-                pts,
-                COMPARED.stroke_width(2),
-            )))?;
+            one(
+                chart,
+                PathElement::new(proj.path(&t.points), COMPARED.stroke_width(2)),
+            )?;
         }
         for t in self.overlays.tracks.iter().filter(|t| t.dashed) {
-            let pts: Vec<(f64, f64)> = t.points.iter().map(|p| proj.chart(proj.km(p))).collect();
-            chart.draw_series(std::iter::once(DashedPathElement::new(
-                pts,
-                7,
-                5,
-                STRAIGHT.stroke_width(2),
-            )))?;
+            let pts = proj.path(&t.points);
+            one(
+                chart,
+                DashedPathElement::new(pts, 7, 5, STRAIGHT.stroke_width(2)),
+            )?;
         }
         Ok(())
     }
@@ -308,17 +298,14 @@ impl PlanMap<'_> {
                 continue;
             };
             let px = (r / 1e3 / km_per_px).clamp(4.0, 4000.0).round() as u32;
-            let c = proj.chart(proj.km(p));
-            chart.draw_series(std::iter::once(Circle::new(
-                c,
+            let edge = RGBColor(30, 30, 30);
+            disc(
+                chart,
+                proj.at(p),
                 px,
-                RGBColor(30, 30, 30).mix(0.08).filled(),
-            )))?;
-            chart.draw_series(std::iter::once(Circle::new(
-                c,
-                px,
-                RGBColor(30, 30, 30).stroke_width(1),
-            )))?;
+                edge.mix(0.08).filled(),
+                edge.stroke_width(1),
+            )?;
         }
         Ok(())
     }
@@ -355,17 +342,34 @@ impl PlanMap<'_> {
             let c = proj.chart(m);
             let label = format!("{}", k + 1);
             let r = if label.len() > 1 { 9 } else { 7 };
-            chart.draw_series(std::iter::once(Circle::new(c, r, WHITE.filled())))?;
-            chart.draw_series(std::iter::once(Circle::new(c, r, BLACK.stroke_width(1))))?;
-            chart.draw_series(std::iter::once(Text::new(
-                label,
-                c,
-                font.clone().pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Center,
-                    plotters::style::text_anchor::VPos::Center,
-                )),
-            )))?;
+            disc(chart, c, r, WHITE.filled(), BLACK.stroke_width(1))?;
+            let style = font.clone().pos(Pos::new(HPos::Center, VPos::Center));
+            one(chart, Text::new(label, c, style))?;
         }
         Ok(())
     }
+}
+
+/// Draws the one element `e` on `chart`.
+pub(super) fn one<DB, E>(chart: &mut Chart2d<'_, DB>, e: E) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    for<'b> &'b E: PointCollection<'b, (f64, f64)>,
+    E: Drawable<DB>,
+{
+    chart.draw_series(std::iter::once(e))?;
+    Ok(())
+}
+
+/// A disc of `r` px at `c` (chart units): filled with `fill`, then
+/// outlined with `ring` on top.
+pub(super) fn disc<DB: DrawingBackend>(
+    chart: &mut Chart2d<'_, DB>,
+    c: (f64, f64),
+    r: u32,
+    fill: ShapeStyle,
+    ring: ShapeStyle,
+) -> DrawResult<DB> {
+    one(chart, Circle::new(c, r, fill))?;
+    one(chart, Circle::new(c, r, ring))
 }
