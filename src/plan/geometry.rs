@@ -37,17 +37,8 @@ impl Position {
 /// Length of the leg from `a` to `b`, m, and its initial bearing, rad
 /// clockwise from north in [0, 2 pi). Both positions must share a frame.
 pub fn length_and_bearing(a: &Position, b: &Position) -> (f64, f64) {
-    match (*a, *b) {
-        (
-            Position::LatLon {
-                lat_deg: la1,
-                lon_deg: lo1,
-            },
-            Position::LatLon {
-                lat_deg: la2,
-                lon_deg: lo2,
-            },
-        ) => {
+    match shared_frame(a, b) {
+        SharedFrame::LatLon((la1, lo1), (la2, lo2)) => {
             let (p1, p2) = (la1.to_radians(), la2.to_radians());
             let dp = p2 - p1;
             let dl = (lo2 - lo1).to_radians();
@@ -57,11 +48,11 @@ pub fn length_and_bearing(a: &Position, b: &Position) -> (f64, f64) {
             let x = p1.cos() * p2.sin() - p1.sin() * p2.cos() * dl.cos();
             (len, y.atan2(x).rem_euclid(std::f64::consts::TAU))
         }
-        (Position::Local { x_m: x1, y_m: y1 }, Position::Local { x_m: x2, y_m: y2 }) => {
+        SharedFrame::Local((x1, y1), (x2, y2)) => {
             let (dn, de) = (x2 - x1, y2 - y1);
             (dn.hypot(de), de.atan2(dn).rem_euclid(std::f64::consts::TAU))
         }
-        _ => (f64::NAN, f64::NAN),
+        SharedFrame::Mixed => (f64::NAN, f64::NAN),
     }
 }
 
@@ -85,17 +76,8 @@ pub fn local_to_latlon(origin: (f64, f64), x_m: f64, y_m: f64) -> (f64, f64) {
 /// The point a fraction `f` of the way from `a` to `b`: along the great
 /// circle for lat/lon, a straight line for x/y.
 pub fn interpolate(a: &Position, b: &Position, f: f64) -> Position {
-    match (*a, *b) {
-        (
-            Position::LatLon {
-                lat_deg: la1,
-                lon_deg: lo1,
-            },
-            Position::LatLon {
-                lat_deg: la2,
-                lon_deg: lo2,
-            },
-        ) => {
+    match shared_frame(a, b) {
+        SharedFrame::LatLon((la1, lo1), (la2, lo2)) => {
             let to_v = |la: f64, lo: f64| {
                 let (la, lo) = (la.to_radians(), lo.to_radians());
                 [la.cos() * lo.cos(), la.cos() * lo.sin(), la.sin()]
@@ -118,13 +100,31 @@ pub fn interpolate(a: &Position, b: &Position, f: f64) -> Position {
                 lon_deg: p[1].atan2(p[0]).to_degrees(),
             }
         }
-        (Position::Local { x_m: x1, y_m: y1 }, Position::Local { x_m: x2, y_m: y2 }) => {
-            Position::Local {
-                x_m: x1 + f * (x2 - x1),
-                y_m: y1 + f * (y2 - y1),
-            }
+        SharedFrame::Local((x1, y1), (x2, y2)) => Position::Local {
+            x_m: x1 + f * (x2 - x1),
+            y_m: y1 + f * (y2 - y1),
+        },
+        SharedFrame::Mixed => *a,
+    }
+}
+
+/// Two positions' coordinates ([`Position::coords`]) by the frame they
+/// share: degrees (lat, lon) or metres (x, y).
+enum SharedFrame {
+    LatLon((f64, f64), (f64, f64)),
+    Local((f64, f64), (f64, f64)),
+    Mixed,
+}
+
+fn shared_frame(a: &Position, b: &Position) -> SharedFrame {
+    match (a, b) {
+        (Position::LatLon { .. }, Position::LatLon { .. }) => {
+            SharedFrame::LatLon(a.coords(), b.coords())
         }
-        _ => *a,
+        (Position::Local { .. }, Position::Local { .. }) => {
+            SharedFrame::Local(a.coords(), b.coords())
+        }
+        _ => SharedFrame::Mixed,
     }
 }
 
