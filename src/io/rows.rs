@@ -182,6 +182,34 @@ impl<'a> Line<'a> {
         self.put(if b { b"true" } else { b"false" });
     }
 
+    /// `key` (the separator, quoted name and colon) then [`Line::json_num`].
+    #[inline(always)]
+    fn key_num(&mut self, key: &[u8], v: f64) {
+        self.put(key);
+        self.json_num(v);
+    }
+
+    /// `key` then [`Line::json_bool`].
+    #[inline(always)]
+    fn key_bool(&mut self, key: &[u8], b: bool) {
+        self.put(key);
+        self.json_bool(b);
+    }
+
+    /// `key` then [`Line::json_str`].
+    #[inline(always)]
+    fn key_str(&mut self, key: &[u8], s: &str) {
+        self.put(key);
+        self.json_str(s);
+    }
+
+    /// `key` then [`Line::json_opt`].
+    #[inline(always)]
+    fn key_opt(&mut self, key: &[u8], v: Option<f64>) {
+        self.put(key);
+        self.json_opt(v);
+    }
+
     fn flush(&mut self) {
         self.out.extend_from_slice(&self.buf[..self.len]);
         self.len = 0;
@@ -335,24 +363,15 @@ pub fn write_sweep_row(format: RowFormat, row: &SweepRow, out: &mut Vec<u8>) {
 }
 
 fn phase_json(l: &mut Line, p: &PhaseReport, violations: &Violations) {
-    l.put(b"{\"speed_mps\":");
-    l.json_num(p.speed_mps);
-    l.put(b",\"gamma_deg\":");
-    l.json_num(p.gamma_deg);
-    l.put(b",\"alpha_deg\":");
-    l.json_opt(p.alpha_deg);
-    l.put(b",\"pitch_deg\":");
-    l.json_opt(p.pitch_deg);
-    l.put(b",\"ballast_kg\":");
-    l.json_opt(p.ballast_kg);
-    l.put(b",\"oil_ml\":");
-    l.json_opt(p.oil_ml);
-    l.put(b",\"r_p1_m\":");
-    l.json_opt(p.r_p1_m);
-    l.put(b",\"vertical_speed_mps\":");
-    l.json_num(p.vertical_speed_mps);
-    l.put(b",\"feasible\":");
-    l.json_bool(p.feasible);
+    l.key_num(b"{\"speed_mps\":", p.speed_mps);
+    l.key_num(b",\"gamma_deg\":", p.gamma_deg);
+    l.key_opt(b",\"alpha_deg\":", p.alpha_deg);
+    l.key_opt(b",\"pitch_deg\":", p.pitch_deg);
+    l.key_opt(b",\"ballast_kg\":", p.ballast_kg);
+    l.key_opt(b",\"oil_ml\":", p.oil_ml);
+    l.key_opt(b",\"r_p1_m\":", p.r_p1_m);
+    l.key_num(b",\"vertical_speed_mps\":", p.vertical_speed_mps);
+    l.key_bool(b",\"feasible\":", p.feasible);
     l.put(b",\"violations\":[");
     // As `ViolationReport` writes them, with the message formatted straight
     // into the line: building its `String` costs an allocation per
@@ -361,14 +380,10 @@ fn phase_json(l: &mut Line, p: &PhaseReport, violations: &Violations) {
         if i > 0 {
             l.byte(b',');
         }
-        l.put(b"{\"limit\":");
-        l.json_str(v.limit.name());
-        l.put(b",\"value\":");
-        l.json_num(v.value);
-        l.put(b",\"bound\":");
-        l.json_num(v.bound);
-        l.put(b",\"unit\":");
-        l.json_str(v.limit.unit());
+        l.key_str(b"{\"limit\":", v.limit.name());
+        l.key_num(b",\"value\":", v.value);
+        l.key_num(b",\"bound\":", v.bound);
+        l.key_str(b",\"unit\":", v.limit.unit());
         l.put(b",\"message\":\"");
         // Writing into the line cannot fail.
         let _ = write!(JsonEscaped(l), "{v}");
@@ -382,38 +397,25 @@ fn phase_json(l: &mut Line, p: &PhaseReport, violations: &Violations) {
 /// because serde's generic path costs a third of a batch run; a test holds
 /// it to `serde_json::to_vec` byte for byte.
 fn report_fields_json(l: &mut Line, r: &CycleReport, result: &CycleResult) {
-    l.put(b"\"feasible\":");
-    l.json_bool(r.feasible);
-    l.put(b",\"depth_m\":");
-    l.json_num(r.depth_m);
+    l.key_bool(b"\"feasible\":", r.feasible);
+    l.key_num(b",\"depth_m\":", r.depth_m);
     l.put(b",\"descent\":");
     phase_json(l, &r.descent, &result.descent.violations);
     l.put(b",\"ascent\":");
     phase_json(l, &r.ascent, &result.ascent.violations);
-    l.put(b",\"oil_volume_m3\":");
-    l.json_opt(r.oil_volume_m3);
+    l.key_opt(b",\"oil_volume_m3\":", r.oil_volume_m3);
     let t = &r.time_s;
-    l.put(b",\"time_s\":{\"descent\":");
-    l.json_opt(t.descent);
-    l.put(b",\"ascent\":");
-    l.json_opt(t.ascent);
-    l.put(b",\"navigation\":");
-    l.json_opt(t.navigation);
-    l.put(b",\"cycle\":");
-    l.json_opt(t.cycle);
+    l.key_opt(b",\"time_s\":{\"descent\":", t.descent);
+    l.key_opt(b",\"ascent\":", t.ascent);
+    l.key_opt(b",\"navigation\":", t.navigation);
+    l.key_opt(b",\"cycle\":", t.cycle);
     let e = &r.energy_j;
-    l.put(b"},\"energy_j\":{\"buoyancy\":");
-    l.json_opt(e.buoyancy);
-    l.put(b",\"pitch\":");
-    l.json_opt(e.pitch);
-    l.put(b",\"control\":");
-    l.json_opt(e.control);
-    l.put(b",\"sensors\":");
-    l.json_opt(e.sensors);
-    l.put(b",\"comms\":");
-    l.json_opt(e.comms);
-    l.put(b",\"total\":");
-    l.json_opt(e.total);
+    l.key_opt(b"},\"energy_j\":{\"buoyancy\":", e.buoyancy);
+    l.key_opt(b",\"pitch\":", e.pitch);
+    l.key_opt(b",\"control\":", e.control);
+    l.key_opt(b",\"sensors\":", e.sensors);
+    l.key_opt(b",\"comms\":", e.comms);
+    l.key_opt(b",\"total\":", e.total);
     l.put(b"}}");
 }
 
