@@ -10,6 +10,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
 
+use glider::sweep::BatchCase;
+
 use crate::errors::value_error;
 
 /// Points per block of work.
@@ -288,6 +290,52 @@ pub struct Broadcast<'a> {
     pub shape: Vec<usize>,
     pub n: usize,
     pub cols: Vec<Option<Col<'a>>>,
+}
+
+/// The eight cycle arguments' names, in the order [`with_cycle_args`]
+/// lists them and [`Broadcast::cycle_case`] reads them back.
+pub const CYCLE_ARGS: [&str; 8] = [
+    "speed_mps",
+    "gamma_deg",
+    "depth_m",
+    "speed_ascent_mps",
+    "gamma_ascent_deg",
+    "current_down_mps",
+    "t_add_s",
+    "t_com_s",
+];
+
+/// `lead`, then the eight cycle arguments `cycle` named by [`CYCLE_ARGS`]
+/// (values in that order): the list [`Converted::new`] takes.
+pub fn with_cycle_args<'a, 'py>(
+    lead: &[(&'static str, Option<&'a Bound<'py, PyAny>>)],
+    cycle: [Option<&'a Bound<'py, PyAny>>; 8],
+) -> Vec<(&'static str, Option<&'a Bound<'py, PyAny>>)> {
+    lead.iter()
+        .copied()
+        .chain(CYCLE_ARGS.into_iter().zip(cycle))
+        .collect()
+}
+
+impl Broadcast<'_> {
+    /// The cycle at point `i` from the eight [`CYCLE_ARGS`] columns that
+    /// start at column `first`: an absent current or time is 0, an absent
+    /// ascent speed or angle `None` (the case then flies the descent's).
+    pub fn cycle_case(&self, first: usize, i: usize) -> BatchCase<'static> {
+        let c = &self.cols[first..first + CYCLE_ARGS.len()];
+        let or_zero = |k: usize| c[k].as_ref().map_or(0.0, |c| c.at(i));
+        let given = |k: usize| c[k].as_ref().map(|c| c.at(i));
+        BatchCase::new(
+            or_zero(0),
+            or_zero(1),
+            or_zero(2),
+            given(3),
+            given(4),
+            or_zero(5),
+            or_zero(6),
+            or_zero(7),
+        )
+    }
 }
 
 /// The `ValueError` of a failing point: `what: at index (i, j): message`.

@@ -4,13 +4,13 @@ use glider::app::columns::{
     CYCLE_FLAGS, CYCLE_NUMBERS, cycle_flags, cycle_numbers, lanes_flag_column, lanes_number_column,
 };
 use glider::model::{AnyCycleModel, Column, CycleColumns, CycleModel, Limit};
-use glider::sweep::{AxisKind, BatchCase};
+use glider::sweep::AxisKind;
 use numpy::ndarray::IxDyn;
 use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{Col, Converted, fill_into, point_error, put, returned};
+use crate::arrays::{Col, Converted, fill_into, point_error, put, returned, with_cycle_args};
 use crate::errors::{detached, value_error};
 use crate::vehicle::{Vehicle, model_kind};
 
@@ -74,19 +74,17 @@ pub fn evaluate<'py>(
     let names = output_names();
     let chosen = select(&names, fields.as_deref())?;
     let m = vehicle.model(kind)?;
-    let converted = Converted::new(
-        py,
-        &[
-            ("speed_mps", Some(speed_mps)),
-            ("gamma_deg", Some(gamma_deg)),
-            ("depth_m", Some(depth_m)),
-            ("speed_ascent_mps", speed_ascent_mps),
-            ("gamma_ascent_deg", gamma_ascent_deg),
-            ("current_down_mps", current_down_mps),
-            ("t_add_s", t_add_s),
-            ("t_com_s", t_com_s),
-        ],
-    )?;
+    let cycle = [
+        Some(speed_mps),
+        Some(gamma_deg),
+        Some(depth_m),
+        speed_ascent_mps,
+        gamma_ascent_deg,
+        current_down_mps,
+        t_add_s,
+        t_com_s,
+    ];
+    let converted = Converted::new(py, &with_cycle_args(&[], cycle))?;
     let b = converted.broadcast()?;
     let zero = Col::Const(0.0);
     let c = &b.cols;
@@ -99,18 +97,7 @@ pub fn evaluate<'py>(
         .filter(|&&j| j >= nn)
         .map(|j| j - nn)
         .collect();
-    let case = |i: usize| {
-        BatchCase::new(
-            get(0).at(i),
-            get(1).at(i),
-            get(2).at(i),
-            c[3].as_ref().map(|c| c.at(i)),
-            c[4].as_ref().map(|c| c.at(i)),
-            get(5).at(i),
-            get(6).at(i),
-            get(7).at(i),
-        )
-    };
+    let case = |i: usize| b.cycle_case(0, i);
     // The outputs are NumPy's own arrays, filled in place (no copy per
     // column, and NumPy's allocator for 250 MB of a million points).
     let dims = IxDyn(&b.shape);

@@ -10,12 +10,14 @@ use glider::model::{CycleConditions, CycleModel, Margins, MarginsKept};
 use glider::plan::{
     Leg, LegProblem, SearchBounds, SearchSettings, fly_leg, optimize_leg as search,
 };
-use glider::sweep::{AxisKind, BatchCase};
+use glider::sweep::AxisKind;
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{Col, Converted, fill, point_error, put, real_array, to_numpy};
+use crate::arrays::{
+    Col, Converted, fill, point_error, put, real_array, to_numpy, with_cycle_args,
+};
 use crate::errors::{detached, value_error};
 use crate::json;
 use crate::vehicle::{Vehicle, model_kind};
@@ -196,22 +198,22 @@ pub fn leg_cost<'py>(
         None => None,
     };
     let uniform = shared.is_none();
-    let converted = Converted::new(
-        py,
-        &[
-            ("length_m", Some(length_m)),
-            ("current_along_mps", uniform.then_some(current_along_mps)),
-            ("current_across_mps", uniform.then_some(current_across_mps)),
-            ("speed_mps", Some(speed_mps)),
-            ("gamma_deg", Some(gamma_deg)),
-            ("depth_m", Some(depth_m)),
-            ("speed_ascent_mps", speed_ascent_mps),
-            ("gamma_ascent_deg", gamma_ascent_deg),
-            ("current_down_mps", current_down_mps),
-            ("t_add_s", t_add_s),
-            ("t_com_s", t_com_s),
-        ],
-    )?;
+    let lead = [
+        ("length_m", Some(length_m)),
+        ("current_along_mps", uniform.then_some(current_along_mps)),
+        ("current_across_mps", uniform.then_some(current_across_mps)),
+    ];
+    let cycle = [
+        Some(speed_mps),
+        Some(gamma_deg),
+        Some(depth_m),
+        speed_ascent_mps,
+        gamma_ascent_deg,
+        current_down_mps,
+        t_add_s,
+        t_com_s,
+    ];
+    let converted = Converted::new(py, &with_cycle_args(&lead, cycle))?;
     let b = converted.broadcast()?;
     let zero = Col::Const(0.0);
     let c = &b.cols;
@@ -236,16 +238,7 @@ pub fn leg_cost<'py>(
             };
             let leg = Leg::straight(get(0).at(i), current, f64::INFINITY)
                 .map_err(|e| format!("field `{}`: {}", e.path(), e.message()))?;
-            let case = BatchCase::new(
-                get(3).at(i),
-                get(4).at(i),
-                get(5).at(i),
-                c[6].as_ref().map(|c| c.at(i)),
-                c[7].as_ref().map(|c| c.at(i)),
-                get(8).at(i),
-                get(9).at(i),
-                get(10).at(i),
-            );
+            let case = b.cycle_case(3, i);
             let (s, cond) = case.setting_for(m)?;
             match fly_leg(m, &leg, &s, &cond) {
                 Ok(f) => {
