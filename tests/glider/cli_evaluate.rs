@@ -92,18 +92,22 @@ fn broken_vehicle_file_names_field_file_and_line() {
         .replace("\"moving_mass_kg\": 18.9", "\"moving_mass_kg\": -18.9");
     let p = dir.path().join("bad.json");
     std::fs::write(&p, &text).unwrap();
+    let evaluate = || {
+        let v = p.to_str().unwrap();
+        run(&[
+            "evaluate",
+            "--speed",
+            "0.4",
+            "--gamma",
+            "30",
+            "--depth",
+            "100",
+            "--vehicle",
+            v,
+        ])
+    };
     let line = text.lines().position(|l| l.contains("-18.9")).unwrap() + 1;
-    let o = run(&[
-        "evaluate",
-        "--speed",
-        "0.4",
-        "--gamma",
-        "30",
-        "--depth",
-        "100",
-        "--vehicle",
-        p.to_str().unwrap(),
-    ]);
+    let o = evaluate();
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(err.contains("mass.moving_mass_kg"), "{err}");
@@ -112,17 +116,7 @@ fn broken_vehicle_file_names_field_file_and_line() {
     let text = glider_plan::model::vehicle::PETREL_II_JSON
         .replace("\"ballast_max_kg\"", "\"ballast_maximum_kg\"");
     std::fs::write(&p, &text).unwrap();
-    let o = run(&[
-        "evaluate",
-        "--speed",
-        "0.4",
-        "--gamma",
-        "30",
-        "--depth",
-        "100",
-        "--vehicle",
-        p.to_str().unwrap(),
-    ]);
+    let o = evaluate();
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(

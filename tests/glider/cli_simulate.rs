@@ -124,14 +124,15 @@ fn evaluate_takes_the_depth_resolved_model() {
     assert!(td < 0.9 * tp, "{td} vs {tp}");
     assert_eq!(p["energy_j"]["buoyancy"], d["energy_j"]["buoyancy"]);
     let o = run(&[&args[..], &["--model", "exact"]].concat());
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--model"));
+    exit_2_saying(&o, "--model");
 }
 
 #[test]
 fn simulate_flies_in_a_missions_current() {
-    let sim = |mission: &str, leg: &str| {
-        let o = run(&[
+    // Leg `leg` of `mission` at 0.35 m/s, 25 deg, 500 m, with `more` flags.
+    let fly = |mission: &str, leg: &str, more: &[&str]| {
+        let path = repo().join("missions").join(mission).display().to_string();
+        let args = [
             "simulate",
             "--speed",
             "0.35",
@@ -140,11 +141,14 @@ fn simulate_flies_in_a_missions_current() {
             "--depth",
             "500",
             "--mission",
-            &repo().join("missions").join(mission).display().to_string(),
+            &path,
             "--leg",
             leg,
-            "--json",
-        ]);
+        ];
+        run(&[&args[..], more].concat())
+    };
+    let sim = |mission: &str, leg: &str| {
+        let o = fly(mission, leg, &["--json"]);
         assert!(o.status.success(), "{}", stderr(&o));
         serde_json::from_str::<serde_json::Value>(&stdout(&o)).unwrap()
     };
@@ -173,43 +177,11 @@ fn simulate_flies_in_a_missions_current() {
         .as_f64()
         .unwrap();
     assert!(east > 0.0 && east.is_finite());
-    let o = run(&[
-        "simulate",
-        "--speed",
-        "0.35",
-        "--gamma",
-        "25",
-        "--depth",
-        "500",
-        "--mission",
-        &repo()
-            .join("missions/scs-transect.json")
-            .display()
-            .to_string(),
-        "--leg",
-        "7",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--leg"));
+    let o = fly("scs-transect.json", "7", &[]);
+    exit_2_saying(&o, "--leg");
     // Legs are numbered from 1 everywhere: there is no leg 0.
-    let o = run(&[
-        "simulate",
-        "--speed",
-        "0.35",
-        "--gamma",
-        "25",
-        "--depth",
-        "500",
-        "--mission",
-        &repo()
-            .join("missions/scs-transect.json")
-            .display()
-            .to_string(),
-        "--leg",
-        "0",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("legs 1 to 5"), "{}", stderr(&o));
+    let o = fly("scs-transect.json", "0", &[]);
+    exit_2_saying(&o, "legs 1 to 5");
 }
 
 #[test]

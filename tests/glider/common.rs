@@ -1,7 +1,7 @@
 //! Helpers shared by the test modules.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// Path of the built `glider-plan` binary.
@@ -60,4 +60,33 @@ pub fn number_after(text: &str, label: &str) -> f64 {
         .trim_end_matches(['%', ','])
         .parse()
         .unwrap()
+}
+
+/// Asserts that the run `o` was refused with exit 2 and `needle` in its
+/// message; returns the message.
+pub fn exit_2_saying(o: &Output, needle: &str) -> String {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(needle), "expected `{needle}` in: {err}");
+    err
+}
+
+/// Runs `cmd mission --members k/n -o share -q` (`cmd` optimize or
+/// route; `k_of_n` is (k, n)): one share of an ensemble's members,
+/// checked to exit 0 without a panic.
+pub fn make_share(cmd: &str, mission: &Path, k_of_n: (usize, usize), share: &Path) {
+    let spec = format!("{}/{}", k_of_n.0, k_of_n.1);
+    let args = [
+        cmd,
+        mission.to_str().unwrap(),
+        "--members",
+        &spec,
+        "-o",
+        share.to_str().unwrap(),
+        "-q",
+    ];
+    let o = run(&args);
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
 }

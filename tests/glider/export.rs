@@ -240,8 +240,7 @@ fn export_cli_writes_the_files_and_refuses_what_it_cannot_carry() {
                 "-o",
                 dir.to_str().unwrap(),
             ]);
-            assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-            assert!(stderr(&o).contains(want), "{}", stderr(&o));
+            exit_2_saying(&o, want);
             assert!(stderr(&o).contains("bad.json:"), "{}", stderr(&o));
             assert!(!dir.exists());
         }

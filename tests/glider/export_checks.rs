@@ -149,8 +149,7 @@ fn a_plan_of_another_glider_needs_a_vehicle_of_the_formats() {
         assert!(stderr(&o).contains("--vehicle"), "{}", stderr(&o));
         // A vehicle of the wrong glider does not make it one.
         let o = export(tmp.path(), &petrel, format, &["--vehicle", "petrel-ii"]);
-        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-        assert!(stderr(&o).contains("--vehicle petrel-ii"), "{}", stderr(&o));
+        exit_2_saying(&o, "--vehicle petrel-ii");
         assert!(stderr(&o).contains("Petrel vehicle"), "{}", stderr(&o));
         assert!(!tmp.path().join("out").exists());
     }

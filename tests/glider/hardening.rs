@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use super::common::{bin, repo, run, shared_data, stderr, stdout};
+use super::common::{bin, exit_2_saying, repo, run, shared_data, stderr, stdout};
 
 const BASE: &str = r#"{
   "name": "hardening",
@@ -19,6 +19,22 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// `evaluate` at 0.4 m/s, 25 deg, 200 m with the vehicle file `v`.
+fn evaluate_with(v: &Path) -> std::process::Output {
+    let v = v.to_str().unwrap();
+    run(&[
+        "evaluate",
+        "--speed",
+        "0.4",
+        "--gamma",
+        "25",
+        "--depth",
+        "200",
+        "--vehicle",
+        v,
+    ])
 }
 
 /// Every file of `dir` with its bytes, to show a run changed nothing.
@@ -164,8 +180,7 @@ fn mission_and_grid_currents_are_capped_like_the_flags() {
             "--leg",
             "1",
         ]);
-        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-        assert!(stderr(&o).contains(field), "{}", stderr(&o));
+        exit_2_saying(&o, field);
     }
     let dir = tempfile::tempdir().unwrap();
     write(
@@ -221,12 +236,7 @@ fn json_inputs_are_read_with_a_size_cap() {
     );
     let m = write(dir.path(), "m.json", &text);
     let o = run(&["optimize", m.to_str().unwrap(), "--quiet"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("/dev/zero: cannot read: larger than"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "/dev/zero: cannot read: larger than");
 }
 
 #[test]
@@ -409,23 +419,8 @@ fn every_vehicle_number_has_a_physical_range_the_loader_enforces() {
         "v.json",
         &petrel_with("power.comms_power_w", serde_json::json!(1e308)),
     );
-    let o = run(&[
-        "evaluate",
-        "--speed",
-        "0.4",
-        "--gamma",
-        "25",
-        "--depth",
-        "200",
-        "--vehicle",
-        v.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("field `power.comms_power_w`"),
-        "{}",
-        stderr(&o)
-    );
+    let o = evaluate_with(&v);
+    exit_2_saying(&o, "field `power.comms_power_w`");
 }
 
 #[test]
@@ -523,17 +518,7 @@ fn a_byte_order_mark_is_accepted() {
         "v.json",
         &format!("\u{feff}{}", glider_plan::model::vehicle::PETREL_II_JSON),
     );
-    let o = run(&[
-        "evaluate",
-        "--speed",
-        "0.4",
-        "--gamma",
-        "25",
-        "--depth",
-        "200",
-        "--vehicle",
-        v.to_str().unwrap(),
-    ]);
+    let o = evaluate_with(&v);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let m = write(dir.path(), "m.json", &format!("\u{feff}{BASE}"));
     let o = run(&["optimize", m.to_str().unwrap(), "--quiet"]);

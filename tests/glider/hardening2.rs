@@ -9,32 +9,14 @@ use std::time::{Duration, Instant};
 use netcdf3::{DataSet, FileWriter, Version};
 use serde_json::json;
 
-use crate::common::{repo, run, stderr};
-use crate::netcdf::{Nc3, axis, mission_json, write_mission};
+use crate::common::{exit_2_saying, repo, run, stderr};
+use crate::netcdf::{Nc3, axis, mission_json, refused_by, write_mission};
 
 /// A still, two-level field on `lat` x `lon`.
 fn field(lat: Vec<f64>, lon: Vec<f64>) -> Nc3 {
     Nc3::from_fn(lat, lon, Some(vec![0.0, 500.0]), None, |_, _, _, _| {
         (0.1, 0.0)
     })
-}
-
-/// Runs `cmd` (optimize, route, currents) on `mission` and checks exit 2,
-/// no panic and each needle in the message.
-fn refused_by(cmd: &str, mission: &Path, needles: &[&str]) {
-    let out = mission.with_file_name(format!("{cmd}-never.out"));
-    let mut args = vec![cmd, mission.to_str().unwrap(), "-o", out.to_str().unwrap()];
-    if cmd != "currents" {
-        args.push("--quiet");
-    }
-    let o = run(&args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{cmd} {needles:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "{cmd}: {n:?} not in {err}");
-    }
-    assert!(!out.exists());
 }
 
 #[test]
@@ -371,12 +353,7 @@ fn netcdf_currents_bathymetry_and_logs_are_never_outputs() {
         "-o",
         nc.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("refusing to overwrite"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "refusing to overwrite");
     assert_eq!(bytes(&nc), log);
 }
 
@@ -404,12 +381,7 @@ fn export_leaves_its_plan_and_vehicle_in_the_output_folder_alone() {
         "--output",
         d.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("refusing to overwrite"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "refusing to overwrite");
     assert_eq!(bytes(&plan), before);
     // Nothing written: the set is committed together or not at all.
     assert_eq!(std::fs::read_dir(d).unwrap().count(), 1);
@@ -431,12 +403,7 @@ fn export_leaves_its_plan_and_vehicle_in_the_output_folder_alone() {
         "--vehicle",
         vehicle.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("refusing to overwrite"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "refusing to overwrite");
     assert_eq!(bytes(&vehicle), vbefore);
     assert!(!d.join("targets").exists());
 }
@@ -490,8 +457,7 @@ fn a_fifo_or_device_output_is_refused_at_once() {
         "/dev/stdout",
         "--quiet",
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("/dev/stdout"), "{}", stderr(&o));
+    exit_2_saying(&o, "/dev/stdout");
     assert!(crate::common::stdout(&o).is_empty());
 }
 

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
-use crate::common::{repo, run, stderr};
+use crate::common::{make_share, repo, run, stderr};
 use crate::ensemble_share::mission;
 
 /// Runs the binary: (exit code, stderr), checked not to have panicked.
@@ -120,17 +120,7 @@ fn jets_shares(d: &Path) -> (PathBuf, PathBuf, PathBuf) {
     let m = mission(d, "ensemble-jets.json", "jets.json", |_| {});
     let share = |k: usize| {
         let s = d.join(format!("share-{k}.json"));
-        let spec = format!("{k}/2");
-        let (code, err) = go(&[
-            "optimize",
-            m.to_str().unwrap(),
-            "--members",
-            &spec,
-            "-o",
-            s.to_str().unwrap(),
-            "-q",
-        ]);
-        assert_eq!(code, Some(0), "{err}");
+        make_share("optimize", &m, (k, 2), &s);
         s
     };
     let (s1, s2) = (share(1), share(2));

@@ -30,19 +30,25 @@ fn vehicle_arg() -> String {
     repo().join("vehicles/seaglider.json").display().to_string()
 }
 
-/// Runs `calibrate` on `logs` from the Seaglider file, writing `fitted`.
-fn calibrate_run(logs: &Path, fitted: &Path, extra: &[&str]) -> std::process::Output {
+/// Runs `cmd` (dac, validate, calibrate) on `logs` with the Seaglider
+/// file, writing `output`, then the `extra` flags.
+fn logs_run(cmd: &str, logs: &Path, output: &Path, extra: &[&str]) -> std::process::Output {
     let v = vehicle_arg();
     let mut a = vec![
-        "calibrate",
+        cmd,
         logs.to_str().unwrap(),
         "--vehicle",
         &v,
         "--output",
-        fitted.to_str().unwrap(),
+        output.to_str().unwrap(),
     ];
     a.extend_from_slice(extra);
     run(&a)
+}
+
+/// Runs `calibrate` on `logs` from the Seaglider file, writing `fitted`.
+fn calibrate_run(logs: &Path, fitted: &Path, extra: &[&str]) -> std::process::Output {
+    logs_run("calibrate", logs, fitted, extra)
 }
 
 #[test]
@@ -179,8 +185,7 @@ fn dac_matches_the_gliders_own_estimates() {
     );
     // No angle in the log and no way to get one: a clear error.
     let o = run(&["dac", data("slocum-comet").to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--attack-angle"), "{}", stderr(&o));
+    exit_2_saying(&o, "--attack-angle");
 }
 
 #[test]
@@ -188,16 +193,8 @@ fn dac_writes_csv_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("dac.csv");
     let svg = dir.path().join("dac.svg");
-    let o = run(&[
-        "dac",
-        data("seaglider-sg561").to_str().unwrap(),
-        "--vehicle",
-        &vehicle_arg(),
-        "--output",
-        csv.to_str().unwrap(),
-        "--plot",
-        svg.to_str().unwrap(),
-    ]);
+    let logs = data("seaglider-sg561");
+    let o = logs_run("dac", &logs, &csv, &["--plot", svg.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("carry no DAC of the glider's own"));
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -231,16 +228,8 @@ fn validate_reports_mape_with_and_without_dac() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("v.csv");
     let png = dir.path().join("v.png");
-    let o = run(&[
-        "validate",
-        data("seaglider-sg561").to_str().unwrap(),
-        "--vehicle",
-        &vehicle_arg(),
-        "--output",
-        csv.to_str().unwrap(),
-        "--plot",
-        png.to_str().unwrap(),
-    ]);
+    let logs = data("seaglider-sg561");
+    let o = logs_run("validate", &logs, &csv, &["--plot", png.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     // Figures of docs/validation.md, to a tenth of their size.
@@ -282,14 +271,7 @@ fn validate_reports_mape_with_and_without_dac() {
 fn measured_energy_less_roll_is_what_validate_compares() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("v.csv");
-    let o = run(&[
-        "validate",
-        data("seaglider-sg249").to_str().unwrap(),
-        "--vehicle",
-        &vehicle_arg(),
-        "--output",
-        csv.to_str().unwrap(),
-    ]);
+    let o = logs_run("validate", &data("seaglider-sg249"), &csv, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     // Dive 12: 17833.68 J from the counters less 219.25 J of roll motor.
     let out = std::fs::read_to_string(&csv).unwrap();

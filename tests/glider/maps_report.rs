@@ -231,8 +231,7 @@ fn xy_missions_need_an_origin_for_geojson_and_kml() {
     );
     let m = write(dir.path(), "m3.json", &bad);
     let o = run(&["optimize", s(&m), "-q"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("origin"), "{}", stderr(&o));
+    exit_2_saying(&o, "origin");
 }
 
 /// An x/y mission in a grid with an island of null (land) nodes at the
@@ -597,8 +596,7 @@ fn a_mission_on_stdin_plans_as_the_file_does() {
         .write_all(b"{\"name\": 3}")
         .unwrap();
     let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("<stdin>:1"), "{}", stderr(&o));
+    exit_2_saying(&o, "<stdin>:1");
     // An endless stream is cut off, not read into memory.
     let mut child = Command::new(bin())
         .args(["optimize", "-"])
@@ -619,8 +617,7 @@ fn a_mission_on_stdin_plans_as_the_file_does() {
     });
     let o = child.wait_with_output().unwrap();
     feeder.join().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("at most 64 MiB"), "{}", stderr(&o));
+    exit_2_saying(&o, "at most 64 MiB");
 }
 
 #[test]
@@ -665,12 +662,7 @@ fn knots_radians_and_swapped_coordinates_get_a_did_you_mean() {
         r#"{"name": "s", "waypoints": [{"lat": 112.0, "lon": 18.0}, {"lat": 18.1, "lon": 112.1}]}"#,
     );
     let o = run(&["optimize", s(&m), "-q"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("did you mean lat 18, lon 112"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "did you mean lat 18, lon 112");
     // The CLI flags warn too.
     let o = run(&[
         "evaluate", "--speed", "1.2", "--gamma", "0.4", "--depth", "500",

@@ -270,8 +270,7 @@ fn the_density_fit_is_not_extrapolated() {
     let o = run(&[
         "evaluate", "--speed", "0.3", "--gamma", "30", "--depth", "1200",
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("1000"), "{}", stderr(&o));
+    exit_2_saying(&o, "1000");
     // A mission margin that leaves nothing is bad input naming its field.
     let tmp = tempfile::tempdir().unwrap();
     let p = tmp.path().join("bad.json");
@@ -282,10 +281,5 @@ fn the_density_fit_is_not_extrapolated() {
     )
     .unwrap();
     let o = run(&["optimize", p.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("margins.ballast_fraction"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "margins.ballast_fraction");
 }

@@ -659,19 +659,27 @@ fn a_netcdf_field_plans_as_the_same_field_in_a_json_grid() {
 /// Runs `optimize` on a mission and checks exit 2, the message, and that
 /// no output was written.
 fn refused(dir: &Path, mission: &Value, needles: &[&str]) {
-    let p = write_mission(dir, "bad.json", mission);
-    let out = dir.join("never.json");
-    let o = run(&[
+    refused_by(
         "optimize",
-        p.to_str().unwrap(),
-        "--output",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+        &write_mission(dir, "bad.json", mission),
+        needles,
+    );
+}
+
+/// Runs `cmd` (optimize, route, currents) on `mission` and checks exit 2,
+/// no panic and each needle in the message.
+pub fn refused_by(cmd: &str, mission: &Path, needles: &[&str]) {
+    let out = mission.with_file_name(format!("{cmd}-never.out"));
+    let mut args = vec![cmd, mission.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    if cmd != "currents" {
+        args.push("--quiet");
+    }
+    let o = run(&args);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(o.status.code(), Some(2), "{cmd} {needles:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
     for n in needles {
-        assert!(err.contains(n), "{n:?} not in {err}");
+        assert!(err.contains(n), "{cmd}: {n:?} not in {err}");
     }
     assert!(!out.exists());
 }
@@ -959,8 +967,7 @@ fn currents_writes_the_csv_and_a_map_of_the_forecast() {
         "--output",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("before the current's first time 2025-12-23T00:00:00Z"));
+    exit_2_saying(&o, "before the current's first time 2025-12-23T00:00:00Z");
     assert!(!out.exists());
 }
 

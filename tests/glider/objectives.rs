@@ -10,7 +10,7 @@ use glider_plan::plan::{
     plan_mission,
 };
 
-use super::common::{repo, run, stderr, stdout};
+use super::common::{exit_2_saying, repo, run, stderr, stdout};
 
 /// The Norwegian Sea mission with `objective` (JSON members after
 /// `"minimize": "energy"`) written to a temporary file.
@@ -309,10 +309,5 @@ fn bad_objective_fields_exit_2_naming_the_field() {
     std::fs::write(&src, text).unwrap();
     let o = run(&["optimize", src.to_str().unwrap()]);
     let _ = std::fs::remove_file(&src);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("objective.min_km_per_day"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "objective.min_km_per_day");
 }

@@ -299,8 +299,7 @@ fn a_wrong_typed_field_is_refused_by_its_path() {
         "-o",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("legs[2].depth_m"), "{}", stderr(&o));
+    exit_2_saying(&o, "legs[2].depth_m");
     assert!(!dir.exists());
     // ... and the schema check.
     let mut bad = Vec::new();

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::common::{repo, run, shared_data, stderr, stdout};
+use super::common::{exit_2_saying, repo, run, shared_data, stderr, stdout};
 
 pub(super) fn sg561() -> PathBuf {
     shared_data().join("seaglider-sg561")
@@ -343,8 +343,7 @@ fn bad_input_names_the_file_and_changes_no_export() {
     let o = replan(&m, &newer, &["--output", plan.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = replan(&m, &logs, &["--output", plan.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("p5610008.log"), "{}", stderr(&o));
+    exit_2_saying(&o, "p5610008.log");
 
     // No fix.
     let nofix = dives_in(dir.path(), "nofix", &[9]);

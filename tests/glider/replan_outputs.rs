@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::common::{bin, repo, run, stderr, stdout};
+use super::common::{bin, exit_2_saying, repo, run, stderr, stdout};
 use super::replan::{copy_dive, mission, other_gliders_log, replan, snapshot};
 use glider_plan::io::logs::ReadOptions;
 use glider_plan::io::logs::surfacing::read_surfacings;
@@ -66,8 +66,7 @@ fn replan_refuses_a_bad_plot_before_reading_the_logs_and_changes_nothing() {
     let mut args = base.to_vec();
     args.push(good.to_str().unwrap());
     let o = run(&args);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("p5610009.log"), "{}", stderr(&o));
+    exit_2_saying(&o, "p5610009.log");
     assert_eq!(snapshot(dir.path()), before);
 }
 

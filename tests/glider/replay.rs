@@ -257,20 +257,14 @@ fn bad_replay_inputs_exit_2_naming_them() {
         "-o",
         csv.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("/no/such/logs"), "{}", stderr(&o));
+    exit_2_saying(&o, "/no/such/logs");
     let o = run(&[
         "replay",
         nc.to_str().unwrap(),
         "--vehicle",
         "/no/such/vehicle.json",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("/no/such/vehicle.json"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "/no/such/vehicle.json");
     // An envelope with a speed out of its range: named, nothing written.
     let env = dir.path().join("env.json");
     std::fs::write(&env, "{\"speed_mps\": [0.2, 90.0]}").unwrap();
@@ -284,8 +278,7 @@ fn bad_replay_inputs_exit_2_naming_them() {
         "-o",
         csv.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("speed_mps"), "{}", stderr(&o));
+    exit_2_saying(&o, "speed_mps");
     assert!(!csv.exists());
 }
 

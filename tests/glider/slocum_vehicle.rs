@@ -392,7 +392,6 @@ fn slocum_logs_of_another_glider_exit_2_naming_the_file() {
             "--vehicle",
             veh.to_str().unwrap(),
         ]);
-        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-        assert!(stderr(&o).contains("comet-2016-174-05-"), "{}", stderr(&o));
+        exit_2_saying(&o, "comet-2016-174-05-");
     }
 }
