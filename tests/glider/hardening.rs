@@ -52,6 +52,20 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
+/// Runs each of `runs`: exit 2 with `needle` in the message, and every
+/// file of `d` as it was before the first.
+fn each_refused_leaving(d: &Path, runs: &[Vec<String>], needle: &str) {
+    let before = snapshot(d);
+    for args in runs {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(&a);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
+        assert!(err.contains(needle), "{a:?}: {err}");
+        assert_eq!(snapshot(d), before, "{a:?} changed a file");
+    }
+}
+
 /// Runs `optimize` on `text` written to `bad.json` with an existing
 /// `plan.json` as output: exit 2, the file and each of `want` in the
 /// message, and the folder unchanged.
@@ -597,6 +611,8 @@ fn a_failed_run_changes_no_file() {
     let plan = write(d, "plan.json", "old plan\n");
     let csv = write(d, "rows.csv", "old rows\n");
     let missing = d.join("missing-dir").join("x.svg");
+    let (csv_s, missing_s) = (csv.display().to_string(), missing.display().to_string());
+    let strings = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<String>>();
     let runs: Vec<Vec<String>> = vec![
         vec![
             "optimize".into(),
@@ -607,32 +623,23 @@ fn a_failed_run_changes_no_file() {
             d.join("missing-dir/x.geojson").display().to_string(),
             "--quiet".into(),
         ],
-        vec![
-            "sweep".into(),
-            "--speed".into(),
-            "0.2:0.4:0.1".into(),
-            "--gamma".into(),
-            "25".into(),
-            "--depth".into(),
-            "200".into(),
-            "-o".into(),
-            csv.display().to_string(),
-            "--plot".into(),
-            missing.display().to_string(),
-        ],
-        vec![
-            "simulate".into(),
-            "--speed".into(),
-            "0.4".into(),
-            "--gamma".into(),
-            "25".into(),
-            "--depth".into(),
-            "100".into(),
-            "--output".into(),
-            csv.display().to_string(),
-            "--plot".into(),
-            missing.display().to_string(),
-        ],
+        strings(&[
+            "sweep",
+            "--speed",
+            "0.2:0.4:0.1",
+            "--gamma",
+            "25",
+            "--depth",
+            "200",
+            "-o",
+            &csv_s,
+            "--plot",
+            &missing_s,
+        ]),
+        strings(&[
+            "simulate", "--speed", "0.4", "--gamma", "25", "--depth", "100", "--output", &csv_s,
+            "--plot", &missing_s,
+        ]),
         vec![
             "dac".into(),
             shared_data().join("seaglider-sg561").display().to_string(),
@@ -658,15 +665,7 @@ fn a_failed_run_changes_no_file() {
             "--quiet".into(),
         ],
     ];
-    let before = snapshot(d);
-    for args in runs {
-        let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = run(&a);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
-        assert!(err.contains("cannot write"), "{a:?}: {err}");
-        assert_eq!(snapshot(d), before, "{a:?} changed a file");
-    }
+    each_refused_leaving(d, &runs, "cannot write");
 }
 
 #[test]
@@ -684,15 +683,7 @@ fn an_output_that_is_an_input_is_refused() {
     );
     let m = write(d, "m.json", &text);
     let cases = cases_for_inputs(d, &m);
-    let before = snapshot(d);
-    for args in cases {
-        let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = run(&a);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
-        assert!(err.contains("refusing to overwrite it"), "{a:?}: {err}");
-        assert_eq!(snapshot(d), before, "{a:?} changed a file");
-    }
+    each_refused_leaving(d, &cases, "refusing to overwrite it");
 }
 
 fn cases_for_inputs(d: &Path, m: &Path) -> Vec<Vec<String>> {
