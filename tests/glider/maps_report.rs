@@ -557,6 +557,27 @@ fn completions_and_man_pages_name_the_subcommands() {
     assert!(std::fs::read_dir(dir.path()).unwrap().count() >= 12);
 }
 
+/// Runs the binary with `args`, `feed` writing its standard input on a
+/// thread of its own (closed when `feed` returns) while the output is
+/// read.
+fn with_stdin(
+    args: &[&str],
+    feed: impl FnOnce(std::process::ChildStdin) + Send + 'static,
+) -> std::process::Output {
+    let mut child = Command::new(bin())
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || feed(input));
+    let o = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    o
+}
+
 #[test]
 fn a_mission_on_stdin_plans_as_the_file_does() {
     let m = crate::common::repo()
@@ -564,49 +585,20 @@ fn a_mission_on_stdin_plans_as_the_file_does() {
         .join("scs-transect.json");
     let from_file = run(&["optimize", s(&m), "--json", "-q"]);
     assert_eq!(from_file.status.code(), Some(0));
-    let mut child = Command::new(bin())
-        .args(["optimize", "-", "--json", "-q"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(&std::fs::read(&m).unwrap())
-        .unwrap();
-    let from_stdin = child.wait_with_output().unwrap();
+    let text = std::fs::read(&m).unwrap();
+    let from_stdin = with_stdin(&["optimize", "-", "--json", "-q"], move |mut i| {
+        i.write_all(&text).unwrap()
+    });
     assert_eq!(from_stdin.status.code(), Some(0), "{}", stderr(&from_stdin));
     assert!(!from_stdin.stdout.is_empty());
     assert_eq!(from_stdin.stdout, from_file.stdout);
     // Errors name standard input.
-    let mut child = Command::new(bin())
-        .args(["optimize", "-"])
-        .stdin(Stdio::piped())
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"{\"name\": 3}")
-        .unwrap();
-    let o = child.wait_with_output().unwrap();
+    let o = with_stdin(&["optimize", "-"], |mut i| {
+        i.write_all(b"{\"name\": 3}").unwrap()
+    });
     exit_2_saying(&o, "<stdin>:1");
     // An endless stream is cut off, not read into memory.
-    let mut child = Command::new(bin())
-        .args(["optimize", "-"])
-        .stdin(Stdio::piped())
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let feeder = std::thread::spawn(move || {
+    let o = with_stdin(&["optimize", "-"], |mut input| {
         let block = vec![b' '; 1 << 20];
         // The reader stops early: a broken pipe ends the feed.
         for _ in 0..80 {
@@ -615,8 +607,6 @@ fn a_mission_on_stdin_plans_as_the_file_does() {
             }
         }
     });
-    let o = child.wait_with_output().unwrap();
-    feeder.join().unwrap();
     exit_2_saying(&o, "at most 64 MiB");
 }
 
