@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use super::common::{bin, repo, run, shared_data, stderr, stdout};
+use super::common::{bin, exit_2_saying, repo, run, shared_data, stderr, stdout};
 
 const BASE: &str = r#"{
   "name": "hardening",
@@ -21,6 +21,22 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
+/// `evaluate` at 0.4 m/s, 25 deg, 200 m with the vehicle file `v`.
+fn evaluate_with(v: &Path) -> std::process::Output {
+    let v = v.to_str().unwrap();
+    run(&[
+        "evaluate",
+        "--speed",
+        "0.4",
+        "--gamma",
+        "25",
+        "--depth",
+        "200",
+        "--vehicle",
+        v,
+    ])
+}
+
 /// Every file of `dir` with its bytes, to show a run changed nothing.
 fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut v: Vec<_> = std::fs::read_dir(dir)
@@ -34,6 +50,20 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .collect();
     v.sort();
     v
+}
+
+/// Runs each of `runs`: exit 2 with `needle` in the message, and every
+/// file of `d` as it was before the first.
+fn each_refused_leaving(d: &Path, runs: &[Vec<String>], needle: &str) {
+    let before = snapshot(d);
+    for args in runs {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(&a);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
+        assert!(err.contains(needle), "{a:?}: {err}");
+        assert_eq!(snapshot(d), before, "{a:?} changed a file");
+    }
 }
 
 /// Runs `optimize` on `text` written to `bad.json` with an existing
@@ -164,8 +194,7 @@ fn mission_and_grid_currents_are_capped_like_the_flags() {
             "--leg",
             "1",
         ]);
-        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-        assert!(stderr(&o).contains(field), "{}", stderr(&o));
+        exit_2_saying(&o, field);
     }
     let dir = tempfile::tempdir().unwrap();
     write(
@@ -221,12 +250,7 @@ fn json_inputs_are_read_with_a_size_cap() {
     );
     let m = write(dir.path(), "m.json", &text);
     let o = run(&["optimize", m.to_str().unwrap(), "--quiet"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("/dev/zero: cannot read: larger than"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "/dev/zero: cannot read: larger than");
 }
 
 #[test]
@@ -409,23 +433,8 @@ fn every_vehicle_number_has_a_physical_range_the_loader_enforces() {
         "v.json",
         &petrel_with("power.comms_power_w", serde_json::json!(1e308)),
     );
-    let o = run(&[
-        "evaluate",
-        "--speed",
-        "0.4",
-        "--gamma",
-        "25",
-        "--depth",
-        "200",
-        "--vehicle",
-        v.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("field `power.comms_power_w`"),
-        "{}",
-        stderr(&o)
-    );
+    let o = evaluate_with(&v);
+    exit_2_saying(&o, "field `power.comms_power_w`");
 }
 
 #[test]
@@ -523,17 +532,7 @@ fn a_byte_order_mark_is_accepted() {
         "v.json",
         &format!("\u{feff}{}", glider_plan::model::vehicle::PETREL_II_JSON),
     );
-    let o = run(&[
-        "evaluate",
-        "--speed",
-        "0.4",
-        "--gamma",
-        "25",
-        "--depth",
-        "200",
-        "--vehicle",
-        v.to_str().unwrap(),
-    ]);
+    let o = evaluate_with(&v);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let m = write(dir.path(), "m.json", &format!("\u{feff}{BASE}"));
     let o = run(&["optimize", m.to_str().unwrap(), "--quiet"]);
@@ -612,6 +611,8 @@ fn a_failed_run_changes_no_file() {
     let plan = write(d, "plan.json", "old plan\n");
     let csv = write(d, "rows.csv", "old rows\n");
     let missing = d.join("missing-dir").join("x.svg");
+    let (csv_s, missing_s) = (csv.display().to_string(), missing.display().to_string());
+    let strings = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<String>>();
     let runs: Vec<Vec<String>> = vec![
         vec![
             "optimize".into(),
@@ -622,32 +623,23 @@ fn a_failed_run_changes_no_file() {
             d.join("missing-dir/x.geojson").display().to_string(),
             "--quiet".into(),
         ],
-        vec![
-            "sweep".into(),
-            "--speed".into(),
-            "0.2:0.4:0.1".into(),
-            "--gamma".into(),
-            "25".into(),
-            "--depth".into(),
-            "200".into(),
-            "-o".into(),
-            csv.display().to_string(),
-            "--plot".into(),
-            missing.display().to_string(),
-        ],
-        vec![
-            "simulate".into(),
-            "--speed".into(),
-            "0.4".into(),
-            "--gamma".into(),
-            "25".into(),
-            "--depth".into(),
-            "100".into(),
-            "--output".into(),
-            csv.display().to_string(),
-            "--plot".into(),
-            missing.display().to_string(),
-        ],
+        strings(&[
+            "sweep",
+            "--speed",
+            "0.2:0.4:0.1",
+            "--gamma",
+            "25",
+            "--depth",
+            "200",
+            "-o",
+            &csv_s,
+            "--plot",
+            &missing_s,
+        ]),
+        strings(&[
+            "simulate", "--speed", "0.4", "--gamma", "25", "--depth", "100", "--output", &csv_s,
+            "--plot", &missing_s,
+        ]),
         vec![
             "dac".into(),
             shared_data().join("seaglider-sg561").display().to_string(),
@@ -673,15 +665,7 @@ fn a_failed_run_changes_no_file() {
             "--quiet".into(),
         ],
     ];
-    let before = snapshot(d);
-    for args in runs {
-        let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = run(&a);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
-        assert!(err.contains("cannot write"), "{a:?}: {err}");
-        assert_eq!(snapshot(d), before, "{a:?} changed a file");
-    }
+    each_refused_leaving(d, &runs, "cannot write");
 }
 
 #[test]
@@ -699,15 +683,7 @@ fn an_output_that_is_an_input_is_refused() {
     );
     let m = write(d, "m.json", &text);
     let cases = cases_for_inputs(d, &m);
-    let before = snapshot(d);
-    for args in cases {
-        let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = run(&a);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
-        assert!(err.contains("refusing to overwrite it"), "{a:?}: {err}");
-        assert_eq!(snapshot(d), before, "{a:?} changed a file");
-    }
+    each_refused_leaving(d, &cases, "refusing to overwrite it");
 }
 
 fn cases_for_inputs(d: &Path, m: &Path) -> Vec<Vec<String>> {

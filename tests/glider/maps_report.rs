@@ -231,8 +231,7 @@ fn xy_missions_need_an_origin_for_geojson_and_kml() {
     );
     let m = write(dir.path(), "m3.json", &bad);
     let o = run(&["optimize", s(&m), "-q"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("origin"), "{}", stderr(&o));
+    exit_2_saying(&o, "origin");
 }
 
 /// An x/y mission in a grid with an island of null (land) nodes at the
@@ -558,6 +557,27 @@ fn completions_and_man_pages_name_the_subcommands() {
     assert!(std::fs::read_dir(dir.path()).unwrap().count() >= 12);
 }
 
+/// Runs the binary with `args`, `feed` writing its standard input on a
+/// thread of its own (closed when `feed` returns) while the output is
+/// read.
+fn with_stdin(
+    args: &[&str],
+    feed: impl FnOnce(std::process::ChildStdin) + Send + 'static,
+) -> std::process::Output {
+    let mut child = Command::new(bin())
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || feed(input));
+    let o = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    o
+}
+
 #[test]
 fn a_mission_on_stdin_plans_as_the_file_does() {
     let m = crate::common::repo()
@@ -565,50 +585,20 @@ fn a_mission_on_stdin_plans_as_the_file_does() {
         .join("scs-transect.json");
     let from_file = run(&["optimize", s(&m), "--json", "-q"]);
     assert_eq!(from_file.status.code(), Some(0));
-    let mut child = Command::new(bin())
-        .args(["optimize", "-", "--json", "-q"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(&std::fs::read(&m).unwrap())
-        .unwrap();
-    let from_stdin = child.wait_with_output().unwrap();
+    let text = std::fs::read(&m).unwrap();
+    let from_stdin = with_stdin(&["optimize", "-", "--json", "-q"], move |mut i| {
+        i.write_all(&text).unwrap()
+    });
     assert_eq!(from_stdin.status.code(), Some(0), "{}", stderr(&from_stdin));
     assert!(!from_stdin.stdout.is_empty());
     assert_eq!(from_stdin.stdout, from_file.stdout);
     // Errors name standard input.
-    let mut child = Command::new(bin())
-        .args(["optimize", "-"])
-        .stdin(Stdio::piped())
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"{\"name\": 3}")
-        .unwrap();
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("<stdin>:1"), "{}", stderr(&o));
+    let o = with_stdin(&["optimize", "-"], |mut i| {
+        i.write_all(b"{\"name\": 3}").unwrap()
+    });
+    exit_2_saying(&o, "<stdin>:1");
     // An endless stream is cut off, not read into memory.
-    let mut child = Command::new(bin())
-        .args(["optimize", "-"])
-        .stdin(Stdio::piped())
-        .stderr(Stdio::piped())
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let feeder = std::thread::spawn(move || {
+    let o = with_stdin(&["optimize", "-"], |mut input| {
         let block = vec![b' '; 1 << 20];
         // The reader stops early: a broken pipe ends the feed.
         for _ in 0..80 {
@@ -617,10 +607,7 @@ fn a_mission_on_stdin_plans_as_the_file_does() {
             }
         }
     });
-    let o = child.wait_with_output().unwrap();
-    feeder.join().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("at most 64 MiB"), "{}", stderr(&o));
+    exit_2_saying(&o, "at most 64 MiB");
 }
 
 #[test]
@@ -665,12 +652,7 @@ fn knots_radians_and_swapped_coordinates_get_a_did_you_mean() {
         r#"{"name": "s", "waypoints": [{"lat": 112.0, "lon": 18.0}, {"lat": 18.1, "lon": 112.1}]}"#,
     );
     let o = run(&["optimize", s(&m), "-q"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("did you mean lat 18, lon 112"),
-        "{}",
-        stderr(&o)
-    );
+    exit_2_saying(&o, "did you mean lat 18, lon 112");
     // The CLI flags warn too.
     let o = run(&[
         "evaluate", "--speed", "1.2", "--gamma", "0.4", "--depth", "500",
