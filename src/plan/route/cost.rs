@@ -330,6 +330,31 @@ impl CostTable {
         Some(out)
     }
 
+    /// The cheapest depth level at or above `depth_cap_m`: the level,
+    /// the (along, cross) current `along_cross(k)` gives there, m/s, and
+    /// the table's value; the first level on ties. Levels are asked in
+    /// order, each once, up to the cap.
+    #[inline]
+    pub fn best_level_by(
+        &self,
+        depth_cap_m: f64,
+        mut along_cross: impl FnMut(usize) -> (f64, f64),
+    ) -> Option<(usize, f64, f64, [f64; 3])> {
+        let mut best: Option<(usize, f64, f64, [f64; 3])> = None;
+        for (k, &z) in self.depths_m.iter().enumerate() {
+            if z > depth_cap_m + 1e-9 {
+                break;
+            }
+            let (ca, cc) = along_cross(k);
+            if let Some(v) = self.lookup(k, ca, cc)
+                && best.is_none_or(|b| v[0] < b.3[0])
+            {
+                best = Some((k, ca, cc, v));
+            }
+        }
+        best
+    }
+
     /// The least objective per metre in still water over the depth
     /// levels (J/m or s/m): what a metre of track costs with no current,
     /// the unit of the turn penalty; infinite if no level is feasible.
@@ -416,17 +441,9 @@ impl TableCost<'_> {
     /// for every level of an edge), m/s.
     #[inline]
     pub fn along_cross_at(&self, e: &EdgeQuery, k: usize, when: (usize, f64)) -> (f64, f64) {
-        let (s, c) = e.bearing_rad.sin_cos();
         let a = self.currents.at_step(e.from, k, when);
         let b = self.currents.at_step(e.to, k, when);
-        let m = Current {
-            north_mps: 0.5 * (a.north_mps + b.north_mps),
-            east_mps: 0.5 * (a.east_mps + b.east_mps),
-        };
-        (
-            m.north_mps * c + m.east_mps * s,
-            -m.north_mps * s + m.east_mps * c,
-        )
+        edge_along_cross(a, b, e.bearing_rad.sin_cos())
     }
 
     /// The table's best setting for the edge: its depth level and pair
@@ -448,23 +465,28 @@ impl TableCost<'_> {
         if e.from == usize::MAX || e.to == usize::MAX {
             return None;
         }
-        let table = self.table;
-        let mut best: Option<(usize, f64, f64, [f64; 3])> = None;
         // One moment for every level: the time step found once.
         let when = self.currents.time_weight(e.depart_s);
-        for (k, &z) in table.depths_m.iter().enumerate() {
-            if z > e.depth_cap_m + 1e-9 {
-                break;
-            }
-            let (ca, cc) = self.along_cross_at(e, k, when);
-            if let Some(v) = table.lookup(k, ca, cc)
-                && best.is_none_or(|b| v[0] < b.3[0])
-            {
-                best = Some((k, ca, cc, v));
-            }
-        }
-        best
+        self.table
+            .best_level_by(e.depth_cap_m, |k| self.along_cross_at(e, k, when))
     }
+}
+
+/// The (along-track, cross-track) mean current of an edge, m/s: the
+/// trapezoid of its end nodes' currents `a` and `b` at one level, turned
+/// by the track bearing's (sine, cosine) `sc`. What
+/// [`TableCost::along_cross_at`] computes, for callers that hold the
+/// start node's currents already.
+#[inline]
+pub fn edge_along_cross(a: Current, b: Current, (s, c): (f64, f64)) -> (f64, f64) {
+    let m = Current {
+        north_mps: 0.5 * (a.north_mps + b.north_mps),
+        east_mps: 0.5 * (a.east_mps + b.east_mps),
+    };
+    (
+        m.north_mps * c + m.east_mps * s,
+        -m.north_mps * s + m.east_mps * c,
+    )
 }
 
 impl EdgeCost for TableCost<'_> {

@@ -42,6 +42,7 @@ use rayon::prelude::*;
 
 use super::cost::{
     CostTable, EdgeCost, EdgeQuery, EdgeValue, LegCost, RouteObjective, TableCost, TablePair,
+    edge_along_cross,
 };
 use super::field::{NodeCurrents, RouteField};
 use super::lattice::RouteGraph;
@@ -50,6 +51,7 @@ use super::{
     Laid, RouteError, RouteProblem, RouteSettings, RouteStats, RoutedMission, RoutedPair, lay,
     route_mission_by,
 };
+use crate::current::Current;
 use crate::model::CycleModel;
 use crate::plan::Objective;
 use crate::plan::ensemble::{BUDGET_SLACK, Robust, weighted_cvar, weighted_quantile};
@@ -148,6 +150,40 @@ pub trait MemberCosts: Sync {
         so_far: &[f64],
         obj: &MemberObjective,
     ) -> Option<Vec<EdgeValue>>;
+
+    /// Each of `edges` (all leaving one node, member m there at `at[m]`)
+    /// as [`Self::edge`] values it, in order; over the edges in parallel
+    /// when `parallel` (collected in order: the same for any thread
+    /// count). A cost may share the work the edges have in common (the
+    /// start node's currents) but must give [`Self::edge`]'s values bit
+    /// for bit.
+    fn node_edges(
+        &self,
+        edges: &[EdgeQuery],
+        at: &[f64],
+        so_far: &[f64],
+        obj: &MemberObjective,
+        parallel: bool,
+    ) -> Vec<Option<Vec<EdgeValue>>> {
+        each_edge(self, edges, at, so_far, obj, parallel)
+    }
+}
+
+/// [`MemberCosts::node_edges`] edge by edge.
+fn each_edge<S: MemberCosts + ?Sized>(
+    costs: &S,
+    edges: &[EdgeQuery],
+    at: &[f64],
+    so_far: &[f64],
+    obj: &MemberObjective,
+    parallel: bool,
+) -> Vec<Option<Vec<EdgeValue>>> {
+    let eval = |q: &EdgeQuery| costs.edge(q, at, so_far, obj);
+    if parallel {
+        edges.par_iter().map(eval).collect()
+    } else {
+        edges.iter().map(eval).collect()
+    }
 }
 
 /// Each member flies each edge at its own best setting (a relaxation of a
@@ -231,45 +267,183 @@ impl MemberCosts for SharedTableCost<'_> {
         if self.members.len() == 1 {
             return self.members.edge(q, at, so_far, obj);
         }
-        let qs: Vec<EdgeQuery> = at
+        // Node costs know lattice edges only.
+        if q.from == usize::MAX || q.to == usize::MAX {
+            return None;
+        }
+        let start = self.start_node(q.from, at);
+        self.edge_from(q, &start, at, so_far, obj, &mut EdgeScratch::default())
+    }
+
+    fn node_edges(
+        &self,
+        edges: &[EdgeQuery],
+        at: &[f64],
+        so_far: &[f64],
+        obj: &MemberObjective,
+        parallel: bool,
+    ) -> Vec<Option<Vec<EdgeValue>>> {
+        let Some(from) = edges.first().map(|q| q.from) else {
+            return Vec::new();
+        };
+        let one_node = edges.iter().all(|q| q.from == from);
+        if self.members.len() == 1 || from == usize::MAX || !one_node {
+            return each_edge(self, edges, at, so_far, obj, parallel);
+        }
+        // The start node's currents once per member and level, not once
+        // per edge.
+        let start = self.start_node(from, at);
+        let eval =
+            |sc: &mut EdgeScratch, q: &EdgeQuery| self.edge_from(q, &start, at, so_far, obj, sc);
+        if parallel {
+            edges
+                .par_iter()
+                .map_init(EdgeScratch::default, eval)
+                .collect()
+        } else {
+            let mut sc = EdgeScratch::default();
+            edges.iter().map(|q| eval(&mut sc, q)).collect()
+        }
+    }
+}
+
+/// The node a node's edges leave from, as each member sees it there: its
+/// moment (time step and weight, [`NodeCurrents::time_weight`] of its
+/// arrival) and its currents at every depth level.
+struct StartNode {
+    node: usize,
+    when: Vec<(usize, f64)>,
+    /// `[member][level]`.
+    current: Vec<Current>,
+    levels: usize,
+}
+
+/// One edge's working space, reused over a node's edges (no allocation
+/// per edge but the answer).
+#[derive(Default)]
+struct EdgeScratch {
+    /// `[member][level]` (along, cross) current, m/s, levels up to `filled[member]`.
+    ac: Vec<(f64, f64)>,
+    filled: Vec<usize>,
+    cands: Vec<TablePair>,
+    vals: Vec<EdgeValue>,
+    best: Vec<EdgeValue>,
+    partial: Vec<f64>,
+}
+
+impl SharedTableCost<'_> {
+    /// Every member's moment and currents at node `from`, members there
+    /// at `at`.
+    fn start_node(&self, from: usize, at: &[f64]) -> StartNode {
+        let levels = self
+            .members
             .iter()
-            .map(|&t| EdgeQuery { depart_s: t, ..*q })
-            .collect();
-        let mut cands: Vec<TablePair> = Vec::with_capacity(at.len());
-        for (c, q) in self.members.iter().zip(&qs) {
-            let (p, _) = c.best_pair(q)?;
+            .map(|c| c.table.depths_m.len().min(c.currents.depths_m.len()))
+            .min()
+            .unwrap_or(0);
+        let mut when = Vec::with_capacity(at.len());
+        let mut current = Vec::with_capacity(at.len() * levels);
+        for (c, &t) in self.members.iter().zip(at) {
+            let w = c.currents.time_weight(t);
+            when.push(w);
+            current.extend((0..levels).map(|k| c.currents.at_step(from, k, w)));
+        }
+        StartNode {
+            node: from,
+            when,
+            current,
+            levels,
+        }
+    }
+
+    /// [`MemberCosts::edge`] of `q` (leaving `start`'s node), the same
+    /// values bit for bit: each member's own best pair (its best level by
+    /// the table, [`TableCost::best_pair`]), each candidate flown exactly
+    /// in every member at the (along, cross) current found for that level
+    /// on the way.
+    fn edge_from(
+        &self,
+        q: &EdgeQuery,
+        start: &StartNode,
+        at: &[f64],
+        so_far: &[f64],
+        obj: &MemberObjective,
+        sc: &mut EdgeScratch,
+    ) -> Option<Vec<EdgeValue>> {
+        let (k, levels) = (self.members.len(), start.levels);
+        let EdgeScratch {
+            ac,
+            filled,
+            cands,
+            vals,
+            best,
+            partial,
+        } = sc;
+        ac.clear();
+        ac.resize(k * levels, (f64::NAN, f64::NAN));
+        filled.clear();
+        cands.clear();
+        let sin_cos = q.bearing_rad.sin_cos();
+        // Member m's (along, cross) current at level l, as
+        // `TableCost::along_cross` finds it.
+        let along_cross = |m: usize, l: usize| {
+            let c = &self.members[m];
+            let when = start.when[m];
+            let a = if l < levels {
+                start.current[m * levels + l]
+            } else {
+                c.currents.at_step(start.node, l, when)
+            };
+            edge_along_cross(a, c.currents.at_step(q.to, l, when), sin_cos)
+        };
+        for (m, c) in self.members.iter().enumerate() {
+            let row = &mut ac[m * levels..(m + 1) * levels];
+            let mut n = 0;
+            let (lv, ca, cc, _) = c.table.best_level_by(q.depth_cap_m, |l| {
+                let v = along_cross(m, l);
+                if l < levels {
+                    row[l] = v;
+                    n = l + 1;
+                }
+                v
+            })?;
+            filled.push(n);
+            let p = c.table.pair_near(lv, ca, cc)?;
             if !cands.contains(&p) {
                 cands.push(p);
             }
         }
-        let mut partial = vec![0.0; at.len()];
-        let mut best: Option<(f64, Vec<EdgeValue>)> = None;
-        for p in cands {
-            let vals: Option<Vec<EdgeValue>> = self
-                .members
-                .iter()
-                .zip(&qs)
-                .map(|(c, q)| {
-                    let (ca, cc) = c.along_cross(q, p.level);
-                    let v = c.table.fly_pair(p, ca, cc)?;
-                    Some(EdgeValue {
-                        cost: q.length_m * v[0],
-                        energy_j: q.length_m * v[1],
-                        time_s: q.length_m * v[2],
-                        setting: None,
-                    })
-                })
-                .collect();
-            let Some(vals) = vals else { continue };
-            for (m, (p, v)) in partial.iter_mut().zip(&vals).enumerate() {
+        partial.clear();
+        partial.resize(k, 0.0);
+        let mut best_score: Option<f64> = None;
+        'cand: for &p in cands.iter() {
+            vals.clear();
+            for (m, c) in self.members.iter().enumerate() {
+                let (ca, cc) = if p.level < filled[m] {
+                    ac[m * levels + p.level]
+                } else {
+                    along_cross(m, p.level)
+                };
+                let Some(v) = c.table.fly_pair(p, ca, cc) else {
+                    continue 'cand;
+                };
+                vals.push(EdgeValue {
+                    cost: q.length_m * v[0],
+                    energy_j: q.length_m * v[1],
+                    time_s: q.length_m * v[2],
+                    setting: None,
+                });
+            }
+            for (m, (p, v)) in partial.iter_mut().zip(vals.iter()).enumerate() {
                 *p = obj.partial(so_far[m] + v.cost, at[m] + v.time_s);
             }
-            let score = obj.score(&partial);
-            if best.as_ref().is_none_or(|b| score < b.0) {
-                best = Some((score, vals));
+            let score = obj.score(partial);
+            if best_score.is_none_or(|b| score < b) {
+                best_score = Some(score);
+                std::mem::swap(best, vals);
             }
         }
-        best.map(|b| b.1)
+        best_score.map(|_| best.clone())
     }
 }
 
@@ -365,6 +539,7 @@ pub fn search_members<S: MemberCosts + ?Sized>(
         node: start,
     });
     let mut partial = vec![0.0f64; k];
+    let (mut edges, mut at) = (Vec::<EdgeQuery>::new(), Vec::<f64>::new());
     while let Some(Open { node, .. }) = heap.pop() {
         if closed[node] {
             continue;
@@ -375,43 +550,33 @@ pub fn search_members<S: MemberCosts + ?Sized>(
             break;
         }
         let from_pos = lat.position(node);
-        let edges: Vec<(usize, EdgeQuery)> = (0..lat.moves.len())
-            .filter_map(|m| {
-                let cap = g.edge_cap_m(node, m)?;
-                let nb = lat.neighbour(node, m)?;
-                if closed[nb] {
-                    return None;
-                }
-                let (length_m, bearing_rad) = g.edge_geometry(node, m);
-                Some((
-                    nb,
-                    EdgeQuery {
-                        from: node,
-                        to: nb,
-                        from_pos,
-                        to_pos: lat.position(nb),
-                        length_m,
-                        bearing_rad,
-                        depth_cap_m: cap,
-                        depart_s: t0_s,
-                    },
-                ))
+        edges.clear();
+        edges.extend((0..lat.moves.len()).filter_map(|m| {
+            let cap = g.edge_cap_m(node, m)?;
+            let nb = lat.neighbour(node, m)?;
+            if closed[nb] {
+                return None;
+            }
+            let (length_m, bearing_rad) = g.edge_geometry(node, m);
+            Some(EdgeQuery {
+                from: node,
+                to: nb,
+                from_pos,
+                to_pos: lat.position(nb),
+                length_m,
+                bearing_rad,
+                depth_cap_m: cap,
+                depart_s: t0_s,
             })
-            .collect();
+        }));
         edges_costed += edges.len() * k;
-        let at: Vec<f64> = arrive[node * k..(node + 1) * k].to_vec();
+        at.clear();
+        at.extend_from_slice(&arrive[node * k..(node + 1) * k]);
         let so_far = &cost[node * k..(node + 1) * k];
-        let eval = |(_, q): &(usize, EdgeQuery)| -> Option<Vec<EdgeValue>> {
-            costs.edge(q, &at, so_far, obj)
-        };
-        let vals: Vec<Option<Vec<EdgeValue>>> = if k >= PARALLEL_MEMBERS {
-            edges.par_iter().map(eval).collect()
-        } else {
-            edges.iter().map(eval).collect()
-        };
-        for ((nb, _), v) in edges.iter().zip(vals) {
+        let vals = costs.node_edges(&edges, &at, so_far, obj, k >= PARALLEL_MEMBERS);
+        for (q, v) in edges.iter().zip(vals) {
             let Some(v) = v else { continue };
-            let (nb, base) = (*nb, node * k);
+            let (nb, base) = (q.to, node * k);
             for (m, (p, vm)) in partial.iter_mut().zip(&v).enumerate() {
                 *p = obj.partial(cost[base + m] + vm.cost, at[m] + vm.time_s);
             }
