@@ -574,4 +574,139 @@ mod lattice {
         assert_eq!(a.cost.len(), 5);
         assert!(a.score.is_finite() && a.nodes.len() > 2);
     }
+
+    #[test]
+    fn members_node_currents_past_the_memory_limit_are_refused_naming_it() {
+        let field = synthetic::eddy(LENGTH_M, 0.3, 0.0);
+        let s = setups(std::slice::from_ref(&field));
+        let depths = s[0].currents.depths_m.clone();
+        // 4 GB over 8 bytes per node, depth and step: members enough to pass it.
+        let per_member = s[0].graph.lattice.len() * depths.len() * 8;
+        let many = vec![&field.field; (4usize << 30) / per_member + 1];
+        let e = glider_plan::plan::route::ensemble::member_currents(&many, &s[0].graph, &depths)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("limit 4096 MB") && e.contains(&format!("{} members", many.len())),
+            "{e}"
+        );
+        // Just under it: sampled (one member stands for the rest).
+        assert!(
+            glider_plan::plan::route::ensemble::member_currents(&many[..1], &s[0].graph, &depths)
+                .is_ok()
+        );
+    }
+
+    /// The turn penalty in the members' search: one member is the
+    /// single-source penalised search (`turns::search_turning`) bit for
+    /// bit; with two members a penalty straightens the path.
+    mod turning {
+        use super::super::super::route::LENGTH_M;
+        use super::{costs, setups};
+        use glider_plan::plan::ensemble::Robust;
+        use glider_plan::plan::route::ensemble::{
+            MemberObjective, SharedTableCost, search_members, search_members_turning,
+        };
+        use glider_plan::plan::route::synthetic;
+        use glider_plan::plan::route::turns::{path_turning_rad, search_turning};
+
+        #[test]
+        fn one_member_with_a_turn_penalty_is_the_single_source_penalised_search_exactly() {
+            for field in [
+                synthetic::drifting_eddy(LENGTH_M, 0.3, -20_000.0, 0.1, 6.0),
+                synthetic::jet_across(LENGTH_M, 0.45),
+            ] {
+                let s = setups(std::slice::from_ref(&field));
+                let (g, c) = (&s[0].graph, costs(&s));
+                let per_rad = f64::to_degrees(50.0) * s[0].table.still_water_per_m();
+                assert!(per_rad.is_finite() && per_rad > 0.0);
+                let obj = MemberObjective::new(vec![1.0], Robust::Mean, 0.9);
+                let shared = SharedTableCost { members: costs(&s) };
+                for astar in [true, false] {
+                    let one =
+                        search_turning(g, &c[0], s[0].start, s[0].goal, 3600.0, astar, per_rad)
+                            .unwrap();
+                    let e = search_members_turning(
+                        g, &shared, &obj, s[0].start, s[0].goal, 3600.0, astar, per_rad,
+                    )
+                    .unwrap();
+                    assert_eq!(e.nodes, one.nodes, "{}", field.name);
+                    assert_eq!(e.cost, [one.cost]);
+                    assert_eq!(e.energy_j, [one.energy_j]);
+                    assert_eq!(e.time_s, [one.time_s]);
+                    assert_eq!(e.arrive_s, std::slice::from_ref(&one.arrive_s));
+                    assert_eq!(e.expanded, one.expanded);
+                    // The score is the penalised cost: the edges' plus
+                    // the turns' penalty.
+                    let turned = per_rad * path_turning_rad(g, &e.nodes);
+                    assert!((e.score - (one.cost + turned)).abs() <= 1e-9 * e.score);
+                }
+            }
+        }
+
+        #[test]
+        fn with_two_members_a_turn_penalty_changes_the_path_and_turns_less() {
+            let pairs = [
+                [
+                    synthetic::jet_across(LENGTH_M, 0.35),
+                    synthetic::jet_across(LENGTH_M, 0.5),
+                ],
+                [
+                    synthetic::eddy(LENGTH_M, 0.3, -24_000.0),
+                    synthetic::eddy(LENGTH_M, 0.3, -12_000.0),
+                ],
+                [
+                    synthetic::eddy(LENGTH_M, 0.3, 0.0),
+                    synthetic::jet_across(LENGTH_M, 0.45),
+                ],
+            ];
+            let mut changed = 0;
+            for fields in &pairs {
+                let s = setups(fields);
+                let g = &s[0].graph;
+                let shared = SharedTableCost { members: costs(&s) };
+                let obj = MemberObjective::new(vec![0.5, 0.5], Robust::Mean, 0.9);
+                let plain =
+                    search_members(g, &shared, &obj, s[0].start, s[0].goal, 0.0, true).unwrap();
+                let a = path_turning_rad(g, &plain.nodes).to_degrees();
+                let mean = |p: &[f64]| 0.5 * p[0] + 0.5 * p[1];
+                for m_per_deg in [50.0, 200.0] {
+                    let per_rad = f64::to_degrees(m_per_deg) * s[0].table.still_water_per_m();
+                    let pen = search_members_turning(
+                        g, &shared, &obj, s[0].start, s[0].goal, 0.0, true, per_rad,
+                    )
+                    .unwrap();
+                    let b = path_turning_rad(g, &pen.nodes).to_degrees();
+                    eprintln!(
+                        "{} + {}: plain {a:.0} deg {:.1} kJ; {m_per_deg} m/deg {b:.0} deg {:.1} kJ",
+                        fields[0].name,
+                        fields[1].name,
+                        mean(&plain.cost) / 1e3,
+                        mean(&pen.cost) / 1e3
+                    );
+                    // The penalised path never turns more (the plain
+                    // path is a candidate).
+                    assert!(b <= a + 1e-9, "{a} deg -> {b} deg");
+                    changed += usize::from(pen.nodes != plain.nodes && b < a);
+                    // Its score carries the turns' penalty.
+                    let turned = per_rad * b.to_radians();
+                    assert!((pen.score - (mean(&pen.cost) + turned)).abs() <= 1e-9 * pen.score);
+                }
+            }
+            // Measured: eddy + jet 98 -> 80 deg (782.1 -> 786.8 kJ) at 50
+            // and 200 m/deg; two eddies 90 -> 53 deg (975.2 -> 1050.2 kJ)
+            // at 200 m/deg; the two jets' path is already straight enough.
+            assert!(changed >= 3, "the penalty changes {changed} of 6 paths");
+            let s = setups(&pairs[0]);
+            let g = &s[0].graph;
+            let shared = SharedTableCost { members: costs(&s) };
+            let obj = MemberObjective::new(vec![0.5, 0.5], Robust::Mean, 0.9);
+            let plain = search_members(g, &shared, &obj, s[0].start, s[0].goal, 0.0, true).unwrap();
+            // A zero penalty over the same states: the plain search's cost.
+            let zero =
+                search_members_turning(g, &shared, &obj, s[0].start, s[0].goal, 0.0, true, 0.0)
+                    .unwrap();
+            assert!((zero.score - plain.score).abs() <= 1e-9 * plain.score);
+        }
+    }
 }

@@ -40,22 +40,21 @@ use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use super::cost::{
-    CostTable, EdgeCost, EdgeQuery, EdgeValue, LegCost, RouteObjective, TableCost, TablePair,
-    edge_along_cross,
-};
+use super::cost::{CostTable, EdgeCost, EdgeQuery, EdgeValue, LegCost, RouteObjective, TableCost};
 use super::field::{NodeCurrents, RouteField};
 use super::lattice::RouteGraph;
+use super::search::heuristic;
+pub use super::shared::SharedTableCost;
 use super::smooth::smooth;
+use super::turns::TurnStates;
 use super::{
     Laid, RouteError, RouteProblem, RouteSettings, RouteStats, RoutedMission, RoutedPair, lay,
-    route_mission_by,
+    route_mission_by, turn_per_rad,
 };
-use crate::current::Current;
 use crate::model::CycleModel;
 use crate::plan::Objective;
 use crate::plan::ensemble::{BUDGET_SLACK, Robust, weighted_cvar, weighted_quantile};
-use crate::plan::geometry::{Position, length_and_bearing};
+use crate::plan::geometry::Position;
 use crate::plan::search::depth_levels;
 
 /// The price of a second past the deadline in one member, W: an hour late
@@ -102,7 +101,7 @@ impl MemberObjective {
 
     /// Member m's partial cost: its cost plus the price of its lateness.
     #[inline]
-    fn partial(&self, cost: f64, arrive_s: f64) -> f64 {
+    pub(super) fn partial(&self, cost: f64, arrive_s: f64) -> f64 {
         match self.deadline_s {
             Some(d) if arrive_s > d => cost + self.late_price_w * (arrive_s - d),
             _ => cost,
@@ -170,7 +169,7 @@ pub trait MemberCosts: Sync {
 }
 
 /// [`MemberCosts::node_edges`] edge by edge.
-fn each_edge<S: MemberCosts + ?Sized>(
+pub(super) fn each_edge<S: MemberCosts + ?Sized>(
     costs: &S,
     edges: &[EdgeQuery],
     at: &[f64],
@@ -232,221 +231,6 @@ impl<C: EdgeCost> MemberCosts for Vec<C> {
     }
 }
 
-/// One setting per edge shared by every member (as a plan sends one
-/// setting to every member): the candidates are each member's own best
-/// setting of the edge (the table's, at its nearest entry), each flown
-/// exactly in every member under that member's current at its clock, and
-/// the edge takes the candidate whose members' partial costs (so far plus
-/// this edge, late-member price included) have the least robust
-/// statistic; ties go to the earlier member's. A heuristic: the best
-/// shared setting need not be some member's own. One member is its own
-/// table cost (`search` exactly).
-pub struct SharedTableCost<'a> {
-    /// Each member's table cost (one table, the member's currents).
-    pub members: Vec<TableCost<'a>>,
-}
-
-impl MemberCosts for SharedTableCost<'_> {
-    fn members(&self) -> usize {
-        self.members.len()
-    }
-
-    fn lower_bound_per_m(&self) -> f64 {
-        // No pair flown exactly beats the table's least entry: that entry
-        // has the strongest along-track current and no cross-track.
-        self.members.lower_bound_per_m()
-    }
-
-    fn edge(
-        &self,
-        q: &EdgeQuery,
-        at: &[f64],
-        so_far: &[f64],
-        obj: &MemberObjective,
-    ) -> Option<Vec<EdgeValue>> {
-        if self.members.len() == 1 {
-            return self.members.edge(q, at, so_far, obj);
-        }
-        // Node costs know lattice edges only.
-        if q.from == usize::MAX || q.to == usize::MAX {
-            return None;
-        }
-        let start = self.start_node(q.from, at);
-        self.edge_from(q, &start, at, so_far, obj, &mut EdgeScratch::default())
-    }
-
-    fn node_edges(
-        &self,
-        edges: &[EdgeQuery],
-        at: &[f64],
-        so_far: &[f64],
-        obj: &MemberObjective,
-        parallel: bool,
-    ) -> Vec<Option<Vec<EdgeValue>>> {
-        let Some(from) = edges.first().map(|q| q.from) else {
-            return Vec::new();
-        };
-        let one_node = edges.iter().all(|q| q.from == from);
-        if self.members.len() == 1 || from == usize::MAX || !one_node {
-            return each_edge(self, edges, at, so_far, obj, parallel);
-        }
-        // The start node's currents once per member and level, not once
-        // per edge.
-        let start = self.start_node(from, at);
-        let eval =
-            |sc: &mut EdgeScratch, q: &EdgeQuery| self.edge_from(q, &start, at, so_far, obj, sc);
-        if parallel {
-            edges
-                .par_iter()
-                .map_init(EdgeScratch::default, eval)
-                .collect()
-        } else {
-            let mut sc = EdgeScratch::default();
-            edges.iter().map(|q| eval(&mut sc, q)).collect()
-        }
-    }
-}
-
-/// The node a node's edges leave from, as each member sees it there: its
-/// moment (time step and weight, [`NodeCurrents::time_weight`] of its
-/// arrival) and its currents at every depth level.
-struct StartNode {
-    node: usize,
-    when: Vec<(usize, f64)>,
-    /// `[member][level]`.
-    current: Vec<Current>,
-    levels: usize,
-}
-
-/// One edge's working space, reused over a node's edges (no allocation
-/// per edge but the answer).
-#[derive(Default)]
-struct EdgeScratch {
-    /// `[member][level]` (along, cross) current, m/s, levels up to `filled[member]`.
-    ac: Vec<(f64, f64)>,
-    filled: Vec<usize>,
-    cands: Vec<TablePair>,
-    vals: Vec<EdgeValue>,
-    best: Vec<EdgeValue>,
-    partial: Vec<f64>,
-}
-
-impl SharedTableCost<'_> {
-    /// Every member's moment and currents at node `from`, members there
-    /// at `at`.
-    fn start_node(&self, from: usize, at: &[f64]) -> StartNode {
-        let levels = self
-            .members
-            .iter()
-            .map(|c| c.table.depths_m.len().min(c.currents.depths_m.len()))
-            .min()
-            .unwrap_or(0);
-        let mut when = Vec::with_capacity(at.len());
-        let mut current = Vec::with_capacity(at.len() * levels);
-        for (c, &t) in self.members.iter().zip(at) {
-            let w = c.currents.time_weight(t);
-            when.push(w);
-            current.extend((0..levels).map(|k| c.currents.at_step(from, k, w)));
-        }
-        StartNode {
-            node: from,
-            when,
-            current,
-            levels,
-        }
-    }
-
-    /// [`MemberCosts::edge`] of `q` (leaving `start`'s node), the same
-    /// values bit for bit: each member's own best pair (its best level by
-    /// the table, [`TableCost::best_pair`]), each candidate flown exactly
-    /// in every member at the (along, cross) current found for that level
-    /// on the way.
-    fn edge_from(
-        &self,
-        q: &EdgeQuery,
-        start: &StartNode,
-        at: &[f64],
-        so_far: &[f64],
-        obj: &MemberObjective,
-        sc: &mut EdgeScratch,
-    ) -> Option<Vec<EdgeValue>> {
-        let (k, levels) = (self.members.len(), start.levels);
-        let EdgeScratch {
-            ac,
-            filled,
-            cands,
-            vals,
-            best,
-            partial,
-        } = sc;
-        ac.clear();
-        ac.resize(k * levels, (f64::NAN, f64::NAN));
-        filled.clear();
-        cands.clear();
-        let sin_cos = q.bearing_rad.sin_cos();
-        // Member m's (along, cross) current at level l, as
-        // `TableCost::along_cross` finds it.
-        let along_cross = |m: usize, l: usize| {
-            let c = &self.members[m];
-            let when = start.when[m];
-            let a = if l < levels {
-                start.current[m * levels + l]
-            } else {
-                c.currents.at_step(start.node, l, when)
-            };
-            edge_along_cross(a, c.currents.at_step(q.to, l, when), sin_cos)
-        };
-        for (m, c) in self.members.iter().enumerate() {
-            let row = &mut ac[m * levels..(m + 1) * levels];
-            let mut n = 0;
-            let (lv, ca, cc, _) = c.table.best_level_by(q.depth_cap_m, |l| {
-                let v = along_cross(m, l);
-                if l < levels {
-                    row[l] = v;
-                    n = l + 1;
-                }
-                v
-            })?;
-            filled.push(n);
-            let p = c.table.pair_near(lv, ca, cc)?;
-            if !cands.contains(&p) {
-                cands.push(p);
-            }
-        }
-        partial.clear();
-        partial.resize(k, 0.0);
-        let mut best_score: Option<f64> = None;
-        'cand: for &p in cands.iter() {
-            vals.clear();
-            for (m, c) in self.members.iter().enumerate() {
-                let (ca, cc) = if p.level < filled[m] {
-                    ac[m * levels + p.level]
-                } else {
-                    along_cross(m, p.level)
-                };
-                let Some(v) = c.table.fly_pair(p, ca, cc) else {
-                    continue 'cand;
-                };
-                vals.push(EdgeValue {
-                    cost: q.length_m * v[0],
-                    energy_j: q.length_m * v[1],
-                    time_s: q.length_m * v[2],
-                    setting: None,
-                });
-            }
-            for (m, (p, v)) in partial.iter_mut().zip(vals.iter()).enumerate() {
-                *p = obj.partial(so_far[m] + v.cost, at[m] + v.time_s);
-            }
-            let score = obj.score(partial);
-            if best_score.is_none_or(|b| score < b) {
-                best_score = Some(score);
-                std::mem::swap(best, vals);
-            }
-        }
-        best_score.map(|_| best.clone())
-    }
-}
-
 /// A path found against the members.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MembersPath {
@@ -496,7 +280,6 @@ impl PartialOrd for Open {
 /// four members or more, collected in member order (the same answer for
 /// any thread count). With one member of weight 1 and `mean` it is
 /// [`search`](super::search()) exactly. `None` when the goal is cut off.
-// Long because: the A* loop with its per-member relaxation reads best whole.
 pub fn search_members<S: MemberCosts + ?Sized>(
     g: &RouteGraph,
     costs: &S,
@@ -506,8 +289,53 @@ pub fn search_members<S: MemberCosts + ?Sized>(
     t0_s: f64,
     astar: bool,
 ) -> Option<MembersPath> {
+    search_states(
+        g,
+        costs,
+        obj,
+        (start, goal),
+        t0_s,
+        astar,
+        TurnStates::plain(),
+    )
+}
+
+/// [`search_members`] with every change of heading at a node costing
+/// `penalty_per_rad` per radian in every member (the single-source
+/// [`search_turning`](super::turns::search_turning)'s states: a label per
+/// node and incoming move, each member's cost carrying the penalty, so
+/// the statistic orders labels by it). The path's per-member `cost` is
+/// its edges' alone (the penalty left out, as the single-source search
+/// reports it); `score` includes it. With one member of weight 1 and
+/// `mean` it is `search_turning` exactly.
+#[allow(clippy::too_many_arguments)]
+pub fn search_members_turning<S: MemberCosts + ?Sized>(
+    g: &RouteGraph,
+    costs: &S,
+    obj: &MemberObjective,
+    start: usize,
+    goal: usize,
+    t0_s: f64,
+    astar: bool,
+    penalty_per_rad: f64,
+) -> Option<MembersPath> {
+    let states = TurnStates::turning(g.lattice.moves.len(), penalty_per_rad);
+    search_states(g, costs, obj, (start, goal), t0_s, astar, states)
+}
+
+/// The members' search over `states` (nodes, or nodes and incoming moves).
+// Long because: the A* loop with its per-member relaxation reads best whole.
+fn search_states<S: MemberCosts + ?Sized>(
+    g: &RouteGraph,
+    costs: &S,
+    obj: &MemberObjective,
+    (start, goal): (usize, usize),
+    t0_s: f64,
+    astar: bool,
+    states: TurnStates,
+) -> Option<MembersPath> {
     let lat = &g.lattice;
-    let (n, k) = (lat.len(), costs.members());
+    let (n, k) = (states.len(lat.len()), costs.members());
     if k == 0 || obj.weights.len() != k {
         return None;
     }
@@ -516,49 +344,54 @@ pub fn search_members<S: MemberCosts + ?Sized>(
     } else {
         0.0
     };
-    let goal_pos = lat.position(goal);
-    let h = |v: usize| {
-        if lambda > 0.0 {
-            lambda * length_and_bearing(&lat.position(v), &goal_pos).0
-        } else {
-            0.0
-        }
-    };
+    let h = heuristic(g, lambda, goal, astar);
+    let turning = states.is_turning();
     let mut score = vec![f64::INFINITY; n];
+    // Per state and member: cost (with the turns' penalty when turning),
+    // the edges' cost alone (only when turning), energy, arrival.
     let mut cost = vec![0.0f64; n * k];
+    let mut edge_cost = vec![0.0f64; if turning { n * k } else { 0 }];
     let mut energy = vec![0.0f64; n * k];
     let mut arrive = vec![f64::NAN; n * k];
     let mut parent = vec![usize::MAX; n];
     let mut closed = vec![false; n];
     let (mut expanded, mut edges_costed) = (0usize, 0usize);
     let mut heap = BinaryHeap::new();
-    score[start] = 0.0;
-    arrive[start * k..(start + 1) * k].fill(t0_s);
+    let s0 = states.start(start);
+    score[s0] = 0.0;
+    arrive[s0 * k..(s0 + 1) * k].fill(t0_s);
     heap.push(Open {
         f: h(start),
-        node: start,
+        node: s0,
     });
-    let mut partial = vec![0.0f64; k];
-    let (mut edges, mut at) = (Vec::<EdgeQuery>::new(), Vec::<f64>::new());
-    while let Some(Open { node, .. }) = heap.pop() {
-        if closed[node] {
+    let (mut partial, mut thru) = (vec![0.0f64; k], vec![0.0f64; k]);
+    let (mut edges, mut next, mut at) = (Vec::<EdgeQuery>::new(), Vec::new(), Vec::<f64>::new());
+    let mut found = None;
+    while let Some(Open { node: s, .. }) = heap.pop() {
+        if closed[s] {
             continue;
         }
-        closed[node] = true;
+        closed[s] = true;
         expanded += 1;
+        let node = states.node(s);
         if node == goal {
+            found = Some(s);
             break;
         }
         let from_pos = lat.position(node);
+        let in_bearing = states.in_bearing(g, s);
         edges.clear();
-        edges.extend((0..lat.moves.len()).filter_map(|m| {
-            let cap = g.edge_cap_m(node, m)?;
-            let nb = lat.neighbour(node, m)?;
-            if closed[nb] {
-                return None;
+        next.clear();
+        for m in 0..lat.moves.len() {
+            let (Some(cap), Some(nb)) = (g.edge_cap_m(node, m), lat.neighbour(node, m)) else {
+                continue;
+            };
+            let t = states.next(nb, m);
+            if closed[t] {
+                continue;
             }
             let (length_m, bearing_rad) = g.edge_geometry(node, m);
-            Some(EdgeQuery {
+            edges.push(EdgeQuery {
                 from: node,
                 to: nb,
                 from_pos,
@@ -567,57 +400,66 @@ pub fn search_members<S: MemberCosts + ?Sized>(
                 bearing_rad,
                 depth_cap_m: cap,
                 depart_s: t0_s,
-            })
-        }));
+            });
+            next.push((t, states.penalty(in_bearing, bearing_rad)));
+        }
         edges_costed += edges.len() * k;
         at.clear();
-        at.extend_from_slice(&arrive[node * k..(node + 1) * k]);
-        let so_far = &cost[node * k..(node + 1) * k];
+        at.extend_from_slice(&arrive[s * k..(s + 1) * k]);
+        let so_far = &cost[s * k..(s + 1) * k];
         let vals = costs.node_edges(&edges, &at, so_far, obj, k >= PARALLEL_MEMBERS);
-        for (q, v) in edges.iter().zip(vals) {
+        let base = s * k;
+        for ((q, &(t, pen)), v) in edges.iter().zip(&next).zip(vals) {
             let Some(v) = v else { continue };
-            let (nb, base) = (q.to, node * k);
-            for (m, (p, vm)) in partial.iter_mut().zip(&v).enumerate() {
-                *p = obj.partial(cost[base + m] + vm.cost, at[m] + vm.time_s);
+            // A member's cost through the edge (and the turn into it).
+            let through = |m: usize, vm: &EdgeValue| {
+                let c = cost[base + m] + vm.cost;
+                if turning { c + pen } else { c }
+            };
+            for (m, ((p, c), vm)) in partial.iter_mut().zip(&mut thru).zip(&v).enumerate() {
+                *c = through(m, vm);
+                *p = obj.partial(*c, at[m] + vm.time_s);
             }
             let ng = obj.score(&partial);
-            if ng < score[nb] {
-                score[nb] = ng;
+            if ng < score[t] {
+                score[t] = ng;
                 for (m, vm) in v.iter().enumerate() {
-                    cost[nb * k + m] = cost[base + m] + vm.cost;
-                    energy[nb * k + m] = energy[base + m] + vm.energy_j;
-                    arrive[nb * k + m] = at[m] + vm.time_s;
+                    cost[t * k + m] = thru[m];
+                    if turning {
+                        edge_cost[t * k + m] = edge_cost[base + m] + vm.cost;
+                    }
+                    energy[t * k + m] = energy[base + m] + vm.energy_j;
+                    arrive[t * k + m] = at[m] + vm.time_s;
                 }
-                parent[nb] = node;
+                parent[t] = s;
                 heap.push(Open {
-                    f: ng + h(nb),
-                    node: nb,
+                    f: ng + h(q.to),
+                    node: t,
                 });
             }
         }
     }
-    if !score[goal].is_finite() {
-        return None;
-    }
-    let mut nodes = vec![goal];
-    while let Some(&last) = nodes.last() {
+    let end = found?;
+    let mut path = vec![end];
+    while let Some(&last) = path.last() {
         let p = parent[last];
         if p == usize::MAX {
             break;
         }
-        nodes.push(p);
+        path.push(p);
     }
-    nodes.reverse();
-    let member = |v: &[f64], m: usize| v[goal * k + m];
+    path.reverse();
+    let member = |v: &[f64], m: usize| v[end * k + m];
+    let edges_of = if turning { &edge_cost } else { &cost };
     Some(MembersPath {
-        score: score[goal],
-        cost: (0..k).map(|m| member(&cost, m)).collect(),
+        score: score[end],
+        cost: (0..k).map(|m| member(edges_of, m)).collect(),
         energy_j: (0..k).map(|m| member(&energy, m)).collect(),
         time_s: (0..k).map(|m| member(&arrive, m) - t0_s).collect(),
         arrive_s: (0..k)
-            .map(|m| nodes.iter().map(|&v| arrive[v * k + m]).collect())
+            .map(|m| path.iter().map(|&v| arrive[v * k + m]).collect())
             .collect(),
-        nodes,
+        nodes: path.iter().map(|&v| states.node(v)).collect(),
         expanded,
         edges_costed,
         lower_bound_per_m: lambda,
@@ -661,14 +503,20 @@ pub fn member_currents<F: RouteField + ?Sized>(
     depths_m: &[f64],
 ) -> Result<Vec<NodeCurrents>, RouteError> {
     let steps: usize = fields.iter().map(|f| f.time_steps_s().len().max(1)).sum();
-    let bytes = steps * graph.lattice.len() * depths_m.len() * 8;
-    if bytes > MAX_MEMBER_CURRENT_BYTES {
+    let bytes = steps
+        .checked_mul(graph.lattice.len())
+        .and_then(|b| b.checked_mul(depths_m.len()))
+        .and_then(|b| b.checked_mul(8));
+    if bytes.is_none_or(|b| b > MAX_MEMBER_CURRENT_BYTES) {
         return Err(RouteError::Lattice(format!(
             "the currents of {} members at {} nodes x {} depths need {} MB (limit {} MB); use a coarser resolution or fewer members",
             fields.len(),
             graph.lattice.len(),
             depths_m.len(),
-            bytes >> 20,
+            bytes.map_or_else(
+                || "more than usize::MAX bytes, beyond any".into(),
+                |b| (b >> 20).to_string()
+            ),
             MAX_MEMBER_CURRENT_BYTES >> 20
         )));
     }
@@ -676,6 +524,28 @@ pub fn member_currents<F: RouteField + ?Sized>(
         .iter()
         .map(|f| NodeCurrents::new(*f, &graph.lattice, &graph.water, depths_m))
         .collect()
+}
+
+/// Refuses the turn-penalised members' search where its labels (four
+/// figures per member for every node and incoming move) would take more
+/// than [`MAX_MEMBER_CURRENT_BYTES`].
+fn check_turn_labels(graph: &RouteGraph, members: usize) -> Result<(), RouteError> {
+    let states = graph
+        .lattice
+        .len()
+        .checked_mul(graph.lattice.moves.len() + 1);
+    let bytes = states
+        .and_then(|s| s.checked_mul(members))
+        .and_then(|b| b.checked_mul(4 * 8));
+    if bytes.is_none_or(|b| b > MAX_MEMBER_CURRENT_BYTES) {
+        return Err(RouteError::Lattice(format!(
+            "a turn penalty against {members} members labels every node and heading: {} nodes x {} headings need more than the {} MB limit; use a coarser resolution, fewer members or no turn penalty",
+            graph.lattice.len(),
+            graph.lattice.moves.len(),
+            MAX_MEMBER_CURRENT_BYTES >> 20
+        )));
+    }
+    Ok(())
 }
 
 /// Routes from `from` to `to` against the members (`p`'s field, the mean
@@ -715,6 +585,9 @@ pub fn route_between_members<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
     };
     let depths = depth_levels(&bounds, &st.table_grid);
     let currents = member_currents(&ms.fields, &graph, &depths)?;
+    if st.turn_penalty_m_per_deg > 0.0 {
+        check_turn_labels(&graph, ms.fields.len())?;
+    }
     let mut max_speed = vec![0.0f64; depths.len()];
     for c in &currents {
         for (a, b) in max_speed.iter_mut().zip(&c.max_speed_mps) {
@@ -758,7 +631,13 @@ pub fn route_between_members<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
                 })
                 .collect(),
         };
-        let Some(path) = search_members(&graph, &costs, &obj, start, goal, t0_s, st.astar) else {
+        let path = if st.turn_penalty_m_per_deg > 0.0 {
+            let per_rad = turn_per_rad(st, &table, costs.lower_bound_per_m());
+            search_members_turning(&graph, &costs, &obj, start, goal, t0_s, st.astar, per_rad)
+        } else {
+            search_members(&graph, &costs, &obj, start, goal, t0_s, st.astar)
+        };
+        let Some(path) = path else {
             continue;
         };
         let p_arrive = deadline.map_or(1.0, |d| {

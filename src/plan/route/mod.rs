@@ -29,6 +29,7 @@ pub mod lattice;
 pub mod names;
 pub mod reach;
 pub mod search;
+mod shared;
 pub mod smooth;
 pub mod synthetic;
 pub mod turns;
@@ -399,11 +400,7 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         currents: &currents,
     };
     let path = if st.turn_penalty_m_per_deg > 0.0 {
-        let unit = match table.still_water_per_m() {
-            u if u.is_finite() => u,
-            _ => cost.lower_bound_per_m(),
-        };
-        let per_rad = st.turn_penalty_m_per_deg.to_degrees() * unit;
+        let per_rad = turn_per_rad(st, &table, cost.lower_bound_per_m());
         turns::search_turning(&graph, &cost, s, g, t0_s, st.astar, per_rad)
     } else {
         search(&graph, &cost, s, g, t0_s, st.astar)
@@ -437,6 +434,19 @@ pub fn route_between<M: CycleModel + ?Sized, F: RouteField + ?Sized>(
         smoothed: route.smoothed,
     };
     Ok(RoutedPair { route, stats })
+}
+
+/// The turn penalty per radian of heading change, in the cost's units:
+/// what `st.turn_penalty_m_per_deg` metres of track cost in still water
+/// per degree (the table's least cost per metre at zero current; the edge
+/// cost's lower bound `lower_bound_per_m` where no level is feasible
+/// there). The single-source and the members' searches price turns by it.
+pub(crate) fn turn_per_rad(st: &RouteSettings, table: &CostTable, lower_bound_per_m: f64) -> f64 {
+    let unit = match table.still_water_per_m() {
+        u if u.is_finite() => u,
+        _ => lower_bound_per_m,
+    };
+    st.turn_penalty_m_per_deg.to_degrees() * unit
 }
 
 /// A mission with its legs replaced by routed legs.

@@ -50,6 +50,85 @@ pub fn path_turning_rad(g: &RouteGraph, nodes: &[usize]) -> f64 {
         .sum()
 }
 
+/// The states a lattice search labels: without a turn penalty a state is
+/// a node; with one, a (node, incoming move) pair (the start with no
+/// incoming move), and each arc costs its edge plus the penalty of the
+/// turn into it. What [`search_turning`] and the members' search
+/// ([`search_members_turning`](super::ensemble::search_members_turning))
+/// expand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnStates {
+    /// States per node: 1, or moves + 1 with a turn penalty.
+    stride: usize,
+    /// Penalty per radian of turn (the edge cost's units).
+    per_rad: f64,
+}
+
+impl TurnStates {
+    /// A state per node, no penalty.
+    pub fn plain() -> Self {
+        TurnStates {
+            stride: 1,
+            per_rad: 0.0,
+        }
+    }
+
+    /// A state per node and incoming move of a lattice with `moves`
+    /// moves, each turn costing `per_rad` per radian.
+    pub fn turning(moves: usize, per_rad: f64) -> Self {
+        TurnStates {
+            stride: moves + 1,
+            per_rad,
+        }
+    }
+
+    /// Whether turns are penalised (states per incoming move).
+    pub fn is_turning(&self) -> bool {
+        self.stride > 1
+    }
+
+    /// How many states a lattice of `nodes` nodes has.
+    pub fn len(&self, nodes: usize) -> usize {
+        nodes * self.stride
+    }
+
+    /// The start state at `node` (no incoming move).
+    pub fn start(&self, node: usize) -> usize {
+        node * self.stride + (self.stride - 1)
+    }
+
+    /// The node of state `s`.
+    #[inline]
+    pub fn node(&self, s: usize) -> usize {
+        s / self.stride
+    }
+
+    /// The state reached at node `nb` by move `m`.
+    #[inline]
+    pub fn next(&self, nb: usize, m: usize) -> usize {
+        if self.stride > 1 {
+            nb * self.stride + m
+        } else {
+            nb
+        }
+    }
+
+    /// The bearing state `s` arrived with at its node, rad (`None` at the
+    /// start, or without a penalty).
+    pub fn in_bearing(&self, g: &RouteGraph, s: usize) -> Option<f64> {
+        let k_in = s % self.stride;
+        (self.stride > 1 && k_in < self.stride - 1)
+            .then(|| g.edge_geometry(s / self.stride, k_in).1)
+    }
+
+    /// The penalty of leaving along `bearing_rad` having arrived along
+    /// `in_bearing` (from [`Self::in_bearing`]).
+    #[inline]
+    pub fn penalty(&self, in_bearing: Option<f64>, bearing_rad: f64) -> f64 {
+        self.per_rad * in_bearing.map_or(0.0, |b| turn_rad(b, bearing_rad))
+    }
+}
+
 /// The least-cost path from `start` (left at `t0_s`) to `goal` where each
 /// change of heading costs `penalty_per_rad` (in the edge cost's units) per
 /// radian; `astar` as for [`search`](super::search()). The path's `cost`
@@ -68,7 +147,8 @@ pub fn search_turning<C: EdgeCost + ?Sized>(
     let lat = &g.lattice;
     let nm = lat.moves.len();
     // State s = node * (nm + 1) + incoming move (nm: none, the start).
-    let ns = lat.len() * (nm + 1);
+    let states = TurnStates::turning(nm, penalty_per_rad);
+    let ns = states.len(lat.len());
     let h = heuristic(g, cost.lower_bound_per_m(), goal, astar);
     let mut best = vec![f64::INFINITY; ns];
     let mut edges = vec![0.0f64; ns];
@@ -77,7 +157,7 @@ pub fn search_turning<C: EdgeCost + ?Sized>(
     let mut parent = vec![usize::MAX; ns];
     let mut closed = vec![false; ns];
     let (mut expanded, mut edges_costed) = (0, 0);
-    let s0 = start * (nm + 1) + nm;
+    let s0 = states.start(start);
     best[s0] = 0.0;
     arrive[s0] = t0_s;
     let mut heap = BinaryHeap::new();
@@ -92,18 +172,18 @@ pub fn search_turning<C: EdgeCost + ?Sized>(
         }
         closed[s] = true;
         expanded += 1;
-        let (node, k_in) = (s / (nm + 1), s % (nm + 1));
+        let node = states.node(s);
         if node == goal {
             found = Some(s);
             break;
         }
         let from_pos = lat.position(node);
-        let in_bearing = (k_in < nm).then(|| g.edge_geometry(node, k_in).1);
+        let in_bearing = states.in_bearing(g, s);
         for m in 0..nm {
             let (Some(cap), Some(nb)) = (g.edge_cap_m(node, m), lat.neighbour(node, m)) else {
                 continue;
             };
-            let t = nb * (nm + 1) + m;
+            let t = states.next(nb, m);
             if closed[t] {
                 continue;
             }
@@ -122,8 +202,7 @@ pub fn search_turning<C: EdgeCost + ?Sized>(
             let Some(v) = cost.cost(&q) else {
                 continue;
             };
-            let turn = in_bearing.map_or(0.0, |b| turn_rad(b, bearing_rad));
-            let ng = best[s] + v.cost + penalty_per_rad * turn;
+            let ng = best[s] + v.cost + states.penalty(in_bearing, bearing_rad);
             if ng < best[t] {
                 best[t] = ng;
                 edges[t] = edges[s] + v.cost;
@@ -138,17 +217,17 @@ pub fn search_turning<C: EdgeCost + ?Sized>(
         }
     }
     let end = found?;
-    let mut states = vec![end];
-    while let Some(&last) = states.last() {
+    let mut path = vec![end];
+    while let Some(&last) = path.last() {
         match parent[last] {
             usize::MAX => break,
-            p => states.push(p),
+            p => path.push(p),
         }
     }
-    states.reverse();
+    path.reverse();
     Some(LatticePath {
-        nodes: states.iter().map(|&s| s / (nm + 1)).collect(),
-        arrive_s: states.iter().map(|&s| arrive[s]).collect(),
+        nodes: path.iter().map(|&s| states.node(s)).collect(),
+        arrive_s: path.iter().map(|&s| arrive[s]).collect(),
         cost: edges[end],
         energy_j: energy[end],
         time_s: arrive[end] - t0_s,
