@@ -423,6 +423,32 @@ impl NodeCurrents {
     }
 }
 
+impl NodeCurrents {
+    /// Asks the CPU to bring node `n`'s block at step `s` (and the next
+    /// step, which [`Self::at_step`] blends) into cache: a members' search
+    /// reads one block per member per edge, each a miss in memory far
+    /// larger than the cache, and asking for them all before reading any
+    /// overlaps the misses. Changes no value; a no-op off x86-64.
+    #[inline]
+    pub fn prefetch(&self, n: usize, (s, _): (usize, f64)) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+            let nk = self.depths_m.len();
+            let i = (n * self.times_s.len() + s) * nk;
+            let end = (i + 2 * nk).min(self.dac.len());
+            // 64-byte lines of the two steps' entries (8 bytes each).
+            for j in (i..end).step_by(8) {
+                // SAFETY: SSE is part of every x86-64 CPU, and a prefetch
+                // reads nothing and cannot fault; the pointer is in `dac`.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(self.dac[j..].as_ptr().cast()) };
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = (n, s);
+    }
+}
+
 /// Nodes per block of the strongest-current fold.
 const SPEED_BLOCK_NODES: usize = 1024;
 

@@ -172,6 +172,10 @@ impl SharedTableCost<'_> {
             };
             edge_along_cross(a, c.currents.at_step(q.to, l, when), sin_cos)
         };
+        // Every member's end-node block asked for before any is read.
+        for (c, &when) in self.members.iter().zip(&start.when) {
+            c.currents.prefetch(q.to, when);
+        }
         for (m, c) in self.members.iter().enumerate() {
             let row = &mut ac[m * levels..(m + 1) * levels];
             let mut n = 0;
